@@ -1,0 +1,19 @@
+#pragma once
+// Whole-file writes that a crash cannot tear: the text goes to a temporary file in the same
+// directory, is flushed to disk (fsync), and is renamed over the target; then the directory is
+// synced. A reader sees either the old file or the new one, never a mix.
+
+#include <string>
+#include <string_view>
+
+namespace hk::common {
+
+// Writes `contents` to `path` atomically. Throws std::runtime_error naming the path and the
+// system error when any step fails; on failure the target is left as it was and the temporary
+// file is removed. Not real-time safe (allocates, blocks on I/O).
+void write_file_atomically(const std::string& path, std::string_view contents);
+
+// Reads the whole file. Throws std::runtime_error naming the path when it cannot be read.
+std::string read_file(const std::string& path);
+
+}  // namespace hk::common

@@ -1,0 +1,60 @@
+#pragma once
+// The time-loop error and its gradient with respect to the controller (Der, Hesse, Martius 2006).
+//
+//   controller   y = g(z), z = C x + h, g = tanh            (Eq. 1, 2)
+//   Jacobian     L = A diag(g'(z)) C, g' = 1 - y^2          (n x n, Sec. 2 "Explicit Learning Rule")
+//   error        E = xi^T (L L^T + reg I)^-1 xi              (Eq. 8; reg = 0 is the paper's form)
+//   gradient     u = (L L^T + reg I)^-1 xi, v = L^T u, mu = A^T u,
+//                zeta = g' .* mu, rho = C v, k = zeta .* rho .* y
+//                dC = eps_c (zeta v^T - 2 k x^T),  dh = -2 eps_c k            (Eq. 11)
+//
+// dC and dh equal -eps_c/2 times the exact gradient of E(C, h) when y = tanh(C x + h) is the
+// controller output for the previous sensor vector x and xi is held fixed (also for reg > 0).
+// Shapes: C is m x n, A is n x m, x and xi have n entries, y has m. All quantities are unitless.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace hk::controller {
+
+class TimeLoopError {
+ public:
+  // Preallocates every buffer for n sensors and m motors; n, m >= 1.
+  TimeLoopError(int sensors, int motors);
+
+  // Computes E for the given state. Returns false when L L^T + reg I is not positive definite
+  // (L L^T singular and reg = 0): then error() is +infinity and controller_step() must not be
+  // called. Real-time safe: no allocation, no throw. Preconditions: shapes as above, finite.
+  bool evaluate(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A, const Eigen::VectorXd& y,
+                const Eigen::VectorXd& xi, double reg);
+
+  // E of the last evaluate().
+  double error() const { return error_; }
+  // v = L^T (L L^T + reg I)^-1 xi of the last evaluate(): the input shift of Eq. 5-7.
+  const Eigen::VectorXd& input_shift() const { return v_; }
+
+  // Eq. 11: writes dC (m x n) and dh (m) for the state of the last successful evaluate();
+  // x is the sensor vector that produced y. Real-time safe.
+  void controller_step(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
+                       const Eigen::VectorXd& x, const Eigen::VectorXd& y, double eps_c,
+                       Eigen::MatrixXd& dC, Eigen::VectorXd& dh);
+
+  // Floating-point operations of evaluate() + controller_step() as implemented here.
+  static double flops(int sensors, int motors);
+
+ private:
+  Eigen::VectorXd g_prime_;   // m
+  Eigen::MatrixXd gc_;        // diag(g') C, m x n
+  Eigen::MatrixXd l_;         // L, n x n
+  Eigen::MatrixXd q_;         // L L^T + reg I (lower triangle), n x n
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::VectorXd u_;         // n
+  Eigen::VectorXd v_;         // n
+  Eigen::VectorXd mu_;        // m
+  Eigen::VectorXd zeta_;      // m
+  Eigen::VectorXd rho_;       // m
+  Eigen::VectorXd k_;         // m
+  double error_ = 0.0;
+};
+
+}  // namespace hk::controller

@@ -1,0 +1,157 @@
+// hk-replay: runs the reference homeokinetic step (DESIGN.md) over a recorded sensor log.
+//
+//   hk-replay --motors M [parameter flags] [--state-out FILE] < sensors.csv > motors.csv
+//
+// Output: "step,y0,...,y{m-1},E", then one row per input row, 17 significant digits. Rows are
+// written whole; on bad input the rows before it stay written, the message names the line, and
+// the exit status is 1.
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "bounds.h"
+#include "hk/common/atomic_file.hpp"
+#include "hk/controller/checkpoint.hpp"
+#include "hk/controller/homeokinetic_controller.hpp"
+#include "hk/controller/parameter_table.hpp"
+#include "hk/controller/sensor_log.hpp"
+
+namespace {
+
+using hk::controller::ControllerParams;
+using hk::controller::HomeokineticController;
+
+constexpr int kExitBadInput = 1;
+
+std::string help_text(const hk::controller::ParameterSpec& spec) {
+  char range[160];
+  std::snprintf(range, sizeof range, " (default %g, range [%g, %g])", spec.default_value,
+                spec.min_value, spec.max_value);
+  return std::string(spec.description) + range;
+}
+
+const char* type_name(hk::controller::ParameterKind kind) {
+  switch (kind) {
+    case hk::controller::ParameterKind::kFlag:
+      return "0|1";
+    case hk::controller::ParameterKind::kInteger:
+      return "INT";
+    case hk::controller::ParameterKind::kReal:
+      break;
+  }
+  return "FLOAT";
+}
+
+void write_header(int motors) {
+  std::string header = "step";
+  for (int i = 0; i < motors; ++i) header += ",y" + std::to_string(i);
+  header += ",E\n";
+  std::fputs(header.c_str(), stdout);
+}
+
+void write_row(std::uint64_t step, const Eigen::VectorXd& y, double E, std::string& line) {
+  char number[32];
+  line.clear();
+  line += std::to_string(step);
+  for (Eigen::Index i = 0; i < y.size(); ++i) {
+    std::snprintf(number, sizeof number, ",%.17g", y(i));
+    line += number;
+  }
+  std::snprintf(number, sizeof number, ",%.17g\n", E);
+  line += number;
+  std::fwrite(line.data(), 1, line.size(), stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "hk-replay: replay a recorded sensor log through the homeokinetic controller "
+      "(Der, Hesse, Martius 2006) and print the motor values and the time-loop error E per "
+      "step.\nInput (stdin): one row per step of n comma-separated sensor values; lines "
+      "starting with '#' and blank lines are skipped.\nOutput (stdout): step,y0,...,y{m-1},E "
+      "with 17 significant digits (E = 0 at step 0).",
+      "hk-replay"};
+  int motors = 0;
+  std::string state_out;
+  app.add_option("--motors", motors, "number of motor values m")
+      ->required()
+      ->check(CLI::Range(1, static_cast<int>(hk::MOTORS_MAX)));
+  std::map<std::string, double> values;
+  for (const auto& spec : hk::controller::parameter_table()) {
+    std::string name(spec.name);
+    values[name] = spec.default_value;
+    app.add_option(hk::controller::flag_name(spec), values[name], help_text(spec))
+        ->type_name(type_name(spec.kind));
+  }
+  app.add_option("--state-out", state_out,
+                 "write the final C, h, A, b as JSON to this file (atomically)");
+  CLI11_PARSE(app, argc, argv);
+
+  ControllerParams params;
+  for (const auto& [name, value] : values) {
+    const auto result = hk::controller::set_parameter(params, name, value,
+                                                      hk::controller::ParameterPhase::kStartUp);
+    if (!result.applied()) {
+      std::cerr << "hk-replay: " << result.reason << "\n";
+      return 2;
+    }
+  }
+
+  hk::controller::SensorLogReader reader(std::cin, static_cast<int>(hk::SENSORS_MAX));
+  Eigen::VectorXd x;
+  try {
+    if (!reader.next(x)) {
+      std::cerr << "hk-replay: the input has no sensor rows (" << reader.line()
+                << " lines read)\n";
+      return kExitBadInput;
+    }
+  } catch (const hk::controller::SensorLogError& e) {
+    std::cerr << "hk-replay: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  HomeokineticController controller(reader.columns(), motors, params);
+  Eigen::VectorXd y(motors);
+  std::string line;
+  bool warned_singular = false;
+  write_header(motors);
+  try {
+    do {
+      if (controller.step(x, y) != hk::controller::StepStatus::kOk) {
+        std::cerr << "hk-replay: line " << reader.line() << ": the controller rejected the row\n";
+        return kExitBadInput;
+      }
+      const auto& report = controller.last_report();
+      if (report.singular && !warned_singular) {
+        std::cerr << "hk-replay: line " << reader.line() << " (step " << controller.state().step - 1
+                  << "): L L^T is singular, C and h were not updated (E = inf); use --reg > 0 "
+                     "when there are more sensors than motors\n";
+        warned_singular = true;
+      }
+      write_row(controller.state().step - 1, y, report.E, line);
+    } while (reader.next(x));
+  } catch (const hk::controller::SensorLogError& e) {
+    std::fflush(stdout);
+    std::cerr << "hk-replay: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (std::fflush(stdout) != 0) {
+    std::perror("hk-replay: cannot write the output");
+    return kExitBadInput;
+  }
+  if (!state_out.empty()) {
+    try {
+      hk::common::write_file_atomically(
+          state_out, hk::controller::learnt_matrices_json(controller.state()).dump() + "\n");
+    } catch (const std::exception& e) {
+      std::cerr << "hk-replay: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  return 0;
+}

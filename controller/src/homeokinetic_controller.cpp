@@ -1,0 +1,167 @@
+#include "hk/controller/homeokinetic_controller.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "hk/controller/forward_model.hpp"
+
+namespace hk::controller {
+namespace {
+
+// Element-wise clipping to [-bound, bound]; bound = 0 means no clipping.
+template <typename Derived>
+void clip(Eigen::MatrixBase<Derived>& d, double bound) {
+  if (bound > 0.0) d = d.cwiseMax(-bound).cwiseMin(bound);
+}
+
+void add_uniform(Eigen::MatrixXd& M, double amplitude, std::mt19937_64& rng) {
+  if (amplitude <= 0.0) return;
+  std::uniform_real_distribution<double> uniform(-amplitude, amplitude);
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    for (Eigen::Index j = 0; j < M.cols(); ++j) M(i, j) += uniform(rng);
+  }
+}
+
+void require_shape(const Eigen::MatrixXd& M, Eigen::Index rows, Eigen::Index cols,
+                   const char* name) {
+  if (M.rows() != rows || M.cols() != cols) {
+    std::ostringstream s;
+    s << name << " is " << M.rows() << " x " << M.cols() << ", expected " << rows << " x "
+      << cols;
+    throw std::invalid_argument(s.str());
+  }
+  if (!M.allFinite()) throw std::invalid_argument(std::string(name) + " has non-finite entries");
+}
+
+}  // namespace
+
+HomeokineticController::HomeokineticController(int sensors, int motors,
+                                               const ControllerParams& params)
+    : params_(params),
+      time_loop_error_(sensors > 0 ? sensors : 1, motors > 0 ? motors : 1),
+      rng_(params.seed) {
+  if (sensors < 1 || motors < 1) {
+    throw std::invalid_argument("a controller needs at least one sensor and one motor, got n = " +
+                                std::to_string(sensors) + ", m = " + std::to_string(motors));
+  }
+  state_.C = params_.c_init * Eigen::MatrixXd::Identity(motors, sensors);
+  add_uniform(state_.C, params_.init_random, rng_);
+  state_.A = params_.a_init * Eigen::MatrixXd::Identity(sensors, motors);
+  add_uniform(state_.A, params_.init_random, rng_);
+  state_.h = Eigen::VectorXd::Zero(motors);
+  state_.b = Eigen::VectorXd::Zero(sensors);
+  state_.x_prev = Eigen::VectorXd::Zero(sensors);
+  state_.y_prev = Eigen::VectorXd::Zero(motors);
+  state_.y_sent_prev = Eigen::VectorXd::Zero(motors);
+  xi_ = Eigen::VectorXd::Zero(sensors);
+  dC_ = Eigen::MatrixXd::Zero(motors, sensors);
+  dh_ = Eigen::VectorXd::Zero(motors);
+  dA_ = Eigen::MatrixXd::Zero(sensors, motors);
+  db_ = Eigen::VectorXd::Zero(sensors);
+  z_ = Eigen::VectorXd::Zero(motors);
+}
+
+StepStatus HomeokineticController::step(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                        Eigen::Ref<Eigen::VectorXd> y_sent) {
+  if (x.size() != sensors() || y_sent.size() != motors() || !x.allFinite()) {
+    return StepStatus::kRejectedInput;
+  }
+  report_ = StepReport{};
+  if (state_.step > 0) learn(x);
+
+  // Eq. 1, 2
+  z_.noalias() = state_.C * x;
+  z_ += state_.h;
+  state_.y_prev = z_.array().tanh();
+  y_sent = state_.y_prev;
+  if (params_.noise > 0.0) {
+    for (Eigen::Index i = 0; i < y_sent.size(); ++i) y_sent(i) += params_.noise * normal_(rng_);
+  }
+  y_sent = y_sent.cwiseMax(-1.0).cwiseMin(1.0);
+  state_.y_sent_prev = y_sent;
+  state_.x_prev = x;
+  ++state_.step;
+  return StepStatus::kOk;
+}
+
+void HomeokineticController::learn(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  LearningState& s = state_;
+  model_error(s.A, s.b, s.y_sent_prev, x, xi_);
+  report_.xi_norm = xi_.norm();
+
+  const bool invertible = time_loop_error_.evaluate(s.C, s.A, s.y_prev, xi_, params_.reg);
+  report_.E = time_loop_error_.error();
+  report_.singular = !invertible;
+  bool update_controller = false;
+  if (params_.learn_controller && invertible) {
+    time_loop_error_.controller_step(s.C, s.A, s.x_prev, s.y_prev, params_.eps_c, dC_, dh_);
+    clip(dC_, params_.clip_c);
+    clip(dh_, params_.clip_c);
+    update_controller = dC_.allFinite() && dh_.allFinite();
+    report_.numerical_fault = !update_controller;
+  }
+  bool update_model = false;
+  if (params_.learn_model) {
+    model_step(s.A, s.b, xi_, s.y_sent_prev, params_.eps_a, params_.damping, dA_, db_);
+    clip(dA_, params_.clip_a);
+    clip(db_, params_.clip_a);
+    update_model = dA_.allFinite() && db_.allFinite();
+    report_.numerical_fault = report_.numerical_fault || !update_model;
+  }
+  if (update_controller) {
+    s.C += dC_;
+    s.h += dh_;
+  }
+  if (update_model) {
+    s.A += dA_;
+    s.b += db_;
+  }
+  report_.learned_controller = update_controller;
+  report_.learned_model = update_model;
+}
+
+SetResult HomeokineticController::set_parameter(std::string_view name, double value) {
+  const ParameterPhase now = state_.step == 0 ? ParameterPhase::kStartUp : ParameterPhase::kRuntime;
+  return hk::controller::set_parameter(params_, name, value, now);
+}
+
+void HomeokineticController::restore(const LearningState& state) {
+  const Eigen::Index n = sensors();
+  const Eigen::Index m = motors();
+  require_shape(state.C, m, n, "C");
+  require_shape(state.h, m, 1, "h");
+  require_shape(state.A, n, m, "A");
+  require_shape(state.b, n, 1, "b");
+  require_shape(state.x_prev, n, 1, "x_prev");
+  require_shape(state.y_prev, m, 1, "y_prev");
+  require_shape(state.y_sent_prev, m, 1, "y_sent_prev");
+  state_ = state;
+}
+
+void HomeokineticController::set_controller_matrix(const Eigen::MatrixXd& C) {
+  require_shape(C, motors(), sensors(), "C");
+  state_.C = C;
+}
+
+void HomeokineticController::set_controller_bias(const Eigen::VectorXd& h) {
+  require_shape(h, motors(), 1, "h");
+  state_.h = h;
+}
+
+std::string HomeokineticController::random_state() const {
+  std::ostringstream s;
+  s << rng_ << ' ' << normal_;
+  return s.str();
+}
+
+void HomeokineticController::set_random_state(const std::string& text) {
+  std::istringstream s(text);
+  std::mt19937_64 rng;
+  std::normal_distribution<double> normal;
+  s >> rng >> normal;
+  if (s.fail()) throw std::invalid_argument("not a random generator state: '" + text + "'");
+  rng_ = rng;
+  normal_ = normal;
+}
+
+}  // namespace hk::controller

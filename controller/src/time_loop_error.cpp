@@ -1,0 +1,67 @@
+#include "hk/controller/time_loop_error.hpp"
+
+#include <limits>
+
+namespace hk::controller {
+
+TimeLoopError::TimeLoopError(int sensors, int motors)
+    : g_prime_(motors),
+      gc_(motors, sensors),
+      l_(sensors, sensors),
+      q_(sensors, sensors),
+      llt_(sensors),
+      u_(sensors),
+      v_(sensors),
+      mu_(motors),
+      zeta_(motors),
+      rho_(motors),
+      k_(motors) {}
+
+bool TimeLoopError::evaluate(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
+                             const Eigen::VectorXd& y, const Eigen::VectorXd& xi, double reg) {
+  g_prime_ = 1.0 - y.array().square();
+  gc_.noalias() = g_prime_.asDiagonal() * C;
+  l_.noalias() = A * gc_;
+  q_.setZero();
+  q_.selfadjointView<Eigen::Lower>().rankUpdate(l_);
+  q_.diagonal().array() += reg;
+  llt_.compute(q_);
+  if (llt_.info() != Eigen::Success) {
+    error_ = std::numeric_limits<double>::infinity();
+    return false;
+  }
+  u_ = xi;
+  llt_.solveInPlace(u_);
+  error_ = xi.dot(u_);  // Eq. 8
+  v_.noalias() = l_.transpose() * u_;
+  return true;
+}
+
+void TimeLoopError::controller_step(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
+                                    const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                                    double eps_c, Eigen::MatrixXd& dC, Eigen::VectorXd& dh) {
+  mu_.noalias() = A.transpose() * u_;
+  zeta_ = g_prime_.cwiseProduct(mu_);
+  rho_.noalias() = C * v_;
+  k_ = zeta_.cwiseProduct(rho_).cwiseProduct(y);
+  // Eq. 11, column by column: dC(:, j) = eps_c (zeta v_j - 2 k x_j).
+  zeta_ *= eps_c;
+  k_ *= 2.0 * eps_c;
+  for (Eigen::Index j = 0; j < dC.cols(); ++j) dC.col(j) = v_(j) * zeta_ - x(j) * k_;
+  dh = -k_;
+}
+
+double TimeLoopError::flops(int sensors, int motors) {
+  const double n = sensors;
+  const double m = motors;
+  const double jacobian = m * n + 2.0 * n * n * m;        // diag(g') C, then A (.)
+  const double gram = n * n * (n + 1.0) + n;              // lower triangle of L L^T, + reg
+  const double cholesky = n * n * n / 3.0;
+  const double solve = 2.0 * n * n;
+  const double shift = 2.0 * n + 2.0 * n * n;             // E, v = L^T u
+  const double gradient = 2.0 * n * m * 2.0 + 3.0 * m     // mu, rho, zeta, k
+                          + 2.0 * m + 3.0 * m * n + m;    // scaling, dC, dh
+  return jacobian + gram + cholesky + solve + shift + gradient + 2.0 * m;  // + g'
+}
+
+}  // namespace hk::controller

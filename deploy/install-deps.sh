@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package homeokinesis-dds needs to build, test and benchmark.
+# Idempotent: when everything is installed it only checks (about a second) and changes nothing.
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config          # build
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools   # Fast DDS 2.9 and its IDL generator
+  libeigen3-dev                      # linear algebra of the controller
+  libode-dev                         # physics of the plants
+  catch2                             # unit tests (v2)
+  libcli11-dev                       # command lines
+  nlohmann-json3-dev                 # checkpoints, JSON results
+  python3 python3-numpy              # independent reference of the step (tests only)
+  clang-format                       # formatting check
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: missing ${missing[*]}; run as root (or with sudo) to install them" >&2
+  exit 1
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq -o Dpkg::Use-Pty=0 "${missing[@]}"

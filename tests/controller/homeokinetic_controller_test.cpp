@@ -1,0 +1,243 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/LU>
+
+#include "controller/test_matrices.hpp"
+#include "hk/controller/homeokinetic_controller.hpp"
+
+using hk::controller::ControllerParams;
+using hk::controller::HomeokineticController;
+using hk::controller::StepStatus;
+
+namespace {
+
+// The reference step of DESIGN.md written out in the plainest Eigen, noise-free.
+struct ReferenceStep {
+  Eigen::MatrixXd C, A;
+  Eigen::VectorXd h, b, x_prev, y_prev, y_sent_prev;
+  long t = 0;
+  double E = 0.0;
+
+  static Eigen::MatrixXd clipped(const Eigen::MatrixXd& d, double bound) {
+    return bound > 0 ? Eigen::MatrixXd(d.cwiseMax(-bound).cwiseMin(bound)) : d;
+  }
+
+  Eigen::VectorXd step(const Eigen::VectorXd& x, const ControllerParams& p) {
+    E = 0.0;
+    if (t > 0) {
+      const Eigen::VectorXd xi = x - (A * y_sent_prev + b);
+      const Eigen::VectorXd gp = 1.0 - y_prev.array().square();
+      const Eigen::MatrixXd L = A * gp.asDiagonal() * C;
+      const Eigen::MatrixXd Q =
+          L * L.transpose() + p.reg * Eigen::MatrixXd::Identity(L.rows(), L.rows());
+      const Eigen::VectorXd u = Q.inverse() * xi;
+      const Eigen::VectorXd v = L.transpose() * u;
+      E = xi.dot(u);
+      const Eigen::VectorXd mu = A.transpose() * u;
+      const Eigen::VectorXd zeta = gp.cwiseProduct(mu);
+      const Eigen::VectorXd rho = C * v;
+      const Eigen::VectorXd k = zeta.cwiseProduct(rho).cwiseProduct(y_prev);
+      Eigen::MatrixXd dC = p.eps_c * (zeta * v.transpose() - 2 * k * x_prev.transpose());
+      Eigen::MatrixXd dh = -2 * p.eps_c * k;
+      Eigen::MatrixXd dA = p.eps_a * xi * y_sent_prev.transpose() - p.damping * A;
+      Eigen::MatrixXd db = p.eps_a * xi - p.damping * b;
+      if (p.learn_controller) {
+        C += clipped(dC, p.clip_c);
+        h += clipped(dh, p.clip_c);
+      }
+      if (p.learn_model) {
+        A += clipped(dA, p.clip_a);
+        b += clipped(db, p.clip_a);
+      }
+    }
+    y_prev = (C * x + h).array().tanh();
+    y_sent_prev = y_prev;
+    x_prev = x;
+    ++t;
+    return y_prev;
+  }
+};
+
+ReferenceStep reference_for(const HomeokineticController& c) {
+  ReferenceStep r;
+  r.C = c.state().C;
+  r.A = c.state().A;
+  r.h = c.state().h;
+  r.b = c.state().b;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("StepMatchesThePlainReferenceStep", "[controller]") {
+  ControllerParams p;
+  p.eps_c = 0.2;
+  p.eps_a = 0.15;
+  p.damping = 0.003;
+  p.reg = 0.01;
+  p.clip_c = 0.02;
+  p.clip_a = 0.05;
+  p.init_random = 0.2;
+  p.c_init = 0.8;
+  p.seed = 11;
+  const int n = GENERATE(2, 4);
+  const int m = GENERATE(2, 3);
+  HomeokineticController controller(n, m, p);
+  ReferenceStep reference = reference_for(controller);
+  std::mt19937_64 rng(99);
+  Eigen::VectorXd y(m);
+  for (int t = 0; t < 200; ++t) {
+    const Eigen::VectorXd x = hk::test::uniform_vector(n, 1.0, rng);
+    REQUIRE(controller.step(x, y) == StepStatus::kOk);
+    const Eigen::VectorXd y_ref = reference.step(x, p);
+    REQUIRE((y - y_ref).cwiseAbs().maxCoeff() < 1e-12);
+    REQUIRE(controller.last_report().E == Approx(reference.E).epsilon(1e-9).margin(1e-14));
+  }
+  CHECK(hk::test::relative_max_error(controller.state().C, reference.C) < 1e-12);
+  CHECK(hk::test::relative_max_error(controller.state().A, reference.A) < 1e-12);
+}
+
+TEST_CASE("InitialStateIsDoNothingKnowNothingPlusSeededNoise", "[controller]") {
+  ControllerParams p;
+  p.c_init = 0.1;
+  p.a_init = 0.2;
+  p.init_random = 0.01;
+  p.seed = 5;
+  const HomeokineticController a(3, 2, p), b(3, 2, p);
+  CHECK(a.state().C == b.state().C);
+  CHECK(a.state().A == b.state().A);
+  CHECK((a.state().C - 0.1 * Eigen::MatrixXd::Identity(2, 3)).cwiseAbs().maxCoeff() <= 0.01);
+  CHECK((a.state().A - 0.2 * Eigen::MatrixXd::Identity(3, 2)).cwiseAbs().maxCoeff() <= 0.01);
+  CHECK(a.state().C != 0.1 * Eigen::MatrixXd::Identity(2, 3));
+  CHECK(a.state().h.isZero(0.0));
+  CHECK(a.state().b.isZero(0.0));
+  p.seed = 6;
+  const HomeokineticController c(3, 2, p);
+  CHECK(c.state().C != a.state().C);
+}
+
+TEST_CASE("FirstStepOnlyActs", "[controller]") {
+  HomeokineticController controller(2, 2);
+  const Eigen::MatrixXd C0 = controller.state().C;
+  Eigen::VectorXd y(2);
+  REQUIRE(controller.step(Eigen::Vector2d(0.3, -0.2), y) == StepStatus::kOk);
+  CHECK(controller.state().C == C0);
+  CHECK(controller.last_report().E == 0.0);
+  CHECK(y(0) == Approx(std::tanh(0.3)));
+  CHECK(y(1) == Approx(std::tanh(-0.2)));
+}
+
+TEST_CASE("LearningSwitchesHoldTheirMatrices", "[controller]") {
+  ControllerParams p;
+  p.learn_controller = false;
+  HomeokineticController controller(2, 2, p);
+  const Eigen::MatrixXd C0 = controller.state().C;
+  const Eigen::MatrixXd A0 = controller.state().A;
+  Eigen::VectorXd y(2);
+  controller.step(Eigen::Vector2d(0.3, -0.2), y);
+  controller.step(Eigen::Vector2d(0.1, 0.4), y);
+  CHECK(controller.state().C == C0);
+  CHECK(controller.state().A != A0);
+  CHECK(controller.last_report().E > 0.0);  // E is still evaluated for monitoring
+  REQUIRE(controller.set_parameter("learn_controller", 1).applied());
+  REQUIRE(controller.set_parameter("learn_model", 0).applied());
+  const Eigen::MatrixXd A1 = controller.state().A;
+  controller.step(Eigen::Vector2d(-0.2, 0.3), y);
+  CHECK(controller.state().C != C0);
+  CHECK(controller.state().A == A1);
+}
+
+TEST_CASE("ClippingBoundsEveryUpdateElement", "[controller]") {
+  ControllerParams p;
+  p.eps_c = 5.0;
+  p.eps_a = 5.0;
+  p.clip_c = 0.001;
+  p.clip_a = 0.002;
+  HomeokineticController controller(3, 3, p);
+  std::mt19937_64 rng(2);
+  Eigen::VectorXd y(3);
+  bool some_update_was_clipped = false;
+  for (int t = 0; t < 20; ++t) {
+    const hk::controller::LearningState before = controller.state();
+    controller.step(hk::test::uniform_vector(3, 1.0, rng), y);
+    const auto& after = controller.state();
+    const double dC = (after.C - before.C).cwiseAbs().maxCoeff();
+    const double dh = (after.h - before.h).cwiseAbs().maxCoeff();
+    const double dA = (after.A - before.A).cwiseAbs().maxCoeff();
+    const double db = (after.b - before.b).cwiseAbs().maxCoeff();
+    REQUIRE(dC <= 0.001 + 1e-15);
+    REQUIRE(dh <= 0.001 + 1e-15);
+    REQUIRE(dA <= 0.002 + 1e-15);
+    REQUIRE(db <= 0.002 + 1e-15);
+    if (dC == Approx(0.001) && dA == Approx(0.002)) some_update_was_clipped = true;
+  }
+  CHECK(some_update_was_clipped);
+}
+
+TEST_CASE("BadSensorVectorsAreRejectedAndChangeNothing", "[controller]") {
+  HomeokineticController controller(2, 2);
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(2, 0.5);
+  controller.step(Eigen::Vector2d(0.1, 0.2), y);
+  const hk::controller::LearningState before = controller.state();
+  const Eigen::VectorXd y_before = y;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  CHECK(controller.step(Eigen::Vector2d(nan, 0.2), y) == StepStatus::kRejectedInput);
+  CHECK(controller.step(Eigen::Vector2d(0.1, -inf), y) == StepStatus::kRejectedInput);
+  CHECK(controller.step(Eigen::Vector3d(0.1, 0.2, 0.3), y) == StepStatus::kRejectedInput);
+  CHECK(controller.state().C == before.C);
+  CHECK(controller.state().A == before.A);
+  CHECK(controller.state().step == before.step);
+  CHECK(y == y_before);
+}
+
+TEST_CASE("MotorNoiseIsSeededAndClamped", "[controller]") {
+  ControllerParams p;
+  p.noise = 0.5;
+  p.c_init = 3.0;  // drives tanh near +-1 so that the clamp matters
+  p.seed = 21;
+  HomeokineticController a(2, 2, p), b(2, 2, p);
+  p.seed = 22;
+  HomeokineticController c(2, 2, p);
+  Eigen::VectorXd ya(2), yb(2), yc(2);
+  bool differs = false;
+  for (int t = 0; t < 50; ++t) {
+    const Eigen::Vector2d x(std::sin(0.3 * t), std::cos(0.2 * t));
+    a.step(x, ya);
+    b.step(x, yb);
+    c.step(x, yc);
+    REQUIRE(ya == yb);
+    REQUIRE(ya.cwiseAbs().maxCoeff() <= 1.0);
+    differs = differs || ya != yc;
+  }
+  CHECK(differs);
+}
+
+TEST_CASE("ControllerMatrixAndBiasCanBeSetWithTheirShapes", "[controller]") {
+  HomeokineticController controller(3, 2);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Constant(2, 3, 0.6);
+  controller.set_controller_matrix(C);
+  CHECK(controller.state().C == C);
+  CHECK_THROWS_WITH(controller.set_controller_matrix(Eigen::MatrixXd::Zero(3, 2)),
+                    Catch::Contains("expected 2 x 3"));
+  controller.set_controller_bias(Eigen::Vector2d(0.1, -0.1));
+  CHECK(controller.state().h == Eigen::Vector2d(0.1, -0.1));
+  Eigen::VectorXd bad(2);
+  bad << 0.0, std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(controller.set_controller_bias(bad), Catch::Contains("non-finite"));
+  CHECK_THROWS(HomeokineticController(0, 2));
+}
+
+TEST_CASE("StartUpParametersAreFixedOnceStepping", "[controller]") {
+  HomeokineticController controller(2, 2);
+  CHECK(controller.set_parameter("init_random", 0.1).applied());
+  Eigen::VectorXd y(2);
+  controller.step(Eigen::Vector2d(0.1, 0.2), y);
+  CHECK(controller.set_parameter("init_random", 0.2).outcome ==
+        hk::controller::SetOutcome::kNotAtRuntime);
+  CHECK(controller.set_parameter("eps_c", 0.2).applied());
+  CHECK(controller.params().eps_c == 0.2);
+}

@@ -1,0 +1,154 @@
+// The paper's Sec. 3 on the plant it assumes there: a linear "two-wheeled robot" whose measured
+// wheel velocities are x_{t+1} = alpha y_t + noise (alpha a hardware constant).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "hk/controller/homeokinetic_controller.hpp"
+
+using hk::controller::ControllerParams;
+using hk::controller::HomeokineticController;
+
+namespace {
+
+constexpr double kAlpha = 1.0;
+constexpr double kGamma = 1.5;  // gamma alpha > 1 (Sec. 3.1)
+
+const Eigen::Vector2d kP = Eigen::Vector2d(1.0, 1.0) / std::sqrt(2.0);        // Eq. 14
+const Eigen::Vector2d kPPerp = Eigen::Vector2d(1.0, -1.0) / std::sqrt(2.0);
+
+class LinearPlant {
+ public:
+  LinearPlant(int n, double noise, unsigned seed) : x_(Eigen::VectorXd::Zero(n)), noise_(noise), rng_(seed) {}
+  const Eigen::VectorXd& sensors() const { return x_; }
+  void act(const Eigen::VectorXd& y) {
+    std::normal_distribution<double> normal(0.0, noise_);
+    for (Eigen::Index i = 0; i < x_.size(); ++i) x_(i) = kAlpha * y(i) + normal(rng_);
+  }
+
+ private:
+  Eigen::VectorXd x_;
+  double noise_;
+  std::mt19937 rng_;
+};
+
+double component(const Eigen::MatrixXd& M, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.dot(M * b);
+}
+
+// Runs the closed loop for `steps`; calls observe(t, controller, y) after each step.
+template <typename Observe>
+void run(HomeokineticController& controller, LinearPlant& plant, int steps, Observe&& observe) {
+  Eigen::VectorXd y(controller.motors());
+  for (int t = 0; t < steps; ++t) {
+    REQUIRE(controller.step(plant.sensors(), y) == hk::controller::StepStatus::kOk);
+    plant.act(y);
+    observe(t, controller, y);
+  }
+}
+
+ControllerParams deprivation_params() {
+  ControllerParams p;
+  p.eps_a = 0.05;
+  p.damping = 0.001;
+  p.a_init = 0.05;
+  p.learn_controller = false;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("DeprivedModelBecomesProjector", "[paper][deprivation]") {
+  // Sec. 3.1: C = gamma p p^T fixed keeps every action in span(p); A learns alpha p p^T (Eq. 15).
+  // As in Experiment I, h is modulated along p so that the robot drives forward and backward.
+  HomeokineticController controller(2, 2, deprivation_params());
+  controller.set_controller_matrix(kGamma * kP * kP.transpose());
+  LinearPlant plant(2, 0.01, 1);
+  plant.act(Eigen::Vector2d(0.3, 0.1));
+  run(controller, plant, 3000, [](int t, HomeokineticController& c, const Eigen::VectorXd&) {
+    c.set_controller_bias(0.8 * std::sin(2 * M_PI * t / 200.0) * kP);
+  });
+  const Eigen::MatrixXd& A = controller.state().A;
+  INFO("A =\n" << A);
+  CHECK(component(A, kP, kP) == Approx(kAlpha).epsilon(0.05));
+  CHECK(std::abs(component(A, kPPerp, kPPerp)) < 0.05);
+  CHECK((A - kAlpha * kP * kP.transpose()).norm() < 0.1);
+}
+
+TEST_CASE("BootstrappingLearnsTheOrthogonalSubspace", "[paper][bootstrapping]") {
+  // Sec. 3.2: from the deprived model, C = gamma p p^T + mu p_perp p_perp^T with small mu and
+  // controller learning on, the p_perp p_perp^T part of C grows, then A learns p_perp: A -> alpha I.
+  // The fluctuation that starts it (Eq. 16) is motor noise; no damping, so that A keeps what the
+  // exploration taught it.
+  ControllerParams p;
+  p.eps_c = 0.05;
+  p.eps_a = 0.1;
+  p.clip_c = 0.01;
+  p.noise = 0.05;
+  p.seed = 2;
+  HomeokineticController controller(2, 2, p);
+  const double mu = 0.01;
+  hk::controller::LearningState deprived = controller.state();
+  deprived.A = kAlpha * kP * kP.transpose();
+  deprived.C = kGamma * kP * kP.transpose() + mu * kPPerp * kPPerp.transpose();
+  controller.restore(deprived);
+  LinearPlant plant(2, 0.01, 2);
+  plant.act(Eigen::Vector2d(0.3, 0.3));
+
+  int c_grew_at = -1;
+  int a_learnt_at = -1;
+  double c_perp_max = 0;
+  run(controller, plant, 6000, [&](int t, HomeokineticController& c, const Eigen::VectorXd&) {
+    const double c_perp = component(c.state().C, kPPerp, kPPerp);
+    const double a_perp = component(c.state().A, kPPerp, kPPerp);
+    c_perp_max = std::max(c_perp_max, c_perp);
+    if (c_grew_at < 0 && c_perp > 20 * mu) c_grew_at = t;
+    if (a_learnt_at < 0 && a_perp > 0.5 * kAlpha) a_learnt_at = t;
+  });
+  const Eigen::MatrixXd& A = controller.state().A;
+  INFO("C grew at " << c_grew_at << ", A learnt p_perp at " << a_learnt_at << ", max C_perp "
+                    << c_perp_max << "\nA =\n" << A << "\nC =\n" << controller.state().C);
+  REQUIRE(c_grew_at >= 0);
+  REQUIRE(a_learnt_at >= 0);
+  CHECK(c_grew_at < a_learnt_at);
+  CHECK(component(A, kPPerp, kPPerp) == Approx(kAlpha).epsilon(0.1));
+  CHECK((A - kAlpha * Eigen::Matrix2d::Identity()).norm() < 0.15);
+}
+
+TEST_CASE("ActivityEmergesFromDoNothingKnowNothing", "[paper][closed_loop]") {
+  // Small C and A, a noisy linear plant: noise amplification sets in, the motors become active,
+  // and E stays bounded and finite.
+  ControllerParams p;
+  p.c_init = 0.05;
+  p.a_init = 0.05;
+  p.init_random = 0.01;
+  p.eps_c = 0.1;
+  p.eps_a = 0.1;
+  p.damping = 0.001;
+  p.reg = 1e-3;
+  p.clip_c = 0.01;
+  p.clip_a = 0.1;
+  p.seed = 3;
+  HomeokineticController controller(3, 3, p);
+  LinearPlant plant(3, 0.01, 3);
+  double early_sq = 0, late_sq = 0, max_late_E = 0;
+  bool finite = true;
+  const int steps = 5000;
+  run(controller, plant, steps, [&](int t, HomeokineticController& c, const Eigen::VectorXd& y) {
+    finite = finite && y.allFinite() && std::isfinite(c.last_report().E) &&
+             c.state().C.allFinite() && c.state().A.allFinite();
+    if (t < 50) early_sq += y.squaredNorm() / 50;
+    if (t >= steps - 1000) {
+      late_sq += y.squaredNorm() / 1000;
+      max_late_E = std::max(max_late_E, c.last_report().E);
+    }
+  });
+  const double early_rms = std::sqrt(early_sq / 3), late_rms = std::sqrt(late_sq / 3);
+  INFO("motor RMS early " << early_rms << ", late " << late_rms << ", max late E " << max_late_E
+                          << "\nC =\n" << controller.state().C << "\nA =\n" << controller.state().A);
+  CHECK(finite);
+  CHECK(early_rms < 0.02);
+  CHECK(late_rms > 0.3);
+  CHECK(max_late_E < 10.0);
+}

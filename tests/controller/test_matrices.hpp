@@ -1,0 +1,29 @@
+#pragma once
+// Seeded random matrices and vectors for the controller tests.
+
+#include <random>
+
+#include <Eigen/Core>
+
+namespace hk::test {
+
+inline Eigen::MatrixXd uniform_matrix(Eigen::Index rows, Eigen::Index cols, double amplitude,
+                                      std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-amplitude, amplitude);
+  Eigen::MatrixXd M(rows, cols);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    for (Eigen::Index j = 0; j < cols; ++j) M(i, j) = u(rng);
+  }
+  return M;
+}
+
+inline Eigen::VectorXd uniform_vector(Eigen::Index size, double amplitude, std::mt19937_64& rng) {
+  return uniform_matrix(size, 1, amplitude, rng);
+}
+
+// The largest absolute difference, relative to the largest absolute entry of `reference`.
+inline double relative_max_error(const Eigen::MatrixXd& value, const Eigen::MatrixXd& reference) {
+  return (value - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff();
+}
+
+}  // namespace hk::test

@@ -23,6 +23,7 @@ catch_discover_tests(hk_wire_tests PROPERTIES LABELS unit)
 # The step must not allocate: operator new is counted, and malloc & co. are wrapped at link
 # time for every object of this test and of hk_controller (Eigen allocates with malloc).
 add_executable(hk_step_allocation_test controller/step_allocation_test.cpp)
+target_include_directories(hk_step_allocation_test PRIVATE .)
 target_link_libraries(hk_step_allocation_test PRIVATE hk_controller Catch2::Catch2WithMain)
 target_link_options(hk_step_allocation_test PRIVATE
   -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=aligned_alloc

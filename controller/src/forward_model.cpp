@@ -8,22 +8,29 @@ void model_error(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen
   xi = x - b - xi;
 }
 
-void model_step(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& xi,
-                const Eigen::VectorXd& y, double eps_a, double damping, Eigen::MatrixXd& dA,
-                Eigen::VectorXd& db) {
-  // Eq. 12
-  for (Eigen::Index j = 0; j < dA.cols(); ++j) {
-    dA.col(j) = (eps_a * y(j)) * xi - damping * A.col(j);
+bool apply_model_step(const Eigen::VectorXd& xi, const Eigen::VectorXd& y, double eps_a,
+                      double damping, double clip_a, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+  constexpr double kLimit = 1e150;  // |eps_a xi_i y_j| stays far from overflow below this
+  if (!xi.allFinite() || eps_a * xi.cwiseAbs().maxCoeff() >= kLimit) return false;
+  // Eq. 12, column by column: dA(:, j) = eps_a xi y_j - damping A(:, j).
+  if (clip_a > 0.0) {
+    for (Eigen::Index j = 0; j < A.cols(); ++j) {
+      A.col(j) += ((eps_a * y(j)) * xi - damping * A.col(j)).cwiseMax(-clip_a).cwiseMin(clip_a);
+    }
+    b += (eps_a * xi - damping * b).cwiseMax(-clip_a).cwiseMin(clip_a);
+  } else {
+    for (Eigen::Index j = 0; j < A.cols(); ++j) A.col(j) += (eps_a * y(j)) * xi - damping * A.col(j);
+    b += eps_a * xi - damping * b;
   }
-  db = eps_a * xi - damping * b;
+  return true;
 }
 
 double model_flops(int sensors, int motors) {
   const double n = sensors;
   const double m = motors;
   return 2.0 * n * m + 2.0 * n    // xi
-         + n + 3.0 * n * m        // dA
-         + 3.0 * n;               // db
+         + n + 4.0 * n * m        // A += dA
+         + 4.0 * n;               // b += db
 }
 
 }  // namespace hk::controller

@@ -8,12 +8,6 @@
 namespace hk::controller {
 namespace {
 
-// Element-wise clipping to [-bound, bound]; bound = 0 means no clipping.
-template <typename Derived>
-void clip(Eigen::MatrixBase<Derived>& d, double bound) {
-  if (bound > 0.0) d = d.cwiseMax(-bound).cwiseMin(bound);
-}
-
 void add_uniform(Eigen::MatrixXd& M, double amplitude, std::mt19937_64& rng) {
   if (amplitude <= 0.0) return;
   std::uniform_real_distribution<double> uniform(-amplitude, amplitude);
@@ -54,10 +48,6 @@ HomeokineticController::HomeokineticController(int sensors, int motors,
   state_.y_prev = Eigen::VectorXd::Zero(motors);
   state_.y_sent_prev = Eigen::VectorXd::Zero(motors);
   xi_ = Eigen::VectorXd::Zero(sensors);
-  dC_ = Eigen::MatrixXd::Zero(motors, sensors);
-  dh_ = Eigen::VectorXd::Zero(motors);
-  dA_ = Eigen::MatrixXd::Zero(sensors, motors);
-  db_ = Eigen::VectorXd::Zero(sensors);
   z_ = Eigen::VectorXd::Zero(motors);
 }
 
@@ -92,32 +82,16 @@ void HomeokineticController::learn(const Eigen::Ref<const Eigen::VectorXd>& x) {
   const bool invertible = time_loop_error_.evaluate(s.C, s.A, s.y_prev, xi_, params_.reg);
   report_.E = time_loop_error_.error();
   report_.singular = !invertible;
-  bool update_controller = false;
   if (params_.learn_controller && invertible) {
-    time_loop_error_.controller_step(s.C, s.A, s.x_prev, s.y_prev, params_.eps_c, dC_, dh_);
-    clip(dC_, params_.clip_c);
-    clip(dh_, params_.clip_c);
-    update_controller = dC_.allFinite() && dh_.allFinite();
-    report_.numerical_fault = !update_controller;
+    report_.learned_controller = time_loop_error_.apply_controller_step(
+        s.A, s.x_prev, s.y_prev, params_.eps_c, params_.clip_c, s.C, s.h);
+    report_.numerical_fault = !report_.learned_controller;
   }
-  bool update_model = false;
   if (params_.learn_model) {
-    model_step(s.A, s.b, xi_, s.y_sent_prev, params_.eps_a, params_.damping, dA_, db_);
-    clip(dA_, params_.clip_a);
-    clip(db_, params_.clip_a);
-    update_model = dA_.allFinite() && db_.allFinite();
-    report_.numerical_fault = report_.numerical_fault || !update_model;
+    report_.learned_model = apply_model_step(xi_, s.y_sent_prev, params_.eps_a, params_.damping,
+                                             params_.clip_a, s.A, s.b);
+    report_.numerical_fault = report_.numerical_fault || !report_.learned_model;
   }
-  if (update_controller) {
-    s.C += dC_;
-    s.h += dh_;
-  }
-  if (update_model) {
-    s.A += dA_;
-    s.b += db_;
-  }
-  report_.learned_controller = update_controller;
-  report_.learned_model = update_model;
 }
 
 SetResult HomeokineticController::set_parameter(std::string_view name, double value) {

@@ -3,6 +3,20 @@
 #include <limits>
 
 namespace hk::controller {
+namespace {
+
+// Whether a v^T - b x^T is finite in every element: all four vectors finite and no product
+// large enough to overflow. Cheaper than checking the m x n result.
+bool finite_outer_products(const Eigen::VectorXd& a, const Eigen::VectorXd& v,
+                           const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
+  constexpr double kLimit = 1e150;  // kLimit^2 < max double / 2
+  const auto bounded = [](const Eigen::VectorXd& w) {
+    return w.allFinite() && w.cwiseAbs().maxCoeff() < kLimit;
+  };
+  return bounded(a) && bounded(v) && bounded(b) && bounded(x);
+}
+
+}  // namespace
 
 TimeLoopError::TimeLoopError(int sensors, int motors)
     : g_prime_(motors),
@@ -37,18 +51,27 @@ bool TimeLoopError::evaluate(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
   return true;
 }
 
-void TimeLoopError::controller_step(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
-                                    const Eigen::VectorXd& x, const Eigen::VectorXd& y,
-                                    double eps_c, Eigen::MatrixXd& dC, Eigen::VectorXd& dh) {
+bool TimeLoopError::apply_controller_step(const Eigen::MatrixXd& A, const Eigen::VectorXd& x,
+                                          const Eigen::VectorXd& y, double eps_c, double clip_c,
+                                          Eigen::MatrixXd& C, Eigen::VectorXd& h) {
   mu_.noalias() = A.transpose() * u_;
   zeta_ = g_prime_.cwiseProduct(mu_);
   rho_.noalias() = C * v_;
   k_ = zeta_.cwiseProduct(rho_).cwiseProduct(y);
-  // Eq. 11, column by column: dC(:, j) = eps_c (zeta v_j - 2 k x_j).
   zeta_ *= eps_c;
   k_ *= 2.0 * eps_c;
-  for (Eigen::Index j = 0; j < dC.cols(); ++j) dC.col(j) = v_(j) * zeta_ - x(j) * k_;
-  dh = -k_;
+  if (!finite_outer_products(zeta_, v_, k_, x)) return false;
+  // Eq. 11, column by column: dC(:, j) = eps_c (zeta v_j - 2 k x_j), dh = -2 eps_c k.
+  if (clip_c > 0.0) {
+    for (Eigen::Index j = 0; j < C.cols(); ++j) {
+      C.col(j) += (v_(j) * zeta_ - x(j) * k_).cwiseMax(-clip_c).cwiseMin(clip_c);
+    }
+    h -= k_.cwiseMax(-clip_c).cwiseMin(clip_c);
+  } else {
+    for (Eigen::Index j = 0; j < C.cols(); ++j) C.col(j) += v_(j) * zeta_ - x(j) * k_;
+    h -= k_;
+  }
+  return true;
 }
 
 double TimeLoopError::flops(int sensors, int motors) {
@@ -60,7 +83,7 @@ double TimeLoopError::flops(int sensors, int motors) {
   const double solve = 2.0 * n * n;
   const double shift = 2.0 * n + 2.0 * n * n;             // E, v = L^T u
   const double gradient = 2.0 * n * m * 2.0 + 3.0 * m     // mu, rho, zeta, k
-                          + 2.0 * m + 3.0 * m * n + m;    // scaling, dC, dh
+                          + 2.0 * m + 4.0 * m * n + 2.0 * m;  // scaling, C += dC, h += dh
   return jacobian + gram + cholesky + solve + shift + gradient + 2.0 * m;  // + g'
 }
 

@@ -1,1 +1,5 @@
-
+# Benchmarks: numbers, not asserts. deploy/bench.sh builds them in Release with -march=native and
+# writes their JSON into out/bench/.
+add_executable(hk_controller_bench controller_bench.cpp)
+target_include_directories(hk_controller_bench PRIVATE ..)
+target_link_libraries(hk_controller_bench PRIVATE hk_controller)

@@ -1,0 +1,128 @@
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "controller/test_matrices.hpp"
+#include "hk/common/atomic_file.hpp"
+#include "hk/controller/checkpoint.hpp"
+
+using hk::controller::ControllerParams;
+using hk::controller::HomeokineticController;
+
+namespace {
+
+std::string temp_path(const char* name) {
+  char pattern[] = "/tmp/hk-checkpoint-XXXXXX";
+  const char* dir = ::mkdtemp(pattern);
+  REQUIRE(dir != nullptr);
+  return std::string(dir) + "/" + name;
+}
+
+HomeokineticController trained_controller() {
+  ControllerParams p;
+  p.noise = 0.05;
+  p.reg = 1e-3;
+  p.init_random = 0.1;
+  p.seed = 17;
+  HomeokineticController controller(4, 3, p);
+  std::mt19937_64 rng(1);
+  Eigen::VectorXd y(3);
+  for (int t = 0; t < 50; ++t) controller.step(hk::test::uniform_vector(4, 1.0, rng), y);
+  REQUIRE(controller.set_parameter("eps_c", 0.07).applied());
+  return controller;
+}
+
+}  // namespace
+
+TEST_CASE("CheckpointRoundTripResumesTheExactSequence", "[checkpoint]") {
+  HomeokineticController original = trained_controller();
+  const std::string path = temp_path("controller.json");
+  hk::controller::save_checkpoint(path, original);
+  HomeokineticController resumed = hk::controller::load_checkpoint(path);
+
+  CHECK(resumed.sensors() == 4);
+  CHECK(resumed.motors() == 3);
+  CHECK(resumed.state().step == original.state().step);
+  CHECK(resumed.state().C == original.state().C);
+  CHECK(resumed.state().A == original.state().A);
+  CHECK(resumed.state().h == original.state().h);
+  CHECK(resumed.state().b == original.state().b);
+  CHECK(resumed.params().eps_c == 0.07);
+  CHECK(resumed.params().seed == 17u);
+
+  // Learning and noise continue bit for bit as if there had been no restart.
+  std::mt19937_64 rng(2);
+  Eigen::VectorXd y1(3), y2(3);
+  for (int t = 0; t < 100; ++t) {
+    const Eigen::VectorXd x = hk::test::uniform_vector(4, 1.0, rng);
+    original.step(x, y1);
+    resumed.step(x, y2);
+    REQUIRE(y1 == y2);
+  }
+  CHECK(resumed.state().C == original.state().C);
+  ::unlink(path.c_str());
+}
+
+TEST_CASE("StateOutHoldsExactlyTheLearntMatrices", "[checkpoint]") {
+  const HomeokineticController c = trained_controller();
+  const nlohmann::json j = hk::controller::learnt_matrices_json(c.state());
+  CHECK(j.size() == 4);
+  REQUIRE(j.at("C").size() == 3);
+  REQUIRE(j.at("C")[0].size() == 4);
+  CHECK(j.at("C")[2][1].get<double>() == c.state().C(2, 1));
+  CHECK(j.at("A").size() == 4);
+  CHECK(j.at("A")[0].size() == 3);
+  CHECK(j.at("A")[3][2].get<double>() == c.state().A(3, 2));
+  CHECK(j.at("h").size() == 3);
+  CHECK(j.at("b").size() == 4);
+}
+
+TEST_CASE("BadCheckpointsAreRefusedWithTheReason", "[checkpoint]") {
+  const nlohmann::json good = hk::controller::checkpoint_json(trained_controller());
+  auto refused = [](const nlohmann::json& j) {
+    try {
+      hk::controller::controller_from_checkpoint(j);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK(refused(good) == "accepted");
+
+  nlohmann::json j = good;
+  j["format"] = "something-else";
+  CHECK_THAT(refused(j), Catch::Contains("not a controller checkpoint"));
+  j = good;
+  j["version"] = 99;
+  CHECK_THAT(refused(j), Catch::Contains("version 99"));
+  j = good;
+  j["C"][0].erase(0);
+  CHECK_THAT(refused(j), Catch::Contains("'C' must be 3 x 4"));
+  j = good;
+  j["A"][1][1] = "x";
+  CHECK_THAT(refused(j), Catch::Contains("A[1][1] is not a number"));
+  j = good;
+  j["params"]["eps_c"] = -1.0;
+  CHECK_THAT(refused(j), Catch::Contains("'eps_c'"));
+  j = good;
+  j["params"]["no_such"] = 1.0;
+  CHECK_THAT(refused(j), Catch::Contains("unknown parameter 'no_such'"));
+  j = good;
+  j.erase("b");
+  CHECK_THAT(refused(j), Catch::Contains("no field 'b'"));
+  j = good;
+  j["random_state"] = "garbage";
+  CHECK_THAT(refused(j), Catch::Contains("random_state"));
+}
+
+TEST_CASE("CorruptCheckpointFileNamesThePath", "[checkpoint]") {
+  const std::string path = temp_path("torn.json");
+  hk::common::write_file_atomically(path, "{\"format\": \"hk-controller-checkpoint\", \"C\": [");
+  CHECK_THROWS_WITH(hk::controller::load_checkpoint(path),
+                    Catch::Contains(path) && Catch::Contains("not valid JSON"));
+  ::unlink(path.c_str());
+  CHECK_THROWS_WITH(hk::controller::load_checkpoint(path), Catch::Contains(path));
+}

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 #include "controller/test_matrices.hpp"
 #include "hk/controller/forward_model.hpp"
 
@@ -20,11 +22,28 @@ TEST_CASE("ModelStepIsEq12", "[forward_model]") {
   const Eigen::VectorXd b = hk::test::uniform_vector(3, 1.0, rng);
   const Eigen::VectorXd xi = hk::test::uniform_vector(3, 0.2, rng);
   const Eigen::VectorXd y = hk::test::uniform_vector(2, 1.0, rng);
-  Eigen::MatrixXd dA(3, 2);
-  Eigen::VectorXd db(3);
-  hk::controller::model_step(A, b, xi, y, 0.1, 0.003, dA, db);
-  CHECK(hk::test::relative_max_error(dA, 0.1 * xi * y.transpose() - 0.003 * A) < 1e-14);
-  CHECK(hk::test::relative_max_error(db, 0.1 * xi - 0.003 * b) < 1e-14);
+  Eigen::MatrixXd A_next = A;
+  Eigen::VectorXd b_next = b;
+  REQUIRE(hk::controller::apply_model_step(xi, y, 0.1, 0.003, 0.0, A_next, b_next));
+  CHECK(hk::test::relative_max_error(A_next - A, 0.1 * xi * y.transpose() - 0.003 * A) < 1e-12);
+  CHECK(hk::test::relative_max_error(b_next - b, 0.1 * xi - 0.003 * b) < 1e-12);
+
+  // Clipped: every element of dA, db bounded by clip_a.
+  A_next = A;
+  b_next = b;
+  REQUIRE(hk::controller::apply_model_step(xi, y, 0.1, 0.003, 0.004, A_next, b_next));
+  const Eigen::MatrixXd dA = (0.1 * xi * y.transpose() - 0.003 * A).cwiseMax(-0.004).cwiseMin(0.004);
+  CHECK(hk::test::relative_max_error(A_next - A, dA) < 1e-12);
+  CHECK((b_next - b).cwiseAbs().maxCoeff() <= 0.004 + 1e-16);
+}
+
+TEST_CASE("NonFiniteModelErrorChangesNothing", "[forward_model]") {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(2, 2);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(2);
+  const Eigen::Vector2d xi(std::numeric_limits<double>::infinity(), 0.0);
+  CHECK_FALSE(hk::controller::apply_model_step(xi, Eigen::Vector2d(0.5, 0.5), 0.1, 0.0, 0.0, A, b));
+  CHECK(A == Eigen::MatrixXd::Identity(2, 2));
+  CHECK(b.isZero(0.0));
 }
 
 TEST_CASE("ModelStepDescendsThePredictionError", "[forward_model]") {
@@ -36,13 +55,9 @@ TEST_CASE("ModelStepDescendsThePredictionError", "[forward_model]") {
   const Eigen::VectorXd y = hk::test::uniform_vector(3, 1.0, rng);
   const Eigen::VectorXd x = hk::test::uniform_vector(3, 1.0, rng);
   Eigen::VectorXd xi(3);
-  Eigen::MatrixXd dA(3, 3);
-  Eigen::VectorXd db(3);
   hk::controller::model_error(A, b, y, x, xi);
   const double before = xi.norm();
-  hk::controller::model_step(A, b, xi, y, 0.1, 0.0, dA, db);
-  A += dA;
-  b += db;
+  REQUIRE(hk::controller::apply_model_step(xi, y, 0.1, 0.0, 0.0, A, b));
   hk::controller::model_error(A, b, y, x, xi);
   CHECK(xi.norm() < before);
 }

@@ -3,8 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/LU>
-
+#include "controller/plain_reference_step.hpp"
 #include "controller/test_matrices.hpp"
 #include "hk/controller/homeokinetic_controller.hpp"
 
@@ -12,65 +11,6 @@ using hk::controller::ControllerParams;
 using hk::controller::HomeokineticController;
 using hk::controller::StepStatus;
 
-namespace {
-
-// The reference step of DESIGN.md written out in the plainest Eigen, noise-free.
-struct ReferenceStep {
-  Eigen::MatrixXd C, A;
-  Eigen::VectorXd h, b, x_prev, y_prev, y_sent_prev;
-  long t = 0;
-  double E = 0.0;
-
-  static Eigen::MatrixXd clipped(const Eigen::MatrixXd& d, double bound) {
-    return bound > 0 ? Eigen::MatrixXd(d.cwiseMax(-bound).cwiseMin(bound)) : d;
-  }
-
-  Eigen::VectorXd step(const Eigen::VectorXd& x, const ControllerParams& p) {
-    E = 0.0;
-    if (t > 0) {
-      const Eigen::VectorXd xi = x - (A * y_sent_prev + b);
-      const Eigen::VectorXd gp = 1.0 - y_prev.array().square();
-      const Eigen::MatrixXd L = A * gp.asDiagonal() * C;
-      const Eigen::MatrixXd Q =
-          L * L.transpose() + p.reg * Eigen::MatrixXd::Identity(L.rows(), L.rows());
-      const Eigen::VectorXd u = Q.inverse() * xi;
-      const Eigen::VectorXd v = L.transpose() * u;
-      E = xi.dot(u);
-      const Eigen::VectorXd mu = A.transpose() * u;
-      const Eigen::VectorXd zeta = gp.cwiseProduct(mu);
-      const Eigen::VectorXd rho = C * v;
-      const Eigen::VectorXd k = zeta.cwiseProduct(rho).cwiseProduct(y_prev);
-      Eigen::MatrixXd dC = p.eps_c * (zeta * v.transpose() - 2 * k * x_prev.transpose());
-      Eigen::MatrixXd dh = -2 * p.eps_c * k;
-      Eigen::MatrixXd dA = p.eps_a * xi * y_sent_prev.transpose() - p.damping * A;
-      Eigen::MatrixXd db = p.eps_a * xi - p.damping * b;
-      if (p.learn_controller) {
-        C += clipped(dC, p.clip_c);
-        h += clipped(dh, p.clip_c);
-      }
-      if (p.learn_model) {
-        A += clipped(dA, p.clip_a);
-        b += clipped(db, p.clip_a);
-      }
-    }
-    y_prev = (C * x + h).array().tanh();
-    y_sent_prev = y_prev;
-    x_prev = x;
-    ++t;
-    return y_prev;
-  }
-};
-
-ReferenceStep reference_for(const HomeokineticController& c) {
-  ReferenceStep r;
-  r.C = c.state().C;
-  r.A = c.state().A;
-  r.h = c.state().h;
-  r.b = c.state().b;
-  return r;
-}
-
-}  // namespace
 
 TEST_CASE("StepMatchesThePlainReferenceStep", "[controller]") {
   ControllerParams p;
@@ -86,7 +26,7 @@ TEST_CASE("StepMatchesThePlainReferenceStep", "[controller]") {
   const int n = GENERATE(2, 4);
   const int m = GENERATE(2, 3);
   HomeokineticController controller(n, m, p);
-  ReferenceStep reference = reference_for(controller);
+  hk::test::PlainReferenceStep reference(controller);
   std::mt19937_64 rng(99);
   Eigen::VectorXd y(m);
   for (int t = 0; t < 200; ++t) {

@@ -47,9 +47,11 @@ TEST_CASE("GradientMatchesFiniteDifferences", "[time_loop_error]") {
   const Eigen::VectorXd y = (C * x + h).array().tanh();
   REQUIRE(tle.evaluate(C, A, y, xi, c.reg));
   CHECK(tle.error() == Approx(time_loop_error(C, h, A, x, xi, c.reg)).epsilon(1e-10));
-  Eigen::MatrixXd dC(c.m, c.n);
-  Eigen::VectorXd dh(c.m);
-  tle.controller_step(C, A, x, y, eps_c, dC, dh);
+  Eigen::MatrixXd C_next = C;
+  Eigen::VectorXd h_next = h;
+  REQUIRE(tle.apply_controller_step(A, x, y, eps_c, 0.0, C_next, h_next));
+  const Eigen::MatrixXd dC = C_next - C;
+  const Eigen::VectorXd dh = h_next - h;
 
   const double step = 1e-6;
   Eigen::MatrixXd grad_C(c.m, c.n);
@@ -92,6 +94,26 @@ TEST_CASE("ErrorIsTheSquaredInputShiftWithoutRegularisation", "[time_loop_error]
   const Eigen::VectorXd v = L.fullPivLu().solve(xi);
   CHECK(tle.error() == Approx(v.squaredNorm()).epsilon(1e-10));
   CHECK(hk::test::relative_max_error(tle.input_shift(), v) < 1e-10);
+}
+
+TEST_CASE("ControllerStepIsClippedElementwise", "[time_loop_error]") {
+  std::mt19937_64 rng(9);
+  const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.3, rng);
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.3, rng);
+  const Eigen::VectorXd x = hk::test::uniform_vector(3, 0.8, rng);
+  const Eigen::VectorXd y = (C * x).array().tanh();
+  const Eigen::VectorXd xi = hk::test::uniform_vector(3, 0.3, rng);
+  TimeLoopError tle(3, 3);
+  REQUIRE(tle.evaluate(C, A, y, xi, 0.0));
+  Eigen::MatrixXd free_C = C, clipped_C = C;
+  Eigen::VectorXd free_h = Eigen::VectorXd::Zero(3), clipped_h = free_h;
+  REQUIRE(tle.apply_controller_step(A, x, y, 1.0, 0.0, free_C, free_h));
+  REQUIRE(tle.evaluate(C, A, y, xi, 0.0));
+  const double bound = 0.5 * (free_C - C).cwiseAbs().maxCoeff();
+  REQUIRE(tle.apply_controller_step(A, x, y, 1.0, bound, clipped_C, clipped_h));
+  const Eigen::MatrixXd expected = (free_C - C).cwiseMax(-bound).cwiseMin(bound);
+  CHECK(hk::test::relative_max_error(clipped_C - C, expected) < 1e-12);
+  CHECK((clipped_h).cwiseAbs().maxCoeff() <= bound);
 }
 
 TEST_CASE("SingularJacobianWithoutRegularisationIsReported", "[time_loop_error]") {

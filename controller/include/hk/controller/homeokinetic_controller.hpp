@@ -7,7 +7,7 @@
 //   t > 0:  xi = x - (A y_sent_prev + b)
 //           [learn_controller] dC, dh from Eq. 11 at (C, h, A, x_prev, y_prev), clipped to +-clip_c
 //           [learn_model]      dA, db from Eq. 12 at (A, b, xi, y_sent_prev), clipped to +-clip_a
-//           then C += dC, h += dh, A += dA, b += db
+//           then C += dC, h += dh, A += dA, b += db (every update from the values before any)
 //   always: y = tanh(C x + h), y_sent = clamp(y + noise N(0, 1), -1, 1)
 //
 // Initial state: C = c_init I + U(-r, r), A = a_init I + U(-r, r) (r = init_random; C drawn
@@ -91,10 +91,6 @@ class HomeokineticController {
   StepReport report_;
   TimeLoopError time_loop_error_;
   Eigen::VectorXd xi_;   // n
-  Eigen::MatrixXd dC_;   // m x n
-  Eigen::VectorXd dh_;   // m
-  Eigen::MatrixXd dA_;   // n x m
-  Eigen::VectorXd db_;   // n
   Eigen::VectorXd z_;    // m
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;

@@ -23,7 +23,7 @@ class TimeLoopError {
   TimeLoopError(int sensors, int motors);
 
   // Computes E for the given state. Returns false when L L^T + reg I is not positive definite
-  // (L L^T singular and reg = 0): then error() is +infinity and controller_step() must not be
+  // (L L^T singular and reg = 0): then error() is +infinity and apply_controller_step() must not be
   // called. Real-time safe: no allocation, no throw. Preconditions: shapes as above, finite.
   bool evaluate(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A, const Eigen::VectorXd& y,
                 const Eigen::VectorXd& xi, double reg);
@@ -33,13 +33,15 @@ class TimeLoopError {
   // v = L^T (L L^T + reg I)^-1 xi of the last evaluate(): the input shift of Eq. 5-7.
   const Eigen::VectorXd& input_shift() const { return v_; }
 
-  // Eq. 11: writes dC (m x n) and dh (m) for the state of the last successful evaluate();
-  // x is the sensor vector that produced y. Real-time safe.
-  void controller_step(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
-                       const Eigen::VectorXd& x, const Eigen::VectorXd& y, double eps_c,
-                       Eigen::MatrixXd& dC, Eigen::VectorXd& dh);
+  // Eq. 11 for the state of the last successful evaluate(), applied in place: C += clip(dC),
+  // h += clip(dh), each element clipped to [-clip_c, clip_c] (clip_c = 0: no clipping); x is the
+  // sensor vector that produced y. Returns false, changing nothing, when the update would not be
+  // finite. Real-time safe: no allocation, no throw; one pass over C.
+  bool apply_controller_step(const Eigen::MatrixXd& A, const Eigen::VectorXd& x,
+                             const Eigen::VectorXd& y, double eps_c, double clip_c,
+                             Eigen::MatrixXd& C, Eigen::VectorXd& h);
 
-  // Floating-point operations of evaluate() + controller_step() as implemented here.
+  // Floating-point operations of evaluate() + apply_controller_step() as implemented here.
   static double flops(int sensors, int motors);
 
  private:

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Benchmarks (numbers, not pass/fail): builds in Release with -O3 -march=native into
+# build-bench/ and writes JSON results into out/bench/. Options: --quick (fewer repetitions).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+quick=""
+for arg in "$@"; do
+  case "$arg" in
+    --quick) quick="--quick" ;;
+    -h|--help) sed -n '2,3p' "$0" | sed 's/^# //'; exit 0 ;;
+    *) echo "bench.sh: unknown option $arg" >&2; exit 2 ;;
+  esac
+done
+
+"$root/deploy/install-deps.sh"
+cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DHK_NATIVE=ON -DCMAKE_CXX_FLAGS_RELEASE="-O3 -DNDEBUG"
+cmake --build build-bench -j "$(nproc)" --target hk_controller_bench
+mkdir -p out/bench
+# One core, as the controller daemon runs; taskset keeps the scheduler from moving it.
+taskset -c 1 build-bench/tests/bench/hk_controller_bench out/bench/controller.json $quick
+echo "bench.sh: wrote out/bench/controller.json"

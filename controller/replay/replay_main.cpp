@@ -106,8 +106,7 @@ int main(int argc, char** argv) {
   Eigen::VectorXd x;
   try {
     if (!reader.next(x)) {
-      std::cerr << "hk-replay: the input has no sensor rows (" << reader.line()
-                << " lines read)\n";
+      std::cerr << "hk-replay: the input has no sensor rows (" << reader.line() << " lines read)\n";
       return kExitBadInput;
     }
   } catch (const hk::controller::SensorLogError& e) {

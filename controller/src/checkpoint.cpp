@@ -66,8 +66,8 @@ Eigen::MatrixXd matrix_from(const nlohmann::json& j, const char* name, Eigen::In
       throw std::runtime_error(std::string("checkpoint field '") + name + "' must be " + shape);
     }
     for (Eigen::Index c = 0; c < cols; ++c) {
-      M(i, c) = finite_number(a[i][c], std::string(name) + "[" + std::to_string(i) + "][" +
-                                           std::to_string(c) + "]");
+      M(i, c) = finite_number(
+          a[i][c], std::string(name) + "[" + std::to_string(i) + "][" + std::to_string(c) + "]");
     }
   }
   return M;

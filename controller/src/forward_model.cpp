@@ -19,7 +19,8 @@ bool apply_model_step(const Eigen::VectorXd& xi, const Eigen::VectorXd& y, doubl
     }
     b += (eps_a * xi - damping * b).cwiseMax(-clip_a).cwiseMin(clip_a);
   } else {
-    for (Eigen::Index j = 0; j < A.cols(); ++j) A.col(j) += (eps_a * y(j)) * xi - damping * A.col(j);
+    for (Eigen::Index j = 0; j < A.cols(); ++j)
+      A.col(j) += (eps_a * y(j)) * xi - damping * A.col(j);
     b += eps_a * xi - damping * b;
   }
   return true;
@@ -28,9 +29,9 @@ bool apply_model_step(const Eigen::VectorXd& xi, const Eigen::VectorXd& y, doubl
 double model_flops(int sensors, int motors) {
   const double n = sensors;
   const double m = motors;
-  return 2.0 * n * m + 2.0 * n    // xi
-         + n + 4.0 * n * m        // A += dA
-         + 4.0 * n;               // b += db
+  return 2.0 * n * m + 2.0 * n  // xi
+         + n + 4.0 * n * m      // A += dA
+         + 4.0 * n;             // b += db
 }
 
 }  // namespace hk::controller

@@ -20,8 +20,7 @@ void require_shape(const Eigen::MatrixXd& M, Eigen::Index rows, Eigen::Index col
                    const char* name) {
   if (M.rows() != rows || M.cols() != cols) {
     std::ostringstream s;
-    s << name << " is " << M.rows() << " x " << M.cols() << ", expected " << rows << " x "
-      << cols;
+    s << name << " is " << M.rows() << " x " << M.cols() << ", expected " << rows << " x " << cols;
     throw std::invalid_argument(s.str());
   }
   if (!M.allFinite()) throw std::invalid_argument(std::string(name) + " has non-finite entries");

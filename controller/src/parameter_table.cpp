@@ -42,11 +42,9 @@ const std::array<ParameterSpec, kParameterCount> kTable = {{
      [](const ControllerParams& p) { return p.noise; },
      [](ControllerParams& p, double v) { p.noise = v; }},
     {"c_init", K::kReal, P::kStartUp, 1.0, -100.0, 100.0,
-     "initial controller matrix C = c_init * I",
-     [](const ControllerParams& p) { return p.c_init; },
+     "initial controller matrix C = c_init * I", [](const ControllerParams& p) { return p.c_init; },
      [](ControllerParams& p, double v) { p.c_init = v; }},
-    {"a_init", K::kReal, P::kStartUp, 1.0, -100.0, 100.0,
-     "initial model matrix A = a_init * I",
+    {"a_init", K::kReal, P::kStartUp, 1.0, -100.0, 100.0, "initial model matrix A = a_init * I",
      [](const ControllerParams& p) { return p.a_init; },
      [](ControllerParams& p, double v) { p.a_init = v; }},
     {"init_random", K::kReal, P::kStartUp, 0.0, 0.0, 10.0,
@@ -61,8 +59,7 @@ const std::array<ParameterSpec, kParameterCount> kTable = {{
      "1: learn C and h (Eq. 11); 0: hold them",
      [](const ControllerParams& p) { return p.learn_controller ? 1.0 : 0.0; },
      [](ControllerParams& p, double v) { p.learn_controller = v != 0.0; }},
-    {"learn_model", K::kFlag, P::kRuntime, 1.0, 0.0, 1.0,
-     "1: learn A and b (Eq. 12); 0: hold them",
+    {"learn_model", K::kFlag, P::kRuntime, 1.0, 0.0, 1.0, "1: learn A and b (Eq. 12); 0: hold them",
      [](const ControllerParams& p) { return p.learn_model ? 1.0 : 0.0; },
      [](ControllerParams& p, double v) { p.learn_model = v != 0.0; }},
 }};
@@ -98,12 +95,13 @@ SetResult set_parameter(ControllerParams& params, std::string_view name, double 
     return {SetOutcome::kNotANumber, quoted + " must be a finite number, not " + number(value)};
   }
   if (spec->phase == ParameterPhase::kStartUp && now == ParameterPhase::kRuntime) {
-    return {SetOutcome::kNotAtRuntime, quoted + " shapes the initial state and is set only at start-up"};
+    return {SetOutcome::kNotAtRuntime,
+            quoted + " shapes the initial state and is set only at start-up"};
   }
   if (value < spec->min_value || value > spec->max_value) {
     return {SetOutcome::kOutOfRange, quoted + " = " + number(value) + " is outside [" +
-                                         number(spec->min_value) + ", " +
-                                         number(spec->max_value) + "]"};
+                                         number(spec->min_value) + ", " + number(spec->max_value) +
+                                         "]"};
   }
   if (spec->kind == ParameterKind::kFlag && value != 0.0 && value != 1.0) {
     return {SetOutcome::kOutOfRange, quoted + " is a flag: 0 or 1, not " + number(value)};

@@ -20,7 +20,8 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
+    fields.push_back(
+        trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -68,7 +69,8 @@ bool SensorLogReader::next(Eigen::VectorXd& row) {
                                       std::to_string(count));
     }
     for (int i = 0; i < count; ++i) {
-      row(i) = parse_value(fields[static_cast<std::size_t>(i)], static_cast<std::size_t>(i) + 1, line_);
+      row(i) =
+          parse_value(fields[static_cast<std::size_t>(i)], static_cast<std::size_t>(i) + 1, line_);
     }
     return true;
   }

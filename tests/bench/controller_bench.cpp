@@ -50,7 +50,7 @@ double gemm_gflops(int repetitions) {
 
 double step_flops(int n, int m) {
   return hk::controller::TimeLoopError::flops(n, m) + hk::controller::model_flops(n, m) +
-         2.0 * m * n + 2.0 * m   // z = C x + h, tanh
+         2.0 * m * n + 2.0 * m           // z = C x + h, tanh
          + 4.0 * m * n + 4.0 * (n + m);  // updates added, clipping
 }
 
@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
               "baseline ns", "speed-up");
 
   nlohmann::json steps = nlohmann::json::array();
-  const std::vector<std::pair<int, int>> shapes = {{2, 2},   {3, 3},   {6, 6},   {12, 12},
+  const std::vector<std::pair<int, int>> shapes = {{2, 2},   {3, 3},   {6, 6},     {12, 12},
                                                    {20, 20}, {50, 50}, {100, 100}, {6, 3}};
   for (const auto& [n, m] : shapes) {
     const auto params = bench_params();
@@ -109,9 +109,9 @@ int main(int argc, char** argv) {
 
     hk::controller::HomeokineticController controller(n, m, params);
     Eigen::VectorXd y(m);
-    const double ns = ns_per_step(
-        [&](int i) { controller.step(inputs[static_cast<std::size_t>(i) % 64], y); }, batches,
-        per_batch);
+    const double ns =
+        ns_per_step([&](int i) { controller.step(inputs[static_cast<std::size_t>(i) % 64], y); },
+                    batches, per_batch);
 
     hk::test::PlainReferenceStep plain(controller);
     Eigen::VectorXd y_plain(m);

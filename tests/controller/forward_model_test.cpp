@@ -32,7 +32,8 @@ TEST_CASE("ModelStepIsEq12", "[forward_model]") {
   A_next = A;
   b_next = b;
   REQUIRE(hk::controller::apply_model_step(xi, y, 0.1, 0.003, 0.004, A_next, b_next));
-  const Eigen::MatrixXd dA = (0.1 * xi * y.transpose() - 0.003 * A).cwiseMax(-0.004).cwiseMin(0.004);
+  const Eigen::MatrixXd dA =
+      (0.1 * xi * y.transpose() - 0.003 * A).cwiseMax(-0.004).cwiseMin(0.004);
   CHECK(hk::test::relative_max_error(A_next - A, dA) < 1e-12);
   CHECK((b_next - b).cwiseAbs().maxCoeff() <= 0.004 + 1e-16);
 }

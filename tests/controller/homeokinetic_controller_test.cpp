@@ -11,7 +11,6 @@ using hk::controller::ControllerParams;
 using hk::controller::HomeokineticController;
 using hk::controller::StepStatus;
 
-
 TEST_CASE("StepMatchesThePlainReferenceStep", "[controller]") {
   ControllerParams p;
   p.eps_c = 0.2;

@@ -15,12 +15,13 @@ namespace {
 constexpr double kAlpha = 1.0;
 constexpr double kGamma = 1.5;  // gamma alpha > 1 (Sec. 3.1)
 
-const Eigen::Vector2d kP = Eigen::Vector2d(1.0, 1.0) / std::sqrt(2.0);        // Eq. 14
+const Eigen::Vector2d kP = Eigen::Vector2d(1.0, 1.0) / std::sqrt(2.0);  // Eq. 14
 const Eigen::Vector2d kPPerp = Eigen::Vector2d(1.0, -1.0) / std::sqrt(2.0);
 
 class LinearPlant {
  public:
-  LinearPlant(int n, double noise, unsigned seed) : x_(Eigen::VectorXd::Zero(n)), noise_(noise), rng_(seed) {}
+  LinearPlant(int n, double noise, unsigned seed)
+      : x_(Eigen::VectorXd::Zero(n)), noise_(noise), rng_(seed) {}
   const Eigen::VectorXd& sensors() const { return x_; }
   void act(const Eigen::VectorXd& y) {
     std::normal_distribution<double> normal(0.0, noise_);
@@ -78,8 +79,8 @@ TEST_CASE("DeprivedModelBecomesProjector", "[paper][deprivation]") {
 
 TEST_CASE("BootstrappingLearnsTheOrthogonalSubspace", "[paper][bootstrapping]") {
   // Sec. 3.2: from the deprived model, C = gamma p p^T + mu p_perp p_perp^T with small mu and
-  // controller learning on, the p_perp p_perp^T part of C grows, then A learns p_perp: A -> alpha I.
-  // The fluctuation that starts it (Eq. 16) is motor noise; no damping, so that A keeps what the
+  // controller learning on, the p_perp p_perp^T part of C grows, then A learns p_perp: A -> alpha
+  // I. The fluctuation that starts it (Eq. 16) is motor noise; no damping, so that A keeps what the
   // exploration taught it.
   ControllerParams p;
   p.eps_c = 0.05;
@@ -108,7 +109,9 @@ TEST_CASE("BootstrappingLearnsTheOrthogonalSubspace", "[paper][bootstrapping]") 
   });
   const Eigen::MatrixXd& A = controller.state().A;
   INFO("C grew at " << c_grew_at << ", A learnt p_perp at " << a_learnt_at << ", max C_perp "
-                    << c_perp_max << "\nA =\n" << A << "\nC =\n" << controller.state().C);
+                    << c_perp_max << "\nA =\n"
+                    << A << "\nC =\n"
+                    << controller.state().C);
   REQUIRE(c_grew_at >= 0);
   REQUIRE(a_learnt_at >= 0);
   CHECK(c_grew_at < a_learnt_at);
@@ -146,7 +149,9 @@ TEST_CASE("ActivityEmergesFromDoNothingKnowNothing", "[paper][closed_loop]") {
   });
   const double early_rms = std::sqrt(early_sq / 3), late_rms = std::sqrt(late_sq / 3);
   INFO("motor RMS early " << early_rms << ", late " << late_rms << ", max late E " << max_late_E
-                          << "\nC =\n" << controller.state().C << "\nA =\n" << controller.state().A);
+                          << "\nC =\n"
+                          << controller.state().C << "\nA =\n"
+                          << controller.state().A);
   CHECK(finite);
   CHECK(early_rms < 0.02);
   CHECK(late_rms > 0.3);

@@ -58,8 +58,7 @@ TEST_CASE("SettingAParameterValidatesIt", "[params]") {
   CHECK(set_parameter(p, "learn_model", 0.0, runtime).applied());
   CHECK_FALSE(p.learn_model);
 
-  CHECK(set_parameter(p, "seed", 3.5, ParameterPhase::kStartUp).outcome ==
-        SetOutcome::kOutOfRange);
+  CHECK(set_parameter(p, "seed", 3.5, ParameterPhase::kStartUp).outcome == SetOutcome::kOutOfRange);
   CHECK(set_parameter(p, "seed", 42.0, ParameterPhase::kStartUp).applied());
   CHECK(p.seed == 42u);
   CHECK(set_parameter(p, "seed", 43.0, runtime).outcome == SetOutcome::kNotAtRuntime);

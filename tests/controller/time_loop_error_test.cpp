@@ -16,8 +16,7 @@ double time_loop_error(const Eigen::MatrixXd& C, const Eigen::VectorXd& h, const
   const Eigen::VectorXd y = (C * x + h).array().tanh();
   const Eigen::VectorXd g_prime = 1.0 - y.array().square();
   const Eigen::MatrixXd L = A * g_prime.asDiagonal() * C;
-  const Eigen::MatrixXd Q =
-      L * L.transpose() + reg * Eigen::MatrixXd::Identity(L.rows(), L.rows());
+  const Eigen::MatrixXd Q = L * L.transpose() + reg * Eigen::MatrixXd::Identity(L.rows(), L.rows());
   return xi.dot(Q.fullPivLu().solve(xi));
 }
 
@@ -60,8 +59,9 @@ TEST_CASE("GradientMatchesFiniteDifferences", "[time_loop_error]") {
       Eigen::MatrixXd plus = C, minus = C;
       plus(i, j) += step;
       minus(i, j) -= step;
-      grad_C(i, j) = (time_loop_error(plus, h, A, x, xi, c.reg) -
-                      time_loop_error(minus, h, A, x, xi, c.reg)) / (2 * step);
+      grad_C(i, j) =
+          (time_loop_error(plus, h, A, x, xi, c.reg) - time_loop_error(minus, h, A, x, xi, c.reg)) /
+          (2 * step);
     }
   }
   Eigen::VectorXd grad_h(c.m);
@@ -69,8 +69,9 @@ TEST_CASE("GradientMatchesFiniteDifferences", "[time_loop_error]") {
     Eigen::VectorXd plus = h, minus = h;
     plus(i) += step;
     minus(i) -= step;
-    grad_h(i) = (time_loop_error(C, plus, A, x, xi, c.reg) -
-                 time_loop_error(C, minus, A, x, xi, c.reg)) / (2 * step);
+    grad_h(i) =
+        (time_loop_error(C, plus, A, x, xi, c.reg) - time_loop_error(C, minus, A, x, xi, c.reg)) /
+        (2 * step);
   }
   CHECK(hk::test::relative_max_error(dC, -eps_c / 2 * grad_C) < 1e-5);
   CHECK(hk::test::relative_max_error(dh, -eps_c / 2 * grad_h) < 1e-5);
@@ -83,8 +84,10 @@ TEST_CASE("GradientMatchesFiniteDifferences", "[time_loop_error]") {
 TEST_CASE("ErrorIsTheSquaredInputShiftWithoutRegularisation", "[time_loop_error]") {
   // Eq. 7, 8: with reg = 0 and L invertible, E = v^T v where v = L^-1 xi.
   std::mt19937_64 rng(7);
-  const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.2, rng);
-  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.2, rng);
+  const Eigen::MatrixXd C =
+      Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.2, rng);
+  const Eigen::MatrixXd A =
+      Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.2, rng);
   const Eigen::VectorXd y = hk::test::uniform_vector(3, 0.5, rng);
   const Eigen::VectorXd xi = hk::test::uniform_vector(3, 0.1, rng);
   TimeLoopError tle(3, 3);
@@ -98,8 +101,10 @@ TEST_CASE("ErrorIsTheSquaredInputShiftWithoutRegularisation", "[time_loop_error]
 
 TEST_CASE("ControllerStepIsClippedElementwise", "[time_loop_error]") {
   std::mt19937_64 rng(9);
-  const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.3, rng);
-  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.3, rng);
+  const Eigen::MatrixXd C =
+      Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.3, rng);
+  const Eigen::MatrixXd A =
+      Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.3, rng);
   const Eigen::VectorXd x = hk::test::uniform_vector(3, 0.8, rng);
   const Eigen::VectorXd y = (C * x).array().tanh();
   const Eigen::VectorXd xi = hk::test::uniform_vector(3, 0.3, rng);

@@ -4,13 +4,15 @@
 
 namespace hk::topics {
 
-inline constexpr const char* kSensors = "hk/sensors";            // SensorFrame, plant -> controller
-inline constexpr const char* kMotors = "hk/motors";              // MotorFrame, controller -> plant
-inline constexpr const char* kState = "hk/state";                // ControllerState, controller -> monitor
-inline constexpr const char* kParams = "hk/params";              // ParameterUpdate, operator -> controller
-inline constexpr const char* kParamStatus = "hk/param_status";   // ParameterStatus, controller -> operator
-inline constexpr const char* kPose = "hk/pose";                  // PlantPose, plant -> monitor
-inline constexpr const char* kHealth = "hk/health";              // DaemonHealth, every daemon
-inline constexpr const char* kMonitorReport = "hk/monitor_report";  // MonitorReport, monitor -> anyone
+inline constexpr const char* kSensors = "hk/sensors";  // SensorFrame, plant -> controller
+inline constexpr const char* kMotors = "hk/motors";    // MotorFrame, controller -> plant
+inline constexpr const char* kState = "hk/state";      // ControllerState, controller -> monitor
+inline constexpr const char* kParams = "hk/params";    // ParameterUpdate, operator -> controller
+inline constexpr const char* kParamStatus =
+    "hk/param_status";                               // ParameterStatus, controller -> operator
+inline constexpr const char* kPose = "hk/pose";      // PlantPose, plant -> monitor
+inline constexpr const char* kHealth = "hk/health";  // DaemonHealth, every daemon
+inline constexpr const char* kMonitorReport =
+    "hk/monitor_report";  // MonitorReport, monitor -> anyone
 
 }  // namespace hk::topics

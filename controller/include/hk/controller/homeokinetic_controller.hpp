@@ -90,8 +90,8 @@ class HomeokineticController {
   LearningState state_;
   StepReport report_;
   TimeLoopError time_loop_error_;
-  Eigen::VectorXd xi_;   // n
-  Eigen::VectorXd z_;    // m
+  Eigen::VectorXd xi_;  // n
+  Eigen::VectorXd z_;   // m
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;
 };

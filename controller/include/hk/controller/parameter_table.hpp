@@ -12,19 +12,19 @@ namespace hk::controller {
 
 // Validated parameter values. A default-constructed ControllerParams holds the table's defaults.
 struct ControllerParams {
-  double eps_c;             // controller learning rate epsilon (Eq. 9, 11)
-  double eps_a;             // model learning rate epsilon_A (Eq. 12)
-  double damping;           // model damping beta (Eq. 12), per step
-  double reg;               // Tikhonov term delta in (L L^T + delta I)^-1
-  double clip_c;            // per-element bound on dC, dh per step; 0 = no clipping
-  double clip_a;            // per-element bound on dA, db per step; 0 = no clipping
-  double noise;             // sigma of the Gaussian noise added to the motor values
-  double c_init;            // initial C = c_init * I (m x n)
-  double a_init;            // initial A = a_init * I (n x m)
-  double init_random;       // amplitude of uniform random entries added to initial C and A
-  std::uint64_t seed;       // seed of every random draw (initialisation, noise)
-  bool learn_controller;    // Eq. 11 on/off
-  bool learn_model;         // Eq. 12 on/off
+  double eps_c;           // controller learning rate epsilon (Eq. 9, 11)
+  double eps_a;           // model learning rate epsilon_A (Eq. 12)
+  double damping;         // model damping beta (Eq. 12), per step
+  double reg;             // Tikhonov term delta in (L L^T + delta I)^-1
+  double clip_c;          // per-element bound on dC, dh per step; 0 = no clipping
+  double clip_a;          // per-element bound on dA, db per step; 0 = no clipping
+  double noise;           // sigma of the Gaussian noise added to the motor values
+  double c_init;          // initial C = c_init * I (m x n)
+  double a_init;          // initial A = a_init * I (n x m)
+  double init_random;     // amplitude of uniform random entries added to initial C and A
+  std::uint64_t seed;     // seed of every random draw (initialisation, noise)
+  bool learn_controller;  // Eq. 11 on/off
+  bool learn_model;       // Eq. 12 on/off
 
   ControllerParams();
 };
@@ -58,8 +58,8 @@ enum class SetOutcome {
   kApplied,
   kUnknownName,
   kNotANumber,
-  kOutOfRange,     // outside [min, max], or not 0/1 for a flag, or not whole for an integer
-  kNotAtRuntime,   // a start-up parameter, changed after start-up
+  kOutOfRange,    // outside [min, max], or not 0/1 for a flag, or not whole for an integer
+  kNotAtRuntime,  // a start-up parameter, changed after start-up
 };
 
 struct SetResult {

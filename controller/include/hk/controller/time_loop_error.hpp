@@ -2,9 +2,9 @@
 // The time-loop error and its gradient with respect to the controller (Der, Hesse, Martius 2006).
 //
 //   controller   y = g(z), z = C x + h, g = tanh            (Eq. 1, 2)
-//   Jacobian     L = A diag(g'(z)) C, g' = 1 - y^2          (n x n, Sec. 2 "Explicit Learning Rule")
-//   error        E = xi^T (L L^T + reg I)^-1 xi              (Eq. 8; reg = 0 is the paper's form)
-//   gradient     u = (L L^T + reg I)^-1 xi, v = L^T u, mu = A^T u,
+//   Jacobian     L = A diag(g'(z)) C, g' = 1 - y^2          (n x n, Sec. 2 "Explicit Learning
+//   Rule") error        E = xi^T (L L^T + reg I)^-1 xi              (Eq. 8; reg = 0 is the paper's
+//   form) gradient     u = (L L^T + reg I)^-1 xi, v = L^T u, mu = A^T u,
 //                zeta = g' .* mu, rho = C v, k = zeta .* rho .* y
 //                dC = eps_c (zeta v^T - 2 k x^T),  dh = -2 eps_c k            (Eq. 11)
 //
@@ -45,17 +45,17 @@ class TimeLoopError {
   static double flops(int sensors, int motors);
 
  private:
-  Eigen::VectorXd g_prime_;   // m
-  Eigen::MatrixXd gc_;        // diag(g') C, m x n
-  Eigen::MatrixXd l_;         // L, n x n
-  Eigen::MatrixXd q_;         // L L^T + reg I (lower triangle), n x n
+  Eigen::VectorXd g_prime_;  // m
+  Eigen::MatrixXd gc_;       // diag(g') C, m x n
+  Eigen::MatrixXd l_;        // L, n x n
+  Eigen::MatrixXd q_;        // L L^T + reg I (lower triangle), n x n
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::VectorXd u_;         // n
-  Eigen::VectorXd v_;         // n
-  Eigen::VectorXd mu_;        // m
-  Eigen::VectorXd zeta_;      // m
-  Eigen::VectorXd rho_;       // m
-  Eigen::VectorXd k_;         // m
+  Eigen::VectorXd u_;     // n
+  Eigen::VectorXd v_;     // n
+  Eigen::VectorXd mu_;    // m
+  Eigen::VectorXd zeta_;  // m
+  Eigen::VectorXd rho_;   // m
+  Eigen::VectorXd k_;     // m
   double error_ = 0.0;
 };
 

@@ -1,6 +1,7 @@
 // Controller step benchmark: median nanoseconds per HomeokineticController::step for several
 // shapes, the step's FLOP count, the machine's dense GEMM rate with Eigen measured in the same
-// run (so each step also reads as a multiple of its FLOP bound), and the same step written
+// run (so each step also reads as a multiple of its FLOP bound; also against the GEMM rate Eigen
+// reaches at the step's own size n), and the same step written
 // straightforwardly (PlainReferenceStep) as the baseline. Writes JSON to the path given.
 //
 //   hk_controller_bench OUT.json [--quick]
@@ -30,18 +31,19 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Median GFLOP/s of C = A B for square matrices of size 256 (2 n^3 flops each).
-double gemm_gflops(int repetitions) {
-  const int size = 256;
+// Median GFLOP/s of C = A B for square matrices of the given size (2 size^3 flops each).
+double gemm_gflops(int size, int repetitions) {
   std::mt19937_64 rng(1);
   const Eigen::MatrixXd A = hk::test::uniform_matrix(size, size, 1.0, rng);
   const Eigen::MatrixXd B = hk::test::uniform_matrix(size, size, 1.0, rng);
   Eigen::MatrixXd C(size, size);
   std::vector<double> rates;
+  // Small products are timed in batches so that each sample lasts well above the clock's grain.
+  const int per_sample = std::max(1, 2000000 / (size * size * size));
   for (int r = 0; r < repetitions; ++r) {
     const auto start = Clock::now();
-    C.noalias() = A * B;
-    const double s = std::chrono::duration<double>(Clock::now() - start).count();
+    for (int i = 0; i < per_sample; ++i) C.noalias() = A * B;
+    const double s = std::chrono::duration<double>(Clock::now() - start).count() / per_sample;
     rates.push_back(2.0 * size * size * size / s / 1e9);
   }
   if (!C.allFinite()) std::abort();
@@ -52,16 +54,6 @@ double step_flops(int n, int m) {
   return hk::controller::TimeLoopError::flops(n, m) + hk::controller::model_flops(n, m) +
          2.0 * m * n + 2.0 * m           // z = C x + h, tanh
          + 4.0 * m * n + 4.0 * (n + m);  // updates added, clipping
-}
-
-hk::controller::ControllerParams bench_params() {
-  hk::controller::ControllerParams p;
-  p.reg = 1e-3;
-  p.clip_c = 0.01;
-  p.clip_a = 0.01;
-  p.damping = 0.001;
-  p.init_random = 0.05;
-  return p;
 }
 
 // Median ns per step over `batches` batches of `per_batch` steps each.
@@ -90,16 +82,17 @@ int main(int argc, char** argv) {
   const bool quick = argc > 2 && std::string(argv[2]) == "--quick";
   const int batches = quick ? 5 : 31;
 
-  const double gflops = gemm_gflops(quick ? 5 : 51);
+  const double gflops = gemm_gflops(256, quick ? 5 : 51);
   std::printf("GEMM (Eigen, 256 x 256, one core): %.2f GFLOP/s\n", gflops);
-  std::printf("%5s %5s %12s %12s %10s %14s %10s\n", "n", "m", "ns/step", "flops", "x bound",
-              "baseline ns", "speed-up");
+  std::printf("%5s %5s %12s %12s %10s %10s %14s %10s\n", "n", "m", "ns/step", "flops", "x bound",
+              "x bound@n", "baseline ns", "speed-up");
 
   nlohmann::json steps = nlohmann::json::array();
   const std::vector<std::pair<int, int>> shapes = {{2, 2},   {3, 3},   {6, 6},     {12, 12},
                                                    {20, 20}, {50, 50}, {100, 100}, {6, 3}};
   for (const auto& [n, m] : shapes) {
-    const auto params = bench_params();
+    auto params = hk::test::safeguarded_params();
+    params.noise = 0.0;  // the straightforward baseline is noise-free
     std::mt19937_64 rng(7);
     std::vector<Eigen::VectorXd> inputs;
     for (int i = 0; i < 64; ++i) inputs.push_back(hk::test::uniform_vector(n, 0.8, rng));
@@ -124,14 +117,18 @@ int main(int argc, char** argv) {
     }
 
     const double bound_ns = flops / gflops;  // GFLOP/s = flops per ns
-    std::printf("%5d %5d %12.1f %12.0f %10.2f %14.1f %10.2f\n", n, m, ns, flops, ns / bound_ns,
-                baseline, baseline / ns);
+    // What Eigen's GEMM itself reaches at the step's size: how far the step is from that.
+    const double gflops_at_n = gemm_gflops(n, quick ? 5 : 21);
+    std::printf("%5d %5d %12.1f %12.0f %10.2f %10.2f %14.1f %10.2f\n", n, m, ns, flops,
+                ns / bound_ns, ns / (flops / gflops_at_n), baseline, baseline / ns);
     steps.push_back({{"n", n},
                      {"m", m},
                      {"ns_per_step", ns},
                      {"flops", flops},
                      {"flop_bound_ns", bound_ns},
                      {"times_flop_bound", ns / bound_ns},
+                     {"gemm_gflops_at_n", gflops_at_n},
+                     {"times_flop_bound_at_n", ns / (flops / gflops_at_n)},
                      {"baseline_ns_per_step", baseline},
                      {"speedup_vs_baseline", baseline / ns},
                      {"steps_per_batch", per_batch},

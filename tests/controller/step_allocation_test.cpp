@@ -101,14 +101,8 @@ TEST_CASE("StepDoesNotAllocate", "[allocation]") {
   };
   const Shape shape = GENERATE(Shape{2, 2}, Shape{6, 3}, Shape{20, 20}, Shape{100, 100});
   INFO("n = " << shape.n << ", m = " << shape.m);
-  hk::controller::ControllerParams p;
-  p.reg = 1e-3;
-  p.noise = 0.05;
-  p.clip_c = 0.01;
-  p.clip_a = 0.01;
-  p.damping = 0.001;
-  p.init_random = 0.1;
-  hk::controller::HomeokineticController controller(shape.n, shape.m, p);
+  hk::controller::HomeokineticController controller(shape.n, shape.m,
+                                                    hk::test::safeguarded_params());
   std::mt19937_64 rng(4);
   std::vector<Eigen::VectorXd> inputs;
   for (int t = 0; t < 20; ++t) inputs.push_back(hk::test::uniform_vector(shape.n, 1.0, rng));

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "hk/controller/parameter_table.hpp"
+
 namespace hk::test {
 
 inline Eigen::MatrixXd uniform_matrix(Eigen::Index rows, Eigen::Index cols, double amplitude,
@@ -24,6 +26,19 @@ inline Eigen::VectorXd uniform_vector(Eigen::Index size, double amplitude, std::
 // The largest absolute difference, relative to the largest absolute entry of `reference`.
 inline double relative_max_error(const Eigen::MatrixXd& value, const Eigen::MatrixXd& reference) {
   return (value - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff();
+}
+
+// Parameters with every safeguard on (regularised inverse, clipping, damping), small random
+// initial matrices and motor noise: a step that exercises every branch of the reference step.
+inline hk::controller::ControllerParams safeguarded_params() {
+  hk::controller::ControllerParams p;
+  p.reg = 1e-3;
+  p.clip_c = 0.01;
+  p.clip_a = 0.01;
+  p.damping = 0.001;
+  p.init_random = 0.05;
+  p.noise = 0.05;
+  return p;
 }
 
 }  // namespace hk::test

@@ -37,6 +37,14 @@ HomeokineticController::HomeokineticController(int sensors, int motors,
     throw std::invalid_argument("a controller needs at least one sensor and one motor, got n = " +
                                 std::to_string(sensors) + ", m = " + std::to_string(motors));
   }
+  initialise_state(sensors, motors);
+  xi_ = Eigen::VectorXd::Zero(sensors);
+  z_ = Eigen::VectorXd::Zero(motors);
+}
+
+void HomeokineticController::initialise_state(int sensors, int motors) {
+  rng_.seed(params_.seed);
+  normal_.reset();
   state_.C = params_.c_init * Eigen::MatrixXd::Identity(motors, sensors);
   add_uniform(state_.C, params_.init_random, rng_);
   state_.A = params_.a_init * Eigen::MatrixXd::Identity(sensors, motors);
@@ -46,8 +54,7 @@ HomeokineticController::HomeokineticController(int sensors, int motors,
   state_.x_prev = Eigen::VectorXd::Zero(sensors);
   state_.y_prev = Eigen::VectorXd::Zero(motors);
   state_.y_sent_prev = Eigen::VectorXd::Zero(motors);
-  xi_ = Eigen::VectorXd::Zero(sensors);
-  z_ = Eigen::VectorXd::Zero(motors);
+  state_.step = 0;
 }
 
 StepStatus HomeokineticController::step(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -95,7 +102,12 @@ void HomeokineticController::learn(const Eigen::Ref<const Eigen::VectorXd>& x) {
 
 SetResult HomeokineticController::set_parameter(std::string_view name, double value) {
   const ParameterPhase now = state_.step == 0 ? ParameterPhase::kStartUp : ParameterPhase::kRuntime;
-  return hk::controller::set_parameter(params_, name, value, now);
+  SetResult result = hk::controller::set_parameter(params_, name, value, now);
+  const ParameterSpec* spec = find_parameter(name);
+  if (result.applied() && spec->phase == ParameterPhase::kStartUp) {
+    initialise_state(sensors(), motors());
+  }
+  return result;
 }
 
 void HomeokineticController::restore(const LearningState& state) {

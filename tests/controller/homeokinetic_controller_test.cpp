@@ -172,7 +172,13 @@ TEST_CASE("ControllerMatrixAndBiasCanBeSetWithTheirShapes", "[controller]") {
 
 TEST_CASE("StartUpParametersAreFixedOnceStepping", "[controller]") {
   HomeokineticController controller(2, 2);
+  CHECK(controller.set_parameter("c_init", 0.5).applied());
+  CHECK(controller.state().C == 0.5 * Eigen::MatrixXd::Identity(2, 2));  // re-initialised
   CHECK(controller.set_parameter("init_random", 0.1).applied());
+  ControllerParams same;
+  same.c_init = 0.5;
+  same.init_random = 0.1;
+  CHECK(controller.state().C == HomeokineticController(2, 2, same).state().C);
   Eigen::VectorXd y(2);
   controller.step(Eigen::Vector2d(0.1, 0.2), y);
   CHECK(controller.set_parameter("init_random", 0.2).outcome ==

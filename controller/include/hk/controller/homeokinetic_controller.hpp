@@ -67,7 +67,9 @@ class HomeokineticController {
   int sensors() const { return static_cast<int>(state_.A.rows()); }
   int motors() const { return static_cast<int>(state_.C.rows()); }
 
-  // Changes one parameter (start-up parameters only before the first step). Not real-time safe.
+  // Changes one parameter. Start-up parameters (c_init, a_init, init_random, seed) are accepted
+  // only before the first step and re-initialise C, h, A, b and the random generator from the
+  // parameters (so a C set before them is replaced). Not real-time safe.
   SetResult set_parameter(std::string_view name, double value);
 
   // Replaces the learnt state (e.g. from a checkpoint). Throws std::invalid_argument when a
@@ -84,6 +86,7 @@ class HomeokineticController {
   void set_random_state(const std::string& text);
 
  private:
+  void initialise_state(int sensors, int motors);
   void learn(const Eigen::Ref<const Eigen::VectorXd>& x);
 
   ControllerParams params_;

@@ -1,5 +1,7 @@
-# hk_common: what every daemon and library shares. Pure C++ so far (files, topic names);
-# the DDS participant set-up and the fixed-rate loop join it with the runtime.
+# hk_common: what every daemon and library shares, without DDS: atomic files, topic names, the
+# fixed-rate loop. The DDS participant set-up joins as its own target with the runtime.
 add_library(hk_common STATIC
-  src/atomic_file.cpp)
+  src/atomic_file.cpp
+  src/fixed_rate_loop.cpp
+  src/wakeup_latency_histogram.cpp)
 target_include_directories(hk_common PUBLIC include)

@@ -5,6 +5,7 @@ set(HK_TEST_PROPERTIES LABELS unit)
 
 add_executable(hk_unit_tests
   common/atomic_file_test.cpp
+  common/fixed_rate_loop_test.cpp
   controller/parameter_table_test.cpp
   controller/time_loop_error_test.cpp
   controller/forward_model_test.cpp
@@ -13,7 +14,7 @@ add_executable(hk_unit_tests
   controller/checkpoint_test.cpp
   controller/sensor_log_test.cpp)
 target_include_directories(hk_unit_tests PRIVATE .)
-target_link_libraries(hk_unit_tests PRIVATE hk_controller Catch2::Catch2WithMain)
+target_link_libraries(hk_unit_tests PRIVATE hk_controller hk_common Catch2::Catch2WithMain)
 catch_discover_tests(hk_unit_tests PROPERTIES LABELS unit)
 
 add_executable(hk_wire_tests idl/wire_roundtrip_test.cpp)

@@ -1,0 +1,61 @@
+#pragma once
+// A fixed-rate loop on CLOCK_MONOTONIC with absolute deadlines (clock_nanosleep TIMER_ABSTIME):
+// period k ends at start + k * period_ns, so sleep jitter never accumulates into drift.
+//
+//   FixedRateLoop loop(50.0);            // Hz
+//   while (running) { loop.wait_next(); read(); update(); write(); }
+//
+// An overrun is a wake-up after the following deadline had already passed (the body took longer
+// than a period). Catch-up policy: the missed deadlines are skipped (counted in
+// skipped_periods) and the loop resumes on the next period boundary in the future, so a slow
+// step never causes a burst of back-to-back steps. wait_next() allocates nothing and is
+// real-time safe.
+
+#include <cstdint>
+#include <string>
+
+#include <time.h>
+
+#include "hk/common/wakeup_latency_histogram.hpp"
+
+namespace hk::common {
+
+struct LoopStats {
+  std::uint64_t ticks = 0;            // completed wait_next() calls
+  std::uint64_t overruns = 0;         // wake-ups that found the next deadline already passed
+  std::uint64_t skipped_periods = 0;  // deadlines dropped by the catch-up policy
+  WakeupLatencyHistogram wakeup;      // how late each wake-up was after its deadline
+};
+
+class FixedRateLoop {
+ public:
+  // Throws std::invalid_argument unless 0 < rate_hz <= kMaxRateHz.
+  explicit FixedRateLoop(double rate_hz);
+
+  static constexpr double kMaxRateHz = 10000.0;
+
+  // Sleeps until the next deadline; the first call returns one period after construction.
+  void wait_next();
+
+  std::int64_t period_ns() const { return period_ns_; }
+  const LoopStats& stats() const { return stats_; }
+
+ private:
+  std::int64_t period_ns_;
+  std::int64_t next_deadline_ns_;
+  LoopStats stats_;
+};
+
+// CLOCK_MONOTONIC in nanoseconds.
+std::int64_t monotonic_ns();
+
+// Asks for SCHED_FIFO at `priority` and, when `lock_memory`, mlockall(MCL_CURRENT | MCL_FUTURE)
+// for this process. Never fails hard: says what it got, so a daemon can log one clear line.
+struct RealtimeSetup {
+  bool fifo = false;
+  bool memory_locked = false;
+  std::string message;  // e.g. "SCHED_FIFO priority 80, memory locked" or the reason it was not
+};
+RealtimeSetup request_realtime(int priority, bool lock_memory);
+
+}  // namespace hk::common

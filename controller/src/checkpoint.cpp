@@ -1,5 +1,6 @@
 #include "hk/controller/checkpoint.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "hk/common/atomic_file.hpp"

@@ -36,7 +36,7 @@ bool TimeLoopError::evaluate(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
   g_prime_ = 1.0 - y.array().square();
   gc_.noalias() = g_prime_.asDiagonal() * C;
   l_.noalias() = A * gc_;
-  q_.setZero();
+  q_.triangularView<Eigen::Lower>().setZero();
   q_.selfadjointView<Eigen::Lower>().rankUpdate(l_);
   q_.diagonal().array() += reg;
   llt_.compute(q_);

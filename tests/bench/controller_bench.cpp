@@ -51,9 +51,9 @@ double gemm_gflops(int size, int repetitions) {
 }
 
 double step_flops(int n, int m) {
+  // The updates (C += dC, A += dA, ...) are counted inside flops() and model_flops().
   return hk::controller::TimeLoopError::flops(n, m) + hk::controller::model_flops(n, m) +
-         2.0 * m * n + 2.0 * m           // z = C x + h, tanh
-         + 4.0 * m * n + 4.0 * (n + m);  // updates added, clipping
+         2.0 * m * n + 2.0 * m;  // z = C x + h, tanh
 }
 
 // Median ns per step over `batches` batches of `per_batch` steps each.

@@ -34,14 +34,23 @@ TEST_CASE("LoopNeverWakesBeforeItsDeadlines", "[loop]") {
 
 TEST_CASE("SlowBodyIsCountedAsOverrunAndMissedPeriodsAreSkipped", "[loop]") {
   FixedRateLoop loop(100.0);  // 10 ms
+  const std::int64_t grid = loop.next_deadline_ns();
   loop.wait_next();
   sleep_ns(35000000);  // 3.5 periods of work
   loop.wait_next();    // returns at once: the deadline passed long ago
   const std::int64_t resumed = hk::common::monotonic_ns();
   CHECK(loop.stats().overruns >= 1);
   CHECK(loop.stats().skipped_periods >= 2);
-  loop.wait_next();  // the next boundary ahead: no burst of back-to-back steps
-  CHECK(hk::common::monotonic_ns() - resumed > 0);
+  // The next deadline is ahead of us (no burst of back-to-back steps) and still on the grid of
+  // the original schedule (no drift).
+  // (The body ended at least 3.5 periods after the first deadline, so the next one is the 4th or
+  // later.)
+  const std::int64_t next = loop.next_deadline_ns();
+  CHECK(next >= grid + 4 * loop.period_ns());
+  CHECK(next - resumed <= loop.period_ns());
+  CHECK((next - grid) % loop.period_ns() == 0);
+  loop.wait_next();
+  CHECK(hk::common::monotonic_ns() >= next);
   CHECK(loop.stats().ticks == 3);
 }
 

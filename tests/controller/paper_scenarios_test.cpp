@@ -14,6 +14,7 @@ namespace {
 
 constexpr double kAlpha = 1.0;
 constexpr double kGamma = 1.5;  // gamma alpha > 1 (Sec. 3.1)
+constexpr double kPi = 3.14159265358979323846;
 
 const Eigen::Vector2d kP = Eigen::Vector2d(1.0, 1.0) / std::sqrt(2.0);  // Eq. 14
 const Eigen::Vector2d kPPerp = Eigen::Vector2d(1.0, -1.0) / std::sqrt(2.0);
@@ -68,7 +69,7 @@ TEST_CASE("DeprivedModelBecomesProjector", "[paper][deprivation]") {
   LinearPlant plant(2, 0.01, 1);
   plant.act(Eigen::Vector2d(0.3, 0.1));
   run(controller, plant, 3000, [](int t, HomeokineticController& c, const Eigen::VectorXd&) {
-    c.set_controller_bias(0.8 * std::sin(2 * M_PI * t / 200.0) * kP);
+    c.set_controller_bias(0.8 * std::sin(2 * kPi * t / 200.0) * kP);
   });
   const Eigen::MatrixXd& A = controller.state().A;
   INFO("A =\n" << A);

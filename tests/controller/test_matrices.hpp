@@ -19,6 +19,12 @@ inline Eigen::MatrixXd uniform_matrix(Eigen::Index rows, Eigen::Index cols, doub
   return M;
 }
 
+// scale * I (rows x cols) plus uniform random entries of the given amplitude.
+inline Eigen::MatrixXd near_identity(Eigen::Index rows, Eigen::Index cols, double scale,
+                                     double amplitude, std::mt19937_64& rng) {
+  return scale * Eigen::MatrixXd::Identity(rows, cols) + uniform_matrix(rows, cols, amplitude, rng);
+}
+
 inline Eigen::VectorXd uniform_vector(Eigen::Index size, double amplitude, std::mt19937_64& rng) {
   return uniform_matrix(size, 1, amplitude, rng);
 }

@@ -33,11 +33,9 @@ TEST_CASE("GradientMatchesFiniteDifferences", "[time_loop_error]") {
   const Case c = GENERATE(Case{2, 2, 0.0}, Case{3, 3, 0.0}, Case{6, 3, 0.05});
   INFO("n = " << c.n << ", m = " << c.m << ", reg = " << c.reg);
   std::mt19937_64 rng(1234 + c.n * 10 + c.m);
-  const Eigen::MatrixXd C =
-      0.8 * Eigen::MatrixXd::Identity(c.m, c.n) + hk::test::uniform_matrix(c.m, c.n, 0.3, rng);
+  const Eigen::MatrixXd C = hk::test::near_identity(c.m, c.n, 0.8, 0.3, rng);
   const Eigen::VectorXd h = hk::test::uniform_vector(c.m, 0.2, rng);
-  const Eigen::MatrixXd A =
-      Eigen::MatrixXd::Identity(c.n, c.m) + hk::test::uniform_matrix(c.n, c.m, 0.3, rng);
+  const Eigen::MatrixXd A = hk::test::near_identity(c.n, c.m, 1.0, 0.3, rng);
   const Eigen::VectorXd x = hk::test::uniform_vector(c.n, 0.6, rng);
   const Eigen::VectorXd xi = hk::test::uniform_vector(c.n, 0.1, rng);
   const double eps_c = 0.1;
@@ -84,10 +82,8 @@ TEST_CASE("GradientMatchesFiniteDifferences", "[time_loop_error]") {
 TEST_CASE("ErrorIsTheSquaredInputShiftWithoutRegularisation", "[time_loop_error]") {
   // Eq. 7, 8: with reg = 0 and L invertible, E = v^T v where v = L^-1 xi.
   std::mt19937_64 rng(7);
-  const Eigen::MatrixXd C =
-      Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.2, rng);
-  const Eigen::MatrixXd A =
-      Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.2, rng);
+  const Eigen::MatrixXd C = hk::test::near_identity(3, 3, 1.0, 0.2, rng);
+  const Eigen::MatrixXd A = hk::test::near_identity(3, 3, 1.0, 0.2, rng);
   const Eigen::VectorXd y = hk::test::uniform_vector(3, 0.5, rng);
   const Eigen::VectorXd xi = hk::test::uniform_vector(3, 0.1, rng);
   TimeLoopError tle(3, 3);
@@ -101,10 +97,8 @@ TEST_CASE("ErrorIsTheSquaredInputShiftWithoutRegularisation", "[time_loop_error]
 
 TEST_CASE("ControllerStepIsClippedElementwise", "[time_loop_error]") {
   std::mt19937_64 rng(9);
-  const Eigen::MatrixXd C =
-      Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.3, rng);
-  const Eigen::MatrixXd A =
-      Eigen::MatrixXd::Identity(3, 3) + hk::test::uniform_matrix(3, 3, 0.3, rng);
+  const Eigen::MatrixXd C = hk::test::near_identity(3, 3, 1.0, 0.3, rng);
+  const Eigen::MatrixXd A = hk::test::near_identity(3, 3, 1.0, 0.3, rng);
   const Eigen::VectorXd x = hk::test::uniform_vector(3, 0.8, rng);
   const Eigen::VectorXd y = (C * x).array().tanh();
   const Eigen::VectorXd xi = hk::test::uniform_vector(3, 0.3, rng);

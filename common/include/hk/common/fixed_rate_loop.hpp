@@ -38,6 +38,8 @@ class FixedRateLoop {
   void wait_next();
 
   std::int64_t period_ns() const { return period_ns_; }
+  // CLOCK_MONOTONIC time at which the next wait_next() returns (unless already passed).
+  std::int64_t next_deadline_ns() const { return next_deadline_ns_; }
   const LoopStats& stats() const { return stats_; }
 
  private:

@@ -17,6 +17,12 @@ target_include_directories(hk_unit_tests PRIVATE .)
 target_link_libraries(hk_unit_tests PRIVATE hk_controller hk_common Catch2::Catch2WithMain)
 catch_discover_tests(hk_unit_tests PROPERTIES LABELS unit)
 
+add_executable(hk_plant_tests
+  plant/wheeled_robot_test.cpp
+  plant/sphere_robot_test.cpp)
+target_link_libraries(hk_plant_tests PRIVATE hk_plant Catch2::Catch2WithMain)
+catch_discover_tests(hk_plant_tests PROPERTIES LABELS unit)
+
 add_executable(hk_wire_tests idl/wire_roundtrip_test.cpp)
 target_link_libraries(hk_wire_tests PRIVATE hk_idl hk_common Catch2::Catch2WithMain)
 catch_discover_tests(hk_wire_tests PROPERTIES LABELS unit)

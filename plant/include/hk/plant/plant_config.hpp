@@ -1,0 +1,38 @@
+#pragma once
+// What a plant is: which robot, which sensors, which environment, and the simulation settings.
+// Parsed from the command-line words of hk-plant ("wheeled", "sphere", "axis", "ir", "flat",
+// "basin").
+
+#include <cstdint>
+#include <string>
+
+namespace hk::plant {
+
+enum class Robot { kWheeled, kSphere };
+// kWheelVelocity is the wheeled robot's only sensor set; the sphere has kAxis or kInfrared.
+enum class SensorSet { kWheelVelocity, kAxis, kInfrared };
+enum class Environment { kFlat, kBasin };
+
+struct PlantConfig {
+  Robot robot = Robot::kSphere;
+  SensorSet sensors = SensorSet::kAxis;
+  Environment environment = Environment::kFlat;
+  double step_s = 0.01;       // physics step
+  double sensor_noise = 0.0;  // amplitude a of uniform noise U(-a, a) added to every sensor value
+  std::uint64_t seed = 1;     // seed of the sensor noise
+};
+
+// Throws std::invalid_argument naming the word and the choices.
+Robot parse_robot(const std::string& word);
+SensorSet parse_sensor_set(const std::string& word);
+Environment parse_environment(const std::string& word);
+std::string to_string(Robot robot);
+std::string to_string(SensorSet sensors);
+std::string to_string(Environment environment);
+
+// Throws std::invalid_argument when the combination or a value is not valid: the wheeled robot
+// has wheel-velocity sensors only, the sphere axis or infrared; 1e-4 <= step_s <= 0.05;
+// 0 <= sensor_noise <= 1.
+void validate(const PlantConfig& config);
+
+}  // namespace hk::plant

@@ -1,0 +1,77 @@
+#include "hk/plant/ode_world.hpp"
+
+#include <algorithm>
+
+namespace hk::plant {
+namespace {
+
+constexpr int kMaxContactsPerPair = 8;
+
+// ODE's global state, initialised once per process and closed at exit.
+struct OdeLibrary {
+  OdeLibrary() { dInitODE2(0); }
+  ~OdeLibrary() { dCloseODE(); }
+};
+
+void ensure_ode_initialised() { static OdeLibrary library; }
+
+}  // namespace
+
+OdeWorld::OdeWorld(double step_s) : step_s_(step_s) {
+  ensure_ode_initialised();
+  world_ = dWorldCreate();
+  dWorldSetGravity(world_, 0, 0, -9.81);
+  dWorldSetERP(world_, 0.9);
+  dWorldSetCFM(world_, 1e-4);
+  dWorldSetQuickStepNumIterations(world_, 20);
+  dWorldSetAutoDisableFlag(world_, 0);
+  space_ = dHashSpaceCreate(nullptr);
+  contacts_ = dJointGroupCreate(0);
+}
+
+OdeWorld::~OdeWorld() {
+  dJointGroupDestroy(contacts_);
+  dSpaceDestroy(space_);  // destroys the geoms in it
+  dWorldDestroy(world_);  // destroys the bodies and joints
+}
+
+void OdeWorld::set_material(dGeomID geom, const SurfaceMaterial& material) {
+  dGeomSetData(geom, const_cast<SurfaceMaterial*>(&material));
+}
+
+void OdeWorld::near_callback(void* data, dGeomID a, dGeomID b) {
+  auto* self = static_cast<OdeWorld*>(data);
+  const auto* ma = static_cast<const SurfaceMaterial*>(dGeomGetData(a));
+  const auto* mb = static_cast<const SurfaceMaterial*>(dGeomGetData(b));
+  if (ma == nullptr || mb == nullptr) return;
+  const dBodyID ba = dGeomGetBody(a);
+  const dBodyID bb = dGeomGetBody(b);
+  if (ba != nullptr && bb != nullptr && dAreConnectedExcluding(ba, bb, dJointTypeContact)) return;
+  dContact contact[kMaxContactsPerPair];
+  const int n = dCollide(a, b, kMaxContactsPerPair, &contact[0].geom, sizeof(dContact));
+  for (int i = 0; i < n; ++i) {
+    dSurfaceParameters& s = contact[i].surface;
+    s.mode = dContactSlip1 | dContactSlip2 | dContactSoftERP | dContactSoftCFM | dContactApprox1;
+    s.mu = ma->mu * mb->mu;
+    s.slip1 = s.slip2 = ma->slip + mb->slip;
+    s.soft_erp = 0.9;
+    s.soft_cfm = 1e-4;
+    const double rolling = std::max(ma->rolling, mb->rolling);
+    if (rolling > 0.0) {
+      s.mode |= dContactRolling;
+      s.rho = s.rho2 = rolling;
+      s.rhoN = 0.0;
+    }
+    const dJointID joint = dJointCreateContact(self->world_, self->contacts_, &contact[i]);
+    dJointAttach(joint, ba, bb);
+  }
+}
+
+void OdeWorld::step() {
+  dSpaceCollide(space_, this, &OdeWorld::near_callback);
+  dWorldQuickStep(world_, step_s_);
+  dJointGroupEmpty(contacts_);
+  time_s_ += step_s_;
+}
+
+}  // namespace hk::plant

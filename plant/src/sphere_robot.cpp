@@ -11,7 +11,7 @@ constexpr double kMassRadius_m = kSphereDiameter_m / 14;
 constexpr double kStop = 1.1;  // slider stops at +-1.1 x range
 constexpr double kIrRange_m = 1.5 * kSphereDiameter_m;
 
-const SurfaceMaterial kShellSurface{2.0, 0.005, 0.002};
+const SurfaceMaterial kShellSurface{2.0, 0.005, 0.005};
 
 }  // namespace
 

@@ -20,7 +20,8 @@ catch_discover_tests(hk_unit_tests PROPERTIES LABELS unit)
 add_executable(hk_plant_tests
   plant/wheeled_robot_test.cpp
   plant/sphere_robot_test.cpp
-  plant/infrared_and_basin_test.cpp)
+  plant/infrared_and_basin_test.cpp
+  plant/plant_test.cpp)
 target_link_libraries(hk_plant_tests PRIVATE hk_plant Catch2::Catch2WithMain)
 catch_discover_tests(hk_plant_tests PROPERTIES LABELS unit)
 
@@ -28,15 +29,19 @@ add_executable(hk_wire_tests idl/wire_roundtrip_test.cpp)
 target_link_libraries(hk_wire_tests PRIVATE hk_idl hk_common Catch2::Catch2WithMain)
 catch_discover_tests(hk_wire_tests PROPERTIES LABELS unit)
 
-# The step must not allocate: operator new is counted, and malloc & co. are wrapped at link
-# time for every object of this test and of hk_controller (Eigen allocates with malloc).
-add_executable(hk_step_allocation_test controller/step_allocation_test.cpp)
-target_include_directories(hk_step_allocation_test PRIVATE .)
-target_link_libraries(hk_step_allocation_test PRIVATE hk_controller Catch2::Catch2WithMain)
-target_link_options(hk_step_allocation_test PRIVATE
-  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=aligned_alloc
-  -Wl,--wrap=posix_memalign)
-catch_discover_tests(hk_step_allocation_test PROPERTIES LABELS unit)
+# Hot paths must not allocate: these binaries count every allocation (operator new replaced,
+# malloc & co. wrapped at link time for their statically linked objects).
+function(hk_add_allocation_test name source library)
+  add_executable(${name} ${source} common/counting_allocator.cpp)
+  target_include_directories(${name} PRIVATE .)
+  target_link_libraries(${name} PRIVATE ${library} Catch2::Catch2WithMain)
+  target_link_options(${name} PRIVATE
+    -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=aligned_alloc
+    -Wl,--wrap=posix_memalign)
+  catch_discover_tests(${name} PROPERTIES LABELS unit)
+endfunction()
+hk_add_allocation_test(hk_step_allocation_test controller/step_allocation_test.cpp hk_controller)
+hk_add_allocation_test(hk_plant_step_allocation_test plant/plant_step_allocation_test.cpp hk_plant)
 
 # hk-replay as users run it: golden output, every bad-input case, and an independent NumPy
 # implementation of the reference step on random inputs.

@@ -25,7 +25,7 @@ OdeWorld::OdeWorld(double step_s) : step_s_(step_s) {
   dWorldSetCFM(world_, 1e-4);
   dWorldSetQuickStepNumIterations(world_, 20);
   dWorldSetAutoDisableFlag(world_, 0);
-  space_ = dHashSpaceCreate(nullptr);
+  space_ = dSimpleSpaceCreate(nullptr);  // a handful of geoms; the hash space allocates per step
   contacts_ = dJointGroupCreate(0);
 }
 
@@ -68,8 +68,12 @@ void OdeWorld::near_callback(void* data, dGeomID a, dGeomID b) {
 }
 
 void OdeWorld::step() {
+  // ODE's quick-step reorders constraints with its one process-wide random generator: each world
+  // keeps its own generator state so that worlds never perturb each other.
+  dRandSetSeed(random_state_);
   dSpaceCollide(space_, this, &OdeWorld::near_callback);
   dWorldQuickStep(world_, step_s_);
+  random_state_ = dRandGetSeed();
   dJointGroupEmpty(contacts_);
   time_s_ += step_s_;
 }

@@ -6,6 +6,8 @@
 // two geoms gets friction mu = mu_1 * mu_2 (pyramid approximation), slip = slip_1 + slip_2 (force-
 // dependent slip), rolling friction max(rolling_1, rolling_2), soft ERP 0.9 and soft CFM 1e-4.
 // Geoms of bodies joined by a joint do not collide. Geoms without a material do not collide.
+// Deterministic: the same sequence of inputs gives bit-identical states, also with several worlds
+// in one process (each keeps its own state of ODE's internal random generator).
 
 #include <ode/ode.h>
 
@@ -44,6 +46,7 @@ class OdeWorld {
   dJointGroupID contacts_;
   double step_s_;
   double time_s_ = 0.0;
+  unsigned long random_state_ = 0;  // ODE's constraint-reordering generator, per world
 };
 
 }  // namespace hk::plant

@@ -1,0 +1,9 @@
+#pragma once
+// Heap allocations counted so far in this test binary (see counting_allocator.cpp). Only binaries
+// built with hk_add_allocation_test() have it.
+
+namespace hk::test {
+
+long heap_allocations();
+
+}  // namespace hk::test

@@ -3,6 +3,7 @@
 add_library(hk_plant STATIC
   src/plant_config.cpp
   src/ode_world.cpp
+  src/paraboloid_basin.cpp
   src/terrain.cpp
   src/robot_body.cpp
   src/wheeled_robot.cpp

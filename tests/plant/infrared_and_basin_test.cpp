@@ -51,8 +51,7 @@ TEST_CASE("InfraredSeesTheBasinWall", "[plant][infrared][basin]") {
   robot.sense(x);
   INFO("+x " << x[0] << ", -x " << x[1] << ", -z " << x[5]);
   const double wall_r = std::sqrt(z / hk::plant::kBasinCurvature);
-  // The heightfield is sampled every 5 cm: allow 2 cm of distance error.
-  CHECK(x[0] == Approx(std::pow((1.5 - (wall_r - 2.0)) / 1.5, 1.5)).margin(0.02));
+  CHECK(x[0] == Approx(std::pow((1.5 - (wall_r - 2.0)) / 1.5, 1.5)).margin(1e-9));
   CHECK(x[1] == 0.0);
   CHECK(x[5] > 0.9);  // the ground just below
 }

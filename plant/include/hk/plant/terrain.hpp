@@ -3,8 +3,8 @@
 //   flat:  the plane z = 0.
 //   basin: a circular paraboloid bowl z = kBasinCurvature * r^2 for r <= kBasinRadius_m
 //          (r = sqrt(x^2 + y^2), rim height 1.35 m at r = 3 m; the wall slope is 2 k r, 0.45 at
-//          r = 1.5 m), flat at the rim height beyond, on a 10 m x 10 m ODE heightfield sampled
-//          every 0.05 m. A sphere of diameter 1 m can circulate in it at constant height.
+//          r = 1.5 m), flat at the rim height beyond, as exact geometry (paraboloid_basin.hpp).
+//          A sphere of diameter 1 m can circulate in it at constant height.
 // Ground material: friction 0.8, slip 0.005.
 
 #include <ode/ode.h>
@@ -16,8 +16,6 @@ namespace hk::plant {
 
 inline constexpr double kBasinCurvature = 0.15;  // 1/m
 inline constexpr double kBasinRadius_m = 3.0;
-inline constexpr double kBasinExtent_m = 10.0;
-inline constexpr double kBasinSpacing_m = 0.05;
 
 class Terrain {
  public:
@@ -35,7 +33,6 @@ class Terrain {
  private:
   Environment environment_;
   dGeomID geom_ = nullptr;
-  dHeightfieldDataID heightfield_ = nullptr;
 };
 
 }  // namespace hk::plant

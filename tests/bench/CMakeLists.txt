@@ -3,3 +3,6 @@
 add_executable(hk_controller_bench controller_bench.cpp)
 target_include_directories(hk_controller_bench PRIVATE ..)
 target_link_libraries(hk_controller_bench PRIVATE hk_controller)
+
+add_executable(hk_plant_bench plant_bench.cpp)
+target_link_libraries(hk_plant_bench PRIVATE hk_plant nlohmann_json::nlohmann_json)

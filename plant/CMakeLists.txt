@@ -12,3 +12,8 @@ add_library(hk_plant STATIC
   src/plant.cpp)
 target_include_directories(hk_plant PUBLIC include)
 target_link_libraries(hk_plant PUBLIC PkgConfig::ODE)
+
+# hk-plant: the plant as a DDS daemon (thin wiring of hk_plant to hk_common_dds).
+add_executable(hk-plant daemon/plant_main.cpp)
+target_link_libraries(hk-plant PRIVATE hk_plant hk_common_dds CLI11::CLI11)
+install(TARGETS hk-plant RUNTIME DESTINATION bin)

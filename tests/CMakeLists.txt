@@ -57,3 +57,11 @@ set_tests_properties(replay.cli replay.matches_independent_reference PROPERTIES
   LABELS cli TIMEOUT 300)
 
 add_subdirectory(bench)
+
+# Daemons as real processes over real DDS on loopback.
+add_executable(hk_test_motor_responder integration/motor_responder.cpp)
+target_link_libraries(hk_test_motor_responder PRIVATE hk_common_dds CLI11::CLI11)
+add_test(NAME integration.plant_daemon
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/plant_daemon_test.sh
+          $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk_test_motor_responder>)
+set_tests_properties(integration.plant_daemon PROPERTIES LABELS integration TIMEOUT 300)

@@ -1,0 +1,144 @@
+#pragma once
+// One DDS participant per daemon, created from a named Fast DDS XML profile, with the topics,
+// writers and readers of the wire contract. RAII: entities are created in the order of Fast DDS's
+// examples (participant -> type -> topic -> publisher/subscriber -> writer/reader) and destroyed
+// with delete_contained_entities(). Every QoS is set explicitly (topic_qos.hpp); data-sharing is
+// off.
+//
+// Profiles: `profile` is either a name, read from PROFILES_DIR/NAME.xml (PROFILES_DIR is
+// $HK_PROFILES_DIR, else the build's deploy/profiles), or a path to an XML file whose participant
+// profile has the file's base name. Built-in profiles: "default" (shared memory + UDPv4 on
+// 127.0.0.1) and "udp" (UDPv4 on 127.0.0.1). Nothing here is real-time safe except
+// TopicWriter::write() and TopicReader::take().
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace hk::common {
+
+namespace fdds = eprosima::fastdds::dds;
+
+// The XML file a profile name or path stands for. Throws std::runtime_error when it is missing.
+std::string profile_file(const std::string& profile);
+
+class DdsParticipant {
+ public:
+  // Throws std::runtime_error naming the profile, the file and the domain when Fast DDS refuses.
+  DdsParticipant(int domain_id, const std::string& profile, const std::string& name);
+  ~DdsParticipant();
+  DdsParticipant(const DdsParticipant&) = delete;
+  DdsParticipant& operator=(const DdsParticipant&) = delete;
+
+  fdds::DomainParticipant* get() const { return participant_; }
+  fdds::Publisher* publisher() const { return publisher_; }
+  fdds::Subscriber* subscriber() const { return subscriber_; }
+  const std::string& profile_path() const { return profile_path_; }
+
+  // The topic `name` of type PubSubType (registered on first use).
+  template <typename PubSubType>
+  fdds::Topic* topic(const std::string& name) {
+    auto found = topics_.find(name);
+    if (found != topics_.end()) return found->second;
+    fdds::TypeSupport type(new PubSubType());
+    if (type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot register type " + type.get_type_name());
+    }
+    fdds::Topic* topic =
+        participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    if (topic == nullptr) throw std::runtime_error("cannot create topic " + name);
+    topics_[name] = topic;
+    return topic;
+  }
+
+ private:
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, fdds::Topic*> topics_;
+  std::string profile_path_;
+};
+
+// A writer of samples of type T on one topic.
+template <typename T, typename PubSubType>
+class TopicWriter {
+ public:
+  TopicWriter(DdsParticipant& participant, const std::string& topic, const fdds::DataWriterQos& qos)
+      : participant_(participant) {
+    writer_ = participant.publisher()->create_datawriter(participant.topic<PubSubType>(topic), qos);
+    if (writer_ == nullptr) throw std::runtime_error("cannot create a writer on " + topic);
+  }
+  ~TopicWriter() { participant_.publisher()->delete_datawriter(writer_); }
+  TopicWriter(const TopicWriter&) = delete;
+  TopicWriter& operator=(const TopicWriter&) = delete;
+
+  bool write(T& sample) { return writer_->write(&sample); }
+  // Readers currently matched.
+  int matched_readers() const {
+    fdds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+
+ private:
+  DdsParticipant& participant_;
+  fdds::DataWriter* writer_;
+};
+
+// A reader of samples of type T on one topic, with a wait for data that never busy-polls.
+template <typename T, typename PubSubType>
+class TopicReader {
+ public:
+  TopicReader(DdsParticipant& participant, const std::string& topic, const fdds::DataReaderQos& qos)
+      : participant_(participant) {
+    reader_ =
+        participant.subscriber()->create_datareader(participant.topic<PubSubType>(topic), qos);
+    if (reader_ == nullptr) throw std::runtime_error("cannot create a reader on " + topic);
+    reader_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
+    wait_set_.attach_condition(reader_->get_statuscondition());
+  }
+  ~TopicReader() {
+    wait_set_.detach_condition(reader_->get_statuscondition());
+    participant_.subscriber()->delete_datareader(reader_);
+  }
+  TopicReader(const TopicReader&) = delete;
+  TopicReader& operator=(const TopicReader&) = delete;
+
+  // Takes the next valid sample, if any.
+  bool take(T& sample) {
+    fdds::SampleInfo info;
+    while (reader_->take_next_sample(&sample, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) return true;
+    }
+    return false;
+  }
+
+  // Blocks until data may be available or `timeout` passes. Returns false on timeout.
+  bool wait(std::chrono::nanoseconds timeout) {
+    fdds::ConditionSeq active;
+    const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+    const eprosima::fastrtps::Duration_t duration(static_cast<int32_t>(s.count()),
+                                                  static_cast<uint32_t>((timeout - s).count()));
+    return wait_set_.wait(active, duration) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
+ private:
+  DdsParticipant& participant_;
+  fdds::DataReader* reader_;
+  fdds::WaitSet wait_set_;
+};
+
+}  // namespace hk::common

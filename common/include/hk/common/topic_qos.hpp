@@ -1,0 +1,25 @@
+#pragma once
+// QoS of every topic of the wire contract (DESIGN.md, "Wire contract"), set explicitly: nothing is
+// left to Fast DDS's defaults (its writers default to reliable + transient-local and its
+// data-sharing to AUTO).
+//   loop    hk/sensors, hk/motors: best-effort, volatile, keep-last 1, deadline as given
+//   params  hk/params, hk/param_status: reliable, transient-local, keep-last 32
+//   state   hk/state, hk/pose, hk/health, hk/monitor_report: reliable, volatile, keep-last 8
+// Deadlines match only when the writer's offered period is no longer than the reader's requested
+// one: a writer offers its own period, a reader requests what it tolerates.
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace hk::common {
+
+namespace fdds = eprosima::fastdds::dds;
+
+fdds::DataWriterQos loop_writer_qos(double deadline_s);
+fdds::DataReaderQos loop_reader_qos(double deadline_s);
+fdds::DataWriterQos params_writer_qos();
+fdds::DataReaderQos params_reader_qos();
+fdds::DataWriterQos state_writer_qos();
+fdds::DataReaderQos state_reader_qos();
+
+}  // namespace hk::common

@@ -1,0 +1,77 @@
+#include "hk/common/dds_participant.hpp"
+
+#include <sys/stat.h>
+
+#include <cstdlib>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+namespace hk::common {
+namespace {
+
+bool is_file(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::string profiles_dir() {
+  if (const char* dir = std::getenv("HK_PROFILES_DIR"); dir != nullptr && *dir != '\0') return dir;
+  return HK_DEFAULT_PROFILES_DIR;
+}
+
+std::string profile_name_of(const std::string& profile) {
+  const auto slash = profile.find_last_of('/');
+  std::string name = slash == std::string::npos ? profile : profile.substr(slash + 1);
+  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".xml") == 0)
+    name.resize(name.size() - 4);
+  return name;
+}
+
+}  // namespace
+
+std::string profile_file(const std::string& profile) {
+  const bool is_path = profile.find('/') != std::string::npos ||
+                       (profile.size() > 4 && profile.compare(profile.size() - 4, 4, ".xml") == 0);
+  const std::string path = is_path ? profile : profiles_dir() + "/" + profile + ".xml";
+  if (!is_file(path)) {
+    throw std::runtime_error("DDS profile '" + profile + "': no file " + path +
+                             (is_path ? "" : " (set HK_PROFILES_DIR or give a path)"));
+  }
+  return path;
+}
+
+DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const std::string& name)
+    : profile_path_(profile_file(profile)) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(profile_path_) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DDS profile file " + profile_path_ + " could not be loaded");
+  }
+  const std::string profile_name = profile_name_of(profile);
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile_name, qos) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DDS profile file " + profile_path_ + " has no participant profile '" +
+                             profile_name + "'");
+  }
+  qos.name(name);
+  participant_ = factory->create_participant(domain_id, qos);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("cannot create a DDS participant in domain " +
+                             std::to_string(domain_id) + " with profile " + profile_path_);
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw std::runtime_error("cannot create a DDS publisher/subscriber");
+  }
+}
+
+DdsParticipant::~DdsParticipant() {
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+}  // namespace hk::common

@@ -1,0 +1,65 @@
+#include "hk/common/topic_qos.hpp"
+
+#include <cmath>
+
+namespace hk::common {
+namespace {
+
+eprosima::fastrtps::Duration_t duration(double seconds) {
+  const double whole = std::floor(seconds);
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(whole),
+                                        static_cast<uint32_t>((seconds - whole) * 1e9));
+}
+
+template <typename Qos>
+void common_settings(Qos& qos, fdds::ReliabilityQosPolicyKind reliability,
+                     fdds::DurabilityQosPolicyKind durability, int depth) {
+  qos.reliability().kind = reliability;
+  qos.durability().kind = durability;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = depth;
+  qos.data_sharing().off();
+}
+
+}  // namespace
+
+fdds::DataWriterQos loop_writer_qos(double deadline_s) {
+  fdds::DataWriterQos qos;
+  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1);
+  qos.deadline().period = duration(deadline_s);
+  qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  return qos;
+}
+
+fdds::DataReaderQos loop_reader_qos(double deadline_s) {
+  fdds::DataReaderQos qos;
+  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1);
+  qos.deadline().period = duration(deadline_s);
+  return qos;
+}
+
+fdds::DataWriterQos params_writer_qos() {
+  fdds::DataWriterQos qos;
+  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 32);
+  return qos;
+}
+
+fdds::DataReaderQos params_reader_qos() {
+  fdds::DataReaderQos qos;
+  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 32);
+  return qos;
+}
+
+fdds::DataWriterQos state_writer_qos() {
+  fdds::DataWriterQos qos;
+  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 8);
+  return qos;
+}
+
+fdds::DataReaderQos state_reader_qos() {
+  fdds::DataReaderQos qos;
+  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 8);
+  return qos;
+}
+
+}  // namespace hk::common

@@ -1,0 +1,315 @@
+// hk-plant: a simulated robot as a DDS daemon. Publishes hk/sensors (every control interval) and
+// hk/pose, applies hk/motors frames addressed to its own name.
+//
+//   realtime  a fixed-rate loop at the control rate: newest motor frame in, physics steps,
+//             sensors out. No motor frame for longer than --motor-deadline: motors go to zero
+//             (the safe state), logged once, until frames return.
+//   lockstep  publish frame k, wait for the motor frame answering k, step, repeat: as fast as
+//             the machine allows, deterministic for a given seed. A lost frame is re-published
+//             every --resend seconds; the wait is reported every 5 s.
+// Bad motor frames (wrong length, NaN/Inf) are rejected and counted, never applied. SIGINT or
+// SIGTERM ends it cleanly with a one-line summary.
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "hk/common/dds_participant.hpp"
+#include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/shutdown_signal.hpp"
+#include "hk/common/topic_names.hpp"
+#include "hk/common/topic_qos.hpp"
+#include "hk/plant/plant.hpp"
+#include "loopPubSubTypes.h"
+#include "observationPubSubTypes.h"
+
+namespace {
+
+using hk::common::DdsParticipant;
+using SensorWriter = hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType>;
+using PoseWriter = hk::common::TopicWriter<hk::PlantPose, hk::PlantPosePubSubType>;
+using MotorReader = hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType>;
+
+struct Options {
+  std::string robot = "sphere";
+  std::string sensors;  // default by robot
+  std::string env = "flat";
+  std::string name = "robot";
+  std::string mode = "realtime";
+  double step_s = 0.01;
+  int control_interval = 2;
+  double noise = 0.0;
+  std::uint64_t seed = 1;
+  int domain = 0;
+  std::string profile = "default";
+  double motor_deadline_s = 0.0;  // 0: five control periods
+  double resend_s = 0.2;
+  std::uint64_t frames = 0;  // 0: until a signal
+  bool realtime_priority = false;
+};
+
+struct Counters {
+  std::uint64_t frames = 0;
+  std::uint64_t motor_frames = 0;
+  std::uint64_t rejected = 0;
+  std::uint64_t deadline_misses = 0;
+  std::uint64_t resends = 0;
+};
+
+std::uint64_t wall_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_REALTIME, &t);
+  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull +
+         static_cast<std::uint64_t>(t.tv_nsec);
+}
+
+class PlantNode {
+ public:
+  PlantNode(const Options& o, hk::plant::Plant& plant, DdsParticipant& participant)
+      : options_(o),
+        plant_(plant),
+        control_period_s_(o.step_s * o.control_interval),
+        motor_deadline_s_(o.motor_deadline_s > 0 ? o.motor_deadline_s : 5 * control_period_s_),
+        sensors_(participant, hk::topics::kSensors, hk::common::loop_writer_qos(motor_deadline_s_)),
+        pose_(participant, hk::topics::kPose, hk::common::state_writer_qos()),
+        motors_(participant, hk::topics::kMotors, hk::common::loop_reader_qos(motor_deadline_s_)),
+        x_(static_cast<std::size_t>(plant.sensors())) {
+    frame_.robot(o.name);
+    frame_.motor_count(static_cast<uint16_t>(plant.motors()));
+    frame_.x().resize(x_.size());
+    pose_sample_.robot(o.name);
+  }
+
+  const Counters& counters() const { return counters_; }
+  double control_period_s() const { return control_period_s_; }
+
+  void run_realtime() {
+    hk::common::FixedRateLoop loop(1.0 / control_period_s_);
+    std::int64_t last_motor_ns = hk::common::monotonic_ns();
+    bool safe = false;
+    while (!done()) {
+      loop.wait_next();
+      if (take_motors(nullptr)) {
+        last_motor_ns = hk::common::monotonic_ns();
+        if (safe) {
+          std::fprintf(stderr, "hk-plant: %s: motor frames are back; resuming\n", name());
+          safe = false;
+        }
+      } else if (!safe && (hk::common::monotonic_ns() - last_motor_ns) * 1e-9 > motor_deadline_s_) {
+        plant_.set_safe_motors();
+        safe = true;
+        ++counters_.deadline_misses;
+        std::fprintf(stderr,
+                     "hk-plant: %s: no motor frame for %.3f s: motors to the safe state (0)\n",
+                     name(), motor_deadline_s_);
+      }
+      advance();
+      publish();
+    }
+    std::fprintf(stderr, "hk-plant: %s: loop overruns %llu, wake-up latency p99 %.0f us\n", name(),
+                 static_cast<unsigned long long>(loop.stats().overruns),
+                 loop.stats().wakeup.quantile_us(0.99));
+  }
+
+  void run_lockstep() {
+    const auto resend = std::chrono::nanoseconds(static_cast<long long>(options_.resend_s * 1e9));
+    while (!done()) {
+      publish();
+      const std::uint64_t waiting_for = frame_.seq();
+      const std::int64_t start = hk::common::monotonic_ns();
+      std::int64_t last_report = start;
+      bool answered = false;
+      while (!answered && !hk::common::shutdown_requested()) {
+        if (motors_.wait(resend)) {
+          answered = take_motors(&waiting_for);
+          continue;
+        }
+        answered = take_motors(&waiting_for);
+        if (answered) break;
+        sensors_.write(frame_);  // the frame (or its answer) may have been lost: send it again
+        ++counters_.resends;
+        const std::int64_t now = hk::common::monotonic_ns();
+        if (now - last_report > 5000000000LL) {
+          std::fprintf(stderr, "hk-plant: %s: waiting %.0f s for the motor frame answering %llu\n",
+                       name(), (now - start) * 1e-9, static_cast<unsigned long long>(waiting_for));
+          last_report = now;
+        }
+      }
+      if (!answered) break;
+      advance();
+    }
+  }
+
+ private:
+  const char* name() const { return options_.name.c_str(); }
+  bool done() const {
+    return hk::common::shutdown_requested() ||
+           (options_.frames > 0 && counters_.frames >= options_.frames);
+  }
+
+  // Applies the newest valid motor frame for this robot (in lockstep: the one answering
+  // `*answering`). Returns whether one was applied.
+  bool take_motors(const std::uint64_t* answering) {
+    bool applied = false;
+    while (motors_.take(motor_)) {
+      if (motor_.robot() != options_.name) continue;                     // another robot's
+      if (answering != nullptr && motor_.seq() != *answering) continue;  // a stale answer
+      ++counters_.motor_frames;
+      const auto status = plant_.set_motors(motor_.y().data(), motor_.y().size());
+      if (status != hk::plant::MotorStatus::kApplied) {
+        if (counters_.rejected++ < 5) {
+          std::fprintf(stderr, "hk-plant: %s: rejected motor frame %llu: %s\n", name(),
+                       static_cast<unsigned long long>(motor_.seq()),
+                       hk::plant::describe(status, motor_.y().size(), plant_.motors()).c_str());
+        }
+        continue;
+      }
+      applied = true;
+    }
+    return applied;
+  }
+
+  void advance() {
+    for (int i = 0; i < options_.control_interval; ++i) plant_.step();
+  }
+
+  // Frame k carries seq k.
+  void publish() {
+    frame_.seq(counters_.frames);
+    plant_.sense(x_.data());
+    frame_.x().assign(x_.begin(), x_.end());
+    frame_.sim_time_s(plant_.time_s());
+    frame_.stamp_ns(wall_ns());
+    sensors_.write(frame_);
+    const hk::plant::Pose p = plant_.pose();
+    pose_sample_.seq(frame_.seq());
+    pose_sample_.sim_time_s(plant_.time_s());
+    pose_sample_.stamp_ns(frame_.stamp_ns());
+    pose_sample_.position_m(p.position_m);
+    pose_sample_.orientation(p.orientation);
+    pose_sample_.linear_velocity_m_s(p.linear_velocity_m_s);
+    pose_sample_.angular_velocity_rad_s(p.angular_velocity_rad_s);
+    pose_.write(pose_sample_);
+    ++counters_.frames;
+  }
+
+  const Options& options_;
+  hk::plant::Plant& plant_;
+  double control_period_s_;
+  double motor_deadline_s_;
+  SensorWriter sensors_;
+  PoseWriter pose_;
+  MotorReader motors_;
+  std::vector<double> x_;
+  hk::SensorFrame frame_;
+  hk::MotorFrame motor_;
+  hk::PlantPose pose_sample_;
+  Counters counters_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{
+      "hk-plant: a simulated robot (ODE) as a DDS daemon. Publishes hk/sensors and hk/pose for "
+      "robot NAME and applies the hk/motors frames addressed to it.",
+      "hk-plant"};
+  app.add_option("--robot", o.robot, "wheeled (two-wheeled robot) or sphere (spherical robot)")
+      ->check(CLI::IsMember({"wheeled", "sphere"}))
+      ->capture_default_str();
+  app.add_option("--sensors", o.sensors,
+                 "sensor set: wheel (wheeled robot; the default there), axis (sphere; the "
+                 "default there) or ir (sphere, six infra-red sensors)")
+      ->check(CLI::IsMember({"wheel", "axis", "ir"}));
+  app.add_option("--env", o.env, "flat ground or the paraboloid basin")
+      ->check(CLI::IsMember({"flat", "basin"}))
+      ->capture_default_str();
+  app.add_option("--name", o.name, "robot name: the key of every sample")->capture_default_str();
+  app.add_option("--mode", o.mode,
+                 "realtime (fixed-rate loop) or lockstep (wait for each answer; as fast as "
+                 "possible, deterministic)")
+      ->check(CLI::IsMember({"realtime", "lockstep"}))
+      ->capture_default_str();
+  app.add_option("--step", o.step_s, "physics step in seconds")
+      ->check(CLI::Range(1e-4, 0.05))
+      ->capture_default_str();
+  app.add_option("--control-interval", o.control_interval,
+                 "physics steps per sensor frame (2 with a 0.01 s step: 50 Hz, the paper's rate)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--noise", o.noise, "amplitude of uniform sensor noise U(-a, a)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "seed of the sensor noise")->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--profile", o.profile,
+                 "DDS participant profile: default (shared memory + UDP on 127.0.0.1), udp "
+                 "(UDP on 127.0.0.1), or a path to an XML profile file")
+      ->capture_default_str();
+  app.add_option("--motor-deadline", o.motor_deadline_s,
+                 "realtime: seconds without a motor frame before the safe state (0: five "
+                 "control periods)")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
+  app.add_option("--resend", o.resend_s,
+                 "lockstep: seconds before an unanswered sensor frame is sent again")
+      ->check(CLI::Range(0.001, 10.0))
+      ->capture_default_str();
+  app.add_option("--frames", o.frames, "stop after this many sensor frames (0: run until a signal)")
+      ->capture_default_str();
+  app.add_flag("--realtime-priority", o.realtime_priority,
+               "realtime: ask for SCHED_FIFO and locked memory (says whether it got them)");
+  CLI11_PARSE(app, argc, argv);
+  if (o.sensors.empty()) o.sensors = o.robot == "wheeled" ? "wheel" : "axis";
+
+  hk::common::install_shutdown_handlers();
+  try {
+    hk::plant::PlantConfig config;
+    config.robot = hk::plant::parse_robot(o.robot);
+    config.sensors = hk::plant::parse_sensor_set(o.sensors);
+    config.environment = hk::plant::parse_environment(o.env);
+    config.step_s = o.step_s;
+    config.sensor_noise = o.noise;
+    config.seed = o.seed;
+    hk::plant::Plant plant(config);
+    DdsParticipant participant(o.domain, o.profile, "hk-plant/" + o.name);
+    PlantNode node(o, plant, participant);
+    std::fprintf(
+        stderr,
+        "hk-plant: %s: %s robot, %s sensors (%d), %s, %s mode, %.0f Hz control, domain %d, "
+        "profile %s\n",
+        o.name.c_str(), o.robot.c_str(), o.sensors.c_str(), plant.sensors(), o.env.c_str(),
+        o.mode.c_str(), 1.0 / node.control_period_s(), o.domain,
+        participant.profile_path().c_str());
+    if (o.mode == "realtime") {
+      if (o.realtime_priority) {
+        std::fprintf(stderr, "hk-plant: %s: %s\n", o.name.c_str(),
+                     hk::common::request_realtime(80, true).message.c_str());
+      }
+      node.run_realtime();
+    } else {
+      node.run_lockstep();
+    }
+    const Counters& c = node.counters();
+    std::fprintf(stderr,
+                 "hk-plant: %s: stopped%s: %llu frames, %llu motor frames, %llu rejected, %llu "
+                 "deadline misses, %llu resends, %.2f s simulated\n",
+                 o.name.c_str(), hk::common::shutdown_requested() ? " on signal" : "",
+                 static_cast<unsigned long long>(c.frames),
+                 static_cast<unsigned long long>(c.motor_frames),
+                 static_cast<unsigned long long>(c.rejected),
+                 static_cast<unsigned long long>(c.deadline_misses),
+                 static_cast<unsigned long long>(c.resends), plant.time_s());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hk-plant: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# hk-plant as a real process over real DDS (loopback only), against a test peer that answers its
+# sensor frames. Every process is bounded by --frames / --timeout and by `timeout`.
+# Usage: plant_daemon_test.sh HK_PLANT RESPONDER
+set -u
+plant=$1
+responder=$2
+tmp=$(mktemp -d)
+domain=$(( 100 + $$ % 100 ))  # a domain of its own, apart from other tests running at once
+passed=0
+failed=0
+cleanup() { kill $(jobs -p) 2> /dev/null; rm -rf "$tmp"; }
+trap cleanup EXIT
+pass() { passed=$((passed + 1)); echo "ok   $1"; }
+fail() { failed=$((failed + 1)); echo "FAIL $1"; sed 's/^/     /' "$tmp"/*.log 2> /dev/null | tail -20; }
+
+# 1. Lockstep: every sensor frame gets exactly one answer, and the wheels follow the commands.
+timeout 60 "$plant" --robot wheeled --name lock --mode lockstep --frames 300 --domain $domain \
+  > "$tmp/plant.log" 2>&1 &
+plant_pid=$!
+timeout 60 "$responder" --name lock --value 0.5 --frames 300 --domain $domain > "$tmp/resp.log" 2>&1
+resp_code=$?
+wait $plant_pid
+plant_code=$?
+if [ $plant_code -eq 0 ] && [ $resp_code -eq 0 ] &&
+   grep -q "stopped: 300 frames" "$tmp/plant.log" &&
+   grep -q "answered 300 first 0 last 299 duplicates [0-9]* gaps 0" "$tmp/resp.log" &&
+   awk '/answered/ { for (i = 1; i <= NF; i++) if ($i == "x") { x0 = $(i + 1); x1 = $(i + 2) } }
+        END { exit !(x0 > 0.45 && x0 < 0.55 && x1 > 0.45 && x1 < 0.55) }' "$tmp/resp.log"; then
+  pass "lockstep: 300 frames, each answered, wheel sensors at the commanded 0.5"
+else
+  fail "lockstep (plant exit $plant_code, responder exit $resp_code)"
+fi
+rm -f "$tmp"/*.log
+
+# 2. Realtime: commands stop -> safe state, logged once; commands return -> resumed.
+timeout 60 "$plant" --robot wheeled --name rt --mode realtime --frames 300 --domain $domain \
+  > "$tmp/plant.log" 2>&1 &
+plant_pid=$!
+timeout 30 "$responder" --name rt --frames 100 --domain $domain > "$tmp/resp1.log" 2>&1
+sleep 1
+timeout 30 "$responder" --name rt --frames 60 --domain $domain > "$tmp/resp2.log" 2>&1
+wait $plant_pid
+if grep -q "motors to the safe state" "$tmp/plant.log" &&
+   grep -q "motor frames are back; resuming" "$tmp/plant.log" &&
+   [ "$(grep -c "motors to the safe state" "$tmp/plant.log")" -le 3 ]; then
+  pass "realtime: safe state when commands stop, resumed when they return"
+else
+  fail "realtime deadline handling"
+fi
+rm -f "$tmp"/*.log
+
+# 3. Bad motor frames are rejected and counted.
+timeout 60 "$plant" --robot sphere --name bad --mode lockstep --frames 20 --resend 0.05 \
+  --domain $domain > "$tmp/plant.log" 2>&1 &
+plant_pid=$!
+timeout 10 "$responder" --name bad --bad --frames 1 --timeout 5 --domain $domain > "$tmp/resp.log" 2>&1
+kill -TERM $plant_pid 2> /dev/null
+wait $plant_pid
+if grep -q "rejected motor frame 0: a motor value is not a finite number" "$tmp/plant.log" &&
+   grep -Eq "[1-9][0-9]* rejected" "$tmp/plant.log"; then
+  pass "NaN motor frames rejected and counted"
+else
+  fail "bad motor frames"
+fi
+rm -f "$tmp"/*.log
+
+# 4. SIGTERM: clean exit with the summary line, no shared-memory files of its own left behind.
+shm_before=$(ls /dev/shm 2> /dev/null | sort)
+"$plant" --robot sphere --sensors ir --env basin --name term --frames 1500 --domain $domain \
+  > "$tmp/plant.log" 2>&1 &
+plant_pid=$!
+sleep 2
+kill -TERM $plant_pid
+wait $plant_pid
+code=$?
+shm_after=$(ls /dev/shm 2> /dev/null | sort)
+new_shm=$(comm -13 <(echo "$shm_before") <(echo "$shm_after") | grep -c . || true)
+if [ $code -eq 0 ] && grep -q "stopped on signal: [0-9]* frames" "$tmp/plant.log" &&
+   [ "$new_shm" -eq 0 ]; then
+  pass "SIGTERM: exit 0, summary line, no stale /dev/shm files"
+else
+  fail "SIGTERM (exit $code, $new_shm new /dev/shm files)"
+fi
+
+# 5. Bad command lines.
+if ! "$plant" --robot tank > /dev/null 2>&1 && ! "$plant" --robot wheeled --sensors ir > "$tmp/x.log" 2>&1 &&
+   grep -q "wheel velocities only" "$tmp/x.log" && ! "$plant" --profile nosuch > "$tmp/y.log" 2>&1 &&
+   grep -q "no file" "$tmp/y.log"; then
+  pass "bad flags, combinations and profiles are refused with the reason"
+else
+  fail "bad command lines"
+fi
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

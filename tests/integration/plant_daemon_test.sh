@@ -33,6 +33,23 @@ else
 fi
 rm -f "$tmp"/*.log
 
+# 1b. Two robots in one domain: each plant takes only the motor frames addressed to it.
+timeout 60 "$plant" --robot wheeled --name alpha --mode lockstep --frames 100 --domain $domain \
+  > "$tmp/alpha.log" 2>&1 &
+alpha_pid=$!
+timeout 60 "$plant" --robot wheeled --name beta --mode realtime --frames 150 --domain $domain \
+  > "$tmp/beta.log" 2>&1 &
+beta_pid=$!
+timeout 60 "$responder" --name alpha --frames 100 --domain $domain > "$tmp/resp.log" 2>&1
+wait $alpha_pid $beta_pid
+if grep -q "stopped: 100 frames, 100 motor frames" "$tmp/alpha.log" &&
+   grep -q "stopped: 150 frames, 0 motor frames" "$tmp/beta.log"; then
+  pass "two robots in one domain: motor frames reach only the robot they name"
+else
+  fail "two robots in one domain"
+fi
+rm -f "$tmp"/*.log
+
 # 2. Realtime: commands stop -> safe state, logged once; commands return -> resumed.
 timeout 60 "$plant" --robot wheeled --name rt --mode realtime --frames 300 --domain $domain \
   > "$tmp/plant.log" 2>&1 &

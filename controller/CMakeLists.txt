@@ -5,11 +5,13 @@ add_library(hk_controller STATIC
   src/forward_model.cpp
   src/homeokinetic_controller.cpp
   src/checkpoint.cpp
-  src/sensor_log.cpp)
+  src/sensor_log.cpp
+  src/parameter_requests.cpp)
 target_include_directories(hk_controller PUBLIC include)
 target_link_libraries(hk_controller PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json hk_common)
 
 # hk-replay: the reference step over a recorded sensor log (DESIGN.md, "hk-replay interface").
 add_executable(hk-replay replay/replay_main.cpp)
+target_include_directories(hk-replay PRIVATE tools)
 target_link_libraries(hk-replay PRIVATE hk_controller hk_idl CLI11::CLI11)
 install(TARGETS hk-replay RUNTIME DESTINATION bin)

@@ -12,7 +12,8 @@ add_executable(hk_unit_tests
   controller/homeokinetic_controller_test.cpp
   controller/paper_scenarios_test.cpp
   controller/checkpoint_test.cpp
-  controller/sensor_log_test.cpp)
+  controller/sensor_log_test.cpp
+  controller/parameter_requests_test.cpp)
 target_include_directories(hk_unit_tests PRIVATE .)
 target_link_libraries(hk_unit_tests PRIVATE hk_controller hk_common Catch2::Catch2WithMain)
 catch_discover_tests(hk_unit_tests PROPERTIES LABELS unit)

@@ -8,7 +8,6 @@
 
 #include <cstdio>
 #include <iostream>
-#include <map>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +18,7 @@
 #include "hk/controller/homeokinetic_controller.hpp"
 #include "hk/controller/parameter_table.hpp"
 #include "hk/controller/sensor_log.hpp"
+#include "parameter_flags.hpp"
 
 namespace {
 
@@ -26,25 +26,6 @@ using hk::controller::ControllerParams;
 using hk::controller::HomeokineticController;
 
 constexpr int kExitBadInput = 1;
-
-std::string help_text(const hk::controller::ParameterSpec& spec) {
-  char range[160];
-  std::snprintf(range, sizeof range, " (default %g, range [%g, %g])", spec.default_value,
-                spec.min_value, spec.max_value);
-  return std::string(spec.description) + range;
-}
-
-const char* type_name(hk::controller::ParameterKind kind) {
-  switch (kind) {
-    case hk::controller::ParameterKind::kFlag:
-      return "0|1";
-    case hk::controller::ParameterKind::kInteger:
-      return "INT";
-    case hk::controller::ParameterKind::kReal:
-      break;
-  }
-  return "FLOAT";
-}
 
 void write_header(int motors) {
   std::string header = "step";
@@ -81,25 +62,15 @@ int main(int argc, char** argv) {
   app.add_option("--motors", motors, "number of motor values m")
       ->required()
       ->check(CLI::Range(1, static_cast<int>(hk::MOTORS_MAX)));
-  std::map<std::string, double> values;
-  for (const auto& spec : hk::controller::parameter_table()) {
-    std::string name(spec.name);
-    values[name] = spec.default_value;
-    app.add_option(hk::controller::flag_name(spec), values[name], help_text(spec))
-        ->type_name(type_name(spec.kind));
-  }
+  const hk::controller::ParameterFlags parameter_flags(app);
   app.add_option("--state-out", state_out,
                  "write the final C, h, A, b as JSON to this file (atomically)");
   CLI11_PARSE(app, argc, argv);
 
   ControllerParams params;
-  for (const auto& [name, value] : values) {
-    const auto result = hk::controller::set_parameter(params, name, value,
-                                                      hk::controller::ParameterPhase::kStartUp);
-    if (!result.applied()) {
-      std::cerr << "hk-replay: " << result.reason << "\n";
-      return 2;
-    }
+  if (const std::string error = parameter_flags.apply(params); !error.empty()) {
+    std::cerr << "hk-replay: " << error << "\n";
+    return 2;
   }
 
   hk::controller::SensorLogReader reader(std::cin, static_cast<int>(hk::SENSORS_MAX));

@@ -63,7 +63,8 @@ StepStatus HomeokineticController::step(const Eigen::Ref<const Eigen::VectorXd>&
     return StepStatus::kRejectedInput;
   }
   report_ = StepReport{};
-  if (state_.step > 0) learn(x);
+  if (state_.step > 0 && !forget_previous_step_) learn(x);
+  forget_previous_step_ = false;
 
   // Eq. 1, 2
   z_.noalias() = state_.C * x;

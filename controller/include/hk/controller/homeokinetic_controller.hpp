@@ -80,6 +80,10 @@ class HomeokineticController {
   void set_controller_matrix(const Eigen::MatrixXd& C);
   void set_controller_bias(const Eigen::VectorXd& h);
 
+  // The next step acts without learning: its sensor vector does not follow from the previous
+  // step's motors (the plant restarted, or sensors came back after a gap). C, h, A, b are kept.
+  void forget_previous_step() { forget_previous_step_ = true; }
+
   // The random generator's state as text, to resume a noise sequence exactly after a restart.
   std::string random_state() const;
   // Throws std::invalid_argument when the text is not a state written by random_state().
@@ -95,6 +99,7 @@ class HomeokineticController {
   TimeLoopError time_loop_error_;
   Eigen::VectorXd xi_;  // n
   Eigen::VectorXd z_;   // m
+  bool forget_previous_step_ = false;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;
 };

@@ -1,0 +1,64 @@
+#pragma once
+// Runtime parameter requests (what arrives on hk/params) applied to a controller: a table
+// parameter, or the controller matrix C (m x n, row-major values) or bias h (m values) itself
+// (Experiment I fixes C and modulates h). A request applies at once, or at a given controller
+// step (so that scenarios are exact in lockstep): apply_due() runs it just before that step.
+// Every request gets a status: applied, scheduled, or rejected with the reason. Not real-time
+// safe (strings, vectors): the daemon calls it between steps.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hk/controller/homeokinetic_controller.hpp"
+
+namespace hk::controller {
+
+enum class RequestResult {
+  kApplied,
+  kScheduled,
+  kUnknownName,
+  kOutOfRange,
+  kNotANumber,
+  kWrongShape,
+  kNotAtRuntime,
+  kStepPassed,
+};
+
+struct ParameterRequest {
+  std::uint64_t id = 0;
+  std::string name;
+  double value = 0.0;
+  std::vector<double> values;       // for "C" and "h"
+  std::int64_t apply_at_step = -1;  // -1: at once
+};
+
+struct RequestStatus {
+  std::uint64_t id = 0;
+  std::string name;
+  RequestResult result = RequestResult::kApplied;
+  double value = 0.0;  // the value now in force (the requested one when rejected)
+  double min_value = 0.0;
+  double max_value = 0.0;
+  std::string reason;
+  std::uint64_t step = 0;  // the controller step at which it was handled
+};
+
+class ParameterRequests {
+ public:
+  // Applies or schedules `request` at the controller's current step.
+  RequestStatus submit(HomeokineticController& controller, const ParameterRequest& request);
+  // Applies every scheduled request whose step has come, in order of arrival.
+  void apply_due(HomeokineticController& controller, std::vector<RequestStatus>& statuses);
+  std::size_t pending() const { return pending_.size(); }
+
+ private:
+  RequestStatus apply(HomeokineticController& controller, const ParameterRequest& request) const;
+  std::vector<ParameterRequest> pending_;
+};
+
+// The status of one table parameter as it is now (for list and get requests).
+RequestStatus describe_parameter(const HomeokineticController& controller,
+                                 const ParameterSpec& spec, std::uint64_t id);
+
+}  // namespace hk::controller

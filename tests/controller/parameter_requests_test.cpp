@@ -1,0 +1,105 @@
+#include <catch2/catch.hpp>
+
+#include <limits>
+
+#include "hk/controller/parameter_requests.hpp"
+
+using hk::controller::HomeokineticController;
+using hk::controller::ParameterRequest;
+using hk::controller::ParameterRequests;
+using hk::controller::RequestResult;
+
+namespace {
+
+ParameterRequest request(const std::string& name, double value, std::int64_t at = -1) {
+  ParameterRequest r;
+  r.id = 7;
+  r.name = name;
+  r.value = value;
+  r.apply_at_step = at;
+  return r;
+}
+
+void steps(HomeokineticController& c, int count) {
+  Eigen::VectorXd y(c.motors());
+  for (int i = 0; i < count; ++i) c.step(Eigen::VectorXd::Constant(c.sensors(), 0.1 * i), y);
+}
+
+}  // namespace
+
+TEST_CASE("RequestsApplyAtOnceOrAreRejectedWithTheReason", "[parameter_requests]") {
+  HomeokineticController c(2, 2);
+  steps(c, 1);
+  ParameterRequests requests;
+  auto s = requests.submit(c, request("eps_c", 0.05));
+  CHECK(s.result == RequestResult::kApplied);
+  CHECK(s.id == 7);
+  CHECK(c.params().eps_c == 0.05);
+  CHECK(s.value == 0.05);
+  CHECK(s.max_value == 10.0);
+  CHECK(requests.submit(c, request("eps_x", 1)).result == RequestResult::kUnknownName);
+  CHECK(requests.submit(c, request("eps_a", -1)).result == RequestResult::kOutOfRange);
+  CHECK(requests.submit(c, request("noise", std::numeric_limits<double>::quiet_NaN())).result ==
+        RequestResult::kNotANumber);
+  CHECK(requests.submit(c, request("seed", 3)).result == RequestResult::kNotAtRuntime);
+  const auto rejected = requests.submit(c, request("eps_a", -1));
+  CHECK_THAT(rejected.reason, Catch::Contains("outside [0, 10]"));
+  CHECK(c.params().eps_a == 0.1);  // unchanged
+}
+
+TEST_CASE("ControllerMatrixAndBiasAreSetWithTheirShapes", "[parameter_requests]") {
+  HomeokineticController c(3, 2);
+  ParameterRequests requests;
+  ParameterRequest r = request("C", 0);
+  r.values = {0.6, 0.6, 0.6, 0.6, 0.6, 0.7};
+  CHECK(requests.submit(c, r).result == RequestResult::kApplied);
+  CHECK(c.state().C(1, 2) == 0.7);
+  CHECK(c.state().C(0, 1) == 0.6);
+  r.values = {0.6, 0.6};
+  const auto wrong = requests.submit(c, r);
+  CHECK(wrong.result == RequestResult::kWrongShape);
+  CHECK_THAT(wrong.reason, Catch::Contains("needs 6 values (2 x 3, row-major), got 2"));
+  ParameterRequest h = request("h", 0);
+  h.values = {0.3, -0.3};
+  CHECK(requests.submit(c, h).result == RequestResult::kApplied);
+  CHECK(c.state().h(1) == -0.3);
+  h.values = {0.3, std::numeric_limits<double>::infinity()};
+  CHECK(requests.submit(c, h).result == RequestResult::kNotANumber);
+  CHECK(c.state().h(1) == -0.3);
+}
+
+TEST_CASE("ScheduledRequestsApplyExactlyAtTheirStep", "[parameter_requests]") {
+  HomeokineticController c(2, 2);
+  ParameterRequests requests;
+  steps(c, 3);
+  CHECK(requests.submit(c, request("learn_controller", 0, 10)).result == RequestResult::kScheduled);
+  CHECK(requests.submit(c, request("eps_c", 0.2, 2)).result == RequestResult::kStepPassed);
+  CHECK(requests.submit(c, request("nonsense", 1, 20)).result == RequestResult::kUnknownName);
+  CHECK(requests.pending() == 1);
+  std::vector<hk::controller::RequestStatus> applied;
+  for (int t = 3; t < 12; ++t) {
+    requests.apply_due(c, applied);
+    if (t < 10) {
+      REQUIRE(c.params().learn_controller);
+      REQUIRE(applied.empty());
+    }
+    steps(c, 1);
+  }
+  REQUIRE(applied.size() == 1);
+  CHECK(applied[0].result == RequestResult::kApplied);
+  CHECK(applied[0].step == 10);
+  CHECK_FALSE(c.params().learn_controller);
+  CHECK(requests.pending() == 0);
+}
+
+TEST_CASE("ForgettingThePreviousStepSkipsOneLearningStep", "[controller]") {
+  HomeokineticController c(2, 2);
+  steps(c, 2);
+  const Eigen::MatrixXd C = c.state().C;
+  c.forget_previous_step();
+  steps(c, 1);
+  CHECK(c.state().C == C);
+  CHECK_FALSE(c.last_report().learned_model);
+  steps(c, 1);
+  CHECK(c.state().C != C);
+}

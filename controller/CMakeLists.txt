@@ -15,3 +15,9 @@ add_executable(hk-replay replay/replay_main.cpp)
 target_include_directories(hk-replay PRIVATE tools)
 target_link_libraries(hk-replay PRIVATE hk_controller hk_idl CLI11::CLI11)
 install(TARGETS hk-replay RUNTIME DESTINATION bin)
+
+# hk-controller: the controller as a DDS daemon (thin wiring of hk_controller to hk_common_dds).
+add_executable(hk-controller daemon/controller_main.cpp)
+target_include_directories(hk-controller PRIVATE tools daemon)
+target_link_libraries(hk-controller PRIVATE hk_controller hk_common_dds CLI11::CLI11 Threads::Threads)
+install(TARGETS hk-controller RUNTIME DESTINATION bin)

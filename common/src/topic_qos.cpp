@@ -1,5 +1,6 @@
 #include "hk/common/topic_qos.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hk::common {
@@ -23,18 +24,18 @@ void common_settings(Qos& qos, fdds::ReliabilityQosPolicyKind reliability,
 
 }  // namespace
 
-fdds::DataWriterQos loop_writer_qos(double deadline_s) {
+fdds::DataWriterQos loop_writer_qos(double period_s) {
   fdds::DataWriterQos qos;
   common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1);
-  qos.deadline().period = duration(deadline_s);
+  qos.deadline().period = duration(std::min(period_s, kLoopReaderDeadline_s));
   qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   return qos;
 }
 
-fdds::DataReaderQos loop_reader_qos(double deadline_s) {
+fdds::DataReaderQos loop_reader_qos() {
   fdds::DataReaderQos qos;
   common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1);
-  qos.deadline().period = duration(deadline_s);
+  qos.deadline().period = duration(kLoopReaderDeadline_s);
   return qos;
 }
 

@@ -74,9 +74,9 @@ class PlantNode {
         plant_(plant),
         control_period_s_(o.step_s * o.control_interval),
         motor_deadline_s_(o.motor_deadline_s > 0 ? o.motor_deadline_s : 5 * control_period_s_),
-        sensors_(participant, hk::topics::kSensors, hk::common::loop_writer_qos(motor_deadline_s_)),
+        sensors_(participant, hk::topics::kSensors, hk::common::loop_writer_qos(control_period_s_)),
         pose_(participant, hk::topics::kPose, hk::common::state_writer_qos()),
-        motors_(participant, hk::topics::kMotors, hk::common::loop_reader_qos(motor_deadline_s_)),
+        motors_(participant, hk::topics::kMotors, hk::common::loop_reader_qos()),
         x_(static_cast<std::size_t>(plant.sensors())) {
     frame_.robot(o.name);
     frame_.motor_count(static_cast<uint16_t>(plant.motors()));

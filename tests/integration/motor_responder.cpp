@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
 
   hk::common::DdsParticipant participant(domain, profile, "hk-test-responder/" + name);
   hk::common::TopicReader<hk::SensorFrame, hk::SensorFramePubSubType> sensors(
-      participant, hk::topics::kSensors, hk::common::loop_reader_qos(10.0));
+      participant, hk::topics::kSensors, hk::common::loop_reader_qos());
   hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType> motors(
       participant, hk::topics::kMotors, hk::common::loop_writer_qos(0.01));
 

@@ -2,7 +2,9 @@
 // QoS of every topic of the wire contract (DESIGN.md, "Wire contract"), set explicitly: nothing is
 // left to Fast DDS's defaults (its writers default to reliable + transient-local and its
 // data-sharing to AUTO).
-//   loop    hk/sensors, hk/motors: best-effort, volatile, keep-last 1, deadline as given
+//   loop    hk/sensors, hk/motors: best-effort, volatile, keep-last 1; a writer offers its own
+//           period as deadline, a reader requests kLoopReaderDeadline_s (staleness is acted on by
+//           the daemons themselves, at their own thresholds: safe state, learning freeze)
 //   params  hk/params, hk/param_status: reliable, transient-local, keep-last 32
 //   state   hk/state, hk/pose, hk/health, hk/monitor_report: reliable, volatile, keep-last 8
 // Deadlines match only when the writer's offered period is no longer than the reader's requested
@@ -15,8 +17,11 @@ namespace hk::common {
 
 namespace fdds = eprosima::fastdds::dds;
 
-fdds::DataWriterQos loop_writer_qos(double deadline_s);
-fdds::DataReaderQos loop_reader_qos(double deadline_s);
+// Longer than any writer's period, so that every loop writer matches every loop reader.
+inline constexpr double kLoopReaderDeadline_s = 10.0;
+
+fdds::DataWriterQos loop_writer_qos(double period_s);
+fdds::DataReaderQos loop_reader_qos();
 fdds::DataWriterQos params_writer_qos();
 fdds::DataReaderQos params_reader_qos();
 fdds::DataWriterQos state_writer_qos();

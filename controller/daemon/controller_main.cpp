@@ -1,0 +1,573 @@
+// hk-controller: the homeokinetic controller as a DDS daemon for one robot. Reads hk/sensors,
+// answers each frame on hk/motors (seq echoed), publishes hk/state every --state-every steps and
+// hk/health every second, takes parameter requests on hk/params and answers each on
+// hk/param_status.
+//
+//   lockstep  every new sensor frame is answered at once; a repeated frame (the plant re-sent it)
+//             gets the same answer again, without learning twice
+//   realtime  a fixed-rate loop at --rate: each tick answers the newest frame, if it is new
+// No sensor frame for --sensor-deadline seconds: learning freezes (the state is kept); when frames
+// return, the first one only acts (no learning across the gap). A plant restart (seq going back)
+// is handled the same way. Bad frames (wrong n or m, NaN/Inf, |x| > --max-abs-sensor) are rejected
+// and counted. The learnt state is checkpointed every --checkpoint-every steps (on a thread of its
+// own) and on SIGINT/SIGTERM; a restart resumes from it unless --fresh.
+
+#include <sys/stat.h>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "checkpoint_writer.hpp"
+#include "hk/common/dds_participant.hpp"
+#include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/shutdown_signal.hpp"
+#include "hk/common/topic_names.hpp"
+#include "hk/common/topic_qos.hpp"
+#include "hk/controller/checkpoint.hpp"
+#include "hk/controller/homeokinetic_controller.hpp"
+#include "hk/controller/parameter_requests.hpp"
+#include "loopPubSubTypes.h"
+#include "observationPubSubTypes.h"
+#include "parameter_flags.hpp"
+#include "paramsPubSubTypes.h"
+#include "statePubSubTypes.h"
+
+namespace {
+
+using hk::common::DdsParticipant;
+using hk::common::TopicReader;
+using hk::common::TopicWriter;
+using hk::controller::HomeokineticController;
+
+struct Options {
+  std::string name = "robot";
+  std::string mode = "realtime";
+  double rate_hz = 50.0;
+  int sensors = 0;
+  int motors = 0;
+  int domain = 0;
+  std::string profile = "default";
+  std::string checkpoint;
+  std::uint64_t checkpoint_every = 1000;
+  bool fresh = false;
+  std::uint64_t state_every = 10;
+  double sensor_deadline_s = 0.0;  // 0: five periods (realtime) or 1 s (lockstep)
+  double max_abs_sensor = 1e6;
+  std::uint64_t steps = 0;
+  double idle_exit_s = 0.0;
+  std::string record_sensors;
+  std::string record_motors;
+  bool realtime_priority = false;
+};
+
+std::uint64_t wall_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_REALTIME, &t);
+  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull +
+         static_cast<std::uint64_t>(t.tv_nsec);
+}
+
+bool file_exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+hk::ParameterResult wire_result(hk::controller::RequestResult r) {
+  using R = hk::controller::RequestResult;
+  switch (r) {
+    case R::kApplied:
+      return hk::PARAM_APPLIED;
+    case R::kScheduled:
+      return hk::PARAM_SCHEDULED;
+    case R::kUnknownName:
+      return hk::PARAM_REJECTED_UNKNOWN_NAME;
+    case R::kOutOfRange:
+      return hk::PARAM_REJECTED_OUT_OF_RANGE;
+    case R::kNotANumber:
+      return hk::PARAM_REJECTED_NOT_A_NUMBER;
+    case R::kWrongShape:
+      return hk::PARAM_REJECTED_WRONG_SHAPE;
+    case R::kNotAtRuntime:
+      return hk::PARAM_REJECTED_NOT_AT_RUNTIME;
+    case R::kStepPassed:
+      break;
+  }
+  return hk::PARAM_REJECTED_STEP_PASSED;
+}
+
+void copy_row_major(const Eigen::MatrixXd& M, std::vector<double>& out) {
+  out.resize(static_cast<std::size_t>(M.size()));
+  std::size_t k = 0;
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    for (Eigen::Index j = 0; j < M.cols(); ++j) out[k++] = M(i, j);
+  }
+}
+
+class ControllerNode {
+ public:
+  ControllerNode(const Options& o, const hk::controller::ControllerParams& params,
+                 DdsParticipant& participant)
+      : o_(o),
+        params_(params),
+        sensor_deadline_s_(o.sensor_deadline_s > 0 ? o.sensor_deadline_s
+                           : o.mode == "realtime"  ? 5.0 / o.rate_hz
+                                                   : 1.0),
+        sensors_(participant, hk::topics::kSensors, hk::common::loop_reader_qos()),
+        motors_(participant, hk::topics::kMotors,
+                hk::common::loop_writer_qos(o.mode == "realtime" ? 1.0 / o.rate_hz : 0.01)),
+        state_(participant, hk::topics::kState, hk::common::state_writer_qos()),
+        health_(participant, hk::topics::kHealth, hk::common::state_writer_qos()),
+        params_in_(participant, hk::topics::kParams, hk::common::params_reader_qos()),
+        status_(participant, hk::topics::kParamStatus, hk::common::params_writer_qos()) {
+    answer_.robot(o.name);
+    state_sample_.robot(o.name);
+    state_sample_.wire_version(hk::WIRE_VERSION_CURRENT);
+    health_sample_.robot(o.name);
+    health_sample_.daemon("controller");
+    health_sample_.wire_version(hk::WIRE_VERSION_CURRENT);
+    if (!o.checkpoint.empty()) {
+      writer_ = std::make_unique<hk::controller::CheckpointWriter>(o.checkpoint);
+      if (!o.fresh && file_exists(o.checkpoint)) {
+        controller_ =
+            std::make_unique<HomeokineticController>(hk::controller::load_checkpoint(o.checkpoint));
+        controller_->forget_previous_step();
+        log("resumed from checkpoint %s at step %llu (n = %d, m = %d)", o.checkpoint.c_str(),
+            static_cast<unsigned long long>(controller_->state().step), controller_->sensors(),
+            controller_->motors());
+      }
+    }
+    if (!o.record_sensors.empty()) sensor_log_ = open_log(o.record_sensors);
+    if (!o.record_motors.empty()) motor_log_ = open_log(o.record_motors);
+  }
+
+  ~ControllerNode() {
+    if (sensor_log_ != nullptr) std::fclose(sensor_log_);
+    if (motor_log_ != nullptr) std::fclose(motor_log_);
+  }
+
+  void run() {
+    std::unique_ptr<hk::common::FixedRateLoop> loop;
+    if (o_.mode == "realtime") loop = std::make_unique<hk::common::FixedRateLoop>(o_.rate_hz);
+    last_frame_ns_ = hk::common::monotonic_ns();
+    std::int64_t last_health_ns = last_frame_ns_;
+    while (!done()) {
+      if (loop) {
+        loop->wait_next();
+        if (take_newest(frame_)) handle(frame_);
+      } else {
+        sensors_.wait(std::chrono::milliseconds(100));
+        while (take_newest_one(frame_)) handle(frame_);
+      }
+      handle_parameter_requests();
+      const std::int64_t now = hk::common::monotonic_ns();
+      if (!frozen_ && (now - last_frame_ns_) * 1e-9 > sensor_deadline_s_) {
+        frozen_ = true;
+        ++deadline_misses_;
+        log("no sensor frame for %.3f s: learning frozen, state kept", sensor_deadline_s_);
+      }
+      if (o_.idle_exit_s > 0 && (now - last_frame_ns_) * 1e-9 > o_.idle_exit_s) {
+        log("no sensor frame for %.1f s: exiting (--idle-exit)", o_.idle_exit_s);
+        break;
+      }
+      if (now - last_health_ns > 1000000000LL) {
+        publish_health(loop.get(), (now - last_health_ns) * 1e-9);
+        last_health_ns = now;
+      }
+    }
+    if (loop) wakeup_p99_us_ = loop->stats().wakeup.quantile_us(0.99);
+    save_checkpoint_now();
+  }
+
+  void summary() const {
+    log("stopped%s: %llu steps, %llu answers, %llu repeats, %llu rejected frames, %llu deadline "
+        "misses, %llu parameter requests%s",
+        hk::common::shutdown_requested() ? " on signal" : "",
+        static_cast<unsigned long long>(controller_ ? controller_->state().step : 0),
+        static_cast<unsigned long long>(answers_), static_cast<unsigned long long>(repeats_),
+        static_cast<unsigned long long>(rejected_),
+        static_cast<unsigned long long>(deadline_misses_),
+        static_cast<unsigned long long>(requests_seen_),
+        o_.checkpoint.empty() ? "" : (", checkpoint " + o_.checkpoint).c_str());
+  }
+
+ private:
+  template <typename... Args>
+  void log(const char* format, Args... args) const {
+    std::fprintf(stderr, "hk-controller: %s: ", o_.name.c_str());
+    std::fprintf(stderr, format, args...);
+    std::fprintf(stderr, "\n");
+  }
+
+  static FILE* open_log(const std::string& path) {
+    FILE* f = std::fopen(path.c_str(), "w");
+    if (f == nullptr) throw std::runtime_error("cannot write " + path);
+    return f;
+  }
+
+  bool done() const {
+    return hk::common::shutdown_requested() ||
+           (o_.steps > 0 && controller_ && controller_->state().step >= o_.steps);
+  }
+
+  // Realtime: the newest frame of this robot, if any (older ones are dropped).
+  bool take_newest(hk::SensorFrame& out) {
+    bool got = false;
+    while (sensors_.take(scratch_)) {
+      if (scratch_.robot() != o_.name) continue;
+      out = scratch_;
+      got = true;
+    }
+    return got;
+  }
+
+  // Lockstep: the next frame of this robot.
+  bool take_newest_one(hk::SensorFrame& out) {
+    while (sensors_.take(out)) {
+      if (out.robot() == o_.name) return true;
+    }
+    return false;
+  }
+
+  bool valid(const hk::SensorFrame& f) {
+    const auto& x = f.x();
+    const char* reason = nullptr;
+    if (x.empty() || x.size() > hk::SENSORS_MAX || f.motor_count() < 1 ||
+        f.motor_count() > hk::MOTORS_MAX) {
+      reason = "sizes outside the wire bounds";
+    } else if (controller_ && (static_cast<int>(x.size()) != controller_->sensors() ||
+                               f.motor_count() != controller_->motors())) {
+      reason = "n or m differs from the controller's";
+    } else {
+      for (double v : x) {
+        if (!std::isfinite(v)) {
+          reason = "a value is not finite";
+          break;
+        }
+        if (std::abs(v) > o_.max_abs_sensor) {
+          reason = "a value exceeds --max-abs-sensor";
+          break;
+        }
+      }
+    }
+    if (reason == nullptr) return true;
+    if (rejected_++ < 5) {
+      log("rejected sensor frame %llu (n = %zu, m = %u): %s",
+          static_cast<unsigned long long>(f.seq()), x.size(), f.motor_count(), reason);
+    }
+    return false;
+  }
+
+  void start_controller(const hk::SensorFrame& f) {
+    const int n = o_.sensors > 0 ? o_.sensors : static_cast<int>(f.x().size());
+    const int m = o_.motors > 0 ? o_.motors : f.motor_count();
+    controller_ = std::make_unique<HomeokineticController>(n, m, params_);
+    log("started: n = %d sensors, m = %d motors (from the first sensor frame)", n, m);
+    for (const auto& request : early_requests_)
+      publish_status(requests_.submit(*controller_, request));
+    early_requests_.clear();
+  }
+
+  void handle(const hk::SensorFrame& f) {
+    if (!controller_ && f.x().size() >= 1 && f.motor_count() >= 1 &&
+        f.x().size() <= hk::SENSORS_MAX && f.motor_count() <= hk::MOTORS_MAX) {
+      start_controller(f);
+    }
+    if (!valid(f)) return;
+    last_frame_ns_ = hk::common::monotonic_ns();
+    if (have_last_ && f.seq() == last_seq_) {  // re-sent by the plant: same answer, no learning
+      motors_.write(answer_);
+      ++repeats_;
+      return;
+    }
+    if (have_last_ && f.seq() < last_seq_) {
+      log("sensor seq went back from %llu to %llu: plant restarted; not learning across it",
+          static_cast<unsigned long long>(last_seq_), static_cast<unsigned long long>(f.seq()));
+      controller_->forget_previous_step();
+    }
+    if (frozen_) {
+      frozen_ = false;
+      controller_->forget_previous_step();
+      log("sensor frames are back: learning resumes");
+    }
+    statuses_.clear();
+    requests_.apply_due(*controller_, statuses_);
+    for (const auto& s : statuses_) publish_status(s);
+
+    x_ = Eigen::Map<const Eigen::VectorXd>(f.x().data(), static_cast<Eigen::Index>(f.x().size()));
+    y_.resize(controller_->motors());
+    controller_->step(x_, y_);
+    const std::uint64_t step = controller_->state().step - 1;
+    answer_.seq(f.seq());
+    answer_.stamp_ns(wall_ns());
+    answer_.y().assign(y_.data(), y_.data() + y_.size());
+    motors_.write(answer_);
+    ++answers_;
+    have_last_ = true;
+    last_seq_ = f.seq();
+    record(step);
+    if (o_.state_every > 0 && step % o_.state_every == 0) publish_state(f.seq());
+    if (writer_ && o_.checkpoint_every > 0 && (step + 1) % o_.checkpoint_every == 0) {
+      writer_->submit(hk::controller::checkpoint_json(*controller_).dump(1) + "\n");
+    }
+  }
+
+  void record(std::uint64_t step) {
+    if (sensor_log_ != nullptr) {
+      for (Eigen::Index i = 0; i < x_.size(); ++i) {
+        std::fprintf(sensor_log_, i == 0 ? "%.17g" : ",%.17g", x_(i));
+      }
+      std::fputc('\n', sensor_log_);
+    }
+    if (motor_log_ != nullptr) {
+      if (step == 0 || !motor_header_written_) {
+        std::fprintf(motor_log_, "step");
+        for (Eigen::Index i = 0; i < y_.size(); ++i)
+          std::fprintf(motor_log_, ",y%ld", static_cast<long>(i));
+        std::fprintf(motor_log_, ",E\n");
+        motor_header_written_ = true;
+      }
+      std::fprintf(motor_log_, "%llu", static_cast<unsigned long long>(step));
+      for (Eigen::Index i = 0; i < y_.size(); ++i) std::fprintf(motor_log_, ",%.17g", y_(i));
+      std::fprintf(motor_log_, ",%.17g\n", controller_->last_report().E);
+    }
+  }
+
+  void publish_state(std::uint64_t seq) {
+    const auto& s = controller_->state();
+    const auto& r = controller_->last_report();
+    state_sample_.step(s.step - 1);
+    state_sample_.sensor_seq(seq);
+    state_sample_.stamp_ns(wall_ns());
+    state_sample_.sensors(static_cast<uint16_t>(controller_->sensors()));
+    state_sample_.motors(static_cast<uint16_t>(controller_->motors()));
+    copy_row_major(s.C, state_sample_.C());
+    copy_row_major(s.A, state_sample_.A());
+    state_sample_.h().assign(s.h.data(), s.h.data() + s.h.size());
+    state_sample_.b().assign(s.b.data(), s.b.data() + s.b.size());
+    state_sample_.E(std::isfinite(r.E) ? r.E : -1.0);  // -1: undefined (singular)
+    state_sample_.xi_norm(r.xi_norm);
+    state_sample_.learn_controller(controller_->params().learn_controller);
+    state_sample_.learn_model(controller_->params().learn_model);
+    state_sample_.learning_frozen(frozen_);
+    state_sample_.rejected_frames(rejected_);
+    state_sample_.singular_steps(r.singular ? 1 : 0);
+    state_.write(state_sample_);
+  }
+
+  void publish_health(const hk::common::FixedRateLoop* loop, double interval_s) {
+    const std::uint64_t steps = controller_ ? controller_->state().step : 0;
+    health_sample_.stamp_ns(wall_ns());
+    health_sample_.steps(steps);
+    health_sample_.rate_hz((steps - steps_at_last_health_) / interval_s);
+    steps_at_last_health_ = steps;
+    health_sample_.deadline_misses(deadline_misses_);
+    health_sample_.rejected_frames(rejected_);
+    health_sample_.learning_frozen(frozen_ || !controller_);
+    if (loop != nullptr) {
+      const auto& st = loop->stats();
+      health_sample_.overruns(st.overruns);
+      health_sample_.wakeup_latency_p50_us(st.wakeup.quantile_us(0.5));
+      health_sample_.wakeup_latency_p99_us(st.wakeup.quantile_us(0.99));
+      health_sample_.wakeup_latency_max_us(st.wakeup.max_ns() / 1000.0);
+    }
+    health_sample_.note(!controller_ ? "waiting for the first sensor frame"
+                        : frozen_    ? "no sensor frames: learning frozen"
+                                     : "running");
+    health_.write(health_sample_);
+  }
+
+  void handle_parameter_requests() {
+    while (params_in_.take(update_)) {
+      if (update_.robot() != o_.name) continue;
+      ++requests_seen_;
+      if (update_.action() == hk::PARAM_LIST || update_.action() == hk::PARAM_GET) {
+        answer_query();
+        continue;
+      }
+      hk::controller::ParameterRequest r;
+      r.id = update_.request_id();
+      r.name = update_.name();
+      r.value = update_.value();
+      r.values = update_.values();
+      r.apply_at_step = update_.apply_at_step();
+      if (!controller_) {
+        early_requests_.push_back(r);  // applied when the first sensor frame starts the controller
+        continue;
+      }
+      publish_status(requests_.submit(*controller_, r));
+    }
+  }
+
+  void answer_query() {
+    if (!controller_) {
+      hk::controller::RequestStatus s;
+      s.id = update_.request_id();
+      s.name = update_.name();
+      s.result = hk::controller::RequestResult::kNotAtRuntime;
+      s.reason = "the controller has not started: no sensor frame yet";
+      publish_status(s);
+      return;
+    }
+    for (const auto& spec : hk::controller::parameter_table()) {
+      if (update_.action() == hk::PARAM_LIST || spec.name == update_.name().to_string()) {
+        publish_status(
+            hk::controller::describe_parameter(*controller_, spec, update_.request_id()));
+      }
+    }
+    if (update_.action() == hk::PARAM_GET &&
+        hk::controller::find_parameter(update_.name().to_string()) == nullptr) {
+      hk::controller::RequestStatus s;
+      s.id = update_.request_id();
+      s.name = update_.name();
+      s.result = hk::controller::RequestResult::kUnknownName;
+      s.reason = "unknown parameter '" + s.name + "' (C and h are published on hk/state)";
+      publish_status(s);
+    }
+  }
+
+  void publish_status(const hk::controller::RequestStatus& s) {
+    hk::ParameterStatus out;
+    out.robot(o_.name);
+    out.request_id(s.id);
+    out.name(s.name.substr(0, hk::PARAM_NAME_MAX));
+    out.result(wire_result(s.result));
+    out.value(s.value);
+    out.min_value(s.min_value);
+    out.max_value(s.max_value);
+    out.reason(s.reason.substr(0, hk::REASON_MAX));
+    out.step(s.step);
+    status_.write(out);
+    if (s.result != hk::controller::RequestResult::kApplied &&
+        s.result != hk::controller::RequestResult::kScheduled && !s.reason.empty() &&
+        update_.action() == hk::PARAM_SET) {
+      log("parameter request %llu (%s) refused: %s", static_cast<unsigned long long>(s.id),
+          s.name.c_str(), s.reason.c_str());
+    }
+  }
+
+  void save_checkpoint_now() {
+    if (!writer_ || !controller_) return;
+    writer_->submit(hk::controller::checkpoint_json(*controller_).dump(1) + "\n");
+    writer_->flush();
+  }
+
+  const Options& o_;
+  hk::controller::ControllerParams params_;
+  double sensor_deadline_s_;
+  TopicReader<hk::SensorFrame, hk::SensorFramePubSubType> sensors_;
+  TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
+  TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType> state_;
+  TopicWriter<hk::DaemonHealth, hk::DaemonHealthPubSubType> health_;
+  TopicReader<hk::ParameterUpdate, hk::ParameterUpdatePubSubType> params_in_;
+  TopicWriter<hk::ParameterStatus, hk::ParameterStatusPubSubType> status_;
+  std::unique_ptr<HomeokineticController> controller_;
+  std::unique_ptr<hk::controller::CheckpointWriter> writer_;
+  hk::controller::ParameterRequests requests_;
+  std::vector<hk::controller::ParameterRequest> early_requests_;
+  std::vector<hk::controller::RequestStatus> statuses_;
+  hk::SensorFrame frame_, scratch_;
+  hk::MotorFrame answer_;
+  hk::ControllerState state_sample_;
+  hk::DaemonHealth health_sample_;
+  hk::ParameterUpdate update_;
+  Eigen::VectorXd x_, y_;
+  FILE* sensor_log_ = nullptr;
+  FILE* motor_log_ = nullptr;
+  bool motor_header_written_ = false;
+  bool have_last_ = false;
+  bool frozen_ = false;
+  std::uint64_t last_seq_ = 0;
+  std::int64_t last_frame_ns_ = 0;
+  std::uint64_t answers_ = 0, repeats_ = 0, rejected_ = 0, deadline_misses_ = 0, requests_seen_ = 0;
+  std::uint64_t steps_at_last_health_ = 0;
+  double wakeup_p99_us_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{
+      "hk-controller: the homeokinetic controller (Der, Hesse, Martius 2006) as a DDS daemon for "
+      "robot NAME: answers its hk/sensors frames on hk/motors, learning C, h (Eq. 11) and A, b "
+      "(Eq. 12) from \"do nothing / know nothing\".",
+      "hk-controller"};
+  app.set_config("--config", "", "read flags from a TOML/INI file (the flag names without --)");
+  app.add_option("--name", o.name, "robot name: the key of every sample")->capture_default_str();
+  app.add_option("--mode", o.mode, "realtime (fixed-rate loop) or lockstep (answer every frame)")
+      ->check(CLI::IsMember({"realtime", "lockstep"}))
+      ->capture_default_str();
+  app.add_option("--rate", o.rate_hz, "realtime: control rate in Hz")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  app.add_option("--sensors", o.sensors, "n (0: from the first sensor frame)")
+      ->check(CLI::Range(0, static_cast<int>(hk::SENSORS_MAX)));
+  app.add_option("--motors", o.motors, "m (0: the plant's motor count in the first frame)")
+      ->check(CLI::Range(0, static_cast<int>(hk::MOTORS_MAX)));
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--profile", o.profile,
+                 "DDS participant profile: default, udp, or a path to an XML profile file")
+      ->capture_default_str();
+  app.add_option("--checkpoint", o.checkpoint,
+                 "checkpoint file (JSON): resumed from at start unless --fresh, written every "
+                 "--checkpoint-every steps and at exit");
+  app.add_option("--checkpoint-every", o.checkpoint_every,
+                 "steps between checkpoints (0: only at exit)")
+      ->capture_default_str();
+  app.add_flag("--fresh", o.fresh, "ignore an existing checkpoint and start from the parameters");
+  app.add_option("--state-every", o.state_every,
+                 "publish hk/state every this many steps (0: never)")
+      ->capture_default_str();
+  app.add_option("--sensor-deadline", o.sensor_deadline_s,
+                 "seconds without a sensor frame before learning freezes (0: five periods in "
+                 "realtime, 1 s in lockstep)")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--max-abs-sensor", o.max_abs_sensor, "frames with a larger |x| are rejected")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--steps", o.steps, "stop after this many steps (0: run until a signal)")
+      ->capture_default_str();
+  app.add_option("--idle-exit", o.idle_exit_s,
+                 "exit after this many seconds without a sensor frame (0: never)")
+      ->check(CLI::Range(0.0, 86400.0));
+  app.add_option("--record-sensors", o.record_sensors,
+                 "write every learnt-from sensor vector as CSV (hk-replay's input format)");
+  app.add_option("--record-motors", o.record_motors,
+                 "write step,y0..,E per step as CSV (hk-replay's output format)");
+  app.add_flag("--realtime-priority", o.realtime_priority,
+               "realtime: ask for SCHED_FIFO and locked memory (says whether it got them)");
+  const hk::controller::ParameterFlags parameter_flags(app);
+  CLI11_PARSE(app, argc, argv);
+
+  hk::controller::ControllerParams params;
+  if (const std::string error = parameter_flags.apply(params); !error.empty()) {
+    std::fprintf(stderr, "hk-controller: %s\n", error.c_str());
+    return 2;
+  }
+  hk::common::install_shutdown_handlers();
+  try {
+    DdsParticipant participant(o.domain, o.profile, "hk-controller/" + o.name);
+    ControllerNode node(o, params, participant);
+    std::fprintf(stderr, "hk-controller: %s: %s mode%s, domain %d, profile %s\n", o.name.c_str(),
+                 o.mode.c_str(),
+                 o.mode == "realtime" ? (" at " + std::to_string(o.rate_hz) + " Hz").c_str() : "",
+                 o.domain, participant.profile_path().c_str());
+    if (o.mode == "realtime" && o.realtime_priority) {
+      std::fprintf(stderr, "hk-controller: %s: %s\n", o.name.c_str(),
+                   hk::common::request_realtime(80, true).message.c_str());
+    }
+    node.run();
+    node.summary();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hk-controller: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

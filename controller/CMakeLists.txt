@@ -21,3 +21,8 @@ add_executable(hk-controller daemon/controller_main.cpp)
 target_include_directories(hk-controller PRIVATE tools daemon)
 target_link_libraries(hk-controller PRIVATE hk_controller hk_common_dds CLI11::CLI11 Threads::Threads)
 install(TARGETS hk-controller RUNTIME DESTINATION bin)
+
+# hk-param: list, get and set a running controller's parameters over hk/params.
+add_executable(hk-param tools/param_main.cpp)
+target_link_libraries(hk-param PRIVATE hk_common_dds CLI11::CLI11)
+install(TARGETS hk-param RUNTIME DESTINATION bin)

@@ -1,0 +1,173 @@
+// hk-param: read and change a running controller's parameters over hk/params, like `ros2 param`.
+//
+//   hk-param ROBOT list
+//   hk-param ROBOT get NAME
+//   hk-param ROBOT set NAME VALUE [--at-step K]     (C and h: VALUE is comma-separated, row-major)
+//
+// Waits for the controller's answer on hk/param_status and prints it. Exit status: 0 applied,
+// scheduled or answered; 1 rejected (the reason is printed); 2 bad command line; 3 no answer
+// within --timeout.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "hk/common/dds_participant.hpp"
+#include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/topic_names.hpp"
+#include "hk/common/topic_qos.hpp"
+#include "paramsPubSubTypes.h"
+
+namespace {
+
+const char* result_name(hk::ParameterResult r) {
+  switch (r) {
+    case hk::PARAM_APPLIED:
+      return "applied";
+    case hk::PARAM_SCHEDULED:
+      return "scheduled";
+    case hk::PARAM_REJECTED_UNKNOWN_NAME:
+      return "rejected (unknown name)";
+    case hk::PARAM_REJECTED_OUT_OF_RANGE:
+      return "rejected (out of range)";
+    case hk::PARAM_REJECTED_NOT_A_NUMBER:
+      return "rejected (not a number)";
+    case hk::PARAM_REJECTED_WRONG_SHAPE:
+      return "rejected (wrong shape)";
+    case hk::PARAM_REJECTED_NOT_AT_RUNTIME:
+      return "rejected (not at runtime)";
+    case hk::PARAM_REJECTED_STEP_PASSED:
+      break;
+  }
+  return "rejected (step passed)";
+}
+
+bool accepted(hk::ParameterResult r) { return r == hk::PARAM_APPLIED || r == hk::PARAM_SCHEDULED; }
+
+bool parse_values(const std::string& text, std::vector<double>& out) {
+  std::stringstream s(text);
+  std::string field;
+  while (std::getline(s, field, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(field.c_str(), &end);
+    if (field.empty() || *end != '\0') return false;
+    out.push_back(v);
+  }
+  return !out.empty();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string robot, action, name, value_text, profile = "default";
+  long long at_step = -1;
+  int domain = 0;
+  double timeout_s = 5.0;
+  CLI::App app{"hk-param: list, get or set a running hk-controller's parameters.", "hk-param"};
+  app.add_option("robot", robot, "robot name")->required();
+  app.add_option("action", action, "list, get or set")
+      ->required()
+      ->check(CLI::IsMember({"list", "get", "set"}));
+  app.add_option("name", name, "parameter name (see list), or C / h");
+  app.add_option("value", value_text, "new value (C and h: comma-separated, row-major)");
+  app.add_option("--at-step", at_step, "apply at this controller step instead of at once")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--domain", domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--profile", profile, "DDS participant profile")->capture_default_str();
+  app.add_option("--timeout", timeout_s, "seconds to wait for the answer")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (action != "list" && name.empty()) {
+    std::fprintf(stderr, "hk-param: '%s' needs a parameter name\n", action.c_str());
+    return 2;
+  }
+  if (action == "set" && value_text.empty()) {
+    std::fprintf(stderr, "hk-param: 'set' needs a value\n");
+    return 2;
+  }
+
+  hk::ParameterUpdate update;
+  update.robot(robot);
+  update.request_id((static_cast<std::uint64_t>(::getpid()) << 32) ^
+                    static_cast<std::uint64_t>(hk::common::monotonic_ns()));
+  update.name(name);
+  update.apply_at_step(at_step);
+  if (action == "list") {
+    update.action(hk::PARAM_LIST);
+  } else if (action == "get") {
+    update.action(hk::PARAM_GET);
+  } else {
+    update.action(hk::PARAM_SET);
+    std::vector<double> values;
+    if (!parse_values(value_text, values)) {
+      std::fprintf(stderr, "hk-param: '%s' is not a number (or a comma-separated list)\n",
+                   value_text.c_str());
+      return 2;
+    }
+    if (name == "C" || name == "h") {
+      update.values(values);
+    } else if (values.size() == 1) {
+      update.value(values[0]);
+    } else {
+      std::fprintf(stderr, "hk-param: '%s' takes one value\n", name.c_str());
+      return 2;
+    }
+  }
+
+  try {
+    hk::common::DdsParticipant participant(domain, profile, "hk-param");
+    hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType> writer(
+        participant, hk::topics::kParams, hk::common::params_writer_qos());
+    hk::common::TopicReader<hk::ParameterStatus, hk::ParameterStatusPubSubType> reader(
+        participant, hk::topics::kParamStatus, hk::common::params_reader_qos());
+    writer.write(update);
+    const std::int64_t deadline =
+        hk::common::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+    std::int64_t quiet_until = 0;
+    int answers = 0;
+    bool all_accepted = true;
+    hk::ParameterStatus status;
+    while (hk::common::monotonic_ns() < (quiet_until > 0 ? quiet_until : deadline)) {
+      reader.wait(std::chrono::milliseconds(50));
+      while (reader.take(status)) {
+        if (status.request_id() != update.request_id() || status.robot() != robot) continue;
+        ++answers;
+        if (action == "set") {
+          std::printf("%s %s: %s at step %llu%s%s\n", robot.c_str(), status.name().c_str(),
+                      result_name(status.result()), static_cast<unsigned long long>(status.step()),
+                      status.reason().size() > 0 ? ": " : "", status.reason().c_str());
+          all_accepted = accepted(status.result());
+        } else if (status.result() == hk::PARAM_APPLIED) {
+          std::printf("%-18s %-12g [%g, %g]  %s\n", status.name().c_str(), status.value(),
+                      status.min_value(), status.max_value(), status.reason().c_str());
+        } else {
+          std::printf("%s: %s\n", status.name().c_str(), status.reason().c_str());
+          all_accepted = false;
+        }
+        // A set or get has one answer; a list ends when the answers stop coming.
+        quiet_until = action == "list" ? hk::common::monotonic_ns() + 300000000LL
+                                       : hk::common::monotonic_ns();
+      }
+    }
+    if (answers == 0) {
+      std::fprintf(stderr,
+                   "hk-param: no answer from robot '%s' within %.1f s (is hk-controller running, "
+                   "domain %d?)\n",
+                   robot.c_str(), timeout_s, domain);
+      return 3;
+    }
+    return all_accepted ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hk-param: %s\n", e.what());
+    return 1;
+  }
+}

@@ -10,7 +10,8 @@
 // return, the first one only acts (no learning across the gap). A plant restart (seq going back)
 // is handled the same way. Bad frames (wrong n or m, NaN/Inf, |x| > --max-abs-sensor) are rejected
 // and counted. The learnt state is checkpointed every --checkpoint-every steps (on a thread of its
-// own) and on SIGINT/SIGTERM; a restart resumes from it unless --fresh.
+// own) and on SIGINT/SIGTERM; a restart resumes from it (C, h, A, b, step, noise generator; the
+// runtime parameters are this run's flags) unless --fresh.
 
 #include <sys/stat.h>
 #include <cmath>
@@ -136,6 +137,12 @@ class ControllerNode {
         controller_ =
             std::make_unique<HomeokineticController>(hk::controller::load_checkpoint(o.checkpoint));
         controller_->forget_previous_step();
+        // The learnt state comes from the checkpoint, the runtime parameters from this run.
+        for (const auto& spec : hk::controller::parameter_table()) {
+          if (spec.phase == hk::controller::ParameterPhase::kRuntime) {
+            controller_->set_parameter(spec.name, spec.get(params_));
+          }
+        }
         log("resumed from checkpoint %s at step %llu (n = %d, m = %d)", o.checkpoint.c_str(),
             static_cast<unsigned long long>(controller_->state().step), controller_->sensors(),
             controller_->motors());
@@ -181,6 +188,7 @@ class ControllerNode {
     }
     if (loop) wakeup_p99_us_ = loop->stats().wakeup.quantile_us(0.99);
     save_checkpoint_now();
+    linger();
   }
 
   void summary() const {
@@ -210,8 +218,7 @@ class ControllerNode {
   }
 
   bool done() const {
-    return hk::common::shutdown_requested() ||
-           (o_.steps > 0 && controller_ && controller_->state().step >= o_.steps);
+    return hk::common::shutdown_requested() || (o_.steps > 0 && answers_ >= o_.steps);
   }
 
   // Realtime: the newest frame of this robot, if any (older ones are dropped).
@@ -450,6 +457,21 @@ class ControllerNode {
     }
   }
 
+  // Before the participant goes: half a second in which a plant that lost the last answer and
+  // sends its frame again still gets it (and the last samples leave the shared-memory buffers).
+  void linger() {
+    const std::int64_t end = hk::common::monotonic_ns() + 500000000LL;
+    while (hk::common::monotonic_ns() < end && hk::common::shutdown_signal() == 0) {
+      sensors_.wait(std::chrono::milliseconds(50));
+      while (take_newest_one(frame_)) {
+        if (have_last_ && frame_.seq() == last_seq_) {
+          motors_.write(answer_);
+          ++repeats_;
+        }
+      }
+    }
+  }
+
   void save_checkpoint_now() {
     if (!writer_ || !controller_) return;
     writer_->submit(hk::controller::checkpoint_json(*controller_).dump(1) + "\n");
@@ -532,7 +554,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-abs-sensor", o.max_abs_sensor, "frames with a larger |x| are rejected")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--steps", o.steps, "stop after this many steps (0: run until a signal)")
+  app.add_option("--steps", o.steps,
+                 "stop after answering this many new frames (0: run until a signal)")
       ->capture_default_str();
   app.add_option("--idle-exit", o.idle_exit_s,
                  "exit after this many seconds without a sensor frame (0: never)")

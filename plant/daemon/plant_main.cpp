@@ -96,7 +96,8 @@ class PlantNode {
       if (take_motors(nullptr)) {
         last_motor_ns = hk::common::monotonic_ns();
         if (safe) {
-          std::fprintf(stderr, "hk-plant: %s: motor frames are back; resuming\n", name());
+          std::fprintf(stderr, "hk-plant: %s: motor frames are back at frame %llu; resuming\n",
+                       name(), static_cast<unsigned long long>(counters_.frames));
           safe = false;
         }
       } else if (!safe && (hk::common::monotonic_ns() - last_motor_ns) * 1e-9 > motor_deadline_s_) {
@@ -104,8 +105,9 @@ class PlantNode {
         safe = true;
         ++counters_.deadline_misses;
         std::fprintf(stderr,
-                     "hk-plant: %s: no motor frame for %.3f s: motors to the safe state (0)\n",
-                     name(), motor_deadline_s_);
+                     "hk-plant: %s: no motor frame for %.3f s at frame %llu: motors to the safe "
+                     "state (0)\n",
+                     name(), motor_deadline_s_, static_cast<unsigned long long>(counters_.frames));
       }
       advance();
       publish();

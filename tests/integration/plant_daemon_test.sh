@@ -59,7 +59,7 @@ sleep 1
 timeout 30 "$responder" --name rt --frames 60 --domain $domain > "$tmp/resp2.log" 2>&1
 wait $plant_pid
 if grep -q "motors to the safe state" "$tmp/plant.log" &&
-   grep -q "motor frames are back; resuming" "$tmp/plant.log" &&
+   grep -q "motor frames are back at frame [0-9]*; resuming" "$tmp/plant.log" &&
    [ "$(grep -c "motors to the safe state" "$tmp/plant.log")" -le 3 ]; then
   pass "realtime: safe state when commands stop, resumed when they return"
 else

@@ -1,0 +1,158 @@
+#!/usr/bin/env bash
+# hk-controller with hk-plant as real processes over real DDS (loopback only). Every process is
+# bounded (--steps / --frames / --idle-exit and timeout).
+# Usage: controller_daemon_test.sh HK_PLANT HK_CONTROLLER HK_REPLAY HK_PARAM FRAME_INJECTOR
+set -u
+plant=$1
+controller=$2
+replay=$3
+param=$4
+injector=$5
+tmp=$(mktemp -d)
+domain=$(( 20 + $$ % 80 ))
+passed=0
+failed=0
+cleanup() { kill -9 $(jobs -p) 2> /dev/null; [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
+trap cleanup EXIT
+pass() { passed=$((passed + 1)); echo "ok   $1"; }
+fail() { failed=$((failed + 1)); echo "FAIL $1"; for f in "$tmp"/*.log; do echo "  -- $f"; tail -8 "$f" | sed 's/^/     /'; done; }
+params=(--c-init 0.1 --a-init 0.1 --init-random 0.02 --noise 0.02 --reg 0.001 --clip-c 0.01 --clip-a 0.1 --seed 5)
+
+# 1. Lockstep, 2000 steps: every sensor seq gets exactly one answer; the run is deterministic; and
+#    the daemon computes exactly hk-replay's reference step.
+lockstep_run() {  # $1: run tag
+  timeout 120 "$controller" --name L --mode lockstep --steps 2000 --domain $domain "${params[@]}" \
+    --record-sensors "$tmp/sensors-$1.csv" --record-motors "$tmp/motors-$1.csv" > "$tmp/c-$1.log" 2>&1 &
+  local c=$!
+  timeout 120 "$plant" --robot sphere --name L --mode lockstep --frames 2000 --noise 0.01 --seed 3 \
+    --domain $domain > "$tmp/p-$1.log" 2>&1
+  wait $c
+}
+lockstep_run a
+lockstep_run b
+if grep -q "stopped: 2000 steps, 2000 answers" "$tmp/c-a.log" &&
+   grep -q "stopped: 2000 frames, 2000 motor frames, 0 rejected" "$tmp/p-a.log" &&
+   [ "$(wc -l < "$tmp/motors-a.csv")" -eq 2001 ]; then
+  pass "lockstep: 2000 frames, each answered exactly once"
+else
+  fail "lockstep 2000 steps"
+fi
+if cmp -s "$tmp/motors-a.csv" "$tmp/motors-b.csv" && cmp -s "$tmp/sensors-a.csv" "$tmp/sensors-b.csv"; then
+  pass "lockstep: two runs with the same seeds give identical sensor and motor sequences"
+else
+  fail "lockstep determinism"
+fi
+# The daemon's motor noise comes from the same seeded generator as hk-replay's.
+"$replay" --motors 3 "${params[@]}" < "$tmp/sensors-a.csv" > "$tmp/replayed.csv" 2> "$tmp/replay.log"
+if cmp -s "$tmp/replayed.csv" "$tmp/motors-a.csv"; then
+  pass "the daemon's motors are bit-identical to hk-replay on the recorded sensors"
+else
+  fail "daemon vs hk-replay"
+fi
+rm -f "$tmp"/*.log
+
+# 2. Two robots side by side in one domain: no crosstalk; clean exits leave no /dev/shm files.
+shm_before=$(ls /dev/shm 2> /dev/null | sort)
+for r in one two; do
+  timeout 120 "$controller" --name $r --mode lockstep --steps 500 --domain $domain > "$tmp/c-$r.log" 2>&1 &
+  timeout 120 "$plant" --robot wheeled --name $r --mode lockstep --frames 500 --domain $domain > "$tmp/p-$r.log" 2>&1 &
+done
+wait
+if grep -q "500 steps, 500 answers, 0 repeats, 0 rejected" "$tmp/c-one.log" &&
+   grep -q "500 steps, 500 answers, 0 repeats, 0 rejected" "$tmp/c-two.log" &&
+   grep -q "500 frames, 500 motor frames, 0 rejected" "$tmp/p-one.log" &&
+   grep -q "500 frames, 500 motor frames, 0 rejected" "$tmp/p-two.log"; then
+  pass "two plant/controller pairs in one domain, no crosstalk"
+else
+  fail "two robots"
+fi
+new_shm=$(comm -13 <(echo "$shm_before") <(ls /dev/shm 2> /dev/null | sort) | grep -c . || true)
+if [ "$new_shm" -eq 0 ]; then
+  pass "four daemons exited cleanly and left no /dev/shm files"
+else
+  fail "$new_shm /dev/shm files left after clean exits"
+fi
+rm -f "$tmp"/*.log
+
+# 3. kill -9 the plant: learning freezes; a new plant: learning resumes.
+timeout 60 "$controller" --name K --mode realtime --rate 50 --domain $domain --idle-exit 20 \
+  > "$tmp/c.log" 2>&1 &
+cpid=$!
+"$plant" --name K --mode realtime --domain $domain --frames 3000 > "$tmp/p1.log" 2>&1 &
+ppid=$!
+sleep 2
+kill -9 $ppid
+sleep 1.5
+froze=$(grep -c "learning frozen" "$tmp/c.log")
+"$plant" --name K --mode realtime --domain $domain --frames 100 > "$tmp/p2.log" 2>&1
+sleep 0.3
+kill -TERM $cpid
+wait $cpid
+if [ "$froze" -ge 1 ] && grep -q -e "learning resumes" -e "plant restarted" "$tmp/c.log" &&
+   grep -q "stopped on signal" "$tmp/c.log"; then
+  pass "kill -9 plant: learning freezes, resumes with a new plant"
+else
+  fail "kill -9 plant"
+fi
+rm -f "$tmp"/*.log
+
+# 4. kill -9 the controller: the plant goes safe; a restarted controller resumes from its
+#    checkpoint (same C) and the plant leaves the safe state.
+"$plant" --name R --mode realtime --domain $domain --frames 1000 > "$tmp/p.log" 2>&1 &
+ppid=$!
+"$controller" --name R --mode realtime --rate 50 --domain $domain --checkpoint "$tmp/ck.json" \
+  --checkpoint-every 25 > "$tmp/c1.log" 2>&1 &
+cpid=$!
+sleep 3
+kill -9 $cpid
+wait $cpid 2> /dev/null
+sleep 0.5
+cp "$tmp/ck.json" "$tmp/ck-before.json"
+timeout 30 "$controller" --name R --mode realtime --rate 50 --domain $domain --checkpoint "$tmp/ck.json" \
+  --steps 50 --learn-controller 0 --learn-model 0 --idle-exit 10 --state-every 0 > "$tmp/c2.log" 2>&1
+# The restarted controller runs 50 steps with learning off, so the C and A it saves at exit must
+# be those of the checkpoint it resumed from.
+same_c=$(/usr/bin/python3 -c "import json,sys; a=json.load(open('$tmp/ck-before.json')); b=json.load(open('$tmp/ck.json')); print(int(a['C']==b['C'] and a['A']==b['A'] and b['step']==a['step']+50))")
+kill -TERM $ppid
+wait $ppid
+# After the kill the plant goes safe, and the restarted controller brings it back (the plant may
+# or may not have gone safe before the first controller came up).
+safe_then_back=$(awk '/motors to the safe state/ { safe = 1 } /motor frames are back/ && safe { back = 1 }
+                      END { print back + 0 }' "$tmp/p.log")
+if [ "$safe_then_back" = "1" ] && grep -q "resumed from checkpoint" "$tmp/c2.log" && [ "$same_c" = "1" ]; then
+  pass "kill -9 controller: plant safe, restart resumes from the checkpoint (same C), plant resumes"
+else
+  echo "same_c=$same_c"
+  fail "kill -9 controller"
+fi
+rm -f "$tmp"/*.log
+
+# 5. Bad sensor frames and bad parameter requests: rejected, counted, never in the state.
+timeout 60 "$controller" --name B --mode realtime --rate 50 --domain $domain --state-every 5 \
+  --idle-exit 5 > "$tmp/c.log" 2>&1 &
+cpid=$!
+timeout 60 "$plant" --name B --mode realtime --domain $domain --frames 400 > "$tmp/p.log" 2>&1 &
+sleep 1
+timeout 30 "$injector" --name B --sensors 3 --motors 3 --watch 2 --domain $domain > "$tmp/i.log" 2>&1
+inj=$?
+"$param" B set eps_c nan --domain $domain > "$tmp/r1.log" 2>&1; r1=$?
+"$param" B set eps_c 100 --domain $domain > "$tmp/r2.log" 2>&1; r2=$?
+"$param" B set no_such 1 --domain $domain > "$tmp/r3.log" 2>&1; r3=$?
+"$param" B set h 0.1 --domain $domain > "$tmp/r4.log" 2>&1; r4=$?
+"$param" B set eps_c 0.05 --domain $domain > "$tmp/r5.log" 2>&1; r5=$?
+wait
+if [ $inj -eq 0 ] && grep -q "non-finite 0" "$tmp/i.log" &&
+   grep -q "rejected sensor frame" "$tmp/c.log" &&
+   [ $r1 -eq 1 ] && grep -q "not a number" "$tmp/r1.log" &&
+   [ $r2 -eq 1 ] && grep -q "out of range" "$tmp/r2.log" &&
+   [ $r3 -eq 1 ] && grep -q "unknown name" "$tmp/r3.log" &&
+   [ $r4 -eq 1 ] && grep -q "wrong shape" "$tmp/r4.log" &&
+   [ $r5 -eq 0 ] && grep -q "applied" "$tmp/r5.log" &&
+   grep -Eq "[1-9][0-9]* rejected frames" "$tmp/c.log"; then
+  pass "bad frames and bad requests rejected with the right status; state stays finite"
+else
+  fail "bad frames and requests (injector $inj, param $r1 $r2 $r3 $r4 $r5)"
+fi
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

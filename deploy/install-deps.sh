@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev                 # checkpoints, JSON results
   python3 python3-numpy              # independent reference of the step (tests only)
   clang-format                       # formatting check
+  gnuplot-nox                        # figures (PNG) of runs
 )
 
 missing=()

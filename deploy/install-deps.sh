@@ -14,6 +14,7 @@ packages=(
   python3 python3-numpy              # independent reference of the step (tests only)
   clang-format                       # formatting check
   gnuplot-nox                        # figures (PNG) of runs
+  rt-tests                           # cyclictest, the wake-up baseline of deploy/bench.sh
 )
 
 missing=()

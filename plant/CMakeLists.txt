@@ -15,5 +15,5 @@ target_link_libraries(hk_plant PUBLIC PkgConfig::ODE)
 
 # hk-plant: the plant as a DDS daemon (thin wiring of hk_plant to hk_common_dds).
 add_executable(hk-plant daemon/plant_main.cpp)
-target_link_libraries(hk-plant PRIVATE hk_plant hk_common_dds CLI11::CLI11)
+target_link_libraries(hk-plant PRIVATE hk_plant hk_common_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS hk-plant RUNTIME DESTINATION bin)

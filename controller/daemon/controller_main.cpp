@@ -22,10 +22,13 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "checkpoint_writer.hpp"
+#include "hk/common/atomic_file.hpp"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/process_stats.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
@@ -64,6 +67,7 @@ struct Options {
   std::string record_sensors;
   std::string record_motors;
   bool realtime_priority = false;
+  std::string stats_json;
 };
 
 std::uint64_t wall_ns() {
@@ -161,6 +165,7 @@ class ControllerNode {
     std::unique_ptr<hk::common::FixedRateLoop> loop;
     if (o_.mode == "realtime") loop = std::make_unique<hk::common::FixedRateLoop>(o_.rate_hz);
     last_frame_ns_ = hk::common::monotonic_ns();
+    const std::int64_t run_start = last_frame_ns_;
     std::int64_t last_health_ns = last_frame_ns_;
     while (!done()) {
       if (loop) {
@@ -186,9 +191,30 @@ class ControllerNode {
         last_health_ns = now;
       }
     }
-    if (loop) wakeup_p99_us_ = loop->stats().wakeup.quantile_us(0.99);
+    if (loop) wakeup_ = loop->stats().wakeup;
+    if (loop) overruns_ = loop->stats().overruns;
+    run_s_ = (hk::common::monotonic_ns() - run_start) * 1e-9;
     save_checkpoint_now();
     linger();
+  }
+
+  void write_stats(const std::string& path) const {
+    const nlohmann::json stats = {{"name", o_.name},
+                                  {"mode", o_.mode},
+                                  {"rate_hz", o_.rate_hz},
+                                  {"steps", controller_ ? controller_->state().step : 0},
+                                  {"answers", answers_},
+                                  {"repeats", repeats_},
+                                  {"rejected_frames", rejected_},
+                                  {"deadline_misses", deadline_misses_},
+                                  {"wall_s", run_s_},
+                                  {"loop_ticks", wakeup_.count()},
+                                  {"overruns", overruns_},
+                                  {"wakeup_p50_us", wakeup_.quantile_us(0.5)},
+                                  {"wakeup_p99_us", wakeup_.quantile_us(0.99)},
+                                  {"wakeup_max_us", wakeup_.max_ns() / 1000.0},
+                                  {"cpu_s", hk::common::cpu_seconds()}};
+    hk::common::write_file_atomically(path, stats.dump(2) + "\n");
   }
 
   void summary() const {
@@ -507,7 +533,9 @@ class ControllerNode {
   std::int64_t last_frame_ns_ = 0;
   std::uint64_t answers_ = 0, repeats_ = 0, rejected_ = 0, deadline_misses_ = 0, requests_seen_ = 0;
   std::uint64_t steps_at_last_health_ = 0;
-  double wakeup_p99_us_ = 0;
+  hk::common::LatencyHistogram wakeup_;
+  std::uint64_t overruns_ = 0;
+  double run_s_ = 0;
 };
 
 }  // namespace
@@ -566,6 +594,8 @@ int main(int argc, char** argv) {
                  "write step,y0..,E per step as CSV (hk-replay's output format)");
   app.add_flag("--realtime-priority", o.realtime_priority,
                "realtime: ask for SCHED_FIFO and locked memory (says whether it got them)");
+  app.add_option("--stats-json", o.stats_json,
+                 "write the run's figures (steps, loop wake-up latency, CPU time) as JSON at exit");
   const hk::controller::ParameterFlags parameter_flags(app);
   CLI11_PARSE(app, argc, argv);
 
@@ -588,6 +618,7 @@ int main(int argc, char** argv) {
     }
     node.run();
     node.summary();
+    if (!o.stats_json.empty()) node.write_stats(o.stats_json);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hk-controller: %s\n", e.what());
     return 1;

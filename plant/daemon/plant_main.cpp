@@ -17,9 +17,12 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include "hk/common/atomic_file.hpp"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/process_stats.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
@@ -49,10 +52,13 @@ struct Options {
   double motor_deadline_s = 0.0;  // 0: five control periods
   double resend_s = 0.2;
   std::uint64_t frames = 0;  // 0: until a signal
+  std::string stats_json;
   bool realtime_priority = false;
 };
 
 struct Counters {
+  double run_s = 0;                         // wall time of the loop
+  hk::common::LatencyHistogram round_trip;  // lockstep: frame published -> its answer applied
   std::uint64_t frames = 0;
   std::uint64_t motor_frames = 0;
   std::uint64_t rejected = 0;
@@ -89,6 +95,7 @@ class PlantNode {
 
   void run_realtime() {
     hk::common::FixedRateLoop loop(1.0 / control_period_s_);
+    const std::int64_t run_start = hk::common::monotonic_ns();
     std::int64_t last_motor_ns = hk::common::monotonic_ns();
     bool safe = false;
     while (!done()) {
@@ -112,6 +119,7 @@ class PlantNode {
       advance();
       publish();
     }
+    counters_.run_s = (hk::common::monotonic_ns() - run_start) * 1e-9;
     std::fprintf(stderr, "hk-plant: %s: loop overruns %llu, wake-up latency p99 %.0f us\n", name(),
                  static_cast<unsigned long long>(loop.stats().overruns),
                  loop.stats().wakeup.quantile_us(0.99));
@@ -119,10 +127,11 @@ class PlantNode {
 
   void run_lockstep() {
     const auto resend = std::chrono::nanoseconds(static_cast<long long>(options_.resend_s * 1e9));
+    const std::int64_t run_start = hk::common::monotonic_ns();
     while (!done()) {
+      const std::int64_t start = hk::common::monotonic_ns();  // round trip: sense, send, answer
       publish();
       const std::uint64_t waiting_for = frame_.seq();
-      const std::int64_t start = hk::common::monotonic_ns();
       std::int64_t last_report = start;
       bool answered = false;
       while (!answered && !hk::common::shutdown_requested()) {
@@ -142,8 +151,10 @@ class PlantNode {
         }
       }
       if (!answered) break;
+      counters_.round_trip.record(hk::common::monotonic_ns() - start);
       advance();
     }
+    counters_.run_s = (hk::common::monotonic_ns() - run_start) * 1e-9;
   }
 
  private:
@@ -266,6 +277,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--frames", o.frames, "stop after this many sensor frames (0: run until a signal)")
       ->capture_default_str();
+  app.add_option("--stats-json", o.stats_json,
+                 "write the run's figures (frames, rates, round trips, CPU time) as JSON at exit");
   app.add_flag("--realtime-priority", o.realtime_priority,
                "realtime: ask for SCHED_FIFO and locked memory (says whether it got them)");
   CLI11_PARSE(app, argc, argv);
@@ -309,6 +322,25 @@ int main(int argc, char** argv) {
                  static_cast<unsigned long long>(c.rejected),
                  static_cast<unsigned long long>(c.deadline_misses),
                  static_cast<unsigned long long>(c.resends), plant.time_s());
+    if (!o.stats_json.empty()) {
+      const nlohmann::json stats = {{"name", o.name},
+                                    {"mode", o.mode},
+                                    {"robot", o.robot},
+                                    {"sensors", o.sensors},
+                                    {"env", o.env},
+                                    {"frames", c.frames},
+                                    {"motor_frames", c.motor_frames},
+                                    {"rejected", c.rejected},
+                                    {"deadline_misses", c.deadline_misses},
+                                    {"resends", c.resends},
+                                    {"simulated_s", plant.time_s()},
+                                    {"wall_s", c.run_s},
+                                    {"frames_per_s", c.run_s > 0 ? c.frames / c.run_s : 0.0},
+                                    {"round_trip_p50_us", c.round_trip.quantile_us(0.5)},
+                                    {"round_trip_p99_us", c.round_trip.quantile_us(0.99)},
+                                    {"cpu_s", hk::common::cpu_seconds()}};
+      hk::common::write_file_atomically(o.stats_json, stats.dump(2) + "\n");
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hk-plant: %s\n", e.what());
     return 1;

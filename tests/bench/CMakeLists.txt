@@ -6,3 +6,6 @@ target_link_libraries(hk_controller_bench PRIVATE hk_controller)
 
 add_executable(hk_plant_bench plant_bench.cpp)
 target_link_libraries(hk_plant_bench PRIVATE hk_plant nlohmann_json::nlohmann_json)
+
+add_executable(hk_dds_ping_pong dds_ping_pong.cpp)
+target_link_libraries(hk_dds_ping_pong PRIVATE hk_common_dds CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -62,7 +62,7 @@ TEST_CASE("LoopRateIsValidated", "[loop]") {
 }
 
 TEST_CASE("LatencyHistogramQuantilesFollowTheSamples", "[loop]") {
-  hk::common::WakeupLatencyHistogram h;
+  hk::common::LatencyHistogram h;
   CHECK(h.quantile_us(0.5) == 0.0);
   for (int i = 0; i < 98; ++i) h.record(20500);  // 20.5 us
   h.record(150000);                              // 150 us

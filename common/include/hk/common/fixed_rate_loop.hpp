@@ -16,7 +16,7 @@
 
 #include <time.h>
 
-#include "hk/common/wakeup_latency_histogram.hpp"
+#include "hk/common/latency_histogram.hpp"
 
 namespace hk::common {
 
@@ -24,7 +24,7 @@ struct LoopStats {
   std::uint64_t ticks = 0;            // completed wait_next() calls
   std::uint64_t overruns = 0;         // wake-ups that found the next deadline already passed
   std::uint64_t skipped_periods = 0;  // deadlines dropped by the catch-up policy
-  WakeupLatencyHistogram wakeup;      // how late each wake-up was after its deadline
+  LatencyHistogram wakeup;            // how late each wake-up was after its deadline
 };
 
 class FixedRateLoop {

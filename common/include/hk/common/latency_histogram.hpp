@@ -1,5 +1,5 @@
 #pragma once
-// Histogram of wake-up latencies (how late a loop woke after its deadline), fixed memory:
+// Histogram of latencies (how late a loop woke after its deadline, or a round trip), fixed memory:
 // 1 us bins up to 1 ms, 100 us bins up to 100 ms, one overflow bin. record() is real-time safe.
 
 #include <array>
@@ -7,7 +7,7 @@
 
 namespace hk::common {
 
-class WakeupLatencyHistogram {
+class LatencyHistogram {
  public:
   void record(std::int64_t latency_ns);
 

@@ -1,11 +1,11 @@
-#include "hk/common/wakeup_latency_histogram.hpp"
+#include "hk/common/latency_histogram.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace hk::common {
 
-int WakeupLatencyHistogram::bin_of(std::int64_t latency_ns) {
+int LatencyHistogram::bin_of(std::int64_t latency_ns) {
   const std::int64_t us = std::max<std::int64_t>(0, latency_ns) / 1000;
   if (us < kFineBins) return static_cast<int>(us);
   const std::int64_t coarse = (us - kFineBins) / 100;
@@ -13,19 +13,19 @@ int WakeupLatencyHistogram::bin_of(std::int64_t latency_ns) {
   return kBins - 1;
 }
 
-double WakeupLatencyHistogram::upper_edge_us(int bin) {
+double LatencyHistogram::upper_edge_us(int bin) {
   if (bin < kFineBins) return bin + 1.0;
   if (bin < kBins - 1) return kFineBins + (bin - kFineBins + 1) * 100.0;
   return INFINITY;
 }
 
-void WakeupLatencyHistogram::record(std::int64_t latency_ns) {
+void LatencyHistogram::record(std::int64_t latency_ns) {
   ++bins_[static_cast<std::size_t>(bin_of(latency_ns))];
   ++count_;
   max_ns_ = std::max(max_ns_, latency_ns);
 }
 
-double WakeupLatencyHistogram::quantile_us(double p) const {
+double LatencyHistogram::quantile_us(double p) const {
   if (count_ == 0) return 0.0;
   const double clamped = std::min(1.0, std::max(0.0, p));
   const auto rank = static_cast<std::uint64_t>(std::ceil(clamped * static_cast<double>(count_)));

@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# Runtime benchmark: the distributed loop against bare baselines measured in the same run.
+#   latency     plant -> controller -> plant round trip (lockstep, hk-plant's own measurement)
+#               against a bare Fast DDS ping-pong of the same types, payload, QoS and profile;
+#               three alternating rounds, medians of their p50 and p99
+#   wake-up     hk-controller's loop at 1 kHz with SCHED_FIFO against cyclictest -p 80 -i 1000
+#   throughput  lockstep frames per second, wheeled robot and sphere, against the ping-pong rate
+#   cpu         CPU seconds per simulated minute of each daemon at 50 Hz realtime
+# Writes OUT/runtime.json. Usage: runtime_bench.sh OUT_DIR BUILD_DIR [--quick]
+set -euo pipefail
+out=$1
+build=$2
+quick=${3:-}
+plant=$build/plant/hk-plant
+controller=$build/controller/hk-controller
+pingpong=$build/tests/bench/hk_dds_ping_pong
+tmp=$(mktemp -d)
+trap 'kill $(jobs -p) 2> /dev/null || true; rm -rf "$tmp"' EXIT
+domain=$(( 200 + $$ % 30 ))
+frames=3000
+rounds=3
+wake_s=10
+[ "$quick" = "--quick" ] && frames=1000 && rounds=1 && wake_s=3
+
+for r in $(seq 1 $rounds); do
+  "$pingpong" --role pong --domain $domain --seconds 60 > /dev/null 2>&1 &
+  pong=$!
+  "$pingpong" --role ping --domain $domain --iterations $frames --out "$tmp/pingpong-$r.json" > /dev/null
+  kill $pong; wait $pong 2> /dev/null || true
+  for robot in sphere wheeled; do
+    "$controller" --name bench --mode lockstep --domain $domain --steps $frames 2> /dev/null &
+    c=$!
+    "$plant" --robot $robot --name bench --mode lockstep --domain $domain --frames $frames \
+      --stats-json "$tmp/lockstep-$robot-$r.json" 2> /dev/null
+    wait $c
+  done
+done
+
+# Wake-up latency at 1 kHz: our loop, then cyclictest, both SCHED_FIFO priority 80.
+"$controller" --name wake --mode realtime --rate 1000 --realtime-priority --domain $domain \
+  --idle-exit $wake_s --stats-json "$tmp/wakeup.json" 2> "$tmp/wakeup.log"
+cyclic_loops=$(( wake_s * 1000 ))
+if command -v cyclictest > /dev/null; then
+  cyclictest -m -p 80 -i 1000 -l $cyclic_loops -h 5000 -q > "$tmp/cyclictest.txt" 2> /dev/null || true
+fi
+
+# CPU per simulated minute at 50 Hz realtime (15 s of wall time).
+"$controller" --name cpu --mode realtime --rate 50 --domain $domain --idle-exit 1 \
+  --stats-json "$tmp/cpu-controller.json" 2> /dev/null &
+c=$!
+"$plant" --name cpu --mode realtime --domain $domain --frames 750 --stats-json "$tmp/cpu-plant.json" 2> /dev/null
+wait $c
+
+/usr/bin/python3 - "$tmp" "$out/runtime.json" $rounds <<'PY'
+import json, statistics, sys, os
+tmp, path, rounds = sys.argv[1], sys.argv[2], int(sys.argv[3])
+load = lambda name: json.load(open(os.path.join(tmp, name)))
+pp = [load(f"pingpong-{r}.json") for r in range(1, rounds + 1)]
+ls = {robot: [load(f"lockstep-{robot}-{r}.json") for r in range(1, rounds + 1)] for robot in ("sphere", "wheeled")}
+med = lambda rows, key: statistics.median(row[key] for row in rows)
+
+def cyclictest_histogram(file):
+    counts = {}
+    if not os.path.exists(file):
+        return None
+    for line in open(file):
+        parts = line.split()
+        if len(parts) >= 2 and parts[0].isdigit() and parts[1].isdigit():
+            counts[int(parts[0])] = counts.get(int(parts[0]), 0) + int(parts[1])
+    total = sum(counts.values())
+    if total == 0:
+        return None
+    def quantile(q):
+        seen = 0
+        for us in sorted(counts):
+            seen += counts[us]
+            if seen >= q * total:
+                return float(us)
+        return float(max(counts))
+    return {"samples": total, "p50_us": quantile(0.5), "p99_us": quantile(0.99), "max_us": float(max(counts))}
+
+ours = {"p50_us": med(ls["sphere"], "round_trip_p50_us"), "p99_us": med(ls["sphere"], "round_trip_p99_us")}
+bare = {"p50_us": med(pp, "round_trip_p50_us"), "p99_us": med(pp, "round_trip_p99_us")}
+wake = load("wakeup.json")
+cyc = cyclictest_histogram(os.path.join(tmp, "cyclictest.txt"))
+cpu_p, cpu_c = load("cpu-plant.json"), load("cpu-controller.json")
+sim_min = cpu_p["simulated_s"] / 60
+result = {
+    "latency": {"ours_plant_controller_plant": ours, "bare_ping_pong": bare, "rounds": rounds},
+    "latency_ratio_median": ours["p50_us"] / bare["p50_us"],
+    "latency_ratio_p99": ours["p99_us"] / bare["p99_us"],
+    "wakeup_1khz": {"ours": {"p50_us": wake["wakeup_p50_us"], "p99_us": wake["wakeup_p99_us"],
+                             "max_us": wake["wakeup_max_us"], "ticks": wake["loop_ticks"],
+                             "overruns": wake["overruns"]},
+                    "cyclictest": cyc},
+    "wakeup_ratio_p99": (wake["wakeup_p99_us"] / cyc["p99_us"]) if cyc and cyc["p99_us"] > 0 else None,
+    "lockstep_throughput": {robot: {"frames_per_s": med(rows, "frames_per_s")} for robot, rows in ls.items()},
+    "bare_ping_pong_per_s": med(pp, "round_trips_per_s"),
+    "cpu_s_per_simulated_minute_50hz": {"plant": cpu_p["cpu_s"] / sim_min, "controller": cpu_c["cpu_s"] / sim_min},
+    "raw": {"ping_pong": pp, "lockstep": ls, "wakeup": wake, "cpu_plant": cpu_p, "cpu_controller": cpu_c},
+}
+json.dump(result, open(path, "w"), indent=2)
+print(f"latency p50: ours {ours['p50_us']:.0f} us, bare {bare['p50_us']:.0f} us, ratio {result['latency_ratio_median']:.2f}")
+if cyc:
+    print(f"wake-up p99 at 1 kHz: ours {wake['wakeup_p99_us']:.0f} us, cyclictest {cyc['p99_us']:.0f} us, ratio {result['wakeup_ratio_p99']:.2f}")
+print("lockstep frames/s: " + ", ".join(f"{r} {v['frames_per_s']:.0f}" for r, v in result['lockstep_throughput'].items())
+      + f"; bare ping-pong {result['bare_ping_pong_per_s']:.0f}/s")
+print("CPU s per simulated minute at 50 Hz: " + ", ".join(f"{k} {v:.2f}" for k, v in result['cpu_s_per_simulated_minute_50hz'].items()))
+PY

@@ -118,6 +118,7 @@ class PlantNode {
       }
       advance();
       publish();
+      publish_pose();
     }
     counters_.run_s = (hk::common::monotonic_ns() - run_start) * 1e-9;
     std::fprintf(stderr, "hk-plant: %s: loop overruns %llu, wake-up latency p99 %.0f us\n", name(),
@@ -152,6 +153,7 @@ class PlantNode {
       }
       if (!answered) break;
       counters_.round_trip.record(hk::common::monotonic_ns() - start);
+      publish_pose();
       advance();
     }
     counters_.run_s = (hk::common::monotonic_ns() - run_start) * 1e-9;
@@ -198,6 +200,12 @@ class PlantNode {
     frame_.sim_time_s(plant_.time_s());
     frame_.stamp_ns(wall_ns());
     sensors_.write(frame_);
+    ++counters_.frames;
+  }
+
+  // Ground truth of the frame just published. In lockstep it goes out after the answer has come,
+  // off the sensor-to-motor path.
+  void publish_pose() {
     const hk::plant::Pose p = plant_.pose();
     pose_sample_.seq(frame_.seq());
     pose_sample_.sim_time_s(plant_.time_s());
@@ -207,7 +215,6 @@ class PlantNode {
     pose_sample_.linear_velocity_m_s(p.linear_velocity_m_s);
     pose_sample_.angular_velocity_rad_s(p.angular_velocity_rad_s);
     pose_.write(pose_sample_);
-    ++counters_.frames;
   }
 
   const Options& options_;

@@ -18,7 +18,7 @@ tmp=$(mktemp -d)
 trap 'kill $(jobs -p) 2> /dev/null || true; rm -rf "$tmp"' EXIT
 domain=$(( 200 + $$ % 30 ))
 frames=3000
-rounds=3
+rounds=5
 wake_s=10
 [ "$quick" = "--quick" ] && frames=1000 && rounds=1 && wake_s=3
 

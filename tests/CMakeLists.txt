@@ -65,11 +65,14 @@ target_link_libraries(hk_test_motor_responder PRIVATE hk_common_dds CLI11::CLI11
 add_test(NAME integration.plant_daemon
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/plant_daemon_test.sh
           $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk_test_motor_responder>)
-set_tests_properties(integration.plant_daemon PROPERTIES LABELS integration TIMEOUT 300)
+# The integration tests compare /dev/shm before and after their daemons: one at a time.
+set_tests_properties(integration.plant_daemon PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK dds_shared_memory)
 add_executable(hk_test_frame_injector integration/frame_injector.cpp)
 target_link_libraries(hk_test_frame_injector PRIVATE hk_common_dds CLI11::CLI11)
 add_test(NAME integration.controller_daemon
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/controller_daemon_test.sh
           $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-replay>
           $<TARGET_FILE:hk-param> $<TARGET_FILE:hk_test_frame_injector>)
-set_tests_properties(integration.controller_daemon PROPERTIES LABELS integration TIMEOUT 600)
+set_tests_properties(integration.controller_daemon PROPERTIES LABELS integration TIMEOUT 600
+  RESOURCE_LOCK dds_shared_memory)

@@ -63,6 +63,15 @@ int main(int argc, char** argv) {
       motors.write(answer);
     }
   }
+  // Linger: a last answer lost on the way is asked for again; and shared-memory samples must
+  // be read before their writer's segment goes.
+  const std::int64_t linger_end = hk::common::monotonic_ns() + 500000000LL;
+  while (hk::common::monotonic_ns() < linger_end) {
+    sensors.wait(std::chrono::milliseconds(50));
+    while (sensors.take(frame)) {
+      if (frame.robot() == name && answer.seq() == frame.seq()) motors.write(answer);
+    }
+  }
   const std::uint64_t first = seen.empty() ? 0 : *seen.begin();
   const std::uint64_t last = seen.empty() ? 0 : *seen.rbegin();
   const std::uint64_t gaps = seen.empty() ? 0 : (last - first + 1) - seen.size();

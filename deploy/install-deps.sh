@@ -8,6 +8,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools   # Fast DDS 2.9 and its IDL generator
   libeigen3-dev                      # linear algebra of the controller
   libode-dev                         # physics of the plants
+  libfftw3-dev                       # spectra (short-time Fourier transforms) of the monitor
   catch2                             # unit tests (v2)
   libcli11-dev                       # command lines
   nlohmann-json3-dev                 # checkpoints, JSON results

@@ -17,8 +17,7 @@ ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
 
 echo "== unit tests under AddressSanitizer + UBSan =="
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DHK_SANITIZE=ON
-cmake --build build-sanitize -j "$jobs" --target hk_unit_tests hk_wire_tests hk_plant_tests hk_step_allocation_test \
-  hk_plant_step_allocation_test
+cmake --build build-sanitize -j "$jobs" --target hk_unit_test_binaries
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -L unit --timeout 900
 echo "== all tests passed =="

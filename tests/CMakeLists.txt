@@ -27,6 +27,12 @@ add_executable(hk_plant_tests
 target_link_libraries(hk_plant_tests PRIVATE hk_plant Catch2::Catch2WithMain)
 catch_discover_tests(hk_plant_tests PROPERTIES LABELS unit)
 
+add_executable(hk_monitor_tests
+  monitor/short_time_fourier_test.cpp
+  monitor/model_matrix_analysis_test.cpp)
+target_link_libraries(hk_monitor_tests PRIVATE hk_monitor Catch2::Catch2WithMain)
+catch_discover_tests(hk_monitor_tests PROPERTIES LABELS unit)
+
 add_executable(hk_wire_tests idl/wire_roundtrip_test.cpp)
 target_link_libraries(hk_wire_tests PRIVATE hk_idl hk_common Catch2::Catch2WithMain)
 catch_discover_tests(hk_wire_tests PROPERTIES LABELS unit)
@@ -44,6 +50,7 @@ function(hk_add_allocation_test name source library)
 endfunction()
 hk_add_allocation_test(hk_step_allocation_test controller/step_allocation_test.cpp hk_controller)
 hk_add_allocation_test(hk_plant_step_allocation_test plant/plant_step_allocation_test.cpp hk_plant)
+hk_add_allocation_test(hk_stft_allocation_test monitor/stft_allocation_test.cpp hk_monitor)
 
 # hk-replay as users run it: golden output, every bad-input case, and an independent NumPy
 # implementation of the reference step on random inputs.
@@ -76,3 +83,8 @@ add_test(NAME integration.controller_daemon
           $<TARGET_FILE:hk-param> $<TARGET_FILE:hk_test_frame_injector>)
 set_tests_properties(integration.controller_daemon PROPERTIES LABELS integration TIMEOUT 600
   RESOURCE_LOCK dds_shared_memory)
+
+# Every in-process test binary (label "unit"), for the sanitizer build of deploy/test.sh.
+add_custom_target(hk_unit_test_binaries DEPENDS
+  hk_unit_tests hk_wire_tests hk_plant_tests hk_monitor_tests
+  hk_step_allocation_test hk_plant_step_allocation_test hk_stft_allocation_test)

@@ -49,6 +49,8 @@ function(hk_add_allocation_test name source library)
   catch_discover_tests(${name} PROPERTIES LABELS unit)
 endfunction()
 hk_add_allocation_test(hk_step_allocation_test controller/step_allocation_test.cpp hk_controller)
+target_include_directories(hk_step_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/controller/daemon)
+target_link_libraries(hk_step_allocation_test PRIVATE Threads::Threads)
 hk_add_allocation_test(hk_plant_step_allocation_test plant/plant_step_allocation_test.cpp hk_plant)
 hk_add_allocation_test(hk_stft_allocation_test monitor/stft_allocation_test.cpp hk_monitor)
 

@@ -1,15 +1,20 @@
 #pragma once
-// Writes checkpoints on a thread of its own, so that the control loop never waits for the disk:
-// submit() hands over the text without blocking (when a write is still in progress, the newer
-// text replaces the queued one), the thread writes it atomically. flush() waits for the queue.
+// Writes checkpoints on a thread of its own, so that the control loop neither waits for the disk
+// nor allocates: submit() copies the controller into a snapshot of the same size (Eigen copies
+// between equal shapes do not allocate) under a try-lock, and returns at once; the thread turns
+// the snapshot into JSON and writes it atomically. When the thread is busy with the previous
+// snapshot, submit() skips (returns false). flush() waits until the last snapshot is on disk.
 
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "hk/common/atomic_file.hpp"
+#include "hk/controller/checkpoint.hpp"
+#include "hk/controller/homeokinetic_controller.hpp"
 
 namespace hk::controller {
 
@@ -25,22 +30,33 @@ class CheckpointWriter {
     wake_.notify_one();
     thread_.join();
   }
+  CheckpointWriter(const CheckpointWriter&) = delete;
+  CheckpointWriter& operator=(const CheckpointWriter&) = delete;
 
-  // Never blocks on I/O; returns false when the writer was busy taking the lock (then skipped).
-  bool submit(std::string text) {
+  // Real-time safe once the snapshot exists (the first call allocates it).
+  bool submit(const HomeokineticController& controller) {
     std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
-    if (!lock.owns_lock()) return false;
-    queued_ = std::move(text);
-    has_queued_ = true;
+    if (!lock.owns_lock() || pending_ || writing_) return false;
+    if (snapshot_) {
+      *snapshot_ = controller;
+    } else {
+      snapshot_.emplace(controller);
+    }
+    pending_ = true;
     lock.unlock();
     wake_.notify_one();
     return true;
   }
 
-  // Blocks until the queued text is on disk.
-  void flush() {
+  // Blocks until every submitted snapshot is written, then writes `controller` and waits again.
+  void write_now(const HomeokineticController& controller) {
     std::unique_lock<std::mutex> lock(mutex_);
-    idle_.wait(lock, [this] { return !has_queued_ && !writing_; });
+    idle_.wait(lock, [this] { return !pending_ && !writing_; });
+    lock.unlock();
+    while (!submit(controller)) {
+    }
+    lock.lock();
+    idle_.wait(lock, [this] { return !pending_ && !writing_; });
   }
 
   std::size_t failures() const { return failures_; }
@@ -49,14 +65,13 @@ class CheckpointWriter {
   void run() {
     std::unique_lock<std::mutex> lock(mutex_);
     while (true) {
-      wake_.wait(lock, [this] { return has_queued_ || stop_; });
-      if (!has_queued_ && stop_) return;
-      std::string text = std::move(queued_);
-      has_queued_ = false;
+      wake_.wait(lock, [this] { return pending_ || stop_; });
+      if (!pending_ && stop_) return;
+      pending_ = false;
       writing_ = true;
       lock.unlock();
       try {
-        common::write_file_atomically(path_, text);
+        common::write_file_atomically(path_, checkpoint_json(*snapshot_).dump(1) + "\n");
       } catch (const std::exception& e) {
         ++failures_;
         std::fprintf(stderr, "hk-controller: checkpoint not written: %s\n", e.what());
@@ -71,8 +86,8 @@ class CheckpointWriter {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable idle_;
-  std::string queued_;
-  bool has_queued_ = false;
+  std::optional<HomeokineticController> snapshot_;  // read by the thread only while writing_
+  bool pending_ = false;
   bool writing_ = false;
   bool stop_ = false;
   std::size_t failures_ = 0;

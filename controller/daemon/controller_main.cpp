@@ -9,9 +9,10 @@
 // No sensor frame for --sensor-deadline seconds: learning freezes (the state is kept); when frames
 // return, the first one only acts (no learning across the gap). A plant restart (seq going back)
 // is handled the same way. Bad frames (wrong n or m, NaN/Inf, |x| > --max-abs-sensor) are rejected
-// and counted. The learnt state is checkpointed every --checkpoint-every steps (on a thread of its
-// own) and on SIGINT/SIGTERM; a restart resumes from it (C, h, A, b, step, noise generator; the
-// runtime parameters are this run's flags) unless --fresh.
+// and counted. The learnt state is checkpointed every --checkpoint-every steps (a snapshot copied
+// without allocation, written by a thread of its own) and on SIGINT/SIGTERM; a restart resumes from
+// it (C, h, A, b, step, noise generator; the runtime parameters are this run's flags) unless
+// --fresh.
 
 #include <sys/stat.h>
 #include <cmath>
@@ -345,7 +346,7 @@ class ControllerNode {
     record(step);
     if (o_.state_every > 0 && step % o_.state_every == 0) publish_state(f.seq());
     if (writer_ && o_.checkpoint_every > 0 && (step + 1) % o_.checkpoint_every == 0) {
-      writer_->submit(hk::controller::checkpoint_json(*controller_).dump(1) + "\n");
+      writer_->submit(*controller_);
     }
   }
 
@@ -500,8 +501,7 @@ class ControllerNode {
 
   void save_checkpoint_now() {
     if (!writer_ || !controller_) return;
-    writer_->submit(hk::controller::checkpoint_json(*controller_).dump(1) + "\n");
-    writer_->flush();
+    writer_->write_now(*controller_);
   }
 
   const Options& o_;

@@ -2,11 +2,15 @@
 // common/counting_allocator.cpp.
 #include <catch2/catch.hpp>
 
+#include <stdlib.h>
+
 #include <cmath>
 #include <vector>
 
+#include "checkpoint_writer.hpp"
 #include "common/counting_allocator.hpp"
 #include "controller/test_matrices.hpp"
+#include "hk/controller/checkpoint.hpp"
 #include "hk/controller/homeokinetic_controller.hpp"
 
 using hk::test::heap_allocations;
@@ -46,4 +50,33 @@ TEST_CASE("StepDoesNotAllocate", "[allocation]") {
   CHECK(during == 0);
   CHECK(controller.state().step == 20);
   CHECK(controller.last_report().learned_controller);  // the counted steps did learn
+}
+
+TEST_CASE("CheckpointSnapshotsDoNotAllocateInTheLoop", "[allocation][checkpoint]") {
+  char pattern[] = "/tmp/hk-ckw-XXXXXX";
+  REQUIRE(::mkdtemp(pattern) != nullptr);
+  const std::string path = std::string(pattern) + "/controller.json";
+  hk::controller::HomeokineticController controller(6, 3, hk::test::safeguarded_params());
+  Eigen::VectorXd y(3);
+  std::mt19937_64 rng(1);
+  {
+    hk::controller::CheckpointWriter writer(path);
+    REQUIRE(writer.submit(controller));  // the first one makes the snapshot
+    writer.write_now(controller);
+    long during = 0;
+    int submitted = 0;
+    for (int t = 0; t < 200; ++t) {
+      const Eigen::VectorXd x = hk::test::uniform_vector(6, 1.0, rng);
+      controller.step(x, y);
+      const long before = heap_allocations();
+      submitted += writer.submit(controller) ? 1 : 0;
+      during += heap_allocations() - before;
+    }
+    CHECK(during == 0);
+    CHECK(submitted > 0);
+    writer.write_now(controller);
+  }
+  const auto restored = hk::controller::load_checkpoint(path);
+  CHECK(restored.state().C == controller.state().C);
+  CHECK(restored.state().step == 200);
 }

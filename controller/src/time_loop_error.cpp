@@ -29,7 +29,12 @@ TimeLoopError::TimeLoopError(int sensors, int motors)
       mu_(motors),
       zeta_(motors),
       rho_(motors),
-      k_(motors) {}
+      k_(motors) {
+  // Eigen's LLT leaves its status unset until the first compute(); set it so that copies of a
+  // controller that has not stepped yet (checkpoint snapshots) copy defined values.
+  q_.setIdentity();
+  llt_.compute(q_);
+}
 
 bool TimeLoopError::evaluate(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
                              const Eigen::VectorXd& y, const Eigen::VectorXd& xi, double reg) {

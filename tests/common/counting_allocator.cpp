@@ -4,15 +4,14 @@
 // libraries, where Eigen's inlined allocations land).
 #include "common/counting_allocator.hpp"
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
 namespace {
-std::atomic<long> g_allocations{0};
+thread_local long g_allocations = 0;  // per thread: a test counts its own thread only
 }  // namespace
 
-long hk::test::heap_allocations() { return g_allocations.load(); }
+long hk::test::heap_allocations() { return g_allocations; }
 
 extern "C" {
 void* __real_malloc(std::size_t size);

@@ -1,5 +1,5 @@
 #pragma once
-// Heap allocations counted so far in this test binary (see counting_allocator.cpp). Only binaries
+// Heap allocations counted so far by the calling thread (see counting_allocator.cpp). Only binaries
 // built with hk_add_allocation_test() have it.
 
 namespace hk::test {

@@ -1,7 +1,15 @@
-# hk_monitor: the monitor's analysis (det A and singular values, short-time Fourier transforms),
-# plain C++ on Eigen and FFTW. The hk-monitor daemon arrives with the rest of issue 5.
+# hk_monitor: the monitor's analysis (det A and singular values, short-time Fourier transforms,
+# per-robot records and figure scripts), plain C++ on Eigen and FFTW. hk-monitor: the daemon.
 add_library(hk_monitor STATIC
   src/model_matrix_analysis.cpp
-  src/short_time_fourier.cpp)
+  src/short_time_fourier.cpp
+  src/robot_analysis.cpp
+  src/robot_records.cpp
+  src/figure_script.cpp)
 target_include_directories(hk_monitor PUBLIC include)
 target_link_libraries(hk_monitor PUBLIC Eigen3::Eigen PkgConfig::FFTW3)
+
+add_executable(hk-monitor daemon/monitor_main.cpp)
+target_link_libraries(hk-monitor PRIVATE hk_monitor hk_common_dds CLI11::CLI11
+  nlohmann_json::nlohmann_json)
+install(TARGETS hk-monitor RUNTIME DESTINATION bin)

@@ -19,6 +19,10 @@ void common_settings(Qos& qos, fdds::ReliabilityQosPolicyKind reliability,
   qos.durability().kind = durability;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = depth;
+  // Many robots share a topic (one instance each): Fast DDS's default of 10 instances is too few.
+  qos.resource_limits().max_instances = kMaxRobotsPerTopic;
+  qos.resource_limits().max_samples_per_instance = depth;
+  qos.resource_limits().max_samples = depth * kMaxRobotsPerTopic;
   qos.data_sharing().off();
 }
 
@@ -32,9 +36,9 @@ fdds::DataWriterQos loop_writer_qos(double period_s) {
   return qos;
 }
 
-fdds::DataReaderQos loop_reader_qos() {
+fdds::DataReaderQos loop_reader_qos(int depth) {
   fdds::DataReaderQos qos;
-  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1);
+  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth);
   qos.deadline().period = duration(kLoopReaderDeadline_s);
   return qos;
 }
@@ -57,9 +61,9 @@ fdds::DataWriterQos state_writer_qos() {
   return qos;
 }
 
-fdds::DataReaderQos state_reader_qos() {
+fdds::DataReaderQos state_reader_qos(int depth) {
   fdds::DataReaderQos qos;
-  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 8);
+  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth);
   return qos;
 }
 

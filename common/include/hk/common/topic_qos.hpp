@@ -17,14 +17,18 @@ namespace hk::common {
 
 namespace fdds = eprosima::fastdds::dds;
 
+// Robots (instances) one reader or writer holds at a time.
+inline constexpr int kMaxRobotsPerTopic = 64;
+
 // Longer than any writer's period, so that every loop writer matches every loop reader.
 inline constexpr double kLoopReaderDeadline_s = 10.0;
 
 fdds::DataWriterQos loop_writer_qos(double period_s);
-fdds::DataReaderQos loop_reader_qos();
+// depth > 1 for observers that must see every frame (the monitor), not only the newest.
+fdds::DataReaderQos loop_reader_qos(int depth = 1);
 fdds::DataWriterQos params_writer_qos();
 fdds::DataReaderQos params_reader_qos();
 fdds::DataWriterQos state_writer_qos();
-fdds::DataReaderQos state_reader_qos();
+fdds::DataReaderQos state_reader_qos(int depth = 8);
 
 }  // namespace hk::common

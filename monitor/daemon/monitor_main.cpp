@@ -1,0 +1,518 @@
+// hk-monitor: watches robots over DDS. Subscribes to hk/sensors, hk/motors, hk/state, hk/pose and
+// hk/health; per robot it computes det A and the singular values of A per ControllerState and a
+// short-time Fourier transform of every sensor and motor channel (robot_analysis.hpp); publishes
+// the results on hk/monitor_report and its own liveness on hk/health; shows a live view (refreshed
+// in place on a terminal, plain lines otherwise); writes CSV logs (robot_records.hpp) and PNG
+// figures (figure_script.hpp, via gnuplot) into OUT/ROBOT/, every --figures-every seconds and at
+// exit. Stops on SIGINT/SIGTERM, after --duration seconds, or --idle-exit seconds after the last
+// sample.
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "figure_renderer.hpp"
+#include "hk/common/atomic_file.hpp"
+#include "hk/common/dds_participant.hpp"
+#include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/process_stats.hpp"
+#include "hk/common/shutdown_signal.hpp"
+#include "hk/common/topic_names.hpp"
+#include "hk/common/topic_qos.hpp"
+#include "hk/monitor/robot_analysis.hpp"
+#include "hk/monitor/robot_records.hpp"
+#include "loopPubSubTypes.h"
+#include "observationPubSubTypes.h"
+#include "statePubSubTypes.h"
+
+namespace {
+
+using hk::common::DdsParticipant;
+using hk::common::TopicReader;
+using hk::common::TopicWriter;
+using hk::monitor::SpectrumKind;
+
+// Frames the monitor can fall behind by before best-effort samples are lost (per robot).
+constexpr int kLoopDepth = 2000;
+constexpr int kStateDepth = 256;
+
+struct Options {
+  std::string robot;  // empty: all
+  int domain = 0;
+  std::string profile = "default";
+  std::string out = "out/monitor";
+  hk::monitor::AnalysisSettings analysis;
+  double max_hz = 10.0;
+  double figures_every_s = 30.0;
+  double view_every_s = 1.0;
+  std::string view = "auto";
+  double duration_s = 0.0;
+  double idle_exit_s = 0.0;
+  bool no_figures = false;
+};
+
+std::uint64_t wall_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_REALTIME, &t);
+  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull +
+         static_cast<std::uint64_t>(t.tv_nsec);
+}
+
+struct RobotEntry {
+  std::string name;
+  std::unique_ptr<hk::monitor::RobotAnalysis> analysis;
+  std::unique_ptr<hk::monitor::RobotRecords> records;
+  std::unique_ptr<hk::monitor::FigureRenderer> figures;
+  std::uint64_t state_step = 0;
+  double E = 0;
+  bool learning_frozen = false, learn_controller = false;
+  std::map<std::string, hk::DaemonHealth> health;  // by daemon
+  std::uint64_t frames_at_last_view = 0;
+  double rate_hz = 0;
+};
+
+class MonitorNode {
+ public:
+  MonitorNode(const Options& o, DdsParticipant& participant)
+      : o_(o),
+        sensors_(participant, hk::topics::kSensors, hk::common::loop_reader_qos(kLoopDepth)),
+        motors_(participant, hk::topics::kMotors, hk::common::loop_reader_qos(kLoopDepth)),
+        state_(participant, hk::topics::kState, hk::common::state_reader_qos(kStateDepth)),
+        pose_(participant, hk::topics::kPose, hk::common::state_reader_qos(kLoopDepth)),
+        health_in_(participant, hk::topics::kHealth, hk::common::state_reader_qos(64)),
+        report_(participant, hk::topics::kMonitorReport, hk::common::state_writer_qos()),
+        health_out_(participant, hk::topics::kHealth, hk::common::state_writer_qos()) {
+    live_ = o.view == "live" || (o.view == "auto" && isatty(STDOUT_FILENO) == 1);
+  }
+
+  void run() {
+    const std::int64_t start = hk::common::monotonic_ns();
+    std::int64_t last_view = start, last_figures = start;
+    last_sample_ns_ = start;
+    while (!hk::common::shutdown_requested()) {
+      sensors_.wait(std::chrono::milliseconds(20));
+      take_all();
+      const std::int64_t now = hk::common::monotonic_ns();
+      if ((now - last_view) * 1e-9 >= o_.view_every_s) {
+        periodic((now - last_view) * 1e-9);
+        last_view = now;
+      }
+      if (!o_.no_figures && o_.figures_every_s > 0 &&
+          (now - last_figures) * 1e-9 >= o_.figures_every_s) {
+        for (auto& [name, r] : robots_) render(r);
+        last_figures = now;
+      }
+      if (o_.duration_s > 0 && (now - start) * 1e-9 >= o_.duration_s) {
+        log("--duration %.1f s reached", o_.duration_s);
+        break;
+      }
+      if (o_.idle_exit_s > 0 && !robots_.empty() &&
+          (now - last_sample_ns_) * 1e-9 >= o_.idle_exit_s) {
+        log("no sample for %.1f s: exiting (--idle-exit)", o_.idle_exit_s);
+        break;
+      }
+    }
+    take_all();
+    finish();
+  }
+
+ private:
+  template <typename... Args>
+  void log(const char* format, Args... args) const {
+    std::fprintf(stderr, "hk-monitor: ");
+    std::fprintf(stderr, format, args...);
+    std::fprintf(stderr, "\n");
+  }
+
+  bool wanted(const std::string& robot) const { return o_.robot.empty() || robot == o_.robot; }
+
+  RobotEntry* entry(const std::string& robot, int n, int m) {
+    auto found = robots_.find(robot);
+    if (found != robots_.end()) return &found->second;
+    if (n < 1 || m < 1 || n > static_cast<int>(hk::SENSORS_MAX) ||
+        m > static_cast<int>(hk::MOTORS_MAX)) {
+      return nullptr;
+    }
+    RobotEntry& r = robots_[robot];
+    r.name = robot;
+    r.analysis = std::make_unique<hk::monitor::RobotAnalysis>(n, m, o_.analysis);
+    r.records = std::make_unique<hk::monitor::RobotRecords>(o_.out + "/" + robot, n, m, o_.max_hz);
+    r.figures = std::make_unique<hk::monitor::FigureRenderer>("hk-monitor: " + robot);
+    log("%s: n = %d sensors, m = %d motors; records in %s", robot.c_str(), n, m,
+        r.records->dir().c_str());
+    return &r;
+  }
+
+  RobotEntry* existing(const std::string& robot) {
+    auto found = robots_.find(robot);
+    return found == robots_.end() ? nullptr : &found->second;
+  }
+
+  void take_all() {
+    while (sensors_.take(sensor_)) {
+      const std::string robot = sensor_.robot().to_string();
+      if (!wanted(robot)) continue;
+      RobotEntry* r = entry(robot, static_cast<int>(sensor_.x().size()), sensor_.motor_count());
+      if (r == nullptr) continue;
+      last_sample_ns_ = hk::common::monotonic_ns();
+      const std::uint64_t before = r->analysis->counters().sensor_frames;
+      const bool ready =
+          r->analysis->add_sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data(),
+                                   static_cast<int>(sensor_.x().size()));
+      if (r->analysis->counters().sensor_frames != before) {
+        r->records->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data());
+      }
+      if (ready) r->records->spectra(SpectrumKind::kSensors, *r->analysis);
+    }
+    while (motors_.take(motor_)) {
+      RobotEntry* r = existing(motor_.robot().to_string());
+      if (r == nullptr) continue;
+      const std::uint64_t before = r->analysis->counters().motor_frames;
+      const bool ready = r->analysis->add_motors(motor_.seq(), motor_.y().data(),
+                                                 static_cast<int>(motor_.y().size()));
+      if (r->analysis->counters().motor_frames != before) {
+        r->records->motors(motor_.seq(), r->analysis->time_of_seq(motor_.seq()), motor_.y().data());
+      }
+      if (ready) r->records->spectra(SpectrumKind::kMotors, *r->analysis);
+    }
+    while (state_.take(state_sample_)) {
+      const std::string robot = state_sample_.robot().to_string();
+      if (!wanted(robot)) continue;
+      RobotEntry* r = entry(robot, state_sample_.sensors(), state_sample_.motors());
+      const int n = state_sample_.sensors(), m = state_sample_.motors();
+      if (r == nullptr || state_sample_.A().size() != static_cast<std::size_t>(n) * m ||
+          state_sample_.C().size() != static_cast<std::size_t>(n) * m ||
+          state_sample_.h().size() != static_cast<std::size_t>(m) ||
+          state_sample_.b().size() != static_cast<std::size_t>(n) ||
+          !r->analysis->add_model(state_sample_.A().data(), n, m)) {
+        ++malformed_states_;
+        continue;
+      }
+      r->state_step = state_sample_.step();
+      r->E = state_sample_.E();
+      r->learning_frozen = state_sample_.learning_frozen();
+      r->learn_controller = state_sample_.learn_controller();
+      hk::monitor::StateRecord s;
+      s.step = state_sample_.step();
+      s.seq = state_sample_.sensor_seq();
+      s.t = r->analysis->time_of_seq(s.seq);
+      s.E = state_sample_.E();
+      s.xi_norm = state_sample_.xi_norm();
+      s.A = state_sample_.A().data();
+      s.C = state_sample_.C().data();
+      s.h = state_sample_.h().data();
+      s.b = state_sample_.b().data();
+      s.learn_controller = state_sample_.learn_controller();
+      s.learn_model = state_sample_.learn_model();
+      s.frozen = state_sample_.learning_frozen();
+      r->records->state(s, r->analysis->model());
+    }
+    while (pose_.take(pose_sample_)) {
+      RobotEntry* r = existing(pose_sample_.robot().to_string());
+      if (r == nullptr) continue;
+      r->records->pose(pose_sample_.seq(), pose_sample_.sim_time_s(),
+                       pose_sample_.position_m().data(), pose_sample_.linear_velocity_m_s().data());
+      ++pose_samples_;
+    }
+    while (health_in_.take(health_sample_)) {
+      RobotEntry* r = existing(health_sample_.robot().to_string());
+      if (r == nullptr || health_sample_.daemon().to_string() == "monitor") continue;
+      r->health[health_sample_.daemon().to_string()] = health_sample_;
+    }
+  }
+
+  void periodic(double interval_s) {
+    for (auto& [name, r] : robots_) {
+      r.records->flush();
+      const auto& c = r.analysis->counters();
+      r.rate_hz = (c.sensor_frames - r.frames_at_last_view) / interval_s;
+      r.frames_at_last_view = c.sensor_frames;
+      publish_report(r);
+      publish_health(r);
+    }
+    show();
+  }
+
+  void publish_report(const RobotEntry& r) {
+    const auto& a = *r.analysis;
+    report_sample_.robot(r.name);
+    report_sample_.stamp_ns(wall_ns());
+    report_sample_.step(r.state_step);
+    report_sample_.sim_time_s(a.sim_time_s());
+    report_sample_.det_A(a.has_model() ? a.model().det : 0.0);
+    report_sample_.singular_values_A(a.has_model() ? a.model().singular_values
+                                                   : std::vector<double>{});
+    report_sample_.window_s(o_.analysis.motors.window_s);
+    report_sample_.hop_s(o_.analysis.motors.hop_s);
+    auto& f = report_sample_.dominant_frequency_hz();
+    auto& p = report_sample_.dominant_power();
+    f.clear();
+    p.clear();
+    for (SpectrumKind kind : {SpectrumKind::kSensors, SpectrumKind::kMotors}) {
+      for (const auto& s : a.spectra(kind)) {
+        f.push_back(s->dominant_hz());
+        p.push_back(s->dominant_power());
+      }
+    }
+    report_sample_.E(r.E);
+    report_sample_.rate_hz(r.rate_hz);
+    std::uint64_t misses = 0, rejected = 0;
+    for (const auto& [daemon, h] : r.health) {
+      misses += h.deadline_misses();
+      rejected += h.rejected_frames();
+    }
+    report_sample_.deadline_misses(misses);
+    report_sample_.rejected_frames(rejected);
+    report_.write(report_sample_);
+  }
+
+  void publish_health(const RobotEntry& r) {
+    const auto& c = r.analysis->counters();
+    health_out_sample_.robot(r.name);
+    health_out_sample_.daemon("monitor");
+    health_out_sample_.wire_version(hk::WIRE_VERSION_CURRENT);
+    health_out_sample_.stamp_ns(wall_ns());
+    health_out_sample_.steps(c.sensor_frames);
+    health_out_sample_.rate_hz(r.rate_hz);
+    health_out_sample_.deadline_misses(0);
+    health_out_sample_.rejected_frames(c.size_mismatches);
+    char note[hk::REASON_MAX + 1];
+    std::snprintf(note, sizeof note, "missed %llu sensor and %llu motor frames",
+                  static_cast<unsigned long long>(c.missed_sensor_frames),
+                  static_cast<unsigned long long>(c.missed_motor_frames));
+    health_out_sample_.note(note);
+    health_out_.write(health_out_sample_);
+  }
+
+  static std::string frequencies(const hk::monitor::RobotAnalysis& a, SpectrumKind kind) {
+    std::string s;
+    char buf[32];
+    for (const auto& f : a.spectra(kind)) {
+      std::snprintf(buf, sizeof buf, " %.2f", f->dominant_hz());
+      s += buf;
+    }
+    return s;
+  }
+
+  std::string block(const RobotEntry& r) const {
+    const auto& a = *r.analysis;
+    const auto& c = a.counters();
+    char line[512];
+    std::string out;
+    std::snprintf(line, sizeof line,
+                  "%s: step %llu  t %.1f s  rate %.0f frames/s  E %.3g  det A %.3g  sv ratio "
+                  "%.3f\n",
+                  r.name.c_str(), static_cast<unsigned long long>(r.state_step), a.sim_time_s(),
+                  r.rate_hz, r.E, a.has_model() ? a.model().det : 0.0,
+                  a.has_model() ? a.model().smallest_over_largest : 0.0);
+    out += line;
+    out += "  dominant Hz  x:" + frequencies(a, SpectrumKind::kSensors) +
+           "  y:" + frequencies(a, SpectrumKind::kMotors) + "\n";
+    std::snprintf(line, sizeof line, "  learning %s  missed frames %llu/%llu  repeats %llu",
+                  r.learning_frozen    ? "frozen"
+                  : r.learn_controller ? "on"
+                                       : "model only",
+                  static_cast<unsigned long long>(c.missed_sensor_frames),
+                  static_cast<unsigned long long>(c.missed_motor_frames),
+                  static_cast<unsigned long long>(c.repeated_frames));
+    out += line;
+    for (const auto& [daemon, h] : r.health) {
+      std::snprintf(line, sizeof line, "  %s: deadline misses %llu rejected %llu", daemon.c_str(),
+                    static_cast<unsigned long long>(h.deadline_misses()),
+                    static_cast<unsigned long long>(h.rejected_frames()));
+      out += line;
+    }
+    return out + "\n";
+  }
+
+  void show() {
+    if (o_.view == "none") return;
+    std::string text;
+    for (const auto& [name, r] : robots_) text += block(r);
+    if (robots_.empty())
+      text = "hk-monitor: waiting for robots on domain " + std::to_string(o_.domain) + "\n";
+    if (live_) {
+      std::fputs("\033[H\033[2J", stdout);
+    } else {
+      for (auto& ch : text)
+        if (ch == '\n') ch = ';';
+      text.back() = '\n';
+      for (std::size_t p; (p = text.find(";  ")) != std::string::npos;) text.replace(p, 3, " | ");
+    }
+    std::fputs(text.c_str(), stdout);
+    std::fflush(stdout);
+  }
+
+  hk::monitor::FigureInputs figure_inputs(const RobotEntry& r) const {
+    const auto& c = r.analysis->counters();
+    hk::monitor::FigureInputs in;
+    in.dir = r.records->dir();
+    in.robot = r.name;
+    in.sensors = r.analysis->sensors();
+    in.motors = r.analysis->motors();
+    const auto window = [](const auto& stft) { return stft.front()->window_samples(); };
+    in.sensor_spectra = c.sensor_frames > window(r.analysis->spectra(SpectrumKind::kSensors));
+    in.motor_spectra = c.motor_frames > window(r.analysis->spectra(SpectrumKind::kMotors));
+    in.state = c.state_samples > 1;
+    in.motor_values = c.motor_frames > 1;
+    in.pose = pose_samples_ > 1;
+    return in;
+  }
+
+  void render(RobotEntry& r) {
+    r.records->flush();
+    r.figures->render(figure_inputs(r));
+  }
+
+  void finish() {
+    nlohmann::json summary = {{"robots", nlohmann::json::object()},
+                              {"cpu_s", hk::common::cpu_seconds()},
+                              {"malformed_states", malformed_states_}};
+    for (auto& [name, r] : robots_) {
+      r.records->flush();
+      bool figures_ok = true;
+      if (!o_.no_figures) {
+        r.figures->finish();
+        figures_ok = r.figures->render(figure_inputs(r)) && r.figures->finish();
+      }
+      const auto& c = r.analysis->counters();
+      summary["robots"][name] = {{"dir", r.records->dir()},
+                                 {"sensor_frames", c.sensor_frames},
+                                 {"motor_frames", c.motor_frames},
+                                 {"state_samples", c.state_samples},
+                                 {"missed_sensor_frames", c.missed_sensor_frames},
+                                 {"missed_motor_frames", c.missed_motor_frames},
+                                 {"repeated_frames", c.repeated_frames},
+                                 {"plant_restarts", c.plant_restarts},
+                                 {"size_mismatches", c.size_mismatches},
+                                 {"sample_rate_hz", r.analysis->sample_rate_hz()},
+                                 {"sim_time_s", r.analysis->sim_time_s()},
+                                 {"figures", !o_.no_figures && figures_ok}};
+      hk::common::write_file_atomically(r.records->dir() + "/monitor.json",
+                                        summary["robots"][name].dump(2) + "\n");
+      log("%s: %llu sensor frames (%llu missed), %llu motor frames (%llu missed), %llu states; "
+          "%s",
+          name.c_str(), static_cast<unsigned long long>(c.sensor_frames),
+          static_cast<unsigned long long>(c.missed_sensor_frames),
+          static_cast<unsigned long long>(c.motor_frames),
+          static_cast<unsigned long long>(c.missed_motor_frames),
+          static_cast<unsigned long long>(c.state_samples),
+          o_.no_figures ? "no figures (--no-figures)"
+          : figures_ok  ? ("figures in " + r.records->dir()).c_str()
+                        : "figures failed");
+    }
+    hk::common::write_file_atomically(o_.out + "/monitor.json", summary.dump(2) + "\n");
+  }
+
+  const Options& o_;
+  TopicReader<hk::SensorFrame, hk::SensorFramePubSubType> sensors_;
+  TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
+  TopicReader<hk::ControllerState, hk::ControllerStatePubSubType> state_;
+  TopicReader<hk::PlantPose, hk::PlantPosePubSubType> pose_;
+  TopicReader<hk::DaemonHealth, hk::DaemonHealthPubSubType> health_in_;
+  TopicWriter<hk::MonitorReport, hk::MonitorReportPubSubType> report_;
+  TopicWriter<hk::DaemonHealth, hk::DaemonHealthPubSubType> health_out_;
+  std::map<std::string, RobotEntry> robots_;
+  hk::SensorFrame sensor_;
+  hk::MotorFrame motor_;
+  hk::ControllerState state_sample_;
+  hk::PlantPose pose_sample_;
+  hk::DaemonHealth health_sample_, health_out_sample_;
+  hk::MonitorReport report_sample_;
+  std::int64_t last_sample_ns_ = 0;
+  std::uint64_t malformed_states_ = 0, pose_samples_ = 0;
+  bool live_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  bool all = false;
+  CLI::App app{
+      "hk-monitor: watches robots over DDS: det A and the singular values of the model A, "
+      "short-time Fourier spectra of every sensor and motor channel, loop health. Publishes them "
+      "on hk/monitor_report, shows a live view, writes CSV logs and PNG figures into OUT/ROBOT/.",
+      "hk-monitor"};
+  app.set_config("--config", "", "read flags from a TOML/INI file (the flag names without --)");
+  auto* robot = app.add_option("--robot", o.robot, "monitor only this robot");
+  app.add_flag("--all", all, "monitor every robot on the domain (the default)")->excludes(robot);
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--profile", o.profile,
+                 "DDS participant profile: default, udp, or a path to an XML profile file")
+      ->capture_default_str();
+  app.add_option("--out", o.out, "directory of the records and figures (one folder per robot)")
+      ->capture_default_str();
+  app.add_option("--sensor-window", o.analysis.sensors.window_s,
+                 "STFT window of the sensor channels, seconds (the paper: 10 for IR sensors)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--sensor-hop", o.analysis.sensors.hop_s, "STFT hop of the sensor channels, s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--motor-window", o.analysis.motors.window_s,
+                 "STFT window of the motor channels, seconds (the paper: 2)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--motor-hop", o.analysis.motors.hop_s,
+                 "STFT hop of the motor channels, s (the paper: 0.5)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--rate", o.analysis.fallback_sample_rate_hz,
+                 "sample rate until two sensor frames give it from their simulated time, Hz")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-hz", o.max_hz, "highest frequency written to the spectrogram files")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--figures-every", o.figures_every_s,
+                 "render the figures every this many seconds while running (0: only at exit)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--no-figures", o.no_figures, "write no PNG figures (CSV logs only)");
+  app.add_option("--view", o.view,
+                 "live view: auto (refreshed in place on a terminal, plain lines otherwise), "
+                 "live, lines, none")
+      ->check(CLI::IsMember({"auto", "live", "lines", "none"}))
+      ->capture_default_str();
+  app.add_option("--view-every", o.view_every_s, "seconds between view updates and reports")
+      ->check(CLI::Range(0.05, 3600.0))
+      ->capture_default_str();
+  app.add_option("--duration", o.duration_s, "stop after this many seconds (0: run until a signal)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--idle-exit", o.idle_exit_s,
+                 "stop this many seconds after the last sample, once a robot was seen (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
+  for (const auto* s : {&o.analysis.sensors, &o.analysis.motors}) {
+    if (s->hop_s > s->window_s) {
+      std::fprintf(stderr, "hk-monitor: a hop (%g s) longer than its window (%g s)\n", s->hop_s,
+                   s->window_s);
+      return 2;
+    }
+  }
+  hk::common::install_shutdown_handlers();
+  try {
+    DdsParticipant participant(o.domain, o.profile, "hk-monitor");
+    MonitorNode node(o, participant);
+    std::fprintf(stderr, "hk-monitor: %s, domain %d, profile %s, records in %s\n",
+                 o.robot.empty() ? "all robots" : ("robot " + o.robot).c_str(), o.domain,
+                 participant.profile_path().c_str(), o.out.c_str());
+    node.run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hk-monitor: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,26 @@
+#pragma once
+// The gnuplot script that renders one robot's figures (PNG, pngcairo) from its CSV logs
+// (robot_records.hpp), in the style of the paper's figures:
+//   spectrogram_motors.png   STFT of each y_j over time, log10 power (Fig. 2)
+//   spectrogram_sensors.png  STFT of each x_i over time (Fig. 3, 4, 5)
+//   det_A.png                det A and the singular-value ratio of A over time (Fig. 5)
+//   model_controller.png     the entries of A and of C, and the motor values y, over time (Fig. 1)
+//   trajectory.png           the robot's path in the ground plane, from hk/pose
+// Only figures whose inputs have data are made (gnuplot stops a script at its first error).
+
+#include <string>
+
+namespace hk::monitor {
+
+struct FigureInputs {
+  std::string dir;    // where the CSV files are and the PNGs go
+  std::string robot;  // title prefix
+  int sensors = 0, motors = 0;
+  bool sensor_spectra = false, motor_spectra = false, state = false, pose = false,
+       motor_values = false;
+  int max_entries = 16;  // at most this many entries of A and of C are drawn
+};
+
+std::string figure_script(const FigureInputs& in);
+
+}  // namespace hk::monitor

@@ -1,0 +1,66 @@
+#pragma once
+// The monitor's CSV logs of one robot, in DIR/ (created if missing). Every file starts with a
+// header line; values are written with 10 significant digits. Times are simulated seconds.
+//   sensors.csv            seq,t,x0..x{n-1}
+//   motors.csv             seq,t,y0..y{m-1}
+//   state.csv              step,seq,t,E,xi_norm,det_A,sv_ratio,sv0..,A_i_j..,C_i_j..,h..,b..,
+//                          learn_controller,learn_model,frozen   (A n x m, C m x n, row-major)
+//   pose.csv               seq,t,px,py,pz,radius,speed          (radius = sqrt(px^2 + py^2))
+//   dominant_sensors.csv   t,x0_hz,x0_power,...                 (one row per STFT hop)
+//   dominant_motors.csv    t,y0_hz,y0_power,...
+//   spectrogram_x0.csv ... t,f,power rows up to max_hz, a blank line after each window (the
+//                          grid layout of gnuplot's pm3d): the matrices of Fig. 2-5
+// Nothing is buffered beyond stdio: flush() makes everything written so far durable in the files.
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "hk/monitor/robot_analysis.hpp"
+
+namespace hk::monitor {
+
+struct StateRecord {
+  std::uint64_t step = 0, seq = 0;
+  double t = 0, E = 0, xi_norm = 0;
+  const double* A = nullptr;  // n x m row-major
+  const double* C = nullptr;  // m x n row-major
+  const double* h = nullptr;  // m
+  const double* b = nullptr;  // n
+  bool learn_controller = false, learn_model = false, frozen = false;
+};
+
+class RobotRecords {
+ public:
+  // Throws std::runtime_error naming the file when one cannot be created.
+  RobotRecords(const std::string& dir, int sensors, int motors, double max_hz);
+  ~RobotRecords();
+  RobotRecords(const RobotRecords&) = delete;
+  RobotRecords& operator=(const RobotRecords&) = delete;
+
+  void sensors(std::uint64_t seq, double t, const double* x);
+  void motors(std::uint64_t seq, double t, const double* y);
+  void state(const StateRecord& s, const ModelMatrixSummary& model);
+  void pose(std::uint64_t seq, double t, const double* position, const double* velocity);
+  // The newest spectra of a kind (call when RobotAnalysis said they were updated).
+  void spectra(SpectrumKind kind, const RobotAnalysis& analysis);
+  void flush();
+
+  const std::string& dir() const { return dir_; }
+
+ private:
+  FILE* open(const std::string& name, const std::string& header);
+
+  std::string dir_;
+  int n_, m_;
+  double max_hz_;
+  std::vector<FILE*> files_;
+  FILE *sensors_, *motors_, *state_, *pose_, *dominant_sensors_, *dominant_motors_;
+  std::vector<FILE*> spectrogram_x_, spectrogram_y_;
+};
+
+// Column names used above, also read back by the figures and the experiment signatures.
+std::string channel_name(SpectrumKind kind, int index);  // "x3", "y0"
+
+}  // namespace hk::monitor

@@ -1,0 +1,135 @@
+#include "hk/monitor/robot_records.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace hk::monitor {
+namespace {
+
+void make_dirs(const std::string& dir) {
+  for (std::size_t i = 1; i <= dir.size(); ++i) {
+    if (i == dir.size() || dir[i] == '/') {
+      const std::string part = dir.substr(0, i);
+      if (::mkdir(part.c_str(), 0755) != 0 && errno != EEXIST) {
+        throw std::runtime_error("cannot create directory " + part + ": " + std::strerror(errno));
+      }
+    }
+  }
+}
+
+void values(FILE* f, const double* v, int count) {
+  for (int i = 0; i < count; ++i) std::fprintf(f, ",%.10g", v[i]);
+}
+
+}  // namespace
+
+std::string channel_name(SpectrumKind kind, int index) {
+  return (kind == SpectrumKind::kSensors ? "x" : "y") + std::to_string(index);
+}
+
+RobotRecords::RobotRecords(const std::string& dir, int sensors, int motors, double max_hz)
+    : dir_(dir), n_(sensors), m_(motors), max_hz_(max_hz) {
+  make_dirs(dir);
+  std::string xs, ys, dx, dy;
+  for (int i = 0; i < n_; ++i) {
+    xs += ",x" + std::to_string(i);
+    dx += ",x" + std::to_string(i) + "_hz,x" + std::to_string(i) + "_power";
+  }
+  for (int j = 0; j < m_; ++j) {
+    ys += ",y" + std::to_string(j);
+    dy += ",y" + std::to_string(j) + "_hz,y" + std::to_string(j) + "_power";
+  }
+  std::string state = "step,seq,t,E,xi_norm,det_A,sv_ratio";
+  const int k = std::min(n_, m_);
+  for (int i = 0; i < k; ++i) state += ",sv" + std::to_string(i);
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < m_; ++j) state += ",A_" + std::to_string(i) + "_" + std::to_string(j);
+  for (int i = 0; i < m_; ++i)
+    for (int j = 0; j < n_; ++j) state += ",C_" + std::to_string(i) + "_" + std::to_string(j);
+  for (int i = 0; i < m_; ++i) state += ",h" + std::to_string(i);
+  for (int i = 0; i < n_; ++i) state += ",b" + std::to_string(i);
+  state += ",learn_controller,learn_model,frozen";
+  sensors_ = open("sensors.csv", "seq,t" + xs);
+  motors_ = open("motors.csv", "seq,t" + ys);
+  state_ = open("state.csv", state);
+  pose_ = open("pose.csv", "seq,t,px,py,pz,radius,speed");
+  dominant_sensors_ = open("dominant_sensors.csv", "t" + dx);
+  dominant_motors_ = open("dominant_motors.csv", "t" + dy);
+  for (int i = 0; i < n_; ++i)
+    spectrogram_x_.push_back(open("spectrogram_x" + std::to_string(i) + ".csv", "t,f,power"));
+  for (int j = 0; j < m_; ++j)
+    spectrogram_y_.push_back(open("spectrogram_y" + std::to_string(j) + ".csv", "t,f,power"));
+}
+
+RobotRecords::~RobotRecords() {
+  for (FILE* f : files_) std::fclose(f);
+}
+
+FILE* RobotRecords::open(const std::string& name, const std::string& header) {
+  const std::string path = dir_ + "/" + name;
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  files_.push_back(f);
+  std::fprintf(f, "%s\n", header.c_str());
+  return f;
+}
+
+void RobotRecords::sensors(std::uint64_t seq, double t, const double* x) {
+  std::fprintf(sensors_, "%llu,%.10g", static_cast<unsigned long long>(seq), t);
+  values(sensors_, x, n_);
+  std::fputc('\n', sensors_);
+}
+
+void RobotRecords::motors(std::uint64_t seq, double t, const double* y) {
+  std::fprintf(motors_, "%llu,%.10g", static_cast<unsigned long long>(seq), t);
+  values(motors_, y, m_);
+  std::fputc('\n', motors_);
+}
+
+void RobotRecords::state(const StateRecord& s, const ModelMatrixSummary& model) {
+  std::fprintf(state_, "%llu,%llu,%.10g,%.10g,%.10g,%.10g,%.10g",
+               static_cast<unsigned long long>(s.step), static_cast<unsigned long long>(s.seq), s.t,
+               s.E, s.xi_norm, model.det, model.smallest_over_largest);
+  values(state_, model.singular_values.data(), static_cast<int>(model.singular_values.size()));
+  values(state_, s.A, n_ * m_);
+  values(state_, s.C, m_ * n_);
+  values(state_, s.h, m_);
+  values(state_, s.b, n_);
+  std::fprintf(state_, ",%d,%d,%d\n", s.learn_controller ? 1 : 0, s.learn_model ? 1 : 0,
+               s.frozen ? 1 : 0);
+}
+
+void RobotRecords::pose(std::uint64_t seq, double t, const double* p, const double* v) {
+  std::fprintf(pose_, "%llu,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n",
+               static_cast<unsigned long long>(seq), t, p[0], p[1], p[2],
+               std::sqrt(p[0] * p[0] + p[1] * p[1]),
+               std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+}
+
+void RobotRecords::spectra(SpectrumKind kind, const RobotAnalysis& analysis) {
+  const auto& stft = analysis.spectra(kind);
+  const double t = analysis.spectrum_time_s(kind);
+  FILE* dominant = kind == SpectrumKind::kSensors ? dominant_sensors_ : dominant_motors_;
+  auto& grids = kind == SpectrumKind::kSensors ? spectrogram_x_ : spectrogram_y_;
+  std::fprintf(dominant, "%.10g", t);
+  for (std::size_t c = 0; c < stft.size(); ++c) {
+    const ShortTimeFourier& s = *stft[c];
+    std::fprintf(dominant, ",%.10g,%.10g", s.dominant_hz(), s.dominant_power());
+    for (std::size_t k = 0; k < s.power().size() && s.bin_hz(k) <= max_hz_; ++k) {
+      std::fprintf(grids[c], "%.10g,%.10g,%.10g\n", t, s.bin_hz(k), s.power()[k]);
+    }
+    std::fputc('\n', grids[c]);
+  }
+  std::fputc('\n', dominant);
+}
+
+void RobotRecords::flush() {
+  for (FILE* f : files_) std::fflush(f);
+}
+
+}  // namespace hk::monitor

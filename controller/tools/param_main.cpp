@@ -3,7 +3,10 @@
 //   hk-param ROBOT list
 //   hk-param ROBOT get NAME
 //   hk-param ROBOT set NAME VALUE [--at-step K]     (C and h: VALUE is comma-separated, row-major)
+//   hk-param ROBOT apply FILE                       (a schedule: one "[@STEP] NAME VALUE" a line)
 //
+// A schedule sends every line as its own request and waits for all the answers (a controller
+// that has not started yet answers when its first sensor frame arrives); '#' starts a comment.
 // Waits for the controller's answer on hk/param_status and prints it. Exit status: 0 applied,
 // scheduled or answered; 1 rejected (the reason is printed); 2 bad command line; 3 no answer
 // within --timeout.
@@ -14,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -64,6 +68,69 @@ bool parse_values(const std::string& text, std::vector<double>& out) {
   return !out.empty();
 }
 
+struct Request {
+  hk::ParameterUpdate update;
+  bool answered = false;
+};
+
+// One update from NAME and VALUE text; an empty string on success, else the error.
+std::string make_set(const std::string& robot, const std::string& name, const std::string& text,
+                     long long at_step, std::uint64_t id, hk::ParameterUpdate& update) {
+  update.robot(robot);
+  update.request_id(id);
+  update.name(name);
+  update.apply_at_step(at_step);
+  update.action(hk::PARAM_SET);
+  std::vector<double> values;
+  if (!parse_values(text, values))
+    return "'" + text + "' is not a number (or a comma-separated list)";
+  if (name == "C" || name == "h") {
+    update.values(values);
+  } else if (values.size() == 1) {
+    update.value(values[0]);
+  } else {
+    return "'" + name + "' takes one value";
+  }
+  return "";
+}
+
+// The schedule file: "[@STEP] NAME VALUE" per line.
+std::string read_schedule(const std::string& robot, const std::string& path, std::uint64_t first_id,
+                          std::vector<Request>& out) {
+  std::ifstream in(path);
+  if (!in) return "cannot read " + path;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream fields(line);
+    std::string first, name, value, extra;
+    if (!(fields >> first)) continue;
+    long long at_step = -1;
+    if (first[0] == '@') {
+      char* end = nullptr;
+      at_step = std::strtoll(first.c_str() + 1, &end, 10);
+      if (first.size() < 2 || *end != '\0' || at_step < 0) {
+        return path + ":" + std::to_string(number) + ": '" + first + "' is not @STEP";
+      }
+      fields >> name;
+    } else {
+      name = first;
+    }
+    if (!(fields >> value) || (fields >> extra)) {
+      return path + ":" + std::to_string(number) + ": expected [@STEP] NAME VALUE";
+    }
+    Request r;
+    const std::string error =
+        make_set(robot, name, value, at_step, first_id + out.size(), r.update);
+    if (!error.empty()) return path + ":" + std::to_string(number) + ": " + error;
+    out.push_back(r);
+  }
+  if (out.empty()) return path + ": no request in the file";
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,10 +140,10 @@ int main(int argc, char** argv) {
   double timeout_s = 5.0;
   CLI::App app{"hk-param: list, get or set a running hk-controller's parameters.", "hk-param"};
   app.add_option("robot", robot, "robot name")->required();
-  app.add_option("action", action, "list, get or set")
+  app.add_option("action", action, "list, get, set or apply")
       ->required()
-      ->check(CLI::IsMember({"list", "get", "set"}));
-  app.add_option("name", name, "parameter name (see list), or C / h");
+      ->check(CLI::IsMember({"list", "get", "set", "apply"}));
+  app.add_option("name", name, "parameter name (see list), or C / h; apply: the schedule file");
   app.add_option("value", value_text, "new value (C and h: comma-separated, row-major)");
   app.add_option("--at-step", at_step, "apply at this controller step instead of at once")
       ->check(CLI::NonNegativeNumber);
@@ -95,32 +162,35 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  hk::ParameterUpdate update;
-  update.robot(robot);
-  update.request_id((static_cast<std::uint64_t>(::getpid()) << 32) ^
-                    static_cast<std::uint64_t>(hk::common::monotonic_ns()));
-  update.name(name);
-  update.apply_at_step(at_step);
-  if (action == "list") {
-    update.action(hk::PARAM_LIST);
-  } else if (action == "get") {
-    update.action(hk::PARAM_GET);
+  const std::uint64_t first_id = (static_cast<std::uint64_t>(::getpid()) << 32) ^
+                                 static_cast<std::uint64_t>(hk::common::monotonic_ns());
+  std::vector<Request> requests;
+  if (action == "apply") {
+    if (const std::string error = read_schedule(robot, name, first_id, requests); !error.empty()) {
+      std::fprintf(stderr, "hk-param: %s\n", error.c_str());
+      return 2;
+    }
   } else {
-    update.action(hk::PARAM_SET);
-    std::vector<double> values;
-    if (!parse_values(value_text, values)) {
-      std::fprintf(stderr, "hk-param: '%s' is not a number (or a comma-separated list)\n",
-                   value_text.c_str());
-      return 2;
-    }
-    if (name == "C" || name == "h") {
-      update.values(values);
-    } else if (values.size() == 1) {
-      update.value(values[0]);
+    Request r;
+    r.update.robot(robot);
+    r.update.request_id(first_id);
+    r.update.name(name);
+    r.update.apply_at_step(at_step);
+    if (action == "set") {
+      if (const std::string error = make_set(robot, name, value_text, at_step, first_id, r.update);
+          !error.empty()) {
+        std::fprintf(stderr, "hk-param: %s\n", error.c_str());
+        return 2;
+      }
     } else {
-      std::fprintf(stderr, "hk-param: '%s' takes one value\n", name.c_str());
-      return 2;
+      r.update.action(action == "list" ? hk::PARAM_LIST : hk::PARAM_GET);
     }
+    requests.push_back(r);
+  }
+  if (requests.size() > 32) {
+    std::fprintf(stderr, "hk-param: %zu requests: at most 32 at a time (the topic's history)\n",
+                 requests.size());
+    return 2;
   }
 
   try {
@@ -129,23 +199,32 @@ int main(int argc, char** argv) {
         participant, hk::topics::kParams, hk::common::params_writer_qos());
     hk::common::TopicReader<hk::ParameterStatus, hk::ParameterStatusPubSubType> reader(
         participant, hk::topics::kParamStatus, hk::common::params_reader_qos());
-    writer.write(update);
+    for (auto& r : requests) writer.write(r.update);
     const std::int64_t deadline =
         hk::common::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
     std::int64_t quiet_until = 0;
+    std::size_t answered = 0;
     int answers = 0;
     bool all_accepted = true;
+    const bool setting = action == "set" || action == "apply";
     hk::ParameterStatus status;
     while (hk::common::monotonic_ns() < (quiet_until > 0 ? quiet_until : deadline)) {
       reader.wait(std::chrono::milliseconds(50));
       while (reader.take(status)) {
-        if (status.request_id() != update.request_id() || status.robot() != robot) continue;
+        if (status.robot() != robot) continue;
+        Request* r = nullptr;
+        for (auto& candidate : requests) {
+          if (candidate.update.request_id() == status.request_id()) r = &candidate;
+        }
+        if (r == nullptr || (setting && r->answered)) continue;
         ++answers;
-        if (action == "set") {
+        if (setting) {
+          r->answered = true;
+          ++answered;
           std::printf("%s %s: %s at step %llu%s%s\n", robot.c_str(), status.name().c_str(),
                       result_name(status.result()), static_cast<unsigned long long>(status.step()),
                       status.reason().size() > 0 ? ": " : "", status.reason().c_str());
-          all_accepted = accepted(status.result());
+          all_accepted = all_accepted && accepted(status.result());
         } else if (status.result() == hk::PARAM_APPLIED) {
           std::printf("%-18s %-12g [%g, %g]  %s\n", status.name().c_str(), status.value(),
                       status.min_value(), status.max_value(), status.reason().c_str());
@@ -153,16 +232,21 @@ int main(int argc, char** argv) {
           std::printf("%s: %s\n", status.name().c_str(), status.reason().c_str());
           all_accepted = false;
         }
-        // A set or get has one answer; a list ends when the answers stop coming.
-        quiet_until = action == "list" ? hk::common::monotonic_ns() + 300000000LL
-                                       : hk::common::monotonic_ns();
+        // A set or get has one answer each; a list ends when the answers stop coming.
+        if (action == "list") {
+          quiet_until = hk::common::monotonic_ns() + 300000000LL;
+        } else if (!setting || answered == requests.size()) {
+          quiet_until = hk::common::monotonic_ns();
+        }
       }
+      std::fflush(stdout);
     }
-    if (answers == 0) {
+    if (answers == 0 || (setting && answered < requests.size())) {
       std::fprintf(stderr,
-                   "hk-param: no answer from robot '%s' within %.1f s (is hk-controller running, "
+                   "hk-param: %s from robot '%s' within %.1f s (is hk-controller running, "
                    "domain %d?)\n",
-                   robot.c_str(), timeout_s, domain);
+                   answers == 0 ? "no answer" : "not every request was answered", robot.c_str(),
+                   timeout_s, domain);
       return 3;
     }
     return all_accepted ? 0 : 1;

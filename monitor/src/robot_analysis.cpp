@@ -71,9 +71,10 @@ bool RobotAnalysis::add_sensors(std::uint64_t seq, double sim_time_s, const doub
       const double rate =
           static_cast<double>(seq - first_sensor_seq_) / (sim_time_s - first_sensor_t_);
       rate_fixed_ = true;
-      if (std::abs(rate - rate_hz_) > 1e-3 * rate) {  // at most one sample was analysed: restart
+      if (std::abs(rate - rate_hz_) > 1e-3 * rate) {  // at most one sample was analysed: again
         make_spectra(rate);
         ready = push_all(sensor_stft_, last_x_.data());
+        if (have_motor_) push_all(motor_stft_, last_y_.data());
       }
     }
     const std::uint64_t gap = seq - last_sensor_seq_ - 1;

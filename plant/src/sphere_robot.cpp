@@ -12,6 +12,9 @@ constexpr double kStop = 1.1;  // slider stops at +-1.1 x range
 constexpr double kIrRange_m = 1.5 * kSphereDiameter_m;
 
 const SurfaceMaterial kShellSurface{2.0, 0.005, 0.005};
+// Rolling losses of the shell (deformation, air) as a torque -c omega: without them the masses
+// can drive the sphere ever faster (rolling friction alone does not grow with speed).
+constexpr double kShellDamping_Nms = 0.3;
 
 }  // namespace
 
@@ -57,6 +60,9 @@ void SphereRobot::before_step(double) {
     const double force = servo_.kp * (e + integral_[i]) - servo_.kd * v;
     dJointAddSliderForce(sliders_[i], std::clamp(force, -servo_.max_force, servo_.max_force));
   }
+  const dReal* w = dBodyGetAngularVel(shell_);
+  dBodyAddTorque(shell_, -kShellDamping_Nms * w[0], -kShellDamping_Nms * w[1],
+                 -kShellDamping_Nms * w[2]);
 }
 
 void SphereRobot::sense(double* x) const {

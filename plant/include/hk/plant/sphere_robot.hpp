@@ -10,8 +10,8 @@
 //           leak 0.05 per physics step, max_force 200 N
 //   sensors axis:     the body z axis in world coordinates (3 values, a unit vector)
 //           infrared: six distance sensors (see infrared_sensors.hpp), 6 values in [0, 1]
-// The shell has friction 2 and slip 0.005, and a small rolling friction (0.005) so that a
-// released sphere comes to rest.
+// The shell has friction 2 and slip 0.005, a small rolling friction (0.005) so that a released
+// sphere comes to rest, and a rolling damping torque -0.3 N m s x omega that bounds its speed.
 
 #include <array>
 

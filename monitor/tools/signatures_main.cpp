@@ -1,0 +1,55 @@
+// hk-signatures: the measured signatures of one of the paper's experiments from hk-monitor's
+// records of a robot; writes summary.json ({"id", "holds", "signatures": [{"name", "value",
+// "threshold", "holds", ...}]}) and prints a table. Exit status 0 when every signature holds,
+// 1 when one does not, 2 on bad records or a bad command line.
+
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "hk/common/atomic_file.hpp"
+#include "hk/monitor/experiment_signatures.hpp"
+
+int main(int argc, char** argv) {
+  std::string id, records, summary;
+  hk::monitor::SignatureOptions options;
+  CLI::App app{"hk-signatures: checks an experiment's signatures in hk-monitor's records.",
+               "hk-signatures"};
+  app.add_option("--id", id, "experiment id")
+      ->required()
+      ->check(CLI::IsMember(hk::monitor::experiment_ids()));
+  app.add_option("--records", records, "the robot's record directory (OUT/ROBOT of hk-monitor)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--summary", summary, "write summary.json here");
+  app.add_option("--switch-step", options.switch_step,
+                 "wheeled-deprivation: the step at which controller learning is switched on")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto signatures = hk::monitor::experiment_signatures(id, records, options);
+    bool holds = true;
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& s : signatures) {
+      holds = holds && s.holds();
+      list.push_back({{"name", s.name},
+                      {"value", s.value},
+                      {"threshold", s.threshold},
+                      {"holds", s.holds()},
+                      {"comparison", s.above ? "value > threshold" : "value < threshold"},
+                      {"meaning", s.meaning}});
+      std::printf("%-28s %12.4g %s %-10.4g %s\n", s.name.c_str(), s.value, s.above ? ">" : "<",
+                  s.threshold, s.holds() ? "holds" : "DOES NOT HOLD");
+    }
+    const nlohmann::json out = {{"id", id}, {"holds", holds}, {"signatures", list}};
+    if (!summary.empty()) hk::common::write_file_atomically(summary, out.dump(2) + "\n");
+    std::printf("%s: %s\n", id.c_str(),
+                holds ? "every signature holds" : "not every signature holds");
+    return holds ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hk-signatures: %s\n", e.what());
+    return 2;
+  }
+}

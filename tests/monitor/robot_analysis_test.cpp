@@ -1,0 +1,77 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "hk/monitor/robot_analysis.hpp"
+
+using hk::monitor::AnalysisSettings;
+using hk::monitor::RobotAnalysis;
+using hk::monitor::SpectrumKind;
+
+namespace {
+constexpr double kTwoPi = 6.283185307179586;
+
+AnalysisSettings settings() {
+  AnalysisSettings s;
+  s.sensors = {4.0, 1.0};  // 4 s windows, 1 s hop
+  s.motors = {2.0, 0.5};
+  s.fallback_sample_rate_hz = 10.0;  // wrong on purpose: the frames' simulated time says 50 Hz
+  return s;
+}
+}  // namespace
+
+TEST_CASE("SampleRateComesFromTheFramesSimulatedTime", "[monitor][analysis]") {
+  RobotAnalysis a(2, 1, settings());
+  int sensor_spectra = 0, motor_spectra = 0;
+  for (std::uint64_t k = 0; k < 1000; ++k) {
+    const double t = 0.02 * static_cast<double>(k);
+    const double x[2] = {std::sin(kTwoPi * 1.5 * t), std::cos(kTwoPi * 4.0 * t)};
+    const double y[1] = {std::sin(kTwoPi * 2.0 * t)};
+    if (a.add_sensors(k, t, x, 2)) {
+      ++sensor_spectra;
+      CHECK(a.spectra(SpectrumKind::kSensors)[0]->dominant_hz() == Approx(1.5));
+      CHECK(a.spectra(SpectrumKind::kSensors)[1]->dominant_hz() == Approx(4.0));
+    }
+    if (a.add_motors(k, y, 1)) {
+      ++motor_spectra;
+      CHECK(a.spectra(SpectrumKind::kMotors)[0]->dominant_hz() == Approx(2.0));
+    }
+  }
+  CHECK(a.sample_rate_hz() == Approx(50.0));
+  CHECK(sensor_spectra == (1000 - 200) / 50 + 1);
+  CHECK(motor_spectra == (1000 - 100) / 25 + 1);
+  CHECK(a.spectrum_time_s(SpectrumKind::kSensors) == Approx(0.02 * 999).margin(0.02 * 50));
+  CHECK(a.counters().missed_sensor_frames == 0);
+}
+
+TEST_CASE("RepeatsAreIgnoredGapsCountedRestartsStartAgain", "[monitor][analysis]") {
+  RobotAnalysis a(1, 1, settings());
+  const double v[1] = {0.5};
+  for (std::uint64_t k = 0; k < 10; ++k) a.add_sensors(k, 0.02 * k, v, 1);
+  a.add_sensors(9, 0.18, v, 1);  // re-sent by a lockstep plant
+  CHECK(a.counters().repeated_frames == 1);
+  a.add_sensors(15, 0.30, v, 1);  // 10..14 lost
+  CHECK(a.counters().missed_sensor_frames == 5);
+  CHECK(a.counters().sensor_frames == 11);
+  a.add_sensors(0, 0.0, v, 1);  // a new plant
+  CHECK(a.counters().plant_restarts == 1);
+  CHECK_FALSE(a.add_sensors(1, 0.02, v, 2));  // wrong size
+  CHECK(a.counters().size_mismatches == 1);
+  a.add_motors(3, v, 1);
+  a.add_motors(3, v, 1);
+  a.add_motors(2, v, 1);  // older than the newest: dropped
+  a.add_motors(6, v, 1);
+  CHECK(a.counters().motor_frames == 2);
+  CHECK(a.counters().missed_motor_frames == 2);
+}
+
+TEST_CASE("ModelSamplesGiveDetAndSingularValues", "[monitor][analysis]") {
+  RobotAnalysis a(2, 2, settings());
+  const double A[4] = {0.5, 0.5, 0.5, 0.5};  // the projector p p^T (alpha = 1)
+  REQUIRE(a.add_model(A, 2, 2));
+  CHECK(a.model().det == Approx(0.0).margin(1e-12));
+  CHECK(a.model().singular_values[0] == Approx(1.0));
+  CHECK_FALSE(a.add_model(A, 2, 3));
+  CHECK(a.counters().state_samples == 1);
+}

@@ -93,3 +93,17 @@ set_tests_properties(integration.controller_daemon PROPERTIES LABELS integration
 add_custom_target(hk_unit_test_binaries DEPENDS
   hk_unit_tests hk_wire_tests hk_plant_tests hk_monitor_tests
   hk_step_allocation_test hk_plant_step_allocation_test hk_stft_allocation_test)
+
+add_executable(hk_test_report_tap integration/report_tap.cpp)
+target_link_libraries(hk_test_report_tap PRIVATE hk_common_dds CLI11::CLI11)
+add_test(NAME integration.monitor_daemon
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/monitor_daemon_test.sh
+          $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-monitor>
+          $<TARGET_FILE:hk_test_report_tap>)
+set_tests_properties(integration.monitor_daemon PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK dds_shared_memory)
+add_test(NAME integration.experiments
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiments_test.sh ${PROJECT_SOURCE_DIR}
+          ${PROJECT_BINARY_DIR} ${HK_DEBIAN_PYTHON})
+set_tests_properties(integration.experiments PROPERTIES LABELS integration TIMEOUT 900
+  RESOURCE_LOCK dds_shared_memory)

@@ -1,7 +1,7 @@
 # Exp. IV (Fig. 5): the spherical robot with the axis sensor (the body z-axis in world
-# coordinates) in the paraboloid basin (k = 0.15, R = 3 m), from "do nothing / know nothing": C and A small and random. Noise
-# is amplified into activity, then rolling modes appear (a dominant sensor frequency held for a
-# while) and change over time; the sphere travels.
+# coordinates) in the paraboloid basin z = 0.15 r^2 (rim at r = 3 m, 1.35 m high), from "do nothing
+# / know nothing". Expected: exploration, then a circulation mode at near-constant radius; det A
+# falls while a mode lasts and recovers in the exploration that follows.
 description="sphere, axis sensors, basin (Exp. IV, Fig. 5)"
 frames=60000
 plant_args=(--robot sphere --sensors axis --env basin --noise 0.03 --seed 5)

@@ -1,7 +1,7 @@
-# Exp. III (Fig. 4): the spherical robot with the six IR sensors (x = s^1.5, range 1.5 diameters,
-# in world coordinates: the ground and the basin wall) on flat ground, from "do nothing / know nothing": C and A small and random. Noise
-# is amplified into activity, then rolling modes appear (a dominant sensor frequency held for a
-# while) and change over time; the sphere travels.
+# Exp. III (Fig. 4): the spherical robot with six IR sensors (one on each end of the three body
+# axes, x = s^1.5, range 1.5 diameters; they see the ground) on flat ground, from "do nothing /
+# know nothing": C and A small and random. Rolling modes appear in the spectra of the IR values
+# (10 s windows) and change over time; the sphere travels.
 description="sphere, IR sensors, flat ground (Exp. III, Fig. 4)"
 frames=60000
 plant_args=(--robot sphere --sensors ir --env flat --noise 0.03 --seed 4)

@@ -334,20 +334,23 @@ class MonitorNode {
     return out + "\n";
   }
 
+  // Live: the blocks redrawn in place. Lines: one line per robot ("  " separated parts).
   void show() {
     if (o_.view == "none") return;
     std::string text;
-    for (const auto& [name, r] : robots_) text += block(r);
-    if (robots_.empty())
-      text = "hk-monitor: waiting for robots on domain " + std::to_string(o_.domain) + "\n";
-    if (live_) {
-      std::fputs("\033[H\033[2J", stdout);
-    } else {
-      for (auto& ch : text)
-        if (ch == '\n') ch = ';';
-      text.back() = '\n';
-      for (std::size_t p; (p = text.find(";  ")) != std::string::npos;) text.replace(p, 3, " | ");
+    for (const auto& [name, r] : robots_) {
+      std::string b = block(r);
+      if (!live_) {
+        b.pop_back();
+        for (std::size_t p; (p = b.find("\n  ")) != std::string::npos;) b.replace(p, 3, " | ");
+        b += "\n";
+      }
+      text += b;
     }
+    if (robots_.empty()) {
+      text = "hk-monitor: waiting for robots on domain " + std::to_string(o_.domain) + "\n";
+    }
+    if (live_) std::fputs("\033[H\033[2J", stdout);
     std::fputs(text.c_str(), stdout);
     std::fflush(stdout);
   }

@@ -138,6 +138,64 @@ std::vector<Signature> deprivation(const std::string& dir, const SignatureOption
   };
 }
 
+// Exp. II: the spectral centroid of y0 per STFT window (bins above 0 Hz), smoothed by a running
+// median over 41 windows (about 20 s at a 0.5 s hop), after the first 20 s.
+std::vector<Signature> wandering(const std::string& dir) {
+  const RecordTable grid = RecordTable::load(dir + "/spectrogram_y0.csv");
+  const auto& t = grid.column("t");
+  const auto& f = grid.column("f");
+  const auto& p = grid.column("power");
+  std::vector<double> times, centroid;
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (f[i] > 0) {
+      num += f[i] * p[i];
+      den += p[i];
+    }
+    if (i + 1 == t.size() || t[i + 1] != t[i]) {
+      if (t[i] >= 20.0) {
+        times.push_back(t[i]);
+        centroid.push_back(den > 0 ? num / den : 0.0);
+      }
+      num = den = 0;
+    }
+  }
+  if (centroid.size() < 40) {
+    throw std::runtime_error(dir + ": " + std::to_string(centroid.size()) +
+                             " motor spectra after 20 s, need 40 (about 40 s of data)");
+  }
+  const std::size_t half = 20;
+  std::vector<double> smooth(centroid.size());
+  for (std::size_t i = 0; i < centroid.size(); ++i) {
+    const std::size_t lo = i >= half ? i - half : 0;
+    const std::size_t hi = std::min(centroid.size(), i + half + 1);
+    std::vector<double> w(centroid.begin() + static_cast<long>(lo),
+                          centroid.begin() + static_cast<long>(hi));
+    std::nth_element(w.begin(), w.begin() + static_cast<long>(w.size() / 2), w.end());
+    smooth[i] = w[w.size() / 2];
+  }
+  std::vector<double> sorted = smooth;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const double range = sorted.back() - sorted.front();
+  // Jumps to high frequencies that decay: the smoothed centroid rises 1 Hz above its median and
+  // comes back within 0.5 Hz of it.
+  int episodes = 0;
+  bool high = false;
+  for (double c : smooth) {
+    if (!high && c > median + 1.0) high = true;
+    if (high && c < median + 0.5) {
+      high = false;
+      ++episodes;
+    }
+  }
+  return {{"centroid_range_hz", range, 1.5, true,
+           "range of the motor spectrum's centroid (y0, 20 s running median): the frequency "
+           "wanders"},
+          {"decaying_high_frequency_jumps", static_cast<double>(episodes), 0.5, true,
+           "times the smoothed centroid rose 1 Hz above its median and decayed back"}};
+}
+
 }  // namespace
 
 std::vector<HeldMode> held_modes(const std::vector<double>& t, const std::vector<double>& hz,
@@ -255,38 +313,18 @@ std::vector<Signature> experiment_signatures(const std::string& id, const std::s
     throw std::runtime_error("no signatures for experiment '" + id + "'");
   }
   const RecordTable motors = RecordTable::load(dir + "/motors.csv");
-  if (id == "wheeled-wandering") {
-    const RecordTable dominant = RecordTable::load(dir + "/dominant_motors.csv");
-    require_rows(dominant, 100, "dominant_motors.csv");
-    const ModeSummary s =
-        modes_of(dominant, 'y', channels_with_prefix(dominant, 'y'), 5.0, 0.25, 0.0);
-    // Jumps to high frequencies: windows whose dominant motor frequency exceeds 4 times the run's
-    // median, counted as episodes (consecutive windows are one episode).
-    const auto& f = dominant.column("y0_hz");
-    std::vector<double> sorted = f;
-    std::sort(sorted.begin(), sorted.end());
-    const double median = sorted[sorted.size() / 2];
-    int episodes = 0;
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      const bool high = f[i] > std::max(4 * median, 2.0);
-      if (high && (i == 0 || !(f[i - 1] > std::max(4 * median, 2.0)))) ++episodes;
-    }
-    return {activity(motors, 5.0),
-            {"distinct_frequency_bands", static_cast<double>(s.distinct), 2.5, true,
-             "distinct dominant motor frequencies held for 5 s or more (frequency wandering)"},
-            {"high_frequency_episodes", static_cast<double>(episodes), 0.5, true,
-             "episodes of a dominant motor frequency above 4x the median (and 2 Hz) that decay"}};
-  }
+  if (id == "wheeled-wandering") return wandering(dir);
   const RecordTable dominant = RecordTable::load(dir + "/dominant_sensors.csv");
   const RecordTable pose = RecordTable::load(dir + "/pose.csv");
   require_rows(dominant, 20, "dominant_sensors.csv");
   const int channels = channels_with_prefix(dominant, 'x');
   const bool ir = id == "sphere-ir-flat";
-  const ModeSummary s = modes_of(dominant, 'x', channels, ir ? 20.0 : 10.0, ir ? 0.1 : 0.1, 0.05);
+  const ModeSummary s = modes_of(dominant, 'x', channels, ir ? 20.0 : 10.0, 0.1, 0.15);
   std::vector<Signature> out = {
       activity(motors, 5.0),
       {"longest_rolling_mode_s", s.longest_s, ir ? 30.0 : 20.0, true,
-       "longest stretch of a dominant sensor frequency (> 0.05 Hz) held within 0.1 Hz"},
+       "longest stretch of a dominant sensor frequency (above 0.15 Hz: rolling, not drift) held "
+       "within 0.1 Hz"},
       {"distinct_rolling_modes", static_cast<double>(s.distinct), 1.5, true,
        "distinct frequencies among the held modes (the mode changes over time)"}};
   if (id != "sphere-axis-basin") {

@@ -40,18 +40,18 @@ TEST_CASE("InfraredGrowsMonotonicallyTowardsTheSurface", "[plant][infrared]") {
 }
 
 TEST_CASE("InfraredSeesTheBasinWall", "[plant][infrared][basin]") {
-  // Centre at r = 1.5 m, 0.8375 m up: the wall reaches that height at r = 2.363 m, so the +x
-  // sensor (starting at r = 2.0) sees it 0.363 m ahead; the -x sensor (at r = 1.0) would meet the
-  // far wall 3.363 m away, beyond its 1.5 m range.
+  // Centre at r = 3 m, 0.95 m up: the wall reaches that height at r = 4.359 m, so the +x sensor
+  // (starting at r = 3.5) sees it 0.859 m ahead; the -x sensor (at r = 2.5) would meet the far
+  // wall 6.859 m away, beyond its 1.5 m range.
   hk::plant::OdeWorld world(0.01);
   hk::plant::Terrain basin(world, hk::plant::Environment::kBasin);
-  const double z = hk::plant::Terrain::height_m(hk::plant::Environment::kBasin, 1.5, 0) + 0.5;
-  hk::plant::SphereRobot robot(world, {1.5, 0, z}, true, basin.geom());
+  const double z = hk::plant::Terrain::height_m(hk::plant::Environment::kBasin, 3.0, 0) + 0.5;
+  hk::plant::SphereRobot robot(world, {3.0, 0, z}, true, basin.geom());
   double x[6];
   robot.sense(x);
   INFO("+x " << x[0] << ", -x " << x[1] << ", -z " << x[5]);
   const double wall_r = std::sqrt(z / hk::plant::kBasinCurvature);
-  CHECK(x[0] == Approx(std::pow((1.5 - (wall_r - 2.0)) / 1.5, 1.5)).margin(1e-9));
+  CHECK(x[0] == Approx(std::pow((1.5 - (wall_r - 3.5)) / 1.5, 1.5)).margin(1e-9));
   CHECK(x[1] == 0.0);
   CHECK(x[5] > 0.9);  // the ground just below
 }
@@ -59,9 +59,10 @@ TEST_CASE("InfraredSeesTheBasinWall", "[plant][infrared][basin]") {
 TEST_CASE("BasinShapeIsTheDocumentedParaboloid", "[plant][basin]") {
   using hk::plant::Environment;
   CHECK(hk::plant::Terrain::height_m(Environment::kBasin, 0, 0) == 0.0);
-  CHECK(hk::plant::Terrain::height_m(Environment::kBasin, 2.0, 0) == Approx(0.6));
-  CHECK(hk::plant::Terrain::height_m(Environment::kBasin, 0, -3.0) == Approx(1.35));
-  CHECK(hk::plant::Terrain::height_m(Environment::kBasin, 4.0, 0) == Approx(1.35));  // rim
+  CHECK(hk::plant::Terrain::height_m(Environment::kBasin, 2.0, 0) == Approx(0.2));
+  CHECK(hk::plant::Terrain::height_m(Environment::kBasin, 0, -3.0) == Approx(0.45));
+  CHECK(hk::plant::Terrain::height_m(Environment::kBasin, 5.0, 0) == Approx(1.25));  // rim
+  CHECK(hk::plant::Terrain::height_m(Environment::kBasin, 6.0, 0) == Approx(1.25));  // plateau
   CHECK(hk::plant::Terrain::height_m(Environment::kFlat, 2.0, 1.0) == 0.0);
 }
 

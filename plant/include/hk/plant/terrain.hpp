@@ -2,9 +2,11 @@
 // The ground the robots live on.
 //   flat:  the plane z = 0.
 //   basin: a circular paraboloid bowl z = kBasinCurvature * r^2 for r <= kBasinRadius_m
-//          (r = sqrt(x^2 + y^2), rim height 1.35 m at r = 3 m; the wall slope is 2 k r, 0.45 at
-//          r = 1.5 m), flat at the rim height beyond, as exact geometry (paraboloid_basin.hpp).
-//          A sphere of diameter 1 m can circulate in it at constant height.
+//          (r = sqrt(x^2 + y^2), k = 0.05 / m, rim height 1.25 m at r = 5 m; the wall slope is
+//          2 k r, 0.2 at r = 2 m), flat at the rim height beyond, as exact geometry
+//          (paraboloid_basin.hpp). A circulation at radius r needs v = r sqrt(2 g k), 1 m/s at
+//          r = 1 m (an orbit every 6.3 s at any radius); the steeper k = 0.15 first tried kept the
+//          damped sphere (sphere_robot.hpp) at the bottom.
 // Ground material: friction 0.8, slip 0.005.
 
 #include <ode/ode.h>
@@ -14,8 +16,8 @@
 
 namespace hk::plant {
 
-inline constexpr double kBasinCurvature = 0.15;  // 1/m
-inline constexpr double kBasinRadius_m = 3.0;
+inline constexpr double kBasinCurvature = 0.05;  // 1/m
+inline constexpr double kBasinRadius_m = 5.0;
 
 class Terrain {
  public:

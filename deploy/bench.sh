@@ -16,10 +16,11 @@ done
 "$root/deploy/install-deps.sh"
 cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DHK_NATIVE=ON -DCMAKE_CXX_FLAGS_RELEASE="-O3 -DNDEBUG"
 cmake --build build-bench -j "$(nproc)" --target hk_controller_bench hk_plant_bench \
-  hk_dds_ping_pong hk-plant hk-controller
+  hk_dds_ping_pong hk-plant hk-controller hk-monitor
 mkdir -p out/bench
 # One core, as the controller daemon runs; taskset keeps the scheduler from moving it.
 taskset -c 1 build-bench/tests/bench/hk_controller_bench out/bench/controller.json $quick
 taskset -c 1 build-bench/tests/bench/hk_plant_bench out/bench/plant.json $quick
 bash tests/bench/runtime_bench.sh out/bench build-bench $quick
-echo "bench.sh: wrote out/bench/controller.json, out/bench/plant.json and out/bench/runtime.json"
+bash tests/bench/monitor_bench.sh out/bench build-bench $quick
+echo "bench.sh: wrote out/bench/controller.json, plant.json, runtime.json and monitor.json"

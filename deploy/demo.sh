@@ -51,13 +51,13 @@ build/monitor/hk-monitor --robot demo --domain $domain --out "$out" --idle-exit 
   --sensor-window $window --sensor-hop 1 --figures-every 30 2> "$out/monitor.log" &
 monitor_pid=$!
 pids+=($monitor_pid)
-build/controller/hk-controller --name demo --mode lockstep --domain $domain --steps $frames \
+build/controller/hk-controller --name demo --mode lockstep --domain $domain --steps $frames --wait-readers 2 \
   --c-init 0 --a-init 0.1 --init-random 0.05 --noise 0.05 --reg 0.001 --clip-c 0.01 \
   --clip-a 0.1 --damping 0.001 --eps-c 0.1 --eps-a 0.05 --state-every 5 \
   --checkpoint "$out/controller.json" --fresh 2> "$out/controller.log" &
 pids+=($!)
 build/plant/hk-plant --robot "$robot" --sensors "$sensors" --env "$env" --name demo --mode lockstep \
-  --domain $domain --frames $frames 2> "$out/plant.log" &
+  --domain $domain --frames $frames --wait-readers 2 2> "$out/plant.log" &
 plant_pid=$!
 pids+=($plant_pid)
 wait "$plant_pid" || true

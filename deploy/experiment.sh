@@ -84,7 +84,7 @@ trap stop_all EXIT
 monitor_pid=$!
 pids+=($monitor_pid)
 "$bin/controller/hk-controller" --name "$robot" --mode lockstep --domain $domain --fresh \
-  --steps "$frames" --state-every 5 --checkpoint "$out/controller_checkpoint.json" \
+  --steps "$frames" --wait-readers 2 --state-every 5 --checkpoint "$out/controller_checkpoint.json" \
   --checkpoint-every 0 --stats-json "$out/controller_stats.json" \
   "${controller_args[@]}" 2> "$out/controller.log" &
 controller_pid=$!
@@ -97,7 +97,10 @@ if [ -n "$(printf '%s' "$schedule" | tr -d '[:space:]')" ]; then
   param_pid=$!
   sleep 1   # the schedule reaches the controller (transient-local) before the first frame
 fi
+# The plant starts once the controller and the monitor read its frames, and the controller answers
+# once the plant and the monitor read its answers: the monitor sees every frame from 0 on.
 "$bin/plant/hk-plant" --name "$robot" --mode lockstep --domain $domain --frames "$frames" \
+  --wait-readers 2 \
   --stats-json "$out/plant_stats.json" "${plant_args[@]}" 2> "$out/plant.log" &
 plant_pid=$!
 pids+=($plant_pid)

@@ -14,7 +14,8 @@ packages=(
   nlohmann-json3-dev                 # checkpoints, JSON results
   python3 python3-numpy              # independent reference of the step (tests only)
   clang-format                       # formatting check
-  gnuplot-nox                        # figures (PNG) of runs
+  gnuplot-nox                        # figures (PNG) of the monitor
+  systemd                            # systemd-analyze verify of the units (tests)
   rt-tests                           # cyclictest, the wake-up baseline of deploy/bench.sh
 )
 

@@ -107,3 +107,13 @@ add_test(NAME integration.experiments
           ${PROJECT_BINARY_DIR} ${HK_DEBIAN_PYTHON})
 set_tests_properties(integration.experiments PROPERTIES LABELS integration TIMEOUT 900
   RESOURCE_LOCK dds_shared_memory)
+add_test(NAME integration.discovery_server
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/discovery_server_test.sh
+          $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> ${PROJECT_SOURCE_DIR}/deploy/profiles)
+set_tests_properties(integration.discovery_server PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK dds_shared_memory)
+add_test(NAME deploy.systemd_units
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/systemd_units_test.sh
+          ${PROJECT_SOURCE_DIR}/deploy/systemd ${PROJECT_BINARY_DIR})
+set_tests_properties(deploy.systemd_units PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK dds_shared_memory)

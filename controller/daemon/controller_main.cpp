@@ -69,6 +69,7 @@ struct Options {
   std::string record_motors;
   bool realtime_priority = false;
   std::string stats_json;
+  int wait_readers = 0;
 };
 
 std::uint64_t wall_ns() {
@@ -307,6 +308,17 @@ class ControllerNode {
   }
 
   void handle(const hk::SensorFrame& f) {
+    if (!readers_ready_) {  // --wait-readers: no answer until every expected reader listens
+      if (motors_.matched_readers() < o_.wait_readers) {
+        if (!waiting_logged_) {
+          log("waiting for %d hk/motors readers before answering (--wait-readers)",
+              o_.wait_readers);
+          waiting_logged_ = true;
+        }
+        return;
+      }
+      readers_ready_ = true;
+    }
     if (!controller_ && f.x().size() >= 1 && f.motor_count() >= 1 &&
         f.x().size() <= hk::SENSORS_MAX && f.motor_count() <= hk::MOTORS_MAX) {
       start_controller(f);
@@ -528,6 +540,7 @@ class ControllerNode {
   FILE* motor_log_ = nullptr;
   bool motor_header_written_ = false;
   bool have_last_ = false;
+  bool readers_ready_ = false, waiting_logged_ = false;
   bool frozen_ = false;
   std::uint64_t last_seq_ = 0;
   std::int64_t last_frame_ns_ = 0;
@@ -548,6 +561,8 @@ int main(int argc, char** argv) {
       "(Eq. 12) from \"do nothing / know nothing\".",
       "hk-controller"};
   app.set_config("--config", "", "read flags from a TOML/INI file (the flag names without --)");
+  // A flag given twice: the last one counts (an environment file can override a unit's default).
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--name", o.name, "robot name: the key of every sample")->capture_default_str();
   app.add_option("--mode", o.mode, "realtime (fixed-rate loop) or lockstep (answer every frame)")
       ->check(CLI::IsMember({"realtime", "lockstep"}))
@@ -594,6 +609,10 @@ int main(int argc, char** argv) {
                  "write step,y0..,E per step as CSV (hk-replay's output format)");
   app.add_flag("--realtime-priority", o.realtime_priority,
                "realtime: ask for SCHED_FIFO and locked memory (says whether it got them)");
+  app.add_option("--wait-readers", o.wait_readers,
+                 "answer no frame until this many hk/motors readers are matched (e.g. 2: the plant "
+                 "and a monitor that must see every answer; a lockstep plant re-sends meanwhile)")
+      ->check(CLI::Range(0, 64));
   app.add_option("--stats-json", o.stats_json,
                  "write the run's figures (steps, loop wake-up latency, CPU time) as JSON at exit");
   const hk::controller::ParameterFlags parameter_flags(app);

@@ -447,6 +447,8 @@ int main(int argc, char** argv) {
       "on hk/monitor_report, shows a live view, writes CSV logs and PNG figures into OUT/ROBOT/.",
       "hk-monitor"};
   app.set_config("--config", "", "read flags from a TOML/INI file (the flag names without --)");
+  // A flag given twice: the last one counts (an environment file can override a unit's default).
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   auto* robot = app.add_option("--robot", o.robot, "monitor only this robot");
   app.add_flag("--all", all, "monitor every robot on the domain (the default)")->excludes(robot);
   app.add_option("--domain", o.domain, "DDS domain id")

@@ -89,6 +89,10 @@ double largest_distance_from_start(const RecordTable& pose) {
 Signature activity(const RecordTable& motors, double threshold) {
   require_rows(motors, 1000, "motors.csv");
   const auto& t = motors.column("t");
+  if (t.front() > 1.0) {
+    throw std::runtime_error("motors.csv begins at t = " + std::to_string(t.front()) +
+                             " s: the monitor missed the start of the run");
+  }
   const auto early = rows_between(t, t.front(), t.front() + 2.0);
   const double first = rms(motors, early.first, std::max(early.second, early.first + 1));
   const double last = rms(motors, motors.rows() * 9 / 10, motors.rows());
@@ -321,7 +325,7 @@ std::vector<Signature> experiment_signatures(const std::string& id, const std::s
   const bool ir = id == "sphere-ir-flat";
   const ModeSummary s = modes_of(dominant, 'x', channels, ir ? 20.0 : 10.0, 0.1, 0.15);
   std::vector<Signature> out = {
-      activity(motors, 5.0),
+      activity(motors, 3.0),
       {"longest_rolling_mode_s", s.longest_s, ir ? 30.0 : 20.0, true,
        "longest stretch of a dominant sensor frequency (above 0.15 Hz: rolling, not drift) held "
        "within 0.1 Hz"},

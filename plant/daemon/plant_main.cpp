@@ -54,6 +54,8 @@ struct Options {
   std::uint64_t frames = 0;  // 0: until a signal
   std::string stats_json;
   bool realtime_priority = false;
+  int wait_readers = 0;
+  double wait_readers_timeout_s = 30.0;
 };
 
 struct Counters {
@@ -124,6 +126,24 @@ class PlantNode {
     std::fprintf(stderr, "hk-plant: %s: loop overruns %llu, wake-up latency p99 %.0f us\n", name(),
                  static_cast<unsigned long long>(loop.stats().overruns),
                  loop.stats().wakeup.quantile_us(0.99));
+  }
+
+  // Waits until `readers` readers of hk/sensors are matched; false on timeout or signal.
+  bool wait_for_readers(int readers, double timeout_s) {
+    const std::int64_t end =
+        hk::common::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+    while (sensors_.matched_readers() < readers) {
+      if (hk::common::shutdown_requested() || hk::common::monotonic_ns() > end) {
+        std::fprintf(stderr,
+                     "hk-plant: %s: %d of %d hk/sensors readers matched after %.1f s: giving up\n",
+                     name(), sensors_.matched_readers(), readers, timeout_s);
+        return false;
+      }
+      timespec pause{0, 10000000};
+      nanosleep(&pause, nullptr);
+    }
+    std::fprintf(stderr, "hk-plant: %s: %d hk/sensors readers matched\n", name(), readers);
+    return true;
   }
 
   void run_lockstep() {
@@ -239,6 +259,8 @@ int main(int argc, char** argv) {
       "hk-plant: a simulated robot (ODE) as a DDS daemon. Publishes hk/sensors and hk/pose for "
       "robot NAME and applies the hk/motors frames addressed to it.",
       "hk-plant"};
+  // A flag given twice: the last one counts (an environment file can override a unit's default).
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--robot", o.robot, "wheeled (two-wheeled robot) or sphere (spherical robot)")
       ->check(CLI::IsMember({"wheeled", "sphere"}))
       ->capture_default_str();
@@ -284,6 +306,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--frames", o.frames, "stop after this many sensor frames (0: run until a signal)")
       ->capture_default_str();
+  app.add_option("--wait-readers", o.wait_readers,
+                 "before the first frame, wait until this many hk/sensors readers are matched "
+                 "(e.g. 2: the controller and a monitor that must see every frame)")
+      ->check(CLI::Range(0, 64));
+  app.add_option("--wait-readers-timeout", o.wait_readers_timeout_s,
+                 "give up waiting for --wait-readers after this many seconds (exit 1)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--stats-json", o.stats_json,
                  "write the run's figures (frames, rates, round trips, CPU time) as JSON at exit");
   app.add_flag("--realtime-priority", o.realtime_priority,
@@ -310,6 +340,9 @@ int main(int argc, char** argv) {
         o.name.c_str(), o.robot.c_str(), o.sensors.c_str(), plant.sensors(), o.env.c_str(),
         o.mode.c_str(), 1.0 / node.control_period_s(), o.domain,
         participant.profile_path().c_str());
+    if (o.wait_readers > 0 && !node.wait_for_readers(o.wait_readers, o.wait_readers_timeout_s)) {
+      return 1;
+    }
     if (o.mode == "realtime") {
       if (o.realtime_priority) {
         std::fprintf(stderr, "hk-plant: %s: %s\n", o.name.c_str(),

@@ -16,6 +16,7 @@ packages=(
   clang-format                       # formatting check
   gnuplot-nox                        # figures (PNG) of the monitor
   systemd                            # systemd-analyze verify of the units (tests)
+  stress-ng                          # background CPU load of deploy/soak.sh --load
   rt-tests                           # cyclictest, the wake-up baseline of deploy/bench.sh
 )
 

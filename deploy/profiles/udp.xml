@@ -8,6 +8,9 @@
       <transport_descriptor>
         <transport_id>hk_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <!-- Discovery is unicast to the initial peer: announce to the ports of participant ids
+             0-63, not Fast DDS's default 0-3, so that dozens of daemons on one host all meet. -->
+        <maxInitialPeersRange>64</maxInitialPeersRange>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

@@ -225,8 +225,22 @@ class MonitorNode {
     }
     while (health_in_.take(health_sample_)) {
       RobotEntry* r = existing(health_sample_.robot().to_string());
-      if (r == nullptr || health_sample_.daemon().to_string() == "monitor") continue;
-      r->health[health_sample_.daemon().to_string()] = health_sample_;
+      const std::string daemon = health_sample_.daemon().to_string();
+      if (r == nullptr || daemon == "monitor") continue;
+      r->health[daemon] = health_sample_;
+      hk::monitor::RobotRecords::HealthRecord h;
+      h.wall_s = (hk::common::monotonic_ns() - start_ns_) * 1e-9;
+      h.daemon = daemon == "plant" ? 0 : daemon == "controller" ? 1 : 2;
+      h.steps = health_sample_.steps();
+      h.rate_hz = health_sample_.rate_hz();
+      h.overruns = health_sample_.overruns();
+      h.deadline_misses = health_sample_.deadline_misses();
+      h.rejected_frames = health_sample_.rejected_frames();
+      h.wakeup_p50_us = health_sample_.wakeup_latency_p50_us();
+      h.wakeup_p99_us = health_sample_.wakeup_latency_p99_us();
+      h.wakeup_max_us = health_sample_.wakeup_latency_max_us();
+      h.learning_frozen = health_sample_.learning_frozen();
+      r->records->health(h);
     }
   }
 
@@ -432,6 +446,7 @@ class MonitorNode {
   hk::DaemonHealth health_sample_, health_out_sample_;
   hk::MonitorReport report_sample_;
   std::int64_t last_sample_ns_ = 0;
+  const std::int64_t start_ns_ = hk::common::monotonic_ns();
   std::uint64_t malformed_states_ = 0, pose_samples_ = 0;
   bool live_ = false;
 };

@@ -58,6 +58,9 @@ RobotRecords::RobotRecords(const std::string& dir, int sensors, int motors, doub
   motors_ = open("motors.csv", "seq,t" + ys);
   state_ = open("state.csv", state);
   pose_ = open("pose.csv", "seq,t,px,py,pz,radius,speed");
+  health_ = open("health.csv",
+                 "wall_s,daemon,steps,rate_hz,overruns,deadline_misses,rejected_frames,"
+                 "wakeup_p50_us,wakeup_p99_us,wakeup_max_us,learning_frozen");
   dominant_sensors_ = open("dominant_sensors.csv", "t" + dx);
   dominant_motors_ = open("dominant_motors.csv", "t" + dy);
   for (int i = 0; i < n_; ++i)
@@ -109,6 +112,15 @@ void RobotRecords::pose(std::uint64_t seq, double t, const double* p, const doub
                static_cast<unsigned long long>(seq), t, p[0], p[1], p[2],
                std::sqrt(p[0] * p[0] + p[1] * p[1]),
                std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+}
+
+void RobotRecords::health(const HealthRecord& h) {
+  std::fprintf(health_, "%.3f,%d,%llu,%.6g,%llu,%llu,%llu,%.6g,%.6g,%.6g,%d\n", h.wall_s, h.daemon,
+               static_cast<unsigned long long>(h.steps), h.rate_hz,
+               static_cast<unsigned long long>(h.overruns),
+               static_cast<unsigned long long>(h.deadline_misses),
+               static_cast<unsigned long long>(h.rejected_frames), h.wakeup_p50_us, h.wakeup_p99_us,
+               h.wakeup_max_us, h.learning_frozen ? 1 : 0);
 }
 
 void RobotRecords::spectra(SpectrumKind kind, const RobotAnalysis& analysis) {

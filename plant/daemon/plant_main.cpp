@@ -85,11 +85,16 @@ class PlantNode {
         sensors_(participant, hk::topics::kSensors, hk::common::loop_writer_qos(control_period_s_)),
         pose_(participant, hk::topics::kPose, hk::common::state_writer_qos()),
         motors_(participant, hk::topics::kMotors, hk::common::loop_reader_qos()),
+        health_(participant, hk::topics::kHealth, hk::common::state_writer_qos()),
         x_(static_cast<std::size_t>(plant.sensors())) {
     frame_.robot(o.name);
     frame_.motor_count(static_cast<uint16_t>(plant.motors()));
     frame_.x().resize(x_.size());
     pose_sample_.robot(o.name);
+    health_sample_.robot(o.name);
+    health_sample_.daemon("plant");
+    health_sample_.wire_version(hk::WIRE_VERSION_CURRENT);
+    last_health_ns_ = hk::common::monotonic_ns();
   }
 
   const Counters& counters() const { return counters_; }
@@ -121,6 +126,7 @@ class PlantNode {
       advance();
       publish();
       publish_pose();
+      maybe_publish_health(&loop, safe);
     }
     counters_.run_s = (hk::common::monotonic_ns() - run_start) * 1e-9;
     std::fprintf(stderr, "hk-plant: %s: loop overruns %llu, wake-up latency p99 %.0f us\n", name(),
@@ -175,6 +181,7 @@ class PlantNode {
       counters_.round_trip.record(hk::common::monotonic_ns() - start);
       publish_pose();
       advance();
+      maybe_publish_health(nullptr, false);
     }
     counters_.run_s = (hk::common::monotonic_ns() - run_start) * 1e-9;
   }
@@ -206,6 +213,30 @@ class PlantNode {
       applied = true;
     }
     return applied;
+  }
+
+  // hk/health once a second: frames, rate, loop statistics (realtime), misses, rejected frames.
+  void maybe_publish_health(const hk::common::FixedRateLoop* loop, bool safe) {
+    const std::int64_t now = hk::common::monotonic_ns();
+    if (now - last_health_ns_ < 1000000000LL) return;
+    health_sample_.stamp_ns(wall_ns());
+    health_sample_.steps(counters_.frames);
+    health_sample_.rate_hz((counters_.frames - frames_at_last_health_) /
+                           ((now - last_health_ns_) * 1e-9));
+    health_sample_.deadline_misses(counters_.deadline_misses);
+    health_sample_.rejected_frames(counters_.rejected);
+    if (loop != nullptr) {
+      const auto& st = loop->stats();
+      health_sample_.overruns(st.overruns);
+      health_sample_.wakeup_latency_p50_us(st.wakeup.quantile_us(0.5));
+      health_sample_.wakeup_latency_p99_us(st.wakeup.quantile_us(0.99));
+      health_sample_.wakeup_latency_max_us(st.wakeup.max_ns() / 1000.0);
+    }
+    health_sample_.learning_frozen(false);
+    health_sample_.note(safe ? "no motor frames: motors in the safe state" : "running");
+    health_.write(health_sample_);
+    frames_at_last_health_ = counters_.frames;
+    last_health_ns_ = now;
   }
 
   void advance() {
@@ -244,6 +275,10 @@ class PlantNode {
   SensorWriter sensors_;
   PoseWriter pose_;
   MotorReader motors_;
+  hk::common::TopicWriter<hk::DaemonHealth, hk::DaemonHealthPubSubType> health_;
+  hk::DaemonHealth health_sample_;
+  std::int64_t last_health_ns_ = 0;
+  std::uint64_t frames_at_last_health_ = 0;
   std::vector<double> x_;
   hk::SensorFrame frame_;
   hk::MotorFrame motor_;

@@ -85,6 +85,29 @@ timeout 60 "$plant" --robot wheeled --name W --mode lockstep --frames 300 --doma
 wait $m
 [ -d "$tmp/only/W" ] && [ ! -e "$tmp/only/S" ] && pass "--robot W records W only" || fail "--robot filter"
 
+# Ten robots in one domain (21 participants on this host: each daemon announces itself to the
+# ports of participant ids 0-63, see deploy/profiles): every pair runs, the monitor sees all ten.
+timeout 120 "$monitor" --all --domain $domain --out "$tmp/ten" --view none --idle-exit 3 \
+  --no-figures > /dev/null 2> "$tmp/monitor-ten.log" &
+m=$!
+sleep 1
+plants=()
+for i in $(seq 1 10); do
+  timeout 120 "$controller" --name T$i --mode lockstep --steps 500 --domain $domain > "$tmp/c-T$i.log" 2>&1 &
+  timeout 120 "$plant" --robot wheeled --name T$i --mode lockstep --frames 500 --domain $domain > "$tmp/p-T$i.log" 2>&1 &
+  plants+=($!)
+done
+done_plants=0
+for p in "${plants[@]}"; do wait $p && done_plants=$((done_plants + 1)); done
+wait $m
+seen=0
+for i in $(seq 1 10); do
+  [ -s "$tmp/ten/T$i/motors.csv" ] && [ "$(rows "$tmp/ten/T$i/motors.csv")" -ge 450 ] && seen=$((seen + 1))
+done
+[ $done_plants -eq 10 ] && [ $seen -eq 10 ] && pass "ten robots in one domain: all ran, the monitor recorded all" ||
+  fail "ten robots: $done_plants plants finished, $seen recorded"
+rm -f "$tmp"/c-T*.log "$tmp"/p-T*.log
+
 "$monitor" --help | grep -q -- "--sensor-window" && pass "--help documents the flags" || fail "--help"
 "$monitor" --motor-window 1 --motor-hop 2 > /dev/null 2>&1
 [ $? -eq 2 ] && pass "a hop longer than its window is refused (exit 2)" || fail "bad hop"

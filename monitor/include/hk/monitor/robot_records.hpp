@@ -6,6 +6,10 @@
 //   state.csv              step,seq,t,E,xi_norm,det_A,sv_ratio,sv0..,A_i_j..,C_i_j..,h..,b..,
 //                          learn_controller,learn_model,frozen   (A n x m, C m x n, row-major)
 //   pose.csv               seq,t,px,py,pz,radius,speed          (radius = sqrt(px^2 + py^2))
+//   health.csv             wall_s,daemon,steps,rate_hz,overruns,deadline_misses,rejected_frames,
+//                          wakeup_p50_us,wakeup_p99_us,wakeup_max_us,learning_frozen
+//                          (every hk/health sample of the robot's plant and controller; daemon is
+//                          0 plant, 1 controller, 2 other; wall_s since the monitor started)
 //   dominant_sensors.csv   t,x0_hz,x0_power,...                 (one row per STFT hop)
 //   dominant_motors.csv    t,y0_hz,y0_power,...
 //   spectrogram_x0.csv ... t,f,power rows up to max_hz, a blank line after each window (the
@@ -43,6 +47,14 @@ class RobotRecords {
   void motors(std::uint64_t seq, double t, const double* y);
   void state(const StateRecord& s, const ModelMatrixSummary& model);
   void pose(std::uint64_t seq, double t, const double* position, const double* velocity);
+  struct HealthRecord {
+    double wall_s = 0;
+    int daemon = 2;
+    std::uint64_t steps = 0, overruns = 0, deadline_misses = 0, rejected_frames = 0;
+    double rate_hz = 0, wakeup_p50_us = 0, wakeup_p99_us = 0, wakeup_max_us = 0;
+    bool learning_frozen = false;
+  };
+  void health(const HealthRecord& h);
   // The newest spectra of a kind (call when RobotAnalysis said they were updated).
   void spectra(SpectrumKind kind, const RobotAnalysis& analysis);
   void flush();
@@ -56,7 +68,7 @@ class RobotRecords {
   int n_, m_;
   double max_hz_;
   std::vector<FILE*> files_;
-  FILE *sensors_, *motors_, *state_, *pose_, *dominant_sensors_, *dominant_motors_;
+  FILE *sensors_, *motors_, *state_, *pose_, *health_, *dominant_sensors_, *dominant_motors_;
   std::vector<FILE*> spectrogram_x_, spectrogram_y_;
 };
 

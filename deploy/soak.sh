@@ -1,0 +1,213 @@
+#!/usr/bin/env bash
+# Soak test: hk-plant, hk-controller and hk-monitor in realtime mode on the two cores (taskset),
+# for a given time, optionally under CPU load and with restart churn. Every 5 s it samples each
+# daemon's RSS, CPU time, open file descriptors and threads and the /dev/shm files; the monitor
+# records the plant's and the controller's health (deadline misses, overruns, wake-up latency,
+# rejected frames). At the end it writes OUT/samples.csv, OUT/summary.json and OUT/soak.png and
+# prints the pass criteria. Exit 0 when every criterion holds, 1 when one does not, 2 on usage.
+#
+#   deploy/soak.sh [--minutes 10 | --seconds S] [--rate 100|1000] [--load] [--churn N]
+#                  [--warmup S] [--out out/soak] [--no-build]
+#
+# --rate 1000 runs the 1 kHz variant (physics step 1 ms). --load adds stress-ng on both cores.
+# --churn N kills (SIGKILL) and restarts the plant, N seconds later the controller, and so on.
+# Criteria: RSS growth after warm-up under 1 MB per daemon (the monitor's records grow on disk,
+# not in memory); no deadline misses beyond those explained by churn (two per restart: the
+# other side's) when there is no --load; the controller's learnt state carried across every
+# restart (it resumes from its checkpoint at a later step each time); no shared-memory files
+# left in /dev/shm after the daemons stop.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; }
+seconds=600
+rate=100
+load=0
+churn=0
+warmup=""
+out=$root/out/soak
+build=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --minutes) seconds=$(( $2 * 60 )); shift 2 ;;
+    --seconds) seconds=$2; shift 2 ;;
+    --rate) rate=$2; shift 2 ;;
+    --load) load=1; shift ;;
+    --churn) churn=$2; shift 2 ;;
+    --warmup) warmup=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --no-build) build=0; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "soak.sh: unknown option $1" >&2; usage >&2; exit 2 ;;
+  esac
+done
+case "$rate" in 100) step=0.01 ;; 1000) step=0.001 ;; *) echo "soak.sh: --rate 100 or 1000" >&2; exit 2 ;; esac
+[ -n "$warmup" ] || warmup=$(( seconds / 5 < 60 ? seconds / 5 : 60 ))
+bin=${HK_BIN:-$root/build}
+if [ "$build" = 1 ]; then
+  "$root/deploy/install-deps.sh"
+  cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
+  cmake --build "$root/build" -j "$(nproc)" --target hk-plant hk-controller hk-monitor > /dev/null
+fi
+if [ "$load" = 1 ] && ! command -v stress-ng > /dev/null; then
+  echo "soak.sh: --load needs stress-ng (deploy/install-deps.sh installs it)" >&2
+  exit 2
+fi
+
+rm -rf "$out"
+mkdir -p "$out"
+robot=soak
+domain=$(( 200 + ($$ + RANDOM) % 30 ))
+shm_before=$(ls /dev/shm | grep -c -E '^fastrtps_|^fast_datasharing' || true)
+echo "soak: ${seconds} s at $rate Hz, load $load, churn ${churn:-0} s, warm-up $warmup s, domain $domain; $out"
+
+declare -A pid
+pids_all=()
+start_plant() {
+  taskset -c 0 "$bin/plant/hk-plant" --robot sphere --sensors axis --env flat --name $robot \
+    --mode realtime --step $step --control-interval 1 --domain $domain --noise 0.01 \
+    --realtime-priority >> "$out/plant.log" 2>&1 &
+  pid[plant]=$!
+  pids_all+=($!)
+}
+start_controller() {
+  taskset -c 1 "$bin/controller/hk-controller" --name $robot --mode realtime --rate $rate \
+    --domain $domain --checkpoint "$out/checkpoint.json" --checkpoint-every $(( rate * 2 )) \
+    --c-init 0 --a-init 0.1 --init-random 0.05 --noise 0.05 --reg 0.001 --clip-c 0.01 \
+    --sensor-deadline 0.5 --realtime-priority >> "$out/controller.log" 2>&1 &
+  pid[controller]=$!
+  pids_all+=($!)
+}
+stop_all() {
+  for p in "${pids_all[@]}"; do kill -TERM "$p" 2> /dev/null || true; done
+  wait 2> /dev/null || true
+}
+trap stop_all EXIT
+
+taskset -c 0 "$bin/monitor/hk-monitor" --robot $robot --domain $domain --out "$out/monitor" \
+  --view none --figures-every 0 --no-figures > /dev/null 2> "$out/monitor.log" &
+pid[monitor]=$!
+pids_all+=($!)
+start_controller
+start_plant
+if [ "$load" = 1 ]; then
+  stress-ng --cpu 2 --cpu-load 80 --timeout "${seconds}s" > "$out/stress.log" 2>&1 &
+  pids_all+=($!)
+fi
+
+sample() {  # t
+  local t=$1 role p rss cpu fds threads shm
+  shm=$(ls /dev/shm | grep -c -E '^fastrtps_|^fast_datasharing' || true)
+  for role in plant controller monitor; do
+    p=${pid[$role]}
+    [ -r "/proc/$p/status" ] || continue
+    rss=$(awk '/^VmRSS:/ { print $2 }' "/proc/$p/status")
+    threads=$(awk '/^Threads:/ { print $2 }' "/proc/$p/status")
+    cpu=$(awk -v hz="$(getconf CLK_TCK)" '{ print ($14 + $15) / hz }' "/proc/$p/stat")
+    fds=$(ls "/proc/$p/fd" 2> /dev/null | wc -l)
+    echo "$t,$role,$p,$rss,$cpu,$fds,$threads,$shm" >> "$out/samples.csv"
+  done
+}
+echo "t,role,pid,rss_kb,cpu_s,fds,threads,shm_files" > "$out/samples.csv"
+restarts=0
+next_churn=$churn
+churn_role=plant
+t0=$(date +%s)
+while :; do
+  sleep 5
+  t=$(( $(date +%s) - t0 ))
+  if [ "$churn" -gt 0 ] && [ "$t" -ge "$next_churn" ] && [ "$t" -lt "$seconds" ]; then
+    kill -KILL "${pid[$churn_role]}" 2> /dev/null || true
+    wait "${pid[$churn_role]}" 2> /dev/null || true
+    echo "soak: t = $t s: killed the $churn_role (SIGKILL), restarting it"
+    echo "$t,$churn_role" >> "$out/restarts.csv"
+    if [ "$churn_role" = plant ]; then start_plant; churn_role=controller; else start_controller; churn_role=plant; fi
+    restarts=$(( restarts + 1 ))
+    next_churn=$(( next_churn + churn ))
+  fi
+  sample $t
+  [ "$t" -ge "$seconds" ] && break
+done
+stop_all
+pids_all=()
+sleep 1
+shm_after=$(ls /dev/shm | grep -c -E '^fastrtps_|^fast_datasharing' || true)
+
+status=0
+python3 - "$out" "$warmup" "$load" "$restarts" "$shm_before" "$shm_after" "$seconds" "$rate" <<'PY' || status=$?
+import csv, json, re, sys
+out, warmup, load, restarts, shm_before, shm_after, seconds, rate = sys.argv[1:]
+warmup, load, restarts = float(warmup), load == "1", int(restarts)
+rows = list(csv.DictReader(open(f"{out}/samples.csv")))
+criteria = []
+def criterion(name, value, threshold, holds, meaning):
+    criteria.append({"name": name, "value": value, "threshold": threshold, "holds": bool(holds),
+                     "meaning": meaning})
+# RSS growth per daemon instance living past the warm-up, from its first sample after the warm-up.
+growth = {}
+for role in ("plant", "controller", "monitor"):
+    by_pid = {}
+    for r in rows:
+        if r["role"] == role and float(r["t"]) >= warmup:
+            by_pid.setdefault(r["pid"], []).append(int(r["rss_kb"]))
+    runs = [v for v in by_pid.values() if len(v) >= 3]
+    growth[role] = max((v[-1] - v[0] for v in runs), default=0)
+    criterion(f"rss_growth_kb_{role}", growth[role], 1024, growth[role] < 1024,
+              f"RSS growth of the {role} after the warm-up (KB, longest-lived instances)")
+# Deadline misses from the health the monitor recorded (cumulative per daemon instance).
+misses = {0: 0, 1: 0}
+try:
+    last = {}
+    for r in csv.DictReader(open(f"{out}/monitor/soak/health.csv")):
+        d = int(r["daemon"])
+        if d in misses:
+            m = int(r["deadline_misses"])
+            if m < last.get(d, 0):  # a restarted daemon counts from 0 again
+                misses[d] += last[d]
+            last[d] = m
+    for d, m in last.items():
+        misses[d] += m
+except FileNotFoundError:
+    pass
+total = misses[0] + misses[1]
+explained = 2 * restarts
+if not load:
+    criterion("unexplained_deadline_misses", max(0, total - explained), 0,
+              total <= explained,
+              f"deadline misses of plant and controller ({total}) beyond two per restart ({explained})")
+# The learnt state across restarts: each controller start after the first resumes at a later step.
+steps = [int(m.group(1)) for m in re.finditer(r"resumed from checkpoint .* at step (\d+)",
+                                                open(f"{out}/controller.log").read())]
+controller_restarts = sum(1 for line in open(f"{out}/restarts.csv")
+                          if line.strip().endswith("controller")) if restarts else 0
+carried = len(steps) == controller_restarts and all(s > 0 for s in steps) and steps == sorted(steps)
+criterion("state_carried_across_restarts", len(steps), controller_restarts, carried,
+          f"controller restarts resumed from the checkpoint (steps {steps})")
+criterion("stale_shm_files", int(shm_after) - int(shm_before), 0, int(shm_after) <= int(shm_before),
+          "Fast DDS files in /dev/shm after the daemons stopped, beyond those before")
+holds = all(c["holds"] for c in criteria)
+summary = {"holds": holds, "criteria": criteria, "seconds": int(seconds), "rate_hz": int(rate),
+           "load": load, "restarts": restarts, "deadline_misses": {"plant": misses[0], "controller": misses[1]}}
+json.dump(summary, open(f"{out}/summary.json", "w"), indent=2)
+for c in criteria:
+    print(f"soak: {c['name']:32s} {c['value']!s:>10} (threshold {c['threshold']}) "
+          f"{'holds' if c['holds'] else 'DOES NOT HOLD'}")
+print("soak: " + ("every criterion holds" if holds else "not every criterion holds"))
+sys.exit(0 if holds else 1)
+PY
+if command -v gnuplot > /dev/null; then
+  gnuplot <<GP 2> "$out/figure.log" || true
+set terminal pngcairo size 1200,700 noenhanced
+set output "$out/soak.png"
+set datafile separator ","
+set multiplot layout 2,1 title "soak: $rate Hz, ${seconds} s"
+set key outside right
+set ylabel "RSS (KB)"
+plot for [r in "plant controller monitor"] "$out/samples.csv" using (strcol(2) eq r ? \$1 : NaN):4 with linespoints title r
+set ylabel "CPU (s)"
+set xlabel "time (s)"
+plot for [r in "plant controller monitor"] "$out/samples.csv" using (strcol(2) eq r ? \$1 : NaN):5 with linespoints title r
+unset multiplot
+GP
+fi
+echo "soak: $out/summary.json, $out/samples.csv, $out/soak.png"
+exit $status

@@ -47,4 +47,5 @@ add_subdirectory(tests)
 # `cmake --install`: the daemons in bin/, the profiles and the README where the systemd units of
 # deploy/systemd/ expect them (HK_PROFILES_DIR=<prefix>/share/homeokinesis-dds/profiles).
 install(DIRECTORY deploy/profiles DESTINATION share/homeokinesis-dds)
+install(PROGRAMS deploy/shm-clean.sh DESTINATION share/homeokinesis-dds)
 install(FILES README.md DESTINATION share/doc/homeokinesis-dds)

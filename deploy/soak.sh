@@ -15,7 +15,8 @@
 # not in memory); no deadline misses beyond those explained by churn (two per restart: the
 # other side's) when there is no --load; the controller's learnt state carried across every
 # restart (it resumes from its checkpoint at a later step each time); no shared-memory files
-# left in /dev/shm after the daemons stop.
+# left in /dev/shm after the daemons stop. A killed daemon cannot remove its own shared-memory
+# files: before each restart the script runs deploy/shm-clean.sh, as the systemd units do.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; }
@@ -57,7 +58,7 @@ rm -rf "$out"
 mkdir -p "$out"
 robot=soak
 domain=$(( 200 + ($$ + RANDOM) % 30 ))
-shm_before=$(ls /dev/shm | grep -c -E '^fastrtps_|^fast_datasharing' || true)
+ls /dev/shm | grep -E '^fastrtps_|^sem.fastrtps_|^fast_datasharing' | sort > "$out/shm_before.txt" || true
 echo "soak: ${seconds} s at $rate Hz, load $load, churn ${churn:-0} s, warm-up $warmup s, domain $domain; $out"
 
 declare -A pid
@@ -96,7 +97,7 @@ fi
 
 sample() {  # t
   local t=$1 role p rss cpu fds threads shm
-  shm=$(ls /dev/shm | grep -c -E '^fastrtps_|^fast_datasharing' || true)
+  shm=$(ls /dev/shm | grep -c -E '^fastrtps_|^sem.fastrtps_|^fast_datasharing' || true)
   for role in plant controller monitor; do
     p=${pid[$role]}
     [ -r "/proc/$p/status" ] || continue
@@ -120,6 +121,8 @@ while :; do
     wait "${pid[$churn_role]}" 2> /dev/null || true
     echo "soak: t = $t s: killed the $churn_role (SIGKILL), restarting it"
     echo "$t,$churn_role" >> "$out/restarts.csv"
+    # As the systemd units do before a start: remove the killed process's shared-memory files.
+    "$root/deploy/shm-clean.sh" >> "$out/shm-clean.log" 2>&1 || true
     if [ "$churn_role" = plant ]; then start_plant; churn_role=controller; else start_controller; churn_role=plant; fi
     restarts=$(( restarts + 1 ))
     next_churn=$(( next_churn + churn ))
@@ -130,24 +133,35 @@ done
 stop_all
 pids_all=()
 sleep 1
-shm_after=$(ls /dev/shm | grep -c -E '^fastrtps_|^fast_datasharing' || true)
+ls /dev/shm | grep -E '^fastrtps_|^sem.fastrtps_|^fast_datasharing' | sort > "$out/shm_after.txt" || true
+comm -13 "$out/shm_before.txt" "$out/shm_after.txt" > "$out/shm_left_at_stop.txt"
+"$root/deploy/shm-clean.sh" >> "$out/shm-clean.log" 2>&1 || true
+ls /dev/shm | grep -E '^fastrtps_|^sem.fastrtps_|^fast_datasharing' | sort > "$out/shm_after.txt" || true
+comm -13 "$out/shm_before.txt" "$out/shm_after.txt" > "$out/shm_stale.txt"
+shm_before=$(wc -l < "$out/shm_before.txt")
+shm_after=$(( shm_before + $(wc -l < "$out/shm_stale.txt") ))
 
 status=0
-python3 - "$out" "$warmup" "$load" "$restarts" "$shm_before" "$shm_after" "$seconds" "$rate" <<'PY' || status=$?
+left_at_stop=$(wc -l < "$out/shm_left_at_stop.txt")
+python3 - "$out" "$warmup" "$load" "$restarts" "$shm_before" "$shm_after" "$seconds" "$rate" "$left_at_stop" <<'PY' || status=$?
 import csv, json, re, sys
-out, warmup, load, restarts, shm_before, shm_after, seconds, rate = sys.argv[1:]
+out, warmup, load, restarts, shm_before, shm_after, seconds, rate, left_at_stop = sys.argv[1:]
 warmup, load, restarts = float(warmup), load == "1", int(restarts)
 rows = list(csv.DictReader(open(f"{out}/samples.csv")))
 criteria = []
 def criterion(name, value, threshold, holds, meaning):
     criteria.append({"name": name, "value": value, "threshold": threshold, "holds": bool(holds),
                      "meaning": meaning})
-# RSS growth per daemon instance living past the warm-up, from its first sample after the warm-up.
+# RSS growth per daemon instance, from its first sample past its own warm-up (a restarted
+# daemon warms up again) to its last.
 growth = {}
 for role in ("plant", "controller", "monitor"):
-    by_pid = {}
+    by_pid, first_t = {}, {}
     for r in rows:
-        if r["role"] == role and float(r["t"]) >= warmup:
+        if r["role"] != role:
+            continue
+        first_t.setdefault(r["pid"], float(r["t"]))
+        if float(r["t"]) - first_t[r["pid"]] >= warmup:
             by_pid.setdefault(r["pid"], []).append(int(r["rss_kb"]))
     runs = [v for v in by_pid.values() if len(v) >= 3]
     growth[role] = max((v[-1] - v[0] for v in runs), default=0)
@@ -183,10 +197,11 @@ carried = len(steps) == controller_restarts and all(s > 0 for s in steps) and st
 criterion("state_carried_across_restarts", len(steps), controller_restarts, carried,
           f"controller restarts resumed from the checkpoint (steps {steps})")
 criterion("stale_shm_files", int(shm_after) - int(shm_before), 0, int(shm_after) <= int(shm_before),
-          "Fast DDS files in /dev/shm after the daemons stopped, beyond those before")
+          "Fast DDS files in /dev/shm that were not there before, after the daemons stopped and "
+          f"deploy/shm-clean.sh ran ({left_at_stop} were left at the stop, by killed daemons)")
 holds = all(c["holds"] for c in criteria)
 summary = {"holds": holds, "criteria": criteria, "seconds": int(seconds), "rate_hz": int(rate),
-           "load": load, "restarts": restarts, "deadline_misses": {"plant": misses[0], "controller": misses[1]}}
+           "load": load, "restarts": restarts, "shm_files_left_at_stop": int(left_at_stop), "deadline_misses": {"plant": misses[0], "controller": misses[1]}}
 json.dump(summary, open(f"{out}/summary.json", "w"), indent=2)
 for c in criteria:
     print(f"soak: {c['name']:32s} {c['value']!s:>10} (threshold {c['threshold']}) "

@@ -117,3 +117,11 @@ add_test(NAME deploy.systemd_units
           ${PROJECT_SOURCE_DIR}/deploy/systemd ${PROJECT_BINARY_DIR})
 set_tests_properties(deploy.systemd_units PROPERTIES LABELS integration TIMEOUT 300
   RESOURCE_LOCK dds_shared_memory)
+# The soak test in short: one minute at 100 Hz realtime, the plant and then the controller killed
+# and restarted every 20 s (deploy/soak.sh; the full run is `deploy/soak.sh --minutes 10`).
+add_test(NAME integration.soak_short
+  COMMAND ${CMAKE_COMMAND} -E env HK_BIN=${PROJECT_BINARY_DIR}
+          bash ${PROJECT_SOURCE_DIR}/deploy/soak.sh --seconds 60 --churn 20 --no-build
+          --out ${CMAKE_CURRENT_BINARY_DIR}/soak-short)
+set_tests_properties(integration.soak_short PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK dds_shared_memory)

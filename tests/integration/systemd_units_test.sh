@@ -18,7 +18,9 @@ declare -A binary=([plant]=$build/plant/hk-plant [controller]=$build/controller/
                    [monitor]=$build/monitor/hk-monitor)
 
 for daemon in plant controller monitor; do
-  sed "s|/usr/local/bin/hk-$daemon|${binary[$daemon]}|" "$units/hk-$daemon@.service" > "$tmp/hk-$daemon@.service"
+  sed -e "s|/usr/local/bin/hk-$daemon|${binary[$daemon]}|" \
+      -e "s|/usr/local/share/homeokinesis-dds/shm-clean.sh|$units/../shm-clean.sh|" \
+      "$units/hk-$daemon@.service" > "$tmp/hk-$daemon@.service"
   cp "$tmp/hk-$daemon@.service" "$tmp/hk-$daemon@unit-test.service"
   if systemd-analyze verify "$tmp/hk-$daemon@unit-test.service" > "$tmp/verify-$daemon.log" 2>&1; then
     pass "systemd-analyze verify hk-$daemon@.service"

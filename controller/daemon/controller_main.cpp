@@ -315,8 +315,14 @@ class ControllerNode {
               o_.wait_readers);
           waiting_logged_ = true;
         }
+        readers_matched_ns_ = 0;
         return;
       }
+      // Matching is not symmetric in time: the readers may learn of this writer a little later
+      // than it learnt of them, and best-effort samples before that are lost to them.
+      const std::int64_t now = hk::common::monotonic_ns();
+      if (readers_matched_ns_ == 0) readers_matched_ns_ = now;
+      if (o_.wait_readers > 0 && now - readers_matched_ns_ < kReaderSettle_ns) return;
       readers_ready_ = true;
     }
     if (!controller_ && f.x().size() >= 1 && f.motor_count() >= 1 &&
@@ -541,6 +547,8 @@ class ControllerNode {
   bool motor_header_written_ = false;
   bool have_last_ = false;
   bool readers_ready_ = false, waiting_logged_ = false;
+  std::int64_t readers_matched_ns_ = 0;
+  static constexpr std::int64_t kReaderSettle_ns = 500000000;  // 0.5 s
   bool frozen_ = false;
   std::uint64_t last_seq_ = 0;
   std::int64_t last_frame_ns_ = 0;

@@ -148,6 +148,10 @@ class PlantNode {
       timespec pause{0, 10000000};
       nanosleep(&pause, nullptr);
     }
+    // Matching is not symmetric in time: the readers may learn of this writer a little later than
+    // it learnt of them (best-effort frames before that are lost to them). Half a second more.
+    timespec settle{0, 500000000};
+    nanosleep(&settle, nullptr);
     std::fprintf(stderr, "hk-plant: %s: %d hk/sensors readers matched\n", name(), readers);
     return true;
   }

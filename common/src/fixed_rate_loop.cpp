@@ -28,6 +28,13 @@ std::int64_t monotonic_ns() {
   return static_cast<std::int64_t>(t.tv_sec) * kNsPerS + t.tv_nsec;
 }
 
+std::uint64_t wall_clock_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_REALTIME, &t);
+  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull +
+         static_cast<std::uint64_t>(t.tv_nsec);
+}
+
 FixedRateLoop::FixedRateLoop(double rate_hz) {
   if (!(rate_hz > 0.0 && rate_hz <= kMaxRateHz)) {
     throw std::invalid_argument("loop rate must be in (0, " + std::to_string(kMaxRateHz) +

@@ -72,13 +72,6 @@ struct Options {
   int wait_readers = 0;
 };
 
-std::uint64_t wall_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_REALTIME, &t);
-  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull +
-         static_cast<std::uint64_t>(t.tv_nsec);
-}
-
 bool file_exists(const std::string& path) {
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0;
@@ -355,7 +348,7 @@ class ControllerNode {
     controller_->step(x_, y_);
     const std::uint64_t step = controller_->state().step - 1;
     answer_.seq(f.seq());
-    answer_.stamp_ns(wall_ns());
+    answer_.stamp_ns(hk::common::wall_clock_ns());
     answer_.y().assign(y_.data(), y_.data() + y_.size());
     motors_.write(answer_);
     ++answers_;
@@ -394,7 +387,7 @@ class ControllerNode {
     const auto& r = controller_->last_report();
     state_sample_.step(s.step - 1);
     state_sample_.sensor_seq(seq);
-    state_sample_.stamp_ns(wall_ns());
+    state_sample_.stamp_ns(hk::common::wall_clock_ns());
     state_sample_.sensors(static_cast<uint16_t>(controller_->sensors()));
     state_sample_.motors(static_cast<uint16_t>(controller_->motors()));
     copy_row_major(s.C, state_sample_.C());
@@ -413,7 +406,7 @@ class ControllerNode {
 
   void publish_health(const hk::common::FixedRateLoop* loop, double interval_s) {
     const std::uint64_t steps = controller_ ? controller_->state().step : 0;
-    health_sample_.stamp_ns(wall_ns());
+    health_sample_.stamp_ns(hk::common::wall_clock_ns());
     health_sample_.steps(steps);
     health_sample_.rate_hz((steps - steps_at_last_health_) / interval_s);
     steps_at_last_health_ = steps;

@@ -60,13 +60,6 @@ struct Options {
   bool no_figures = false;
 };
 
-std::uint64_t wall_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_REALTIME, &t);
-  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull +
-         static_cast<std::uint64_t>(t.tv_nsec);
-}
-
 struct RobotEntry {
   std::string name;
   std::unique_ptr<hk::monitor::RobotAnalysis> analysis;
@@ -259,7 +252,7 @@ class MonitorNode {
   void publish_report(const RobotEntry& r) {
     const auto& a = *r.analysis;
     report_sample_.robot(r.name);
-    report_sample_.stamp_ns(wall_ns());
+    report_sample_.stamp_ns(hk::common::wall_clock_ns());
     report_sample_.step(r.state_step);
     report_sample_.sim_time_s(a.sim_time_s());
     report_sample_.det_A(a.has_model() ? a.model().det : 0.0);
@@ -294,7 +287,7 @@ class MonitorNode {
     health_out_sample_.robot(r.name);
     health_out_sample_.daemon("monitor");
     health_out_sample_.wire_version(hk::WIRE_VERSION_CURRENT);
-    health_out_sample_.stamp_ns(wall_ns());
+    health_out_sample_.stamp_ns(hk::common::wall_clock_ns());
     health_out_sample_.steps(c.sensor_frames);
     health_out_sample_.rate_hz(r.rate_hz);
     health_out_sample_.deadline_misses(0);

@@ -68,13 +68,6 @@ struct Counters {
   std::uint64_t resends = 0;
 };
 
-std::uint64_t wall_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_REALTIME, &t);
-  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull +
-         static_cast<std::uint64_t>(t.tv_nsec);
-}
-
 class PlantNode {
  public:
   PlantNode(const Options& o, hk::plant::Plant& plant, DdsParticipant& participant)
@@ -223,7 +216,7 @@ class PlantNode {
   void maybe_publish_health(const hk::common::FixedRateLoop* loop, bool safe) {
     const std::int64_t now = hk::common::monotonic_ns();
     if (now - last_health_ns_ < 1000000000LL) return;
-    health_sample_.stamp_ns(wall_ns());
+    health_sample_.stamp_ns(hk::common::wall_clock_ns());
     health_sample_.steps(counters_.frames);
     health_sample_.rate_hz((counters_.frames - frames_at_last_health_) /
                            ((now - last_health_ns_) * 1e-9));
@@ -253,7 +246,7 @@ class PlantNode {
     plant_.sense(x_.data());
     frame_.x().assign(x_.begin(), x_.end());
     frame_.sim_time_s(plant_.time_s());
-    frame_.stamp_ns(wall_ns());
+    frame_.stamp_ns(hk::common::wall_clock_ns());
     sensors_.write(frame_);
     ++counters_.frames;
   }

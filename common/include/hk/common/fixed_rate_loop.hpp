@@ -51,6 +51,9 @@ class FixedRateLoop {
 // CLOCK_MONOTONIC in nanoseconds.
 std::int64_t monotonic_ns();
 
+// CLOCK_REALTIME in nanoseconds since the epoch: the wall stamps of samples on the wire.
+std::uint64_t wall_clock_ns();
+
 // Asks for SCHED_FIFO at `priority` and, when `lock_memory`, mlockall(MCL_CURRENT | MCL_FUTURE)
 // for this process. Never fails hard: says what it got, so a daemon can log one clear line.
 struct RealtimeSetup {

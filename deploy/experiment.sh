@@ -107,8 +107,11 @@ pids+=($plant_pid)
 fail() { echo "experiment $id: $1; its log:" >&2; tail -n 5 "$2" >&2; exit 1; }
 while kill -0 "$plant_pid" 2> /dev/null; do
   sleep 2
-  kill -0 "$controller_pid" 2> /dev/null || wait "$controller_pid" ||
-    fail "hk-controller stopped before the plant finished" "$out/controller.log"
+  # The controller may end first (after its last answer); only a failed exit is an error.
+  if [ -n "$controller_pid" ] && ! kill -0 "$controller_pid" 2> /dev/null; then
+    wait "$controller_pid" || fail "hk-controller stopped before the plant finished" "$out/controller.log"
+    controller_pid=""
+  fi
   [ -s "$out/monitor_view.log" ] && tail -n 1 "$out/monitor_view.log" | cut -c1-160
 done
 wait "$plant_pid"

@@ -29,6 +29,7 @@
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/loop_health.hpp"
 #include "hk/common/process_stats.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
@@ -413,13 +414,7 @@ class ControllerNode {
     health_sample_.deadline_misses(deadline_misses_);
     health_sample_.rejected_frames(rejected_);
     health_sample_.learning_frozen(frozen_ || !controller_);
-    if (loop != nullptr) {
-      const auto& st = loop->stats();
-      health_sample_.overruns(st.overruns);
-      health_sample_.wakeup_latency_p50_us(st.wakeup.quantile_us(0.5));
-      health_sample_.wakeup_latency_p99_us(st.wakeup.quantile_us(0.99));
-      health_sample_.wakeup_latency_max_us(st.wakeup.max_ns() / 1000.0);
-    }
+    if (loop != nullptr) hk::common::fill_loop_health(loop->stats(), health_sample_);
     health_sample_.note(!controller_ ? "waiting for the first sensor frame"
                         : frozen_    ? "no sensor frames: learning frozen"
                                      : "running");

@@ -22,6 +22,7 @@
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/loop_health.hpp"
 #include "hk/common/process_stats.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
@@ -222,13 +223,7 @@ class PlantNode {
                            ((now - last_health_ns_) * 1e-9));
     health_sample_.deadline_misses(counters_.deadline_misses);
     health_sample_.rejected_frames(counters_.rejected);
-    if (loop != nullptr) {
-      const auto& st = loop->stats();
-      health_sample_.overruns(st.overruns);
-      health_sample_.wakeup_latency_p50_us(st.wakeup.quantile_us(0.5));
-      health_sample_.wakeup_latency_p99_us(st.wakeup.quantile_us(0.99));
-      health_sample_.wakeup_latency_max_us(st.wakeup.max_ns() / 1000.0);
-    }
+    if (loop != nullptr) hk::common::fill_loop_health(loop->stats(), health_sample_);
     health_sample_.learning_frozen(false);
     health_sample_.note(safe ? "no motor frames: motors in the safe state" : "running");
     health_.write(health_sample_);

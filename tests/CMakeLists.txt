@@ -112,6 +112,14 @@ add_test(NAME integration.discovery_server
           $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> ${PROJECT_SOURCE_DIR}/deploy/profiles)
 set_tests_properties(integration.discovery_server PROPERTIES LABELS integration TIMEOUT 300
   RESOURCE_LOCK dds_shared_memory)
+# Across hosts: plant, controller and monitor in network namespaces of their own, UDP only, with
+# multicast discovery and with a discovery server; the plant's link is cut and restored. Needs root.
+add_test(NAME integration.multihost
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/multihost_test.sh
+          $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-monitor>
+          ${PROJECT_SOURCE_DIR}/deploy/profiles ${CMAKE_CURRENT_BINARY_DIR}/multihost)
+set_tests_properties(integration.multihost PROPERTIES LABELS integration TIMEOUT 300
+  SKIP_RETURN_CODE 77 RESOURCE_LOCK dds_shared_memory)
 add_test(NAME deploy.systemd_units
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/systemd_units_test.sh
           ${PROJECT_SOURCE_DIR}/deploy/systemd ${PROJECT_BINARY_DIR})

@@ -573,9 +573,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
-  app.add_option("--profile", o.profile,
-                 "DDS participant profile: default, udp, or a path to an XML profile file")
-      ->capture_default_str();
+  app.add_option("--profile", o.profile, hk::common::kProfileOptionHelp)->capture_default_str();
   app.add_option("--checkpoint", o.checkpoint,
                  "checkpoint file (JSON): resumed from at start unless --fresh, written every "
                  "--checkpoint-every steps and at exit");

@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
-  app.add_option("--profile", profile, "DDS participant profile")->capture_default_str();
+  app.add_option("--profile", profile, hk::common::kProfileOptionHelp)->capture_default_str();
   app.add_option("--timeout", timeout_s, "seconds to wait for the answer")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (action != "list" && name.empty()) {

@@ -462,9 +462,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
-  app.add_option("--profile", o.profile,
-                 "DDS participant profile: default, udp, or a path to an XML profile file")
-      ->capture_default_str();
+  app.add_option("--profile", o.profile, hk::common::kProfileOptionHelp)->capture_default_str();
   app.add_option("--out", o.out, "directory of the records and figures (one folder per robot)")
       ->capture_default_str();
   app.add_option("--sensor-window", o.analysis.sensors.window_s,

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <ctime>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -37,6 +38,8 @@ using hk::common::DdsParticipant;
 using SensorWriter = hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType>;
 using PoseWriter = hk::common::TopicWriter<hk::PlantPose, hk::PlantPosePubSubType>;
 using MotorReader = hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType>;
+
+constexpr std::chrono::milliseconds kLingerBeforeLeaving{300};
 
 struct Options {
   std::string robot = "sphere";
@@ -318,10 +321,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
-  app.add_option("--profile", o.profile,
-                 "DDS participant profile: default (shared memory + UDP on 127.0.0.1), udp "
-                 "(UDP on 127.0.0.1), or a path to an XML profile file")
-      ->capture_default_str();
+  app.add_option("--profile", o.profile, hk::common::kProfileOptionHelp)->capture_default_str();
   app.add_option("--motor-deadline", o.motor_deadline_s,
                  "realtime: seconds without a motor frame before the safe state (0: five "
                  "control periods)")
@@ -408,6 +408,10 @@ int main(int argc, char** argv) {
                                     {"cpu_s", hk::common::cpu_seconds()}};
       hk::common::write_file_atomically(o.stats_json, stats.dump(2) + "\n");
     }
+    // A best-effort reader drops the samples it has not taken yet when the writer's participant
+    // goes away: across hosts the monitor lost the last one or two frames of a lockstep run.
+    // Linger so that every reader takes them first.
+    std::this_thread::sleep_for(kLingerBeforeLeaving);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hk-plant: %s\n", e.what());
     return 1;

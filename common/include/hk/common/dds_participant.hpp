@@ -31,6 +31,13 @@ namespace hk::common {
 
 namespace fdds = eprosima::fastdds::dds;
 
+// The --help text of every daemon's --profile option: the profiles deploy/profiles/ ships.
+inline constexpr const char* kProfileOptionHelp =
+    "DDS participant profile: default (shared memory + UDP on 127.0.0.1), udp (UDP on 127.0.0.1), "
+    "discovery-server (a Fast DDS discovery server on 127.0.0.1:11811), secure (authentication, "
+    "access control and encryption; see deploy/security/), lan (UDP multicast on every interface: "
+    "opt-in, for real networks), or a path to an XML profile file";
+
 // The XML file a profile name or path stands for. Throws std::runtime_error when it is missing.
 std::string profile_file(const std::string& profile);
 

@@ -5,7 +5,8 @@ add_library(hk_common STATIC
   src/fixed_rate_loop.cpp
   src/shutdown_signal.cpp
   src/latency_histogram.cpp
-  src/process_stats.cpp)
+  src/process_stats.cpp
+  src/security_files.cpp)
 target_include_directories(hk_common PUBLIC include)
 
 # hk_common_dds: the DDS participant from a named XML profile (deploy/profiles), topic QoS, typed

@@ -18,6 +18,9 @@ packages=(
   systemd                            # systemd-analyze verify of the units (tests)
   stress-ng                          # background CPU load of deploy/soak.sh --load
   rt-tests                           # cyclictest, the wake-up baseline of deploy/bench.sh
+  iproute2                           # ip netns: the hosts of the multi-host test
+  openssl                            # deploy/security/make-security.sh (CA, identities, signing)
+  tcpdump                            # the security test's capture (no plaintext on the wire)
 )
 
 missing=()

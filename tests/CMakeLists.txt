@@ -6,6 +6,7 @@ set(HK_TEST_PROPERTIES LABELS unit)
 add_executable(hk_unit_tests
   common/atomic_file_test.cpp
   common/fixed_rate_loop_test.cpp
+  common/security_files_test.cpp
   controller/parameter_table_test.cpp
   controller/time_loop_error_test.cpp
   controller/forward_model_test.cpp
@@ -120,6 +121,13 @@ add_test(NAME integration.multihost
           ${PROJECT_SOURCE_DIR}/deploy/profiles ${CMAKE_CURRENT_BINARY_DIR}/multihost)
 set_tests_properties(integration.multihost PROPERTIES LABELS integration TIMEOUT 300
   SKIP_RETURN_CODE 77 RESOURCE_LOCK dds_shared_memory)
+# DDS Security: make-security.sh's files, the secure profile end to end, intruders without
+# certificates or permissions, and a capture of the loopback traffic with no plaintext in it.
+add_test(NAME integration.security
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/security_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(integration.security PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK dds_shared_memory)
 add_test(NAME deploy.systemd_units
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/systemd_units_test.sh
           ${PROJECT_SOURCE_DIR}/deploy/systemd ${PROJECT_BINARY_DIR})

@@ -1,5 +1,7 @@
 #include "hk/common/dds_participant.hpp"
 
+#include "hk/common/security_files.hpp"
+
 #include <sys/stat.h>
 
 #include <cstdlib>
@@ -40,7 +42,8 @@ std::string profile_file(const std::string& profile) {
   return path;
 }
 
-DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const std::string& name)
+DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const std::string& name,
+                               const std::string& identity)
     : profile_path_(profile_file(profile)) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(profile_path_) !=
@@ -55,10 +58,22 @@ DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const 
                              profile_name + "'");
   }
   qos.name(name);
+  std::map<std::string, std::string> properties;
+  for (const auto& p : qos.properties().properties()) properties[p.name()] = p.value();
+  secure_ = enables_security(properties);
+  const std::string who = security_identity(identity);
+  for (const auto& p : security_file_properties(properties, security_dir(), who)) {
+    qos.properties().properties().emplace_back(p.name, p.value);
+  }
   participant_ = factory->create_participant(domain_id, qos);
   if (participant_ == nullptr) {
-    throw std::runtime_error("cannot create a DDS participant in domain " +
-                             std::to_string(domain_id) + " with profile " + profile_path_);
+    throw std::runtime_error(
+        "cannot create a DDS participant in domain " + std::to_string(domain_id) +
+        " with profile " + profile_path_ +
+        (secure_ ? " as security identity '" + who + "' from " + security_dir() +
+                       " (check the files with: openssl smime -verify -in DIR/permissions.p7s "
+                       "-CAfile DIR/ca.pem)"
+                 : ""));
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -118,6 +118,7 @@ class ControllerNode {
         sensor_deadline_s_(o.sensor_deadline_s > 0 ? o.sensor_deadline_s
                            : o.mode == "realtime"  ? 5.0 / o.rate_hz
                                                    : 1.0),
+        reader_settle_ns_(std::chrono::nanoseconds(participant.reader_settle_time()).count()),
         sensors_(participant, hk::topics::kSensors, hk::common::loop_reader_qos()),
         motors_(participant, hk::topics::kMotors,
                 hk::common::loop_writer_qos(o.mode == "realtime" ? 1.0 / o.rate_hz : 0.01)),
@@ -312,11 +313,10 @@ class ControllerNode {
         readers_matched_ns_ = 0;
         return;
       }
-      // Matching is not symmetric in time: the readers may learn of this writer a little later
-      // than it learnt of them, and best-effort samples before that are lost to them.
+      // Best-effort answers sent before the readers are ready for them are lost to them.
       const std::int64_t now = hk::common::monotonic_ns();
       if (readers_matched_ns_ == 0) readers_matched_ns_ = now;
-      if (o_.wait_readers > 0 && now - readers_matched_ns_ < kReaderSettle_ns) return;
+      if (o_.wait_readers > 0 && now - readers_matched_ns_ < reader_settle_ns_) return;
       readers_ready_ = true;
     }
     if (!controller_ && f.x().size() >= 1 && f.motor_count() >= 1 &&
@@ -436,7 +436,15 @@ class ControllerNode {
       r.values = update_.values();
       r.apply_at_step = update_.apply_at_step();
       if (!controller_) {
-        early_requests_.push_back(r);  // applied when the first sensor frame starts the controller
+        // Applied (or refused, with a second answer) when the first sensor frame starts the
+        // controller; the operator hears now that it was received.
+        early_requests_.push_back(r);
+        hk::controller::RequestStatus held;
+        held.id = r.id;
+        held.name = r.name;
+        held.result = hk::controller::RequestResult::kScheduled;
+        held.reason = "held until the first sensor frame starts the controller";
+        publish_status(held);
         continue;
       }
       publish_status(requests_.submit(*controller_, r));
@@ -513,6 +521,7 @@ class ControllerNode {
   const Options& o_;
   hk::controller::ControllerParams params_;
   double sensor_deadline_s_;
+  std::int64_t reader_settle_ns_;  // DdsParticipant::reader_settle_time()
   TopicReader<hk::SensorFrame, hk::SensorFramePubSubType> sensors_;
   TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
   TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType> state_;
@@ -536,7 +545,6 @@ class ControllerNode {
   bool have_last_ = false;
   bool readers_ready_ = false, waiting_logged_ = false;
   std::int64_t readers_matched_ns_ = 0;
-  static constexpr std::int64_t kReaderSettle_ns = 500000000;  // 0.5 s
   bool frozen_ = false;
   std::uint64_t last_seq_ = 0;
   std::int64_t last_frame_ns_ = 0;
@@ -619,7 +627,7 @@ int main(int argc, char** argv) {
   }
   hk::common::install_shutdown_handlers();
   try {
-    DdsParticipant participant(o.domain, o.profile, "hk-controller/" + o.name);
+    DdsParticipant participant(o.domain, o.profile, "hk-controller/" + o.name, "controller");
     ControllerNode node(o, params, participant);
     std::fprintf(stderr, "hk-controller: %s: %s mode%s, domain %d, profile %s\n", o.name.c_str(),
                  o.mode.c_str(),

@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    hk::common::DdsParticipant participant(domain, profile, "hk-param");
+    hk::common::DdsParticipant participant(domain, profile, "hk-param", "operator");
     hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType> writer(
         participant, hk::topics::kParams, hk::common::params_writer_qos());
     hk::common::TopicReader<hk::ParameterStatus, hk::ParameterStatusPubSubType> reader(

@@ -14,6 +14,9 @@
       <transport_descriptor>
         <transport_id>hk_ds_udp</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MiB socket buffers (capped by net.core.rmem_max / wmem_max; see secure.xml) -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

@@ -12,6 +12,9 @@
       <transport_descriptor>
         <transport_id>hk_lan_udp</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MiB socket buffers (capped by net.core.rmem_max / wmem_max; see secure.xml) -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="lan">

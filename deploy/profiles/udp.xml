@@ -8,6 +8,9 @@
       <transport_descriptor>
         <transport_id>hk_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MiB socket buffers (capped by net.core.rmem_max / wmem_max; see secure.xml) -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <!-- Discovery is unicast to the initial peer: announce to the ports of participant ids
              0-63, not Fast DDS's default 0-3, so that dozens of daemons on one host all meet. -->
         <maxInitialPeersRange>64</maxInitialPeersRange>

@@ -515,7 +515,7 @@ int main(int argc, char** argv) {
   }
   hk::common::install_shutdown_handlers();
   try {
-    DdsParticipant participant(o.domain, o.profile, "hk-monitor");
+    DdsParticipant participant(o.domain, o.profile, "hk-monitor", "monitor");
     MonitorNode node(o, participant);
     std::fprintf(stderr, "hk-monitor: %s, domain %d, profile %s, records in %s\n",
                  o.robot.empty() ? "all robots" : ("robot " + o.robot).c_str(), o.domain,

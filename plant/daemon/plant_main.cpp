@@ -77,6 +77,7 @@ class PlantNode {
   PlantNode(const Options& o, hk::plant::Plant& plant, DdsParticipant& participant)
       : options_(o),
         plant_(plant),
+        participant_(participant),
         control_period_s_(o.step_s * o.control_interval),
         motor_deadline_s_(o.motor_deadline_s > 0 ? o.motor_deadline_s : 5 * control_period_s_),
         sensors_(participant, hk::topics::kSensors, hk::common::loop_writer_qos(control_period_s_)),
@@ -145,10 +146,8 @@ class PlantNode {
       timespec pause{0, 10000000};
       nanosleep(&pause, nullptr);
     }
-    // Matching is not symmetric in time: the readers may learn of this writer a little later than
-    // it learnt of them (best-effort frames before that are lost to them). Half a second more.
-    timespec settle{0, 500000000};
-    nanosleep(&settle, nullptr);
+    // Best-effort frames sent before the readers are ready for them are lost to them.
+    std::this_thread::sleep_for(participant_.reader_settle_time());
     std::fprintf(stderr, "hk-plant: %s: %d hk/sensors readers matched\n", name(), readers);
     return true;
   }
@@ -265,6 +264,7 @@ class PlantNode {
 
   const Options& options_;
   hk::plant::Plant& plant_;
+  const DdsParticipant& participant_;
   double control_period_s_;
   double motor_deadline_s_;
   SensorWriter sensors_;
@@ -358,7 +358,7 @@ int main(int argc, char** argv) {
     config.sensor_noise = o.noise;
     config.seed = o.seed;
     hk::plant::Plant plant(config);
-    DdsParticipant participant(o.domain, o.profile, "hk-plant/" + o.name);
+    DdsParticipant participant(o.domain, o.profile, "hk-plant/" + o.name, "plant");
     PlantNode node(o, plant, participant);
     std::fprintf(
         stderr,

@@ -31,7 +31,7 @@ bool all_finite(const std::vector<double>& v) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   std::string name = "robot", profile = "default";
   int sensors = 3, motors = 3, domain = 0;
   double watch_s = 2.0;
@@ -95,4 +95,13 @@ int main(int argc, char** argv) {
   std::printf("injected %d bad frames; state samples %d, non-finite %d, last rejected %llu\n", sent,
               samples, non_finite, static_cast<unsigned long long>(s.rejected_frames()));
   return samples > 0 && non_finite == 0 ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hk_test_frame_injector: %s\n", e.what());
+    return 2;
+  }
 }

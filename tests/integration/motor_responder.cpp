@@ -21,7 +21,7 @@
 #include "hk/common/topic_qos.hpp"
 #include "loopPubSubTypes.h"
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   std::string name = "robot", profile = "default";
   double value = 0.5, timeout_s = 30.0;
   std::uint64_t frames = 100;
@@ -81,4 +81,13 @@ int main(int argc, char** argv) {
   for (double v : frame.x()) std::printf(" %.4f", v);
   std::printf("\n");
   return seen.size() >= frames ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hk_test_motor_responder: %s\n", e.what());
+    return 2;
+  }
 }

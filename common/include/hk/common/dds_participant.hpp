@@ -7,8 +7,9 @@
 //
 // Profiles: `profile` is either a name, read from PROFILES_DIR/NAME.xml (PROFILES_DIR is
 // $HK_PROFILES_DIR, else the build's deploy/profiles), or a path to an XML file whose participant
-// profile has the file's base name. Built-in profiles: "default" (shared memory + UDPv4 on
-// 127.0.0.1) and "udp" (UDPv4 on 127.0.0.1). Nothing here is real-time safe except
+// profile has the file's base name. Shipped profiles: "default" (shared memory + UDPv4 on
+// 127.0.0.1), "udp" (UDPv4 on 127.0.0.1), "discovery-server", "secure" (DDS Security) and "lan"
+// (opt-in: multicast on every interface). Nothing here is real-time safe except
 // TopicWriter::write() and TopicReader::take().
 
 #include <chrono>
@@ -43,8 +44,12 @@ std::string profile_file(const std::string& profile);
 
 class DdsParticipant {
  public:
+  // `identity` is who the participant is for DDS Security (plant, controller, monitor, operator;
+  // $HK_IDENTITY overrides it): a profile that enables security gets its certificate, key and
+  // signed documents from security_dir() (security_files.hpp). Other profiles ignore it.
   // Throws std::runtime_error naming the profile, the file and the domain when Fast DDS refuses.
-  DdsParticipant(int domain_id, const std::string& profile, const std::string& name);
+  DdsParticipant(int domain_id, const std::string& profile, const std::string& name,
+                 const std::string& identity = "");
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;
@@ -53,6 +58,14 @@ class DdsParticipant {
   fdds::Publisher* publisher() const { return publisher_; }
   fdds::Subscriber* subscriber() const { return subscriber_; }
   const std::string& profile_path() const { return profile_path_; }
+  bool secure() const { return secure_; }
+  // How long after a writer has matched its readers before they surely receive its samples:
+  // matching is not symmetric in time (the readers may learn of the writer a little later than it
+  // learnt of them), and with DDS Security a reader decrypts only once the writer's crypto tokens
+  // have reached it, which comes after the match (measured: up to a few hundred ms under load).
+  std::chrono::nanoseconds reader_settle_time() const {
+    return secure_ ? std::chrono::seconds(2) : std::chrono::milliseconds(500);
+  }
 
   // The topic `name` of type PubSubType (registered on first use).
   template <typename PubSubType>
@@ -76,6 +89,7 @@ class DdsParticipant {
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, fdds::Topic*> topics_;
   std::string profile_path_;
+  bool secure_ = false;
 };
 
 // A writer of samples of type T on one topic.

@@ -48,4 +48,7 @@ add_subdirectory(tests)
 # deploy/systemd/ expect them (HK_PROFILES_DIR=<prefix>/share/homeokinesis-dds/profiles).
 install(DIRECTORY deploy/profiles DESTINATION share/homeokinesis-dds)
 install(PROGRAMS deploy/shm-clean.sh DESTINATION share/homeokinesis-dds)
+install(PROGRAMS deploy/security/make-security.sh DESTINATION share/homeokinesis-dds/security)
+install(FILES deploy/security/governance.xml deploy/security/permissions.xml.in
+        DESTINATION share/homeokinesis-dds/security)
 install(FILES README.md DESTINATION share/doc/homeokinesis-dds)

@@ -21,6 +21,7 @@ packages=(
   iproute2                           # ip netns: the hosts of the multi-host test
   openssl                            # deploy/security/make-security.sh (CA, identities, signing)
   tcpdump                            # the security test's capture (no plaintext on the wire)
+  cyclonedds-dev cyclonedds-tools    # the interop test: a Cyclone DDS client (idlc) taps our topics
 )
 
 missing=()

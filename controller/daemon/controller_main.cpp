@@ -443,6 +443,7 @@ class ControllerNode {
         held.id = r.id;
         held.name = r.name;
         held.result = hk::controller::RequestResult::kScheduled;
+        held.value = r.value;
         held.reason = "held until the first sensor frame starts the controller";
         publish_status(held);
         continue;

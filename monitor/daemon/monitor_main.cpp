@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -255,7 +256,7 @@ class MonitorNode {
     report_sample_.stamp_ns(hk::common::wall_clock_ns());
     report_sample_.step(r.state_step);
     report_sample_.sim_time_s(a.sim_time_s());
-    report_sample_.det_A(a.has_model() ? a.model().det : 0.0);
+    report_sample_.det_A(a.has_model() ? a.model().det : std::numeric_limits<double>::quiet_NaN());
     report_sample_.singular_values_A(a.has_model() ? a.model().singular_values
                                                    : std::vector<double>{});
     report_sample_.window_s(o_.analysis.motors.window_s);

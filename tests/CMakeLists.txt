@@ -150,7 +150,8 @@ if(CycloneDDS_FOUND)
   enable_language(C)
   idlc_generate(TARGET hk_cyclone_types
     FILES ${PROJECT_SOURCE_DIR}/idl/bounds.idl ${PROJECT_SOURCE_DIR}/idl/loop.idl
-          ${PROJECT_SOURCE_DIR}/idl/params.idl ${PROJECT_SOURCE_DIR}/idl/observation.idl
+          ${PROJECT_SOURCE_DIR}/idl/state.idl ${PROJECT_SOURCE_DIR}/idl/params.idl
+          ${PROJECT_SOURCE_DIR}/idl/observation.idl
     INCLUDES ${PROJECT_SOURCE_DIR}/idl)
   add_executable(hk_test_cyclone_tap interop/cyclone_tap.cpp)
   target_link_libraries(hk_test_cyclone_tap PRIVATE hk_cyclone_types CycloneDDS::ddsc CLI11::CLI11)

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -116,6 +117,7 @@ int run(int argc, char** argv) {
       ->needs(set);
   CLI11_PARSE(app, argc, argv);
   if (robot.size() >= sizeof(hk_RobotName)) throw std::runtime_error("robot name too long");
+  std::filesystem::create_directories(out);
 
   check(dds_create_domain(static_cast<dds_domainid_t>(domain), kLoopbackConfig), "domain");
   const dds_entity_t participant =

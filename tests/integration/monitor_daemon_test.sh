@@ -87,23 +87,36 @@ wait $m
 
 # Ten robots in one domain (21 participants on this host: each daemon announces itself to the
 # ports of participant ids 0-63, see deploy/profiles): every pair runs, the monitor sees all ten.
-timeout 120 "$monitor" --all --domain $domain --out "$tmp/ten" --view none --idle-exit 3 \
-  --no-figures > /dev/null 2> "$tmp/monitor-ten.log" &
-m=$!
-sleep 1
-plants=()
-for i in $(seq 1 10); do
-  timeout 120 "$controller" --name T$i --mode lockstep --steps 500 --domain $domain > "$tmp/c-T$i.log" 2>&1 &
-  timeout 120 "$plant" --robot wheeled --name T$i --mode lockstep --frames 500 --domain $domain > "$tmp/p-T$i.log" 2>&1 &
-  plants+=($!)
-done
-done_plants=0
-for p in "${plants[@]}"; do wait $p && done_plants=$((done_plants + 1)); done
-wait $m
-seen=0
-for i in $(seq 1 10); do
-  [ -s "$tmp/ten/T$i/motors.csv" ] && [ "$(rows "$tmp/ten/T$i/motors.csv")" -ge 450 ] && seen=$((seen + 1))
-done
+ten_robots() {
+  rm -rf "$tmp/ten" "$tmp"/c-T*.log "$tmp"/p-T*.log
+  timeout 120 "$monitor" --all --domain $domain --out "$tmp/ten" --view none --idle-exit 3 \
+    --no-figures > /dev/null 2> "$tmp/monitor-ten.log" &
+  local m=$!
+  sleep 1
+  local plants=()
+  for i in $(seq 1 10); do
+    timeout 120 "$controller" --name T$i --mode lockstep --steps 500 --domain $domain > "$tmp/c-T$i.log" 2>&1 &
+    timeout 120 "$plant" --robot wheeled --name T$i --mode lockstep --frames 500 --domain $domain > "$tmp/p-T$i.log" 2>&1 &
+    plants+=($!)
+  done
+  done_plants=0
+  for p in "${plants[@]}"; do wait $p && done_plants=$((done_plants + 1)); done
+  wait $m
+  seen=0
+  for i in $(seq 1 10); do
+    [ -s "$tmp/ten/T$i/motors.csv" ] && [ "$(rows "$tmp/ten/T$i/motors.csv")" -ge 450 ] && seen=$((seen + 1))
+  done
+  [ $done_plants -eq 10 ] && [ $seen -eq 10 ]
+}
+# Fast DDS 2.9.1 (Debian, built with assertions) can abort a participant when a remote participant's
+# lease check runs just as that participant is removed (PDP::check_remote_participant_liveliness;
+# seen once so far, here, with 21 participants starting and leaving together). That
+# one known abort gets a second run, said out loud; anything else fails at once.
+known_abort='check_remote_participant_liveliness.*GUID_t::unknown() != remote_participant->m_guid'
+if ! ten_robots && grep -q "$known_abort" "$tmp"/c-T*.log "$tmp"/p-T*.log "$tmp/monitor-ten.log" 2> /dev/null; then
+  echo "WARN ten robots: Fast DDS aborted a daemon with its known PDP lease-check assertion; running once more"
+  ten_robots
+fi
 [ $done_plants -eq 10 ] && [ $seen -eq 10 ] && pass "ten robots in one domain: all ran, the monitor recorded all" ||
   fail "ten robots: $done_plants plants finished, $seen recorded"
 rm -f "$tmp"/c-T*.log "$tmp"/p-T*.log

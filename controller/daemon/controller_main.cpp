@@ -174,7 +174,8 @@ class ControllerNode {
       }
       handle_parameter_requests();
       const std::int64_t now = hk::common::monotonic_ns();
-      if (!frozen_ && (now - last_frame_ns_) * 1e-9 > sensor_deadline_s_) {
+      // No deadline before the first frame: a controller started before its plant is not a fault.
+      if (!frozen_ && seen_frame_ && (now - last_frame_ns_) * 1e-9 > sensor_deadline_s_) {
         frozen_ = true;
         ++deadline_misses_;
         log("no sensor frame for %.3f s: learning frozen, state kept", sensor_deadline_s_);
@@ -325,6 +326,7 @@ class ControllerNode {
     }
     if (!valid(f)) return;
     last_frame_ns_ = hk::common::monotonic_ns();
+    seen_frame_ = true;
     if (have_last_ && f.seq() == last_seq_) {  // re-sent by the plant: same answer, no learning
       motors_.write(answer_);
       ++repeats_;
@@ -413,11 +415,11 @@ class ControllerNode {
     steps_at_last_health_ = steps;
     health_sample_.deadline_misses(deadline_misses_);
     health_sample_.rejected_frames(rejected_);
-    health_sample_.learning_frozen(frozen_ || !controller_);
+    health_sample_.learning_frozen(frozen_ || !controller_ || !seen_frame_);
     if (loop != nullptr) hk::common::fill_loop_health(loop->stats(), health_sample_);
-    health_sample_.note(!controller_ ? "waiting for the first sensor frame"
-                        : frozen_    ? "no sensor frames: learning frozen"
-                                     : "running");
+    health_sample_.note(!controller_ || !seen_frame_ ? "waiting for the first sensor frame"
+                        : frozen_                    ? "no sensor frames: learning frozen"
+                                                     : "running");
     health_.write(health_sample_);
   }
 
@@ -547,6 +549,7 @@ class ControllerNode {
   bool readers_ready_ = false, waiting_logged_ = false;
   std::int64_t readers_matched_ns_ = 0;
   bool frozen_ = false;
+  bool seen_frame_ = false;  // a valid sensor frame has arrived since start
   std::uint64_t last_seq_ = 0;
   std::int64_t last_frame_ns_ = 0;
   std::uint64_t answers_ = 0, repeats_ = 0, rejected_ = 0, deadline_misses_ = 0, requests_seen_ = 0;

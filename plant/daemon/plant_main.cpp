@@ -102,12 +102,20 @@ class PlantNode {
     hk::common::FixedRateLoop loop(1.0 / control_period_s_);
     const std::int64_t run_start = hk::common::monotonic_ns();
     std::int64_t last_motor_ns = hk::common::monotonic_ns();
-    bool safe = false;
+    // Until the first motor frame the motors rest at the safe value; there is no deadline to miss
+    // before a controller has answered at all (a plant started first is not a fault).
+    bool safe = true;
+    bool answered = false;
     while (!done()) {
       loop.wait_next();
       if (take_motors(nullptr)) {
         last_motor_ns = hk::common::monotonic_ns();
-        if (safe) {
+        if (!answered) {
+          std::fprintf(stderr, "hk-plant: %s: first motor frame at frame %llu\n", name(),
+                       static_cast<unsigned long long>(counters_.frames));
+          answered = true;
+          safe = false;
+        } else if (safe) {
           std::fprintf(stderr, "hk-plant: %s: motor frames are back at frame %llu; resuming\n",
                        name(), static_cast<unsigned long long>(counters_.frames));
           safe = false;

@@ -1,5 +1,5 @@
 # Exp. IV (Fig. 5): the spherical robot with the axis sensor (the body z-axis in world
-# coordinates) in the paraboloid basin z = 0.15 r^2 (rim at r = 3 m, 1.35 m high), from "do nothing
+# coordinates) in the paraboloid basin z = 0.05 r^2 (rim at r = 5 m, 1.25 m high), from "do nothing
 # / know nothing". Expected: exploration, then a circulation mode at near-constant radius; det A
 # falls while a mode lasts and recovers in the exploration that follows.
 description="sphere, axis sensors, basin (Exp. IV, Fig. 5)"

@@ -24,12 +24,16 @@ monitor_pid=$!
 timeout 60 "$tap" --domain $domain --watch 8 > "$tmp/tap.txt" 2> "$tmp/tap.log" &
 tap_pid=$!
 sleep 1
+# Plants and controllers wait for their two readers each (peer and monitor), as the experiments do:
+# without it the monitor once matched W's controller 0.3 s late and missed 844 of its answers.
 for robot in S W; do
-  timeout 120 "$controller" --name $robot --mode lockstep --steps 3000 --domain $domain \
+  timeout 120 "$controller" --name $robot --mode lockstep --steps 3000 --domain $domain --wait-readers 2 \
     --c-init 0.1 --a-init 0.1 --init-random 0.05 --noise 0.05 --state-every 5 > "$tmp/c-$robot.log" 2>&1 &
 done
-timeout 120 "$plant" --robot sphere --name S --mode lockstep --frames 3000 --domain $domain > "$tmp/p-S.log" 2>&1 &
-timeout 120 "$plant" --robot wheeled --name W --mode lockstep --frames 3000 --domain $domain > "$tmp/p-W.log" 2>&1
+timeout 120 "$plant" --robot sphere --name S --mode lockstep --frames 3000 --domain $domain --wait-readers 2 \
+  > "$tmp/p-S.log" 2>&1 &
+timeout 120 "$plant" --robot wheeled --name W --mode lockstep --frames 3000 --domain $domain --wait-readers 2 \
+  > "$tmp/p-W.log" 2>&1
 wait $tap_pid
 wait $monitor_pid
 monitor_status=$?

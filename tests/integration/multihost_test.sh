@@ -60,18 +60,25 @@ if [ "$(id -u)" -ne 0 ] || ! ip netns add "$switch" 2> /dev/null; then
   echo "SKIP: needs root and ip netns to make the hosts"
   exit 77
 fi
-ip -n "$switch" link add br0 type bridge
-ip -n "$switch" link set br0 up
-for h in "${hosts[@]}"; do
-  ip netns add "hk$h$tag"
-  ip link add eth0 netns "hk$h$tag" type veth peer name "p$h" netns "$switch"
-  ip -n "$switch" link set "p$h" master br0
-  ip -n "$switch" link set "p$h" up
-  ip -n "hk$h$tag" addr add "${address[$h]}/24" dev eth0
-  ip -n "hk$h$tag" link set eth0 up
-  ip -n "hk$h$tag" link set lo up
-  ip -n "hk$h$tag" route add 224.0.0.0/4 dev eth0
-done
+# A machine that lets us make namespaces but not bridges or veth pairs cannot host the test either.
+setup() {
+  ip -n "$switch" link add br0 type bridge &&
+    ip -n "$switch" link set br0 up || return 1
+  for h in "${hosts[@]}"; do
+    ip netns add "hk$h$tag" &&
+      ip link add eth0 netns "hk$h$tag" type veth peer name "p$h" netns "$switch" &&
+      ip -n "$switch" link set "p$h" master br0 &&
+      ip -n "$switch" link set "p$h" up &&
+      ip -n "hk$h$tag" addr add "${address[$h]}/24" dev eth0 &&
+      ip -n "hk$h$tag" link set eth0 up &&
+      ip -n "hk$h$tag" link set lo up &&
+      ip -n "hk$h$tag" route add 224.0.0.0/4 dev eth0 || return 1
+  done
+}
+if ! setup 2> "$tmp/setup.log"; then
+  echo "SKIP: cannot make the hosts (bridge and veth pairs in network namespaces): $(head -c 200 "$tmp/setup.log")"
+  exit 77
+fi
 echo "hosts: plant ${address[plant]}, controller ${address[controller]}, monitor ${address[monitor]}," \
   "discovery server ${address[server]} (namespaces hk*$tag, switch $switch)"
 

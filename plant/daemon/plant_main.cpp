@@ -303,9 +303,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"wheeled", "sphere"}))
       ->capture_default_str();
   app.add_option("--sensors", o.sensors,
-                 "sensor set: wheel (wheeled robot; the default there), axis (sphere; the "
-                 "default there) or ir (sphere, six infra-red sensors)")
-      ->check(CLI::IsMember({"wheel", "axis", "ir"}));
+                 "sensor set: wheel (wheeled robot; the default there), axis (sphere, the body "
+                 "z axis in world coordinates; the default there), vertical (sphere, the body "
+                 "axes projected on the world z axis: Exp. IV) or ir (sphere, six infra-red "
+                 "sensors)")
+      ->check(CLI::IsMember({"wheel", "axis", "vertical", "ir"}));
   app.add_option("--env", o.env, "flat ground or the paraboloid basin")
       ->check(CLI::IsMember({"flat", "basin"}))
       ->capture_default_str();

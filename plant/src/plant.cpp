@@ -24,8 +24,8 @@ std::unique_ptr<RobotBody> make_robot(const PlantConfig& config, OdeWorld& world
     return std::make_unique<WheeledRobot>(world, 0.0, 0.0, ground);
   }
   return std::make_unique<SphereRobot>(
-      world, std::array<double, 3>{0.0, 0.0, ground + kSphereDiameter_m / 2},
-      config.sensors == SensorSet::kInfrared, terrain.geom());
+      world, std::array<double, 3>{0.0, 0.0, ground + kSphereDiameter_m / 2}, config.sensors,
+      terrain.geom());
 }
 
 }  // namespace

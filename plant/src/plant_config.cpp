@@ -22,8 +22,9 @@ Robot parse_robot(const std::string& word) {
 SensorSet parse_sensor_set(const std::string& word) {
   if (word == "wheel") return SensorSet::kWheelVelocity;
   if (word == "axis") return SensorSet::kAxis;
+  if (word == "vertical") return SensorSet::kVertical;
   if (word == "ir") return SensorSet::kInfrared;
-  unknown("sensor set", word, "wheel, axis or ir");
+  unknown("sensor set", word, "wheel, axis, vertical or ir");
 }
 
 Environment parse_environment(const std::string& word) {
@@ -40,6 +41,8 @@ std::string to_string(SensorSet sensors) {
       return "wheel";
     case SensorSet::kAxis:
       return "axis";
+    case SensorSet::kVertical:
+      return "vertical";
     case SensorSet::kInfrared:
       break;
   }
@@ -56,7 +59,7 @@ void validate(const PlantConfig& config) {
         "the wheeled robot senses its wheel velocities only (sensors 'wheel')");
   }
   if (config.robot == Robot::kSphere && config.sensors == SensorSet::kWheelVelocity) {
-    throw std::invalid_argument("the sphere has sensors 'axis' or 'ir', not 'wheel'");
+    throw std::invalid_argument("the sphere has sensors 'axis', 'vertical' or 'ir', not 'wheel'");
   }
   if (!(config.step_s >= 1e-4 && config.step_s <= 0.05)) {
     throw std::invalid_argument("physics step must be in [0.0001, 0.05] s, got " +

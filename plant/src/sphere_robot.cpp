@@ -1,6 +1,7 @@
 #include "hk/plant/sphere_robot.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace hk::plant {
 namespace {
@@ -18,9 +19,12 @@ constexpr double kShellDamping_Nms = 0.3;
 
 }  // namespace
 
-SphereRobot::SphereRobot(OdeWorld& world, const std::array<double, 3>& centre_m, bool infrared,
+SphereRobot::SphereRobot(OdeWorld& world, const std::array<double, 3>& centre_m, SensorSet sensors,
                          dGeomID terrain)
-    : infrared_(infrared), ir_(kSphereDiameter_m / 2, kIrRange_m, terrain) {
+    : sensors_(sensors), ir_(kSphereDiameter_m / 2, kIrRange_m, terrain) {
+  if (sensors == SensorSet::kWheelVelocity) {
+    throw std::invalid_argument("the sphere has no wheel-velocity sensors");
+  }
   const double r = kSphereDiameter_m / 2;
   shell_ = dBodyCreate(world.world());
   dMass shell_mass;
@@ -66,11 +70,21 @@ void SphereRobot::before_step(double) {
 }
 
 void SphereRobot::sense(double* x) const {
-  if (infrared_) {
-    ir_.read(shell_, x);
-    return;
+  // R is row-major 3 x 4: column j is body axis j in world coordinates, row 2 their z components.
+  const dReal* R = dBodyGetRotation(shell_);
+  switch (sensors_) {
+    case SensorSet::kInfrared:
+      ir_.read(shell_, x);
+      return;
+    case SensorSet::kVertical:
+      x[0] = R[8];
+      x[1] = R[9];
+      x[2] = R[10];
+      return;
+    case SensorSet::kAxis:
+    case SensorSet::kWheelVelocity:
+      break;
   }
-  const dReal* R = dBodyGetRotation(shell_);  // row-major 3 x 4; column 2 is the body z axis
   x[0] = R[2];
   x[1] = R[6];
   x[2] = R[10];

@@ -11,7 +11,7 @@ TEST_CASE("InfraredReadsZeroWithNothingInRange", "[plant][infrared]") {
   // Lifted 5 m above the plane, every ray (1.5 m) ends in the air.
   hk::plant::OdeWorld world(0.01);
   hk::plant::Terrain ground(world, hk::plant::Environment::kFlat);
-  hk::plant::SphereRobot robot(world, {0, 0, 5.0}, true, ground.geom());
+  hk::plant::SphereRobot robot(world, {0, 0, 5.0}, hk::plant::SensorSet::kInfrared, ground.geom());
   double x[6];
   robot.sense(x);
   for (double v : x) CHECK(v == 0.0);
@@ -21,7 +21,7 @@ TEST_CASE("InfraredGrowsMonotonicallyTowardsTheSurface", "[plant][infrared]") {
   // The -z sensor looks straight down from the bottom of the shell; the others see nothing.
   hk::plant::OdeWorld world(0.01);
   hk::plant::Terrain ground(world, hk::plant::Environment::kFlat);
-  hk::plant::SphereRobot robot(world, {0, 0, 0.5}, true, ground.geom());
+  hk::plant::SphereRobot robot(world, {0, 0, 0.5}, hk::plant::SensorSet::kInfrared, ground.geom());
   double previous = -1.0;
   for (int tenths = 16; tenths >= 0; --tenths) {
     const double gap = 0.1 * tenths;  // distance from the sensor to the plane
@@ -46,7 +46,7 @@ TEST_CASE("InfraredSeesTheBasinWall", "[plant][infrared][basin]") {
   hk::plant::OdeWorld world(0.01);
   hk::plant::Terrain basin(world, hk::plant::Environment::kBasin);
   const double z = hk::plant::Terrain::height_m(hk::plant::Environment::kBasin, 3.0, 0) + 0.5;
-  hk::plant::SphereRobot robot(world, {3.0, 0, z}, true, basin.geom());
+  hk::plant::SphereRobot robot(world, {3.0, 0, z}, hk::plant::SensorSet::kInfrared, basin.geom());
   double x[6];
   robot.sense(x);
   INFO("+x " << x[0] << ", -x " << x[1] << ", -z " << x[5]);
@@ -73,7 +73,7 @@ TEST_CASE("SphereReleasedOnTheBasinWallSettlesAtTheBottom", "[plant][basin]") {
   const double r0 = 1.8;
   const double z0 =
       hk::plant::Terrain::height_m(hk::plant::Environment::kBasin, r0, 0) + 0.5 + 0.02;
-  hk::plant::SphereRobot robot(world, {r0, 0, z0}, false, basin.geom());
+  hk::plant::SphereRobot robot(world, {r0, 0, z0}, hk::plant::SensorSet::kAxis, basin.geom());
   const double centred[3] = {0, 0, 0};
   robot.command(centred);
   double max_r_late = 0.0;

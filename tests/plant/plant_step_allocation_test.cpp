@@ -44,7 +44,8 @@ TEST_CASE("PlantStepDoesNotAllocate", "[allocation][plant]") {
       GENERATE(Combination{Robot::kWheeled, SensorSet::kWheelVelocity, Environment::kFlat},
                Combination{Robot::kWheeled, SensorSet::kWheelVelocity, Environment::kBasin},
                Combination{Robot::kSphere, SensorSet::kAxis, Environment::kFlat},
-               Combination{Robot::kSphere, SensorSet::kInfrared, Environment::kBasin});
+               Combination{Robot::kSphere, SensorSet::kInfrared, Environment::kBasin},
+               Combination{Robot::kSphere, SensorSet::kVertical, Environment::kBasin});
   hk::plant::PlantConfig config;
   config.robot = c.robot;
   config.sensors = c.sensors;

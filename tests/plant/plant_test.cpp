@@ -27,6 +27,7 @@ const Combination kCombinations[] = {
     {hk::plant::Robot::kSphere, hk::plant::SensorSet::kAxis, hk::plant::Environment::kBasin},
     {hk::plant::Robot::kSphere, hk::plant::SensorSet::kInfrared, hk::plant::Environment::kFlat},
     {hk::plant::Robot::kSphere, hk::plant::SensorSet::kInfrared, hk::plant::Environment::kBasin},
+    {hk::plant::Robot::kSphere, hk::plant::SensorSet::kVertical, hk::plant::Environment::kBasin},
 };
 
 PlantConfig config_of(const Combination& c, double noise, std::uint64_t seed) {
@@ -119,13 +120,14 @@ TEST_CASE("PlantConfigurationsAreValidated", "[plant]") {
   CHECK_THROWS_WITH(Plant(c), Catch::Contains("wheel velocities only"));
   c = PlantConfig{};
   c.sensors = hk::plant::SensorSet::kWheelVelocity;
-  CHECK_THROWS_WITH(Plant(c), Catch::Contains("'axis' or 'ir'"));
+  CHECK_THROWS_WITH(Plant(c), Catch::Contains("'axis', 'vertical' or 'ir'"));
   c = PlantConfig{};
   c.step_s = 0.5;
   CHECK_THROWS_WITH(Plant(c), Catch::Contains("physics step"));
   CHECK_THROWS_WITH(hk::plant::parse_robot("tank"), Catch::Contains("unknown robot 'tank'"));
   CHECK(hk::plant::parse_environment("basin") == hk::plant::Environment::kBasin);
   CHECK(hk::plant::parse_sensor_set("ir") == hk::plant::SensorSet::kInfrared);
+  CHECK(hk::plant::parse_sensor_set("vertical") == hk::plant::SensorSet::kVertical);
 }
 
 TEST_CASE("PlantsInOneProcessDoNotPerturbEachOther", "[plant]") {

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hk/plant/plant.hpp"
@@ -28,6 +29,14 @@ void run(Plant& plant, double seconds) {
 std::array<double, 3> body_z(const hk::plant::Pose& p) {
   const auto& q = p.orientation;
   return {2 * (q[1] * q[3] + q[0] * q[2]), 2 * (q[2] * q[3] - q[0] * q[1]),
+          1 - 2 * (q[1] * q[1] + q[2] * q[2])};
+}
+
+// Row 2 of the same rotation matrix: the world z axis in body coordinates, i.e. the z components
+// of the body x, y and z axes (their projections on the world's vertical).
+std::array<double, 3> world_z_in_body(const hk::plant::Pose& p) {
+  const auto& q = p.orientation;
+  return {2 * (q[1] * q[3] - q[0] * q[2]), 2 * (q[2] * q[3] + q[0] * q[1]),
           1 - 2 * (q[1] * q[1] + q[2] * q[2])};
 }
 
@@ -66,6 +75,33 @@ TEST_CASE("AxisSensorIsTheBodyZAxisAsUnitVector", "[plant][sphere]") {
     for (int k = 0; k < 3; ++k) REQUIRE(x[k] == Approx(z[k]).margin(1e-9));
   }
   CHECK(x[2] < 0.99);  // it did turn
+}
+
+TEST_CASE("VerticalSensorIsTheBodyAxesProjectedOnTheWorldZAxis", "[plant][sphere]") {
+  Plant plant(sphere(hk::plant::SensorSet::kVertical));
+  REQUIRE(plant.sensors() == 3);
+  double x[3];
+  plant.sense(x);
+  CHECK(x[0] == Approx(0.0).margin(1e-12));
+  CHECK(x[1] == Approx(0.0).margin(1e-12));
+  CHECK(x[2] == Approx(1.0));
+  const double y[3] = {0.7, -0.5, 0.3};
+  plant.set_motors(y, 3);
+  double largest_difference_from_axis = 0.0;
+  for (int i = 0; i < 300; ++i) {
+    plant.step();
+    plant.sense(x);
+    const auto v = world_z_in_body(plant.pose());
+    const auto z = body_z(plant.pose());
+    REQUIRE(std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) == Approx(1.0).epsilon(1e-9));
+    for (int k = 0; k < 3; ++k) {
+      REQUIRE(x[k] == Approx(v[k]).margin(1e-9));
+      largest_difference_from_axis = std::max(largest_difference_from_axis, std::abs(x[k] - z[k]));
+    }
+    REQUIRE(x[2] == Approx(z[2]).margin(1e-12));  // R(2, 2) is in both
+  }
+  CHECK(x[2] < 0.99);                          // it did turn
+  CHECK(largest_difference_from_axis > 0.05);  // and it is not the axis sensor
 }
 
 TEST_CASE("CentredMassesKeepTheSphereAtRest", "[plant][sphere]") {

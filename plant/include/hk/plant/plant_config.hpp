@@ -1,7 +1,7 @@
 #pragma once
 // What a plant is: which robot, which sensors, which environment, and the simulation settings.
-// Parsed from the command-line words of hk-plant ("wheeled", "sphere", "axis", "ir", "flat",
-// "basin").
+// Parsed from the command-line words of hk-plant ("wheeled", "sphere", "wheel", "axis",
+// "vertical", "ir", "flat", "basin").
 
 #include <cstdint>
 #include <string>
@@ -9,8 +9,9 @@
 namespace hk::plant {
 
 enum class Robot { kWheeled, kSphere };
-// kWheelVelocity is the wheeled robot's only sensor set; the sphere has kAxis or kInfrared.
-enum class SensorSet { kWheelVelocity, kAxis, kInfrared };
+// kWheelVelocity is the wheeled robot's only sensor set; the sphere has kAxis, kVertical or
+// kInfrared (sphere_robot.hpp).
+enum class SensorSet { kWheelVelocity, kAxis, kVertical, kInfrared };
 enum class Environment { kFlat, kBasin };
 
 struct PlantConfig {

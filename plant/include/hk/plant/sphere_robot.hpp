@@ -8,7 +8,11 @@
 //             force = kp (e + I) - kd v,  I <- I + leak (2 e - I),  |force| <= max_force
 //           e the position error (m), v the slider velocity (m/s); kp 200 N/m, kd 60 N s/m,
 //           leak 0.05 per physics step, max_force 200 N
-//   sensors axis:     the body z axis in world coordinates (3 values, a unit vector)
+//   sensors axis:     the body z axis in world coordinates (3 values, a unit vector; Exp. III)
+//           vertical: the projections of the body x, y and z axes on the world z axis (Exp. IV:
+//                     "the projections of the z-axis of the body coordinate system on the z-axis
+//                     of the world coordinates"), i.e. the world's vertical in body coordinates
+//                     (3 values, a unit vector)
 //           infrared: six distance sensors (see infrared_sensors.hpp), 6 values in [0, 1]
 // The shell has friction 2 and slip 0.005, a small rolling friction (0.005) so that a released
 // sphere comes to rest, and a rolling damping torque -0.3 N m s x omega that bounds its speed.
@@ -19,6 +23,7 @@
 
 #include "hk/plant/infrared_sensors.hpp"
 #include "hk/plant/ode_world.hpp"
+#include "hk/plant/plant_config.hpp"
 #include "hk/plant/robot_body.hpp"
 
 namespace hk::plant {
@@ -35,13 +40,14 @@ struct SliderServo {
 
 class SphereRobot : public RobotBody {
  public:
-  // The shell's centre at `centre` (world, m), body axes along the world axes. With
-  // `infrared` the six IR sensors are read against `terrain`; otherwise the axis sensor.
-  SphereRobot(OdeWorld& world, const std::array<double, 3>& centre_m, bool infrared,
+  // The shell's centre at `centre` (world, m), body axes along the world axes. `sensors` is
+  // kAxis, kVertical or kInfrared (the six IR sensors are read against `terrain`).
+  // Throws std::invalid_argument for kWheelVelocity.
+  SphereRobot(OdeWorld& world, const std::array<double, 3>& centre_m, SensorSet sensors,
               dGeomID terrain);
 
   int motors() const override { return 3; }
-  int sensors() const override { return infrared_ ? 6 : 3; }
+  int sensors() const override { return sensors_ == SensorSet::kInfrared ? 6 : 3; }
   void command(const double* y) override;
   void before_step(double step_s) override;
   void sense(double* x) const override;
@@ -58,7 +64,7 @@ class SphereRobot : public RobotBody {
   std::array<double, 3> target_m_{};
   std::array<double, 3> integral_{};
   SliderServo servo_;
-  bool infrared_;
+  SensorSet sensors_;
   InfraredSensors ir_;
 };
 

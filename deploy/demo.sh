@@ -7,8 +7,9 @@
 #   deploy/demo.sh [SCENARIO] [--minutes M]
 #
 # SCENARIO is ROBOT-SENSORS-ENV: sphere-axis-flat (default), sphere-ir-flat, sphere-axis-basin,
-# sphere-ir-basin, wheeled-wheel-flat, wheeled-wheel-basin. The controller starts from "do
-# nothing / know nothing" (small C and A) with light motor noise.
+# sphere-vertical-basin, sphere-vertical-flat, sphere-ir-basin, wheeled-wheel-flat,
+# wheeled-wheel-basin. The controller starts from "do nothing / know nothing" (small C and A)
+# with light motor noise.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -18,14 +19,14 @@ minutes=3
 while [ $# -gt 0 ]; do
   case "$1" in
     --minutes) minutes=$2; shift 2 ;;
-    -h|--help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "demo.sh: unknown option $1" >&2; exit 2 ;;
     *) scenario=$1; shift ;;
   esac
 done
 IFS=- read -r robot sensors env <<< "$scenario"
 case "$robot-$sensors-$env" in
-  sphere-axis-flat|sphere-ir-flat|sphere-axis-basin|sphere-ir-basin|wheeled-wheel-flat|wheeled-wheel-basin) ;;
+  sphere-axis-flat|sphere-ir-flat|sphere-axis-basin|sphere-vertical-basin|sphere-vertical-flat|sphere-ir-basin|wheeled-wheel-flat|wheeled-wheel-basin) ;;
   *) echo "demo.sh: unknown scenario '$scenario' (see --help)" >&2; exit 2 ;;
 esac
 

@@ -10,12 +10,9 @@ param=$4
 injector=$5
 tmp=$(mktemp -d)
 domain=$(( 20 + $$ % 80 ))
-passed=0
-failed=0
 cleanup() { kill -9 $(jobs -p) 2> /dev/null; [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
 trap cleanup EXIT
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1"; for f in "$tmp"/*.log; do echo "  -- $f"; tail -8 "$f" | sed 's/^/     /'; done; }
+source "$(dirname "$0")/test_report.sh"
 params=(--c-init 0.1 --a-init 0.1 --init-random 0.02 --noise 0.02 --reg 0.001 --clip-c 0.01 --clip-a 0.1 --seed 5)
 
 # 1. Lockstep, 2000 steps: every sensor seq gets exactly one answer; the run is deterministic; and
@@ -154,5 +151,4 @@ else
   fail "bad frames and requests (injector $inj, param $r1 $r2 $r3 $r4 $r5)"
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish "controller daemon"

@@ -13,16 +13,9 @@ domain=$(( 200 + ($$ + 7) % 30 ))
 robot=CYCLONE
 frames=1500
 tmp=$(mktemp -d)
-passed=0
-failed=0
 cleanup() { kill -9 $(jobs -p) 2> /dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() {
-  failed=$((failed + 1))
-  echo "FAIL $1"
-  for f in "$tmp"/*.log; do echo "  -- $f"; tail -n 4 "$f" | sed 's/^/     /'; done
-}
+source "$(dirname "$0")/test_report.sh"
 rm -rf "$out"
 mkdir -p "$out/tap"
 
@@ -95,5 +88,4 @@ read -r n_x x_ok n_y y_ok n_reports det_ok applied_ok kept <<< "${result:-0 0 0 
   pass "Cyclone's ParameterUpdate (eps_c = 0.123 at step 500): applied at step 500 and in the controller's checkpoint" ||
   fail "parameter from Cyclone (applied $applied_ok, kept $kept): $(cat "$out/tap/status.csv" | tr '\n' ' ')"
 
-echo "cyclone interop: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish "cyclone interop"

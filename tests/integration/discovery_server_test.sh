@@ -8,13 +8,10 @@ plant=$1
 controller=$2
 profiles=$3
 tmp=$(mktemp -d)
-passed=0
-failed=0
 server=""
 cleanup() { [ -n "$server" ] && kill "$server" 2> /dev/null; kill -9 $(jobs -p) 2> /dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1"; for f in "$tmp"/*.log; do echo "  -- $f"; tail -5 "$f" | sed 's/^/     /'; done; }
+source "$(dirname "$0")/test_report.sh"
 # A port of our own, so parallel runs and other users of 11811 do not meet us.
 port=$(( 21000 + $$ % 4000 ))
 sed "s/<port>11811</<port>$port</" "$profiles/discovery-server.xml" > "$tmp/discovery-server.xml"
@@ -49,5 +46,4 @@ wait $c
 [ $p_status -eq 1 ] && grep -q "0 of 1 hk/sensors readers matched" "$tmp/plant-alone.log" &&
   pass "without the server the daemons never match" || fail "no server: plant exit $p_status"
 
-echo "discovery server: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish "discovery server"

@@ -9,12 +9,9 @@ monitor=$3
 tap=$4
 tmp=$(mktemp -d)
 domain=$(( 20 + ($$ + 37) % 80 ))
-passed=0
-failed=0
 cleanup() { kill -9 $(jobs -p) 2> /dev/null; [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
 trap cleanup EXIT
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1"; for f in "$tmp"/*.log; do echo "  -- $f"; tail -5 "$f" | sed 's/^/     /'; done; }
+source "$(dirname "$0")/test_report.sh"
 rows() { echo $(( $(wc -l < "$1") - 1 )); }
 
 # Two robots: a sphere with axis sensors (3 x 3) and a wheeled robot (2 x 2), 3000 frames each.
@@ -129,5 +126,4 @@ rm -f "$tmp"/c-T*.log "$tmp"/p-T*.log
 "$monitor" --motor-window 1 --motor-hop 2 > /dev/null 2>&1
 [ $? -eq 2 ] && pass "a hop longer than its window is refused (exit 2)" || fail "bad hop"
 
-echo "monitor daemon: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish "monitor daemon"

@@ -21,8 +21,6 @@ switch=hksw$tag
 hosts=(plant controller monitor server)
 declare -A address=([plant]=10.231.0.1 [controller]=10.231.0.2 [monitor]=10.231.0.3 [server]=10.231.0.4)
 tmp=$(mktemp -d)
-passed=0
-failed=0
 json_rows=()
 
 cleanup() {
@@ -32,15 +30,10 @@ cleanup() {
     for pid in $(ip netns pids "$ns" 2> /dev/null); do kill -9 "$pid" 2> /dev/null; done
     ip netns del "$ns" 2> /dev/null
   done
-  [ -n "${KEEP_TMP:-}" ] && echo "logs kept in $tmp" || rm -rf "$tmp"
+  [ -n "${HK_KEEP_TMP:-}" ] && echo "logs kept in $tmp" || rm -rf "$tmp"
 }
 trap cleanup EXIT
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() {
-  failed=$((failed + 1))
-  echo "FAIL $1"
-  for f in "$tmp"/*.log; do echo "  -- $f"; tail -n 6 "$f" | sed 's/^/     /'; done
-}
+source "$(dirname "$0")/test_report.sh"
 # Every log line gets the wall time it was read at, so the times of the daemons' reports can be
 # compared with the times of the link changes.
 stamp() { while IFS= read -r line; do printf '%s %s\n' "$EPOCHREALTIME" "$line"; done; }
@@ -202,5 +195,4 @@ run_setup discovery-server "$tmp/discovery-server.xml"
   echo "]"
 } > "$out/multihost.json"
 echo "times: $out/multihost.json"
-echo "multihost: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish "multihost"

@@ -7,12 +7,9 @@ plant=$1
 responder=$2
 tmp=$(mktemp -d)
 domain=$(( 100 + $$ % 100 ))  # a domain of its own, apart from other tests running at once
-passed=0
-failed=0
 cleanup() { kill $(jobs -p) 2> /dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1"; sed 's/^/     /' "$tmp"/*.log 2> /dev/null | tail -20; }
+source "$(dirname "$0")/test_report.sh"
 
 # 1. Lockstep: every sensor frame gets exactly one answer, and the wheels follow the commands.
 timeout 60 "$plant" --robot wheeled --name lock --mode lockstep --frames 300 --domain $domain \
@@ -109,5 +106,4 @@ else
   fail "bad command lines"
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish "plant daemon"

@@ -28,21 +28,14 @@ robot=SECRETROBOT
 frames=1000
 tmp=$(mktemp -d)
 export HK_PROFILES_DIR=$source/deploy/profiles HK_SECURITY_DIR=$tmp/security
-passed=0
-failed=0
 capture=""
 cleanup() {
   [ -n "$capture" ] && kill "$capture" 2> /dev/null
   kill -9 $(jobs -p) 2> /dev/null
-  [ -n "${KEEP_TMP:-}" ] && echo "logs kept in $tmp" || rm -rf "$tmp"
+  [ -n "${HK_KEEP_TMP:-}" ] && echo "logs kept in $tmp" || rm -rf "$tmp"
 }
 trap cleanup EXIT
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() {
-  failed=$((failed + 1))
-  echo "FAIL $1"
-  for f in "$tmp"/*.log; do echo "  -- $f"; tail -n 4 "$f" | sed 's/^/     /'; done
-}
+source "$(dirname "$0")/test_report.sh"
 start_capture() {  # FILE
   timeout 120 tcpdump -i lo -U -n -s 0 -w "$1" udp $ports > "$tmp/tcpdump.log" 2>&1 &
   capture=$!
@@ -198,5 +191,4 @@ else
   fail "plaintext in the capture (secure: $secure_names names, $secure_params params in $secure_bytes bytes; udp: $plain_names, $plain_params)"
 fi
 
-echo "security: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish "security"

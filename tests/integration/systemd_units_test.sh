@@ -8,12 +8,9 @@ set -u
 units=$(cd "$1" && pwd)
 build=$(cd "$2" && pwd)
 tmp=$(mktemp -d)
-passed=0
-failed=0
 cleanup() { kill -9 $(jobs -p) 2> /dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1"; for f in "$tmp"/*.log; do echo "  -- $f"; tail -5 "$f" | sed 's/^/     /'; done; }
+source "$(dirname "$0")/test_report.sh"
 declare -A binary=([plant]=$build/plant/hk-plant [controller]=$build/controller/hk-controller
                    [monitor]=$build/monitor/hk-monitor)
 
@@ -59,5 +56,4 @@ m_status=$?
 [ -s "$tmp/state/checkpoint.json" ] && [ -s "$tmp/state/monitor/unit-test/state.csv" ] &&
   pass "checkpoint and monitor records in the state directory" || fail "state directory"
 
-echo "systemd units: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish "systemd units"

@@ -58,7 +58,6 @@ class DdsParticipant {
   fdds::Publisher* publisher() const { return publisher_; }
   fdds::Subscriber* subscriber() const { return subscriber_; }
   const std::string& profile_path() const { return profile_path_; }
-  bool secure() const { return secure_; }
   // How long after a writer has matched its readers before they surely receive its samples:
   // matching is not symmetric in time (the readers may learn of the writer a little later than it
   // learnt of them), and with DDS Security a reader decrypts only once the writer's crypto tokens

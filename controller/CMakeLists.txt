@@ -1,6 +1,7 @@
 # hk_controller: the homeokinetic controller and forward model (Eq. 1-12), pure C++ on Eigen.
 add_library(hk_controller STATIC
   src/parameter_table.cpp
+  src/padded_linear_algebra.cpp
   src/time_loop_error.cpp
   src/forward_model.cpp
   src/homeokinetic_controller.cpp

@@ -8,6 +8,7 @@ add_executable(hk_unit_tests
   common/fixed_rate_loop_test.cpp
   common/security_files_test.cpp
   controller/parameter_table_test.cpp
+  controller/padded_linear_algebra_test.cpp
   controller/time_loop_error_test.cpp
   controller/forward_model_test.cpp
   controller/homeokinetic_controller_test.cpp

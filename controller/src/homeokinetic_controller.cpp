@@ -91,7 +91,7 @@ void HomeokineticController::learn(const Eigen::Ref<const Eigen::VectorXd>& x) {
   report_.singular = !invertible;
   if (params_.learn_controller && invertible) {
     report_.learned_controller = time_loop_error_.apply_controller_step(
-        s.A, s.x_prev, s.y_prev, params_.eps_c, params_.clip_c, s.C, s.h);
+        s.x_prev, s.y_prev, params_.eps_c, params_.clip_c, s.C, s.h);
     report_.numerical_fault = !report_.learned_controller;
   }
   if (params_.learn_model) {

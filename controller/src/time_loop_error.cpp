@@ -19,48 +19,39 @@ bool finite_outer_products(const Eigen::VectorXd& a, const Eigen::VectorXd& v,
 }  // namespace
 
 TimeLoopError::TimeLoopError(int sensors, int motors)
-    : g_prime_(motors),
-      gc_(motors, sensors),
+    : g_prime_(Eigen::VectorXd::Zero(motors)),
+      a_(sensors, motors),
       l_(sensors, sensors),
       q_(sensors, sensors),
-      llt_(sensors),
-      u_(sensors),
-      v_(sensors),
-      mu_(motors),
-      zeta_(motors),
-      rho_(motors),
-      k_(motors) {
-  // Eigen's LLT leaves its status unset until the first compute(); set it so that copies of a
-  // controller that has not stepped yet (checkpoint snapshots) copy defined values.
-  q_.setIdentity();
-  llt_.compute(q_);
-}
+      inverse_diagonal_(Eigen::VectorXd::Ones(sensors)),
+      u_(Eigen::VectorXd::Zero(padded::padded_rows(sensors))),
+      v_(Eigen::VectorXd::Zero(sensors)),
+      zeta_(Eigen::VectorXd::Zero(motors)),
+      rho_(Eigen::VectorXd::Zero(motors)),
+      k_(Eigen::VectorXd::Zero(motors)) {}
 
 bool TimeLoopError::evaluate(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
                              const Eigen::VectorXd& y, const Eigen::VectorXd& xi, double reg) {
+  const Eigen::Index n = xi.size();
   g_prime_ = 1.0 - y.array().square();
-  gc_.noalias() = g_prime_.asDiagonal() * C;
-  l_.noalias() = A * gc_;
-  q_.triangularView<Eigen::Lower>().setZero();
-  q_.selfadjointView<Eigen::Lower>().rankUpdate(l_);
-  q_.diagonal().array() += reg;
-  llt_.compute(q_);
-  if (llt_.info() != Eigen::Success) {
+  a_.assign(A, g_prime_);  // A diag(g')
+  padded::product(a_, C, l_);
+  padded::lower_gram(l_, reg, q_);
+  if (!padded::cholesky_in_place(q_, inverse_diagonal_)) {
     error_ = std::numeric_limits<double>::infinity();
     return false;
   }
-  u_ = xi;
-  llt_.solveInPlace(u_);
-  error_ = xi.dot(u_);  // Eq. 8
-  v_.noalias() = l_.transpose() * u_;
+  u_.head(n) = xi;
+  padded::cholesky_solve(q_, inverse_diagonal_, u_, u_);
+  error_ = xi.dot(u_.head(n));  // Eq. 8
+  padded::transposed_product(l_, u_, v_);
   return true;
 }
 
-bool TimeLoopError::apply_controller_step(const Eigen::MatrixXd& A, const Eigen::VectorXd& x,
-                                          const Eigen::VectorXd& y, double eps_c, double clip_c,
-                                          Eigen::MatrixXd& C, Eigen::VectorXd& h) {
-  mu_.noalias() = A.transpose() * u_;
-  zeta_ = g_prime_.cwiseProduct(mu_);
+bool TimeLoopError::apply_controller_step(const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                                          double eps_c, double clip_c, Eigen::MatrixXd& C,
+                                          Eigen::VectorXd& h) {
+  padded::transposed_product(a_, u_, zeta_);  // zeta = diag(g') A^T u = g' .* mu
   rho_.noalias() = C * v_;
   k_ = zeta_.cwiseProduct(rho_).cwiseProduct(y);
   zeta_ *= eps_c;

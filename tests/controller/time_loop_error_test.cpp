@@ -46,7 +46,7 @@ TEST_CASE("GradientMatchesFiniteDifferences", "[time_loop_error]") {
   CHECK(tle.error() == Approx(time_loop_error(C, h, A, x, xi, c.reg)).epsilon(1e-10));
   Eigen::MatrixXd C_next = C;
   Eigen::VectorXd h_next = h;
-  REQUIRE(tle.apply_controller_step(A, x, y, eps_c, 0.0, C_next, h_next));
+  REQUIRE(tle.apply_controller_step(x, y, eps_c, 0.0, C_next, h_next));
   const Eigen::MatrixXd dC = C_next - C;
   const Eigen::VectorXd dh = h_next - h;
 
@@ -106,10 +106,10 @@ TEST_CASE("ControllerStepIsClippedElementwise", "[time_loop_error]") {
   REQUIRE(tle.evaluate(C, A, y, xi, 0.0));
   Eigen::MatrixXd free_C = C, clipped_C = C;
   Eigen::VectorXd free_h = Eigen::VectorXd::Zero(3), clipped_h = free_h;
-  REQUIRE(tle.apply_controller_step(A, x, y, 1.0, 0.0, free_C, free_h));
+  REQUIRE(tle.apply_controller_step(x, y, 1.0, 0.0, free_C, free_h));
   REQUIRE(tle.evaluate(C, A, y, xi, 0.0));
   const double bound = 0.5 * (free_C - C).cwiseAbs().maxCoeff();
-  REQUIRE(tle.apply_controller_step(A, x, y, 1.0, bound, clipped_C, clipped_h));
+  REQUIRE(tle.apply_controller_step(x, y, 1.0, bound, clipped_C, clipped_h));
   const Eigen::MatrixXd expected = (free_C - C).cwiseMax(-bound).cwiseMin(bound);
   CHECK(hk::test::relative_max_error(clipped_C - C, expected) < 1e-12);
   CHECK((clipped_h).cwiseAbs().maxCoeff() <= bound);

@@ -1,19 +1,22 @@
 #pragma once
 // The time-loop error and its gradient with respect to the controller (Der, Hesse, Martius 2006).
 //
-//   controller   y = g(z), z = C x + h, g = tanh            (Eq. 1, 2)
-//   Jacobian     L = A diag(g'(z)) C, g' = 1 - y^2          (n x n, Sec. 2 "Explicit Learning
-//   Rule") error        E = xi^T (L L^T + reg I)^-1 xi              (Eq. 8; reg = 0 is the paper's
-//   form) gradient     u = (L L^T + reg I)^-1 xi, v = L^T u, mu = A^T u,
+// clang-format off
+//   controller   y = g(z), z = C x + h, g = tanh                 (Eq. 1, 2)
+//   Jacobian     L = A diag(g'(z)) C, g' = 1 - y^2               (n x n; Sec. 2, learning rule)
+//   error        E = xi^T (L L^T + reg I)^-1 xi                   (Eq. 8; reg = 0: the paper's form)
+//   gradient     u = (L L^T + reg I)^-1 xi, v = L^T u, mu = A^T u,
 //                zeta = g' .* mu, rho = C v, k = zeta .* rho .* y
-//                dC = eps_c (zeta v^T - 2 k x^T),  dh = -2 eps_c k            (Eq. 11)
+//                dC = eps_c (zeta v^T - 2 k x^T),  dh = -2 eps_c k  (Eq. 11)
+// clang-format on
 //
 // dC and dh equal -eps_c/2 times the exact gradient of E(C, h) when y = tanh(C x + h) is the
 // controller output for the previous sensor vector x and xi is held fixed (also for reg > 0).
 // Shapes: C is m x n, A is n x m, x and xi have n entries, y has m. All quantities are unitless.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
+
+#include "hk/controller/padded_linear_algebra.hpp"
 
 namespace hk::controller {
 
@@ -33,29 +36,27 @@ class TimeLoopError {
   // v = L^T (L L^T + reg I)^-1 xi of the last evaluate(): the input shift of Eq. 5-7.
   const Eigen::VectorXd& input_shift() const { return v_; }
 
-  // Eq. 11 for the state of the last successful evaluate(), applied in place: C += clip(dC),
-  // h += clip(dh), each element clipped to [-clip_c, clip_c] (clip_c = 0: no clipping); x is the
-  // sensor vector that produced y. Returns false, changing nothing, when the update would not be
-  // finite. Real-time safe: no allocation, no throw; one pass over C.
-  bool apply_controller_step(const Eigen::MatrixXd& A, const Eigen::VectorXd& x,
-                             const Eigen::VectorXd& y, double eps_c, double clip_c,
-                             Eigen::MatrixXd& C, Eigen::VectorXd& h);
+  // Eq. 11 for the state of the last successful evaluate() (its C, A and y), applied in place:
+  // C += clip(dC), h += clip(dh), each element clipped to [-clip_c, clip_c] (clip_c = 0: no
+  // clipping); x is the sensor vector that produced y. Returns false, changing nothing, when the
+  // update would not be finite. Real-time safe: no allocation, no throw; one pass over C.
+  bool apply_controller_step(const Eigen::VectorXd& x, const Eigen::VectorXd& y, double eps_c,
+                             double clip_c, Eigen::MatrixXd& C, Eigen::VectorXd& h);
 
   // Floating-point operations of evaluate() + apply_controller_step() as implemented here.
   static double flops(int sensors, int motors);
 
  private:
   Eigen::VectorXd g_prime_;  // m
-  Eigen::MatrixXd gc_;       // diag(g') C, m x n
-  Eigen::MatrixXd l_;        // L, n x n
-  Eigen::MatrixXd q_;        // L L^T + reg I (lower triangle), n x n
-  Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::VectorXd u_;     // n
-  Eigen::VectorXd v_;     // n
-  Eigen::VectorXd mu_;    // m
-  Eigen::VectorXd zeta_;  // m
-  Eigen::VectorXd rho_;   // m
-  Eigen::VectorXd k_;     // m
+  padded::PaddedMatrix a_;   // A diag(g') of the last evaluate(), n x m
+  padded::PaddedMatrix l_;   // L, n x n
+  padded::PaddedMatrix q_;   // L L^T + reg I, then its Cholesky factor (lower triangle), n x n
+  Eigen::VectorXd inverse_diagonal_;  // n, 1 / diagonal of the Cholesky factor
+  padded::PaddedVector u_;            // n (padded)
+  Eigen::VectorXd v_;                 // n
+  Eigen::VectorXd zeta_;              // m
+  Eigen::VectorXd rho_;               // m
+  Eigen::VectorXd k_;                 // m
   double error_ = 0.0;
 };
 

@@ -1,0 +1,81 @@
+#pragma once
+// Dense kernels of the time-loop error (TimeLoopError) for the sizes of a robot (n, m from 1 to
+// the IDL bounds), written for small matrices, where a general GEMM spends its time packing and
+// dispatching. Every matrix here is column-major with its columns padded to a multiple of
+// kLanes = 4 rows, and the padding rows are kept zero, so each column is whole packets of four
+// doubles: no scalar tails and one code path for every n. The packets are Eigen fixed-size
+// vectors, so they compile to SSE2 pairs by default and to AVX with -march=native.
+//
+// Results agree with the straightforward Eigen expressions to rounding (tested at every
+// remainder of n modulo the packet width).
+// None of them allocates or throws; preconditions (shapes) are checked with assertions only.
+
+#include <Eigen/Core>
+
+namespace hk::controller::padded {
+
+// Doubles per packet: one AVX-512 register when the build has it (-march=native on such a
+// machine), else four (one AVX register, or two SSE2 registers).
+#ifdef EIGEN_VECTORIZE_AVX512
+constexpr int kLanes = 8;
+#else
+constexpr int kLanes = 4;
+#endif
+
+// Rows rounded up to whole packets.
+inline int padded_rows(int rows) { return (rows + kLanes - 1) / kLanes * kLanes; }
+
+// A rows x cols matrix stored as padded_rows(rows) x cols, padding zero.
+class PaddedMatrix {
+ public:
+  PaddedMatrix(int rows, int cols);
+
+  int rows() const { return rows_; }
+  int cols() const { return static_cast<int>(storage_.cols()); }
+  int stride() const { return static_cast<int>(storage_.rows()); }
+  double* col(int j) { return storage_.data() + static_cast<Eigen::Index>(j) * stride(); }
+  const double* col(int j) const {
+    return storage_.data() + static_cast<Eigen::Index>(j) * stride();
+  }
+  double& operator()(int i, int j) { return storage_(i, j); }
+  double operator()(int i, int j) const { return storage_(i, j); }
+  // The rows x cols matrix (without the padding).
+  Eigen::Block<const Eigen::MatrixXd> view() const { return storage_.topRows(rows_); }
+
+  // Copies M (rows x cols) in; the padding stays zero.
+  void assign(const Eigen::MatrixXd& M);
+  // Copies M diag(column_scale) in: column j times column_scale(j).
+  void assign(const Eigen::MatrixXd& M, const Eigen::VectorXd& column_scale);
+
+ private:
+  int rows_;
+  Eigen::MatrixXd storage_;
+};
+
+// A vector of n entries stored as padded_rows(n), padding zero: the right-hand sides and
+// solutions of the triangular solves.
+using PaddedVector = Eigen::VectorXd;
+
+// D = P W: P is n x k (padded), W is k x c (plain column-major), D is n x c (padded).
+void product(const PaddedMatrix& P, const Eigen::MatrixXd& W, PaddedMatrix& D);
+
+// The lower triangle (diagonal included) of Q = L L^T + reg I; L is n x k, Q is n x n. Entries
+// above the diagonal inside the 4 x 4 diagonal blocks are scratch; the others are not written.
+void lower_gram(const PaddedMatrix& L, double reg, PaddedMatrix& Q);
+
+// Cholesky factorisation Q = R R^T in place (left-looking, column by column): the lower triangle
+// of Q becomes R and inverse_diagonal (n entries) holds 1 / R_jj. Reads only the lower triangle.
+// Returns false when Q is not positive definite to working precision (a pivot not finite, or
+// at most 4 n epsilon times its diagonal entry: a rank-deficient L L^T leaves pivots of rounding
+// size, not zero); Q is then partly overwritten.
+bool cholesky_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_diagonal);
+
+// Solves R R^T u = rhs for u, with R and inverse_diagonal from cholesky_in_place. rhs and u are
+// padded vectors (padded_rows(n) entries, padding zero); u may be rhs.
+void cholesky_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal,
+                    const PaddedVector& rhs, PaddedVector& u);
+
+// out = M^T u: M is n x k (padded), u a padded vector of n, out has k entries.
+void transposed_product(const PaddedMatrix& M, const PaddedVector& u, Eigen::VectorXd& out);
+
+}  // namespace hk::controller::padded

@@ -1,0 +1,271 @@
+#include "hk/controller/padded_linear_algebra.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+namespace hk::controller::padded {
+namespace {
+
+using Lanes = Eigen::Matrix<double, kLanes, 1>;
+
+Lanes load(const double* p) { return Eigen::Map<const Lanes>(p); }
+void store(double* p, const Lanes& v) {
+  Eigen::Map<Lanes> target(p);
+  target = v;
+}
+
+// D(0 : 4 RowPackets, 0 : Cols) = sum_k P(0 : 4 RowPackets, k) w(k, c) for k < depth: a block
+// of the product held in registers, P's column k at p + k ld, D's column c at d + c ldd.
+template <int RowPackets, int Cols, typename Weight>
+void product_block(const double* p, int ld, int depth, const Weight& weight, double* d, int ldd) {
+  Lanes acc[RowPackets][Cols];
+  for (auto& row : acc) {
+    for (Lanes& a : row) a.setZero();
+  }
+  for (int k = 0; k < depth; ++k) {
+    const double* pk = p + static_cast<Eigen::Index>(k) * ld;
+    Lanes column[RowPackets];
+    for (int r = 0; r < RowPackets; ++r) column[r] = load(pk + kLanes * r);
+    for (int c = 0; c < Cols; ++c) {
+      const double w = weight(k, c);
+      for (int r = 0; r < RowPackets; ++r) acc[r][c] += column[r] * w;
+    }
+  }
+  for (int c = 0; c < Cols; ++c) {
+    for (int r = 0; r < RowPackets; ++r) {
+      store(d + static_cast<Eigen::Index>(c) * ldd + kLanes * r, acc[r][c]);
+    }
+  }
+}
+
+template <int RowPackets, typename Weight>
+void product_block(int cols, const double* p, int ld, int depth, const Weight& weight, double* d,
+                   int ldd) {
+  switch (cols) {
+    case 1:
+      product_block<RowPackets, 1>(p, ld, depth, weight, d, ldd);
+      break;
+    case 2:
+      product_block<RowPackets, 2>(p, ld, depth, weight, d, ldd);
+      break;
+    case 3:
+      product_block<RowPackets, 3>(p, ld, depth, weight, d, ldd);
+      break;
+    default:
+      product_block<RowPackets, 4>(p, ld, depth, weight, d, ldd);
+      break;
+  }
+}
+
+// Blocks of up to kBlockPackets packets by kBlockCols columns: the 3 x 4 accumulators, the
+// column packets and a broadcast fit the 16 vector registers of AVX2.
+constexpr int kBlockPackets = 3;
+constexpr int kBlockCols = 4;
+
+// D(row_begin : stride, c0 : c0 + cols) = P(row_begin :, :) W(:, c0 : c0 + cols), with P
+// padded (stride rows), W given by weight(k, c) for c relative to c0 and D with P's stride.
+template <typename Weight>
+void product_columns(const double* p, int stride, int row_begin, int depth, int cols,
+                     const Weight& weight, double* d_c0) {
+  for (int r0 = row_begin; r0 < stride; r0 += kBlockPackets * kLanes) {
+    switch (std::min(kBlockPackets, (stride - r0) / kLanes)) {
+      case 1:
+        product_block<1>(cols, p + r0, stride, depth, weight, d_c0 + r0, stride);
+        break;
+      case 2:
+        product_block<2>(cols, p + r0, stride, depth, weight, d_c0 + r0, stride);
+        break;
+      default:
+        product_block<3>(cols, p + r0, stride, depth, weight, d_c0 + r0, stride);
+        break;
+    }
+  }
+}
+
+// Q(r0 : r0 + kLanes RowPackets, j) -= sum_{k < j} Q(r0 :, k) Q(j, k): one block of the
+// left-looking Cholesky's column update, in registers, with even and odd k in two sums so that
+// the dependency chains are half as long.
+template <int RowPackets>
+void subtract_previous_columns(PaddedMatrix& Q, int j, int r0) {
+  Lanes even[RowPackets];
+  Lanes odd[RowPackets];
+  double* q_j = Q.col(j) + r0;
+  for (int r = 0; r < RowPackets; ++r) {
+    even[r] = load(q_j + kLanes * r);
+    odd[r].setZero();
+  }
+  int k = 0;
+  for (; k + 1 < j; k += 2) {
+    const double* q_k = Q.col(k) + r0;
+    const double* q_k1 = Q.col(k + 1) + r0;
+    const double w = Q(j, k);
+    const double w1 = Q(j, k + 1);
+    for (int r = 0; r < RowPackets; ++r) {
+      even[r] -= load(q_k + kLanes * r) * w;
+      odd[r] -= load(q_k1 + kLanes * r) * w1;
+    }
+  }
+  if (k < j) {
+    const double* q_k = Q.col(k) + r0;
+    const double w = Q(j, k);
+    for (int r = 0; r < RowPackets; ++r) even[r] -= load(q_k + kLanes * r) * w;
+  }
+  for (int r = 0; r < RowPackets; ++r) store(q_j + kLanes * r, even[r] + odd[r]);
+}
+
+}  // namespace
+
+PaddedMatrix::PaddedMatrix(int rows, int cols)
+    : rows_(rows), storage_(Eigen::MatrixXd::Zero(padded_rows(rows), cols)) {}
+
+void PaddedMatrix::assign(const Eigen::MatrixXd& M) {
+  assert(M.rows() == rows_ && M.cols() == cols());
+  const int whole = rows_ / kLanes * kLanes;
+  for (int j = 0; j < cols(); ++j) {
+    const double* from = M.data() + static_cast<Eigen::Index>(j) * rows_;
+    double* to = col(j);
+    for (int i = 0; i < whole; i += kLanes) store(to + i, load(from + i));
+    for (int i = whole; i < rows_; ++i) to[i] = from[i];
+  }
+}
+
+void PaddedMatrix::assign(const Eigen::MatrixXd& M, const Eigen::VectorXd& column_scale) {
+  assert(M.rows() == rows_ && M.cols() == cols() && column_scale.size() == cols());
+  const int whole = rows_ / kLanes * kLanes;
+  for (int j = 0; j < cols(); ++j) {
+    const double* from = M.data() + static_cast<Eigen::Index>(j) * rows_;
+    double* to = col(j);
+    const double scale = column_scale(j);
+    for (int i = 0; i < whole; i += kLanes) store(to + i, load(from + i) * scale);
+    for (int i = whole; i < rows_; ++i) to[i] = from[i] * scale;
+  }
+}
+
+void product(const PaddedMatrix& P, const Eigen::MatrixXd& W, PaddedMatrix& D) {
+  const int depth = static_cast<int>(W.rows());
+  const int n = static_cast<int>(W.cols());
+  assert(P.cols() == depth && D.rows() == P.rows() && D.cols() == n && D.stride() == P.stride());
+  for (int c0 = 0; c0 < n; c0 += kBlockCols) {
+    const double* w_block = W.data() + static_cast<Eigen::Index>(c0) * depth;
+    const auto weight = [&](int k, int c) { return w_block[c * depth + k]; };
+    product_columns(P.col(0), P.stride(), 0, depth, std::min(kBlockCols, n - c0), weight,
+                    D.col(c0));
+  }
+}
+
+void lower_gram(const PaddedMatrix& L, double reg, PaddedMatrix& Q) {
+  const int n = L.rows();
+  assert(Q.rows() == n && Q.cols() == n && Q.stride() == L.stride());
+  const int stride = L.stride();
+  const double* l = L.col(0);
+  for (int c0 = 0; c0 < n; c0 += kBlockCols) {
+    const auto weight = [&](int k, int c) { return l[k * stride + c0 + c]; };
+    const int row_begin = c0 - c0 % kLanes;  // the packet that holds row c0
+    product_columns(l, stride, row_begin, L.cols(), std::min(kBlockCols, n - c0), weight,
+                    Q.col(c0));
+  }
+  for (int j = 0; j < n; ++j) Q(j, j) += reg;
+}
+
+bool cholesky_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_diagonal) {
+  const int n = Q.rows();
+  const int stride = Q.stride();
+  assert(Q.cols() == n && inverse_diagonal.size() == n);
+  // A pivot this small against its diagonal entry is rounding noise of an exact zero.
+  const double singular = 4.0 * n * std::numeric_limits<double>::epsilon();
+  for (int j = 0; j < n; ++j) {
+    double* q_j = Q.col(j);
+    const int block = j - j % kLanes;  // rows above j in this packet are scratch
+    const double diagonal = q_j[j];
+    // Column j minus the columns before it (left-looking): Q(:, j) -= R(:, 0:j) R(j, 0:j)^T.
+    for (int r0 = block; r0 < stride; r0 += kBlockPackets * kLanes) {
+      switch (std::min(kBlockPackets, (stride - r0) / kLanes)) {
+        case 1:
+          subtract_previous_columns<1>(Q, j, r0);
+          break;
+        case 2:
+          subtract_previous_columns<2>(Q, j, r0);
+          break;
+        default:
+          subtract_previous_columns<3>(Q, j, r0);
+          break;
+      }
+    }
+    const double pivot = q_j[j];
+    if (!(pivot > singular * diagonal) || !std::isfinite(pivot)) return false;
+    const double root = std::sqrt(pivot);
+    const double inverse = 1.0 / root;
+    for (int r = block; r < stride; r += kLanes) store(q_j + r, load(q_j + r) * inverse);
+    q_j[j] = root;
+    inverse_diagonal(j) = inverse;
+  }
+  return true;
+}
+
+void cholesky_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal,
+                    const PaddedVector& rhs, PaddedVector& u) {
+  const int n = R.rows();
+  const int stride = R.stride();
+  assert(rhs.size() == stride && u.size() == stride && inverse_diagonal.size() == n);
+  if (&u != &rhs) u = rhs;
+  double* w = u.data();
+  // R w = rhs, one diagonal block at a time: inside it column by column (each solved entry
+  // updates the entries below it, which are independent of each other), then the rows below
+  // the block as packets.
+  for (int base = 0; base < n; base += kLanes) {
+    const int end = std::min(base + kLanes, n);
+    for (int i = base; i < end; ++i) {
+      w[i] *= inverse_diagonal(i);
+      const double* r_i = R.col(i);
+      for (int r = i + 1; r < end; ++r) w[r] -= r_i[r] * w[i];
+    }
+    for (int r = base + kLanes; r < stride; r += kLanes) {
+      Lanes acc = load(w + r);
+      for (int c = base; c < end; ++c) acc -= load(R.col(c) + r) * w[c];
+      store(w + r, acc);
+    }
+  }
+  // R^T u = w from the last block up: the block's columns dotted with the solved rows below it,
+  // then the block itself, row by row from its end (each solved entry updates those above it).
+  const int last_base = (n - 1) / kLanes * kLanes;
+  for (int base = last_base; base >= 0; base -= kLanes) {
+    const int end = std::min(base + kLanes, n);
+    for (int c = base; c < end; ++c) {
+      Lanes acc = Lanes::Zero();
+      for (int r = base + kLanes; r < stride; r += kLanes) {
+        acc += load(R.col(c) + r).cwiseProduct(load(w + r));
+      }
+      w[c] -= acc.sum();
+    }
+    for (int i = end - 1; i >= base; --i) {
+      w[i] *= inverse_diagonal(i);
+      for (int c = base; c < i; ++c) w[c] -= R(i, c) * w[i];
+    }
+  }
+}
+
+void transposed_product(const PaddedMatrix& M, const PaddedVector& u, Eigen::VectorXd& out) {
+  const int cols = M.cols();
+  const int stride = M.stride();
+  assert(u.size() == stride && out.size() == cols);
+  const double* v = u.data();
+  int j = 0;
+  for (; j + kLanes <= cols; j += kLanes) {
+    Lanes acc[kLanes];
+    for (Lanes& a : acc) a.setZero();
+    for (int r = 0; r < stride; r += kLanes) {
+      const Lanes ur = load(v + r);
+      for (int c = 0; c < kLanes; ++c) acc[c] += load(M.col(j + c) + r).cwiseProduct(ur);
+    }
+    for (int c = 0; c < kLanes; ++c) out(j + c) = acc[c].sum();
+  }
+  for (; j < cols; ++j) {
+    Lanes acc = Lanes::Zero();
+    for (int r = 0; r < stride; r += kLanes) acc += load(M.col(j) + r).cwiseProduct(load(v + r));
+    out(j) = acc.sum();
+  }
+}
+
+}  // namespace hk::controller::padded

@@ -2,6 +2,8 @@
 add_library(hk_controller STATIC
   src/parameter_table.cpp
   src/padded_linear_algebra.cpp
+  src/motor_tanh.cpp
+  src/clipped_updates.cpp
   src/time_loop_error.cpp
   src/forward_model.cpp
   src/homeokinetic_controller.cpp

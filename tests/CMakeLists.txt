@@ -9,6 +9,8 @@ add_executable(hk_unit_tests
   common/security_files_test.cpp
   controller/parameter_table_test.cpp
   controller/padded_linear_algebra_test.cpp
+  controller/motor_tanh_test.cpp
+  controller/clipped_updates_test.cpp
   controller/time_loop_error_test.cpp
   controller/forward_model_test.cpp
   controller/homeokinetic_controller_test.cpp

@@ -1,5 +1,7 @@
 #include "hk/controller/forward_model.hpp"
 
+#include "hk/controller/clipped_updates.hpp"
+
 namespace hk::controller {
 
 void model_error(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& y,
@@ -12,15 +14,11 @@ bool apply_model_step(const Eigen::VectorXd& xi, const Eigen::VectorXd& y, doubl
                       double damping, double clip_a, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
   constexpr double kLimit = 1e150;  // |eps_a xi_i y_j| stays far from overflow below this
   if (!xi.allFinite() || eps_a * xi.cwiseAbs().maxCoeff() >= kLimit) return false;
-  // Eq. 12, column by column: dA(:, j) = eps_a xi y_j - damping A(:, j).
+  // Eq. 12: dA(:, j) = eps_a xi y_j - damping A(:, j), db = eps_a xi - damping b.
+  add_clipped_decayed_outer_product(xi, y, eps_a, damping, clip_a, A);
   if (clip_a > 0.0) {
-    for (Eigen::Index j = 0; j < A.cols(); ++j) {
-      A.col(j) += ((eps_a * y(j)) * xi - damping * A.col(j)).cwiseMax(-clip_a).cwiseMin(clip_a);
-    }
     b += (eps_a * xi - damping * b).cwiseMax(-clip_a).cwiseMin(clip_a);
   } else {
-    for (Eigen::Index j = 0; j < A.cols(); ++j)
-      A.col(j) += (eps_a * y(j)) * xi - damping * A.col(j);
     b += eps_a * xi - damping * b;
   }
   return true;

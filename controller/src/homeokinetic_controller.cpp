@@ -32,6 +32,7 @@ HomeokineticController::HomeokineticController(int sensors, int motors,
                                                const ControllerParams& params)
     : params_(params),
       time_loop_error_(sensors > 0 ? sensors : 1, motors > 0 ? motors : 1),
+      tanh_(motors > 0 ? motors : 1),
       rng_(params.seed) {
   if (sensors < 1 || motors < 1) {
     throw std::invalid_argument("a controller needs at least one sensor and one motor, got n = " +
@@ -69,7 +70,7 @@ StepStatus HomeokineticController::step(const Eigen::Ref<const Eigen::VectorXd>&
   // Eq. 1, 2
   z_.noalias() = state_.C * x;
   z_ += state_.h;
-  state_.y_prev = z_.array().tanh();
+  tanh_.apply(z_, state_.y_prev);
   y_sent = state_.y_prev;
   if (params_.noise > 0.0) {
     for (Eigen::Index i = 0; i < y_sent.size(); ++i) y_sent(i) += params_.noise * normal_(rng_);

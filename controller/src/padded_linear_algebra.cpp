@@ -117,8 +117,9 @@ void subtract_previous_columns(PaddedMatrix& Q, int j, int r0) {
 
 }  // namespace
 
-PaddedMatrix::PaddedMatrix(int rows, int cols)
-    : rows_(rows), storage_(Eigen::MatrixXd::Zero(padded_rows(rows), cols)) {}
+PaddedMatrix::PaddedMatrix(int rows, int cols, int stride_rows)
+    : rows_(rows),
+      storage_(Eigen::MatrixXd::Zero(padded_rows(std::max(rows, stride_rows)), cols)) {}
 
 void PaddedMatrix::assign(const Eigen::MatrixXd& M) {
   assert(M.rows() == rows_ && M.cols() == cols());
@@ -157,7 +158,7 @@ void product(const PaddedMatrix& P, const Eigen::MatrixXd& W, PaddedMatrix& D) {
 
 void lower_gram(const PaddedMatrix& L, double reg, PaddedMatrix& Q) {
   const int n = L.rows();
-  assert(Q.rows() == n && Q.cols() == n && Q.stride() == L.stride());
+  assert(Q.rows() >= n && Q.cols() == n && Q.stride() == L.stride());
   const int stride = L.stride();
   const double* l = L.col(0);
   for (int c0 = 0; c0 < n; c0 += kBlockCols) {
@@ -170,9 +171,9 @@ void lower_gram(const PaddedMatrix& L, double reg, PaddedMatrix& Q) {
 }
 
 bool cholesky_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_diagonal) {
-  const int n = Q.rows();
+  const int n = Q.cols();
   const int stride = Q.stride();
-  assert(Q.cols() == n && inverse_diagonal.size() == n);
+  assert(Q.rows() >= n && inverse_diagonal.size() == n);
   // A pivot this small against its diagonal entry is rounding noise of an exact zero.
   const double singular = 4.0 * n * std::numeric_limits<double>::epsilon();
   for (int j = 0; j < n; ++j) {
@@ -206,7 +207,7 @@ bool cholesky_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_diagonal) {
 
 void cholesky_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal,
                     const PaddedVector& rhs, PaddedVector& u) {
-  const int n = R.rows();
+  const int n = R.cols();
   const int stride = R.stride();
   assert(rhs.size() == stride && u.size() == stride && inverse_diagonal.size() == n);
   if (&u != &rhs) u = rhs;
@@ -217,9 +218,10 @@ void cholesky_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagon
   for (int base = 0; base < n; base += kLanes) {
     const int end = std::min(base + kLanes, n);
     for (int i = base; i < end; ++i) {
-      w[i] *= inverse_diagonal(i);
+      const double w_i = w[i] * inverse_diagonal(i);
+      w[i] = w_i;
       const double* r_i = R.col(i);
-      for (int r = i + 1; r < end; ++r) w[r] -= r_i[r] * w[i];
+      for (int r = i + 1; r < end; ++r) w[r] -= r_i[r] * w_i;
     }
     for (int r = base + kLanes; r < stride; r += kLanes) {
       Lanes acc = load(w + r);
@@ -227,8 +229,18 @@ void cholesky_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagon
       store(w + r, acc);
     }
   }
+  back_solve(R, inverse_diagonal, u);
+}
+
+void back_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal, PaddedVector& u) {
+  const int n = R.cols();
+  const int stride = R.stride();
+  assert(u.size() == stride && inverse_diagonal.size() == n);
+  double* w = u.data();
   // R^T u = w from the last block up: the block's columns dotted with the solved rows below it,
   // then the block itself, row by row from its end (each solved entry updates those above it).
+  // Rows of u at n and below are read as zero.
+  for (int i = n; i < stride; ++i) w[i] = 0.0;
   const int last_base = (n - 1) / kLanes * kLanes;
   for (int base = last_base; base >= 0; base -= kLanes) {
     const int end = std::min(base + kLanes, n);
@@ -240,8 +252,9 @@ void cholesky_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagon
       w[c] -= acc.sum();
     }
     for (int i = end - 1; i >= base; --i) {
-      w[i] *= inverse_diagonal(i);
-      for (int c = base; c < i; ++c) w[c] -= R(i, c) * w[i];
+      const double u_i = w[i] * inverse_diagonal(i);
+      w[i] = u_i;
+      for (int c = base; c < i; ++c) w[c] -= R(i, c) * u_i;
     }
   }
 }

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "hk/controller/clipped_updates.hpp"
+
 namespace hk::controller {
 namespace {
 
@@ -20,11 +22,11 @@ bool finite_outer_products(const Eigen::VectorXd& a, const Eigen::VectorXd& v,
 
 TimeLoopError::TimeLoopError(int sensors, int motors)
     : g_prime_(Eigen::VectorXd::Zero(motors)),
-      a_(sensors, motors),
-      l_(sensors, sensors),
-      q_(sensors, sensors),
+      a_(sensors, motors, sensors + 1),
+      l_(sensors, sensors, sensors + 1),
+      q_(sensors + 1, sensors),
       inverse_diagonal_(Eigen::VectorXd::Ones(sensors)),
-      u_(Eigen::VectorXd::Zero(padded::padded_rows(sensors))),
+      u_(Eigen::VectorXd::Zero(q_.stride())),
       v_(Eigen::VectorXd::Zero(sensors)),
       zeta_(Eigen::VectorXd::Zero(motors)),
       rho_(Eigen::VectorXd::Zero(motors)),
@@ -37,13 +39,15 @@ bool TimeLoopError::evaluate(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
   a_.assign(A, g_prime_);  // A diag(g')
   padded::product(a_, C, l_);
   padded::lower_gram(l_, reg, q_);
+  // xi rides along as row n: the factorisation turns it into w with R w = xi.
+  for (Eigen::Index j = 0; j < n; ++j) q_(static_cast<int>(n), static_cast<int>(j)) = xi(j);
   if (!padded::cholesky_in_place(q_, inverse_diagonal_)) {
     error_ = std::numeric_limits<double>::infinity();
     return false;
   }
-  u_.head(n) = xi;
-  padded::cholesky_solve(q_, inverse_diagonal_, u_, u_);
-  error_ = xi.dot(u_.head(n));  // Eq. 8
+  for (Eigen::Index j = 0; j < n; ++j) u_(j) = q_(static_cast<int>(n), static_cast<int>(j));
+  error_ = u_.head(n).squaredNorm();              // Eq. 8: xi^T (R R^T)^-1 xi = w^T w
+  padded::back_solve(q_, inverse_diagonal_, u_);  // u = R^-T w = (L L^T + reg I)^-1 xi
   padded::transposed_product(l_, u_, v_);
   return true;
 }
@@ -57,14 +61,11 @@ bool TimeLoopError::apply_controller_step(const Eigen::VectorXd& x, const Eigen:
   zeta_ *= eps_c;
   k_ *= 2.0 * eps_c;
   if (!finite_outer_products(zeta_, v_, k_, x)) return false;
-  // Eq. 11, column by column: dC(:, j) = eps_c (zeta v_j - 2 k x_j), dh = -2 eps_c k.
+  // Eq. 11: dC(:, j) = eps_c (zeta v_j - 2 k x_j), dh = -2 eps_c k.
+  add_clipped_outer_products(zeta_, v_, k_, x, clip_c, C);
   if (clip_c > 0.0) {
-    for (Eigen::Index j = 0; j < C.cols(); ++j) {
-      C.col(j) += (v_(j) * zeta_ - x(j) * k_).cwiseMax(-clip_c).cwiseMin(clip_c);
-    }
     h -= k_.cwiseMax(-clip_c).cwiseMin(clip_c);
   } else {
-    for (Eigen::Index j = 0; j < C.cols(); ++j) C.col(j) += v_(j) * zeta_ - x(j) * k_;
     h -= k_;
   }
   return true;

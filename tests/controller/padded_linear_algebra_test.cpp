@@ -97,6 +97,23 @@ TEST_CASE("PaddedKernelsAgreeWithEigenAtEverySize", "[padded_linear_algebra]") {
     // The solution solves the system it was asked to: Q u = xi to rounding.
     CHECK(hk::test::relative_max_error(Q_eigen * u.head(s.n), xi) < 1e-10);
 
+    // xi carried as a row below Q: the factorisation solves R w = xi on the way, and
+    // back_solve then gives u with R^T u = w.
+    Eigen::MatrixXd Q_and_xi(s.n + 1, s.n);
+    Q_and_xi << Q_lower, xi.transpose();
+    PaddedMatrix carried = padded_copy(Q_and_xi);
+    Eigen::VectorXd carried_inverse(s.n);
+    REQUIRE(padded::cholesky_in_place(carried, carried_inverse));
+    const Eigen::VectorXd w_eigen = R_eigen.triangularView<Eigen::Lower>().solve(xi);
+    const Eigen::VectorXd w = carried.view().row(s.n).transpose();
+    CHECK(hk::test::relative_max_error(w, w_eigen) < 1e-10);
+    CHECK(padding_magnitude(carried) == 0.0);
+    Eigen::VectorXd u_back = Eigen::VectorXd::Constant(carried.stride(), 7.0);  // junk below n
+    u_back.head(s.n) = w;
+    padded::back_solve(carried, carried_inverse, u_back);
+    CHECK(hk::test::relative_max_error(u_back.head(s.n), u_eigen) < 1e-10);
+    CHECK(u_back.tail(u_back.size() - s.n).cwiseAbs().sum() == 0.0);
+
     Eigen::VectorXd out(s.n);
     padded::transposed_product(L, u, out);
     CHECK(hk::test::relative_max_error(out, L_eigen.transpose() * u.head(s.n)) < 1e-12);

@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include "hk/controller/motor_tanh.hpp"
 #include "hk/controller/parameter_table.hpp"
 #include "hk/controller/time_loop_error.hpp"
 
@@ -99,6 +100,7 @@ class HomeokineticController {
   TimeLoopError time_loop_error_;
   Eigen::VectorXd xi_;  // n
   Eigen::VectorXd z_;   // m
+  MotorTanh tanh_;      // g of Eq. 2
   bool forget_previous_step_ = false;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;

@@ -25,10 +25,12 @@ constexpr int kLanes = 4;
 // Rows rounded up to whole packets.
 inline int padded_rows(int rows) { return (rows + kLanes - 1) / kLanes * kLanes; }
 
-// A rows x cols matrix stored as padded_rows(rows) x cols, padding zero.
+// A rows x cols matrix stored as padded_rows(max(rows, stride_rows)) x cols, padding zero.
+// Kernels that combine matrices need equal strides; stride_rows lets a matrix share the stride
+// of a taller one.
 class PaddedMatrix {
  public:
-  PaddedMatrix(int rows, int cols);
+  PaddedMatrix(int rows, int cols, int stride_rows = 0);
 
   int rows() const { return rows_; }
   int cols() const { return static_cast<int>(storage_.cols()); }
@@ -59,21 +61,26 @@ using PaddedVector = Eigen::VectorXd;
 // D = P W: P is n x k (padded), W is k x c (plain column-major), D is n x c (padded).
 void product(const PaddedMatrix& P, const Eigen::MatrixXd& W, PaddedMatrix& D);
 
-// The lower triangle (diagonal included) of Q = L L^T + reg I; L is n x k, Q is n x n. Entries
-// above the diagonal inside the 4 x 4 diagonal blocks are scratch; the others are not written.
+// The lower triangle (diagonal included) of Q = L L^T + reg I; L is n x k, Q is n x n or
+// taller (rows below n are set to zero), with L's stride. Entries above the diagonal inside the
+// kLanes x kLanes diagonal blocks are scratch; the others are not written.
 void lower_gram(const PaddedMatrix& L, double reg, PaddedMatrix& Q);
 
-// Cholesky factorisation Q = R R^T in place (left-looking, column by column): the lower triangle
-// of Q becomes R and inverse_diagonal (n entries) holds 1 / R_jj. Reads only the lower triangle.
-// Returns false when Q is not positive definite to working precision (a pivot not finite, or
-// at most 4 n epsilon times its diagonal entry: a rank-deficient L L^T leaves pivots of rounding
-// size, not zero); Q is then partly overwritten.
+// Cholesky factorisation Q = R R^T in place (left-looking, column by column) of the top n x n
+// of Q (n = Q.cols()): its lower triangle becomes R and inverse_diagonal (n entries) holds
+// 1 / R_jj. Reads only the lower triangle. Rows below the square ride along: such a row q^T
+// becomes w^T with R w = q, the forward solve of a right-hand side stored there, at no extra
+// cost while the row lies in the padding. Returns false when Q is not positive definite to
+// working precision (a pivot not finite, or at most 4 n epsilon times its diagonal entry: a
+// rank-deficient L L^T leaves pivots of rounding size, not zero); Q is then partly overwritten.
 bool cholesky_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_diagonal);
 
-// Solves R R^T u = rhs for u, with R and inverse_diagonal from cholesky_in_place. rhs and u are
-// padded vectors (padded_rows(n) entries, padding zero); u may be rhs.
+// Solves R w = rhs (forward) and then R^T u = w (backward), with R and inverse_diagonal from
+// cholesky_in_place, so that R R^T u = rhs. rhs and u are padded vectors (R.stride() entries,
+// padding zero); u may be rhs. back_solve is the second half alone, in place.
 void cholesky_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal,
                     const PaddedVector& rhs, PaddedVector& u);
+void back_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal, PaddedVector& u);
 
 // out = M^T u: M is n x k (padded), u a padded vector of n, out has k entries.
 void transposed_product(const PaddedMatrix& M, const PaddedVector& u, Eigen::VectorXd& out);

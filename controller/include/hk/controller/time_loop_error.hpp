@@ -47,10 +47,10 @@ class TimeLoopError {
   static double flops(int sensors, int motors);
 
  private:
-  Eigen::VectorXd g_prime_;  // m
-  padded::PaddedMatrix a_;   // A diag(g') of the last evaluate(), n x m
-  padded::PaddedMatrix l_;   // L, n x n
-  padded::PaddedMatrix q_;   // L L^T + reg I, then its Cholesky factor (lower triangle), n x n
+  Eigen::VectorXd g_prime_;           // m
+  padded::PaddedMatrix a_;            // A diag(g') of the last evaluate(), n x m
+  padded::PaddedMatrix l_;            // L, n x n
+  padded::PaddedMatrix q_;            // L L^T + reg I, then its Cholesky factor R, and xi below it
   Eigen::VectorXd inverse_diagonal_;  // n, 1 / diagonal of the Cholesky factor
   padded::PaddedVector u_;            // n (padded)
   Eigen::VectorXd v_;                 // n

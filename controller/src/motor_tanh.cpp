@@ -1,0 +1,29 @@
+#include "hk/controller/motor_tanh.hpp"
+
+#include <cassert>
+#include <cmath>
+
+#include "hk/controller/padded_linear_algebra.hpp"
+
+namespace hk::controller {
+
+MotorTanh::MotorTanh(int size)
+    : twice_z_(Eigen::ArrayXd::Ones(padded::padded_rows(size))),
+      work_(Eigen::ArrayXd::Zero(padded::padded_rows(size))) {}
+
+void MotorTanh::apply(const Eigen::VectorXd& z, Eigen::VectorXd& y) {
+  const Eigen::Index m = z.size();
+  assert(y.size() == m && twice_z_.size() >= m);
+  constexpr double kSaturated = 40.0;  // tanh(20) = 1 - 8.5e-18 rounds to 1
+  constexpr double kLinear = 1e-9;     // tanh z = z - z^3 / 3 rounds to z below this
+  twice_z_.head(m) = (2.0 * z.array()).cwiseMax(-kSaturated).cwiseMin(kSaturated);
+  work_ = twice_z_.exp();
+  work_ = (work_ - 1.0) * twice_z_ / work_.log();  // expm1(2z), entry by entry
+  work_ = work_ / (work_ + 2.0);
+  y = work_.head(m).matrix();
+  for (Eigen::Index i = 0; i < m; ++i) {
+    if (std::abs(z(i)) < kLinear) y(i) = z(i);
+  }
+}
+
+}  // namespace hk::controller

@@ -84,11 +84,11 @@ void product_columns(const double* p, int stride, int row_begin, int depth, int 
   }
 }
 
-// Q(r0 : r0 + kLanes RowPackets, j) -= sum_{k < j} Q(r0 :, k) Q(j, k): one block of the
-// left-looking Cholesky's column update, in registers, with even and odd k in two sums so that
+// Q(r0 : r0 + kLanes RowPackets, j) -= sum_{k < j} Q(r0 :, k) Q(j, k) / d_k: one block of the
+// left-looking LDL^T's column update, in registers, with even and odd k in two sums so that
 // the dependency chains are half as long.
 template <int RowPackets>
-void subtract_previous_columns(PaddedMatrix& Q, int j, int r0) {
+void subtract_previous_columns(PaddedMatrix& Q, const double* inverse_pivots, int j, int r0) {
   Lanes even[RowPackets];
   Lanes odd[RowPackets];
   double* q_j = Q.col(j) + r0;
@@ -100,8 +100,8 @@ void subtract_previous_columns(PaddedMatrix& Q, int j, int r0) {
   for (; k + 1 < j; k += 2) {
     const double* q_k = Q.col(k) + r0;
     const double* q_k1 = Q.col(k + 1) + r0;
-    const double w = Q(j, k);
-    const double w1 = Q(j, k + 1);
+    const double w = Q(j, k) * inverse_pivots[k];
+    const double w1 = Q(j, k + 1) * inverse_pivots[k + 1];
     for (int r = 0; r < RowPackets; ++r) {
       even[r] -= load(q_k + kLanes * r) * w;
       odd[r] -= load(q_k1 + kLanes * r) * w1;
@@ -109,7 +109,7 @@ void subtract_previous_columns(PaddedMatrix& Q, int j, int r0) {
   }
   if (k < j) {
     const double* q_k = Q.col(k) + r0;
-    const double w = Q(j, k);
+    const double w = Q(j, k) * inverse_pivots[k];
     for (int r = 0; r < RowPackets; ++r) even[r] -= load(q_k + kLanes * r) * w;
   }
   for (int r = 0; r < RowPackets; ++r) store(q_j + kLanes * r, even[r] + odd[r]);
@@ -170,76 +170,73 @@ void lower_gram(const PaddedMatrix& L, double reg, PaddedMatrix& Q) {
   for (int j = 0; j < n; ++j) Q(j, j) += reg;
 }
 
-bool cholesky_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_diagonal) {
+bool ldlt_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_pivots) {
   const int n = Q.cols();
   const int stride = Q.stride();
-  assert(Q.rows() >= n && inverse_diagonal.size() == n);
+  assert(Q.rows() >= n && inverse_pivots.size() == n);
   // A pivot this small against its diagonal entry is rounding noise of an exact zero.
   const double singular = 4.0 * n * std::numeric_limits<double>::epsilon();
+  double* inverse = inverse_pivots.data();
   for (int j = 0; j < n; ++j) {
     double* q_j = Q.col(j);
     const int block = j - j % kLanes;  // rows above j in this packet are scratch
     const double diagonal = q_j[j];
-    // Column j minus the columns before it (left-looking): Q(:, j) -= R(:, 0:j) R(j, 0:j)^T.
+    // Column j minus the columns before it (left-looking): Q(:, j) -= G(:, 0:j) D^-1 G(j, 0:j)^T.
     for (int r0 = block; r0 < stride; r0 += kBlockPackets * kLanes) {
       switch (std::min(kBlockPackets, (stride - r0) / kLanes)) {
         case 1:
-          subtract_previous_columns<1>(Q, j, r0);
+          subtract_previous_columns<1>(Q, inverse, j, r0);
           break;
         case 2:
-          subtract_previous_columns<2>(Q, j, r0);
+          subtract_previous_columns<2>(Q, inverse, j, r0);
           break;
         default:
-          subtract_previous_columns<3>(Q, j, r0);
+          subtract_previous_columns<3>(Q, inverse, j, r0);
           break;
       }
     }
     const double pivot = q_j[j];
     if (!(pivot > singular * diagonal) || !std::isfinite(pivot)) return false;
-    const double root = std::sqrt(pivot);
-    const double inverse = 1.0 / root;
-    for (int r = block; r < stride; r += kLanes) store(q_j + r, load(q_j + r) * inverse);
-    q_j[j] = root;
-    inverse_diagonal(j) = inverse;
+    inverse[j] = 1.0 / pivot;
   }
   return true;
 }
 
-void cholesky_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal,
-                    const PaddedVector& rhs, PaddedVector& u) {
-  const int n = R.cols();
-  const int stride = R.stride();
-  assert(rhs.size() == stride && u.size() == stride && inverse_diagonal.size() == n);
+void ldlt_solve(const PaddedMatrix& G, const Eigen::VectorXd& inverse_pivots,
+                const PaddedVector& rhs, PaddedVector& u) {
+  const int n = G.cols();
+  const int stride = G.stride();
+  assert(rhs.size() == stride && u.size() == stride && inverse_pivots.size() == n);
   if (&u != &rhs) u = rhs;
-  double* w = u.data();
-  // R w = rhs, one diagonal block at a time: inside it column by column (each solved entry
-  // updates the entries below it, which are independent of each other), then the rows below
-  // the block as packets.
+  double* z = u.data();
+  // (G D^-1) z = rhs, one diagonal block at a time: inside it column by column (each solved
+  // entry updates the entries below it, which are independent of each other), then the rows
+  // below the block as packets.
   for (int base = 0; base < n; base += kLanes) {
     const int end = std::min(base + kLanes, n);
     for (int i = base; i < end; ++i) {
-      const double w_i = w[i] * inverse_diagonal(i);
-      w[i] = w_i;
-      const double* r_i = R.col(i);
-      for (int r = i + 1; r < end; ++r) w[r] -= r_i[r] * w_i;
+      const double t_i = z[i] * inverse_pivots(i);
+      const double* g_i = G.col(i);
+      for (int r = i + 1; r < end; ++r) z[r] -= g_i[r] * t_i;
     }
     for (int r = base + kLanes; r < stride; r += kLanes) {
-      Lanes acc = load(w + r);
-      for (int c = base; c < end; ++c) acc -= load(R.col(c) + r) * w[c];
-      store(w + r, acc);
+      Lanes acc = load(z + r);
+      for (int c = base; c < end; ++c) acc -= load(G.col(c) + r) * (z[c] * inverse_pivots(c));
+      store(z + r, acc);
     }
   }
-  back_solve(R, inverse_diagonal, u);
+  ldlt_back_solve(G, inverse_pivots, u);
 }
 
-void back_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal, PaddedVector& u) {
-  const int n = R.cols();
-  const int stride = R.stride();
-  assert(u.size() == stride && inverse_diagonal.size() == n);
+void ldlt_back_solve(const PaddedMatrix& G, const Eigen::VectorXd& inverse_pivots,
+                     PaddedVector& u) {
+  const int n = G.cols();
+  const int stride = G.stride();
+  assert(u.size() == stride && inverse_pivots.size() == n);
   double* w = u.data();
-  // R^T u = w from the last block up: the block's columns dotted with the solved rows below it,
-  // then the block itself, row by row from its end (each solved entry updates those above it).
-  // Rows of u at n and below are read as zero.
+  // D^-1 G^T u = z from the last block up: the block's columns dotted with the solved rows
+  // below it, then the block itself, row by row from its end (each solved entry updates those
+  // above it). Rows of u at n and below are read as zero.
   for (int i = n; i < stride; ++i) w[i] = 0.0;
   const int last_base = (n - 1) / kLanes * kLanes;
   for (int base = last_base; base >= 0; base -= kLanes) {
@@ -247,14 +244,14 @@ void back_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal, 
     for (int c = base; c < end; ++c) {
       Lanes acc = Lanes::Zero();
       for (int r = base + kLanes; r < stride; r += kLanes) {
-        acc += load(R.col(c) + r).cwiseProduct(load(w + r));
+        acc += load(G.col(c) + r).cwiseProduct(load(w + r));
       }
       w[c] -= acc.sum();
     }
     for (int i = end - 1; i >= base; --i) {
-      const double u_i = w[i] * inverse_diagonal(i);
+      const double u_i = w[i] * inverse_pivots(i);
       w[i] = u_i;
-      for (int c = base; c < i; ++c) w[c] -= R(i, c) * u_i;
+      for (int c = base; c < i; ++c) w[c] -= G(i, c) * u_i;
     }
   }
 }

@@ -25,7 +25,7 @@ TimeLoopError::TimeLoopError(int sensors, int motors)
       a_(sensors, motors, sensors + 1),
       l_(sensors, sensors, sensors + 1),
       q_(sensors + 1, sensors),
-      inverse_diagonal_(Eigen::VectorXd::Ones(sensors)),
+      inverse_pivots_(Eigen::VectorXd::Ones(sensors)),
       u_(Eigen::VectorXd::Zero(q_.stride())),
       v_(Eigen::VectorXd::Zero(sensors)),
       zeta_(Eigen::VectorXd::Zero(motors)),
@@ -39,15 +39,20 @@ bool TimeLoopError::evaluate(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A,
   a_.assign(A, g_prime_);  // A diag(g')
   padded::product(a_, C, l_);
   padded::lower_gram(l_, reg, q_);
-  // xi rides along as row n: the factorisation turns it into w with R w = xi.
+  // xi rides along as row n: the factorisation turns it into z with (G D^-1) z = xi.
   for (Eigen::Index j = 0; j < n; ++j) q_(static_cast<int>(n), static_cast<int>(j)) = xi(j);
-  if (!padded::cholesky_in_place(q_, inverse_diagonal_)) {
+  if (!padded::ldlt_in_place(q_, inverse_pivots_)) {
     error_ = std::numeric_limits<double>::infinity();
     return false;
   }
-  for (Eigen::Index j = 0; j < n; ++j) u_(j) = q_(static_cast<int>(n), static_cast<int>(j));
-  error_ = u_.head(n).squaredNorm();              // Eq. 8: xi^T (R R^T)^-1 xi = w^T w
-  padded::back_solve(q_, inverse_diagonal_, u_);  // u = R^-T w = (L L^T + reg I)^-1 xi
+  double error = 0.0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double z_j = q_(static_cast<int>(n), static_cast<int>(j));
+    u_(j) = z_j;
+    error += z_j * z_j * inverse_pivots_(j);
+  }
+  error_ = error;                                    // Eq. 8: xi^T Q^-1 xi = z^T D^-1 z
+  padded::ldlt_back_solve(q_, inverse_pivots_, u_);  // u = (L L^T + reg I)^-1 xi
   padded::transposed_product(l_, u_, v_);
   return true;
 }

@@ -80,37 +80,41 @@ TEST_CASE("PaddedKernelsAgreeWithEigenAtEverySize", "[padded_linear_algebra]") {
     CHECK(hk::test::relative_max_error(lower_of(Q), Q_lower) < 1e-14);
     CHECK(padding_magnitude(Q) == 0.0);
 
-    Eigen::VectorXd inverse_diagonal(s.n);
-    REQUIRE(padded::cholesky_in_place(Q, inverse_diagonal));
+    // G = R diag(R_jj) and d_j = R_jj^2 for Eigen's Cholesky factor R.
+    Eigen::VectorXd inverse_pivots(s.n);
+    REQUIRE(padded::ldlt_in_place(Q, inverse_pivots));
     const Eigen::LLT<Eigen::MatrixXd> llt(Q_eigen);
     const Eigen::MatrixXd R_eigen = llt.matrixL();
-    CHECK(hk::test::relative_max_error(lower_of(Q), R_eigen) < 1e-12);
-    CHECK(hk::test::relative_max_error(inverse_diagonal, R_eigen.diagonal().cwiseInverse()) <
-          1e-12);
+    const Eigen::MatrixXd G_eigen = R_eigen * R_eigen.diagonal().asDiagonal();
+    CHECK(hk::test::relative_max_error(lower_of(Q), G_eigen) < 1e-12);
+    CHECK(hk::test::relative_max_error(
+              inverse_pivots, R_eigen.diagonal().array().square().inverse().matrix()) < 1e-12);
     CHECK(padding_magnitude(Q) == 0.0);
 
     Eigen::VectorXd u = padded_vector(xi);
-    padded::cholesky_solve(Q, inverse_diagonal, u, u);
+    padded::ldlt_solve(Q, inverse_pivots, u, u);
     const Eigen::VectorXd u_eigen = llt.solve(xi);
     CHECK(hk::test::relative_max_error(u.head(s.n), u_eigen) < 1e-10);
     CHECK(u.tail(u.size() - s.n).cwiseAbs().sum() == 0.0);
     // The solution solves the system it was asked to: Q u = xi to rounding.
     CHECK(hk::test::relative_max_error(Q_eigen * u.head(s.n), xi) < 1e-10);
 
-    // xi carried as a row below Q: the factorisation solves R w = xi on the way, and
-    // back_solve then gives u with R^T u = w.
+    // xi carried as a row below Q: the factorisation solves (G D^-1) z = xi on the way, z^T D^-1 z
+    // is xi^T Q^-1 xi, and ldlt_back_solve then gives u = Q^-1 xi from z.
     Eigen::MatrixXd Q_and_xi(s.n + 1, s.n);
     Q_and_xi << Q_lower, xi.transpose();
     PaddedMatrix carried = padded_copy(Q_and_xi);
     Eigen::VectorXd carried_inverse(s.n);
-    REQUIRE(padded::cholesky_in_place(carried, carried_inverse));
-    const Eigen::VectorXd w_eigen = R_eigen.triangularView<Eigen::Lower>().solve(xi);
-    const Eigen::VectorXd w = carried.view().row(s.n).transpose();
-    CHECK(hk::test::relative_max_error(w, w_eigen) < 1e-10);
+    REQUIRE(padded::ldlt_in_place(carried, carried_inverse));
+    const Eigen::VectorXd z_eigen =
+        R_eigen.diagonal().asDiagonal() * R_eigen.triangularView<Eigen::Lower>().solve(xi);
+    const Eigen::VectorXd z = carried.view().row(s.n).transpose();
+    CHECK(hk::test::relative_max_error(z, z_eigen) < 1e-10);
+    CHECK(z.dot(carried_inverse.cwiseProduct(z)) == Approx(xi.dot(u_eigen)).epsilon(1e-10));
     CHECK(padding_magnitude(carried) == 0.0);
     Eigen::VectorXd u_back = Eigen::VectorXd::Constant(carried.stride(), 7.0);  // junk below n
-    u_back.head(s.n) = w;
-    padded::back_solve(carried, carried_inverse, u_back);
+    u_back.head(s.n) = z;
+    padded::ldlt_back_solve(carried, carried_inverse, u_back);
     CHECK(hk::test::relative_max_error(u_back.head(s.n), u_eigen) < 1e-10);
     CHECK(u_back.tail(u_back.size() - s.n).cwiseAbs().sum() == 0.0);
 
@@ -123,10 +127,10 @@ TEST_CASE("PaddedKernelsAgreeWithEigenAtEverySize", "[padded_linear_algebra]") {
   }
 }
 
-TEST_CASE("PaddedCholeskyRejectsWhatIsNotPositiveDefinite", "[padded_linear_algebra]") {
+TEST_CASE("PaddedLdltRejectsWhatIsNotPositiveDefinite", "[padded_linear_algebra]") {
   const int n = GENERATE(1, 3, 6, 9);
   INFO("n = " << n);
-  Eigen::VectorXd inverse_diagonal(n);
+  Eigen::VectorXd inverse_pivots(n);
   SECTION("singular: a Gram matrix with a zero row, without reg") {
     std::mt19937_64 rng(5);
     Eigen::MatrixXd B = hk::test::uniform_matrix(n, n, 1.0, rng);
@@ -134,18 +138,18 @@ TEST_CASE("PaddedCholeskyRejectsWhatIsNotPositiveDefinite", "[padded_linear_alge
     PaddedMatrix L = padded_copy(B);
     PaddedMatrix Q(n, n);
     padded::lower_gram(L, 0.0, Q);
-    CHECK_FALSE(padded::cholesky_in_place(Q, inverse_diagonal));
+    CHECK_FALSE(padded::ldlt_in_place(Q, inverse_pivots));
   }
   SECTION("indefinite") {
     Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n);
     M(n - 1, n - 1) = -1.0;
     PaddedMatrix Q = padded_copy(M);
-    CHECK_FALSE(padded::cholesky_in_place(Q, inverse_diagonal));
+    CHECK_FALSE(padded::ldlt_in_place(Q, inverse_pivots));
   }
   SECTION("not finite") {
     Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n);
     M(n - 1, 0) = std::numeric_limits<double>::quiet_NaN();
     PaddedMatrix Q = padded_copy(M);
-    CHECK_FALSE(padded::cholesky_in_place(Q, inverse_diagonal));
+    CHECK_FALSE(padded::ldlt_in_place(Q, inverse_pivots));
   }
 }

@@ -66,21 +66,25 @@ void product(const PaddedMatrix& P, const Eigen::MatrixXd& W, PaddedMatrix& D);
 // kLanes x kLanes diagonal blocks are scratch; the others are not written.
 void lower_gram(const PaddedMatrix& L, double reg, PaddedMatrix& Q);
 
-// Cholesky factorisation Q = R R^T in place (left-looking, column by column) of the top n x n
-// of Q (n = Q.cols()): its lower triangle becomes R and inverse_diagonal (n entries) holds
-// 1 / R_jj. Reads only the lower triangle. Rows below the square ride along: such a row q^T
-// becomes w^T with R w = q, the forward solve of a right-hand side stored there, at no extra
-// cost while the row lies in the padding. Returns false when Q is not positive definite to
-// working precision (a pivot not finite, or at most 4 n epsilon times its diagonal entry: a
-// rank-deficient L L^T leaves pivots of rounding size, not zero); Q is then partly overwritten.
-bool cholesky_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_diagonal);
+// Cholesky factorisation without square roots, Q = G D^-1 G^T (G lower with diag(G) = D, the
+// pivots; G D^-1/2 is the Cholesky factor), in place, left-looking, column by column, on the
+// top n x n of Q (n = Q.cols()): its lower triangle becomes G and inverse_pivots (n entries)
+// holds 1 / d_j. Only a division per column lies on the critical path. Reads only the lower
+// triangle. Rows below the square ride along: such a row q^T becomes z^T with
+// (G D^-1) z = q, the forward solve of a right-hand side stored there, at no extra cost while
+// the row lies in the padding; then q^T Q^-1 q = sum_j z_j^2 / d_j. Returns false when Q is
+// not positive definite to working precision (a pivot not finite, or at most 4 n epsilon
+// times its diagonal entry: a rank-deficient L L^T leaves pivots of rounding size, not zero);
+// Q is then partly overwritten.
+bool ldlt_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_pivots);
 
-// Solves R w = rhs (forward) and then R^T u = w (backward), with R and inverse_diagonal from
-// cholesky_in_place, so that R R^T u = rhs. rhs and u are padded vectors (R.stride() entries,
-// padding zero); u may be rhs. back_solve is the second half alone, in place.
-void cholesky_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal,
-                    const PaddedVector& rhs, PaddedVector& u);
-void back_solve(const PaddedMatrix& R, const Eigen::VectorXd& inverse_diagonal, PaddedVector& u);
+// Solves Q u = rhs with G and inverse_pivots from ldlt_in_place: the forward solve
+// (G D^-1) z = rhs, then ldlt_back_solve. rhs and u are padded vectors (G.stride() entries,
+// padding zero); u may be rhs. ldlt_back_solve is the second half alone, in place: it turns
+// z into u = Q^-1 rhs by solving D^-1 G^T u = z (and zeroes u's padding).
+void ldlt_solve(const PaddedMatrix& G, const Eigen::VectorXd& inverse_pivots,
+                const PaddedVector& rhs, PaddedVector& u);
+void ldlt_back_solve(const PaddedMatrix& G, const Eigen::VectorXd& inverse_pivots, PaddedVector& u);
 
 // out = M^T u: M is n x k (padded), u a padded vector of n, out has k entries.
 void transposed_product(const PaddedMatrix& M, const PaddedVector& u, Eigen::VectorXd& out);

@@ -47,16 +47,16 @@ class TimeLoopError {
   static double flops(int sensors, int motors);
 
  private:
-  Eigen::VectorXd g_prime_;           // m
-  padded::PaddedMatrix a_;            // A diag(g') of the last evaluate(), n x m
-  padded::PaddedMatrix l_;            // L, n x n
-  padded::PaddedMatrix q_;            // L L^T + reg I, then its Cholesky factor R, and xi below it
-  Eigen::VectorXd inverse_diagonal_;  // n, 1 / diagonal of the Cholesky factor
-  padded::PaddedVector u_;            // n (padded)
-  Eigen::VectorXd v_;                 // n
-  Eigen::VectorXd zeta_;              // m
-  Eigen::VectorXd rho_;               // m
-  Eigen::VectorXd k_;                 // m
+  Eigen::VectorXd g_prime_;         // m
+  padded::PaddedMatrix a_;          // A diag(g') of the last evaluate(), n x m
+  padded::PaddedMatrix l_;          // L, n x n
+  padded::PaddedMatrix q_;          // L L^T + reg I, then its factor G; xi (then z) below it
+  Eigen::VectorXd inverse_pivots_;  // n, 1 / d_j of the factorisation
+  padded::PaddedVector u_;          // n (padded)
+  Eigen::VectorXd v_;               // n
+  Eigen::VectorXd zeta_;            // m
+  Eigen::VectorXd rho_;             // m
+  Eigen::VectorXd k_;               // m
   double error_ = 0.0;
 };
 

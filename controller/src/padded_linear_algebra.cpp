@@ -1,5 +1,7 @@
 #include "hk/controller/padded_linear_algebra.hpp"
 
+#include "row_packets.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -8,13 +10,10 @@
 namespace hk::controller::padded {
 namespace {
 
-using Lanes = Eigen::Matrix<double, kLanes, 1>;
+using Lanes = Packet<kLanes>;
 
-Lanes load(const double* p) { return Eigen::Map<const Lanes>(p); }
-void store(double* p, const Lanes& v) {
-  Eigen::Map<Lanes> target(p);
-  target = v;
-}
+Lanes load(const double* p) { return hk::controller::load<kLanes>(p); }
+void store(double* p, const Lanes& v) { hk::controller::store<kLanes>(p, v); }
 
 // D(0 : 4 RowPackets, 0 : Cols) = sum_k P(0 : 4 RowPackets, k) w(k, c) for k < depth: a block
 // of the product held in registers, P's column k at p + k ld, D's column c at d + c ldd.
@@ -123,24 +122,26 @@ PaddedMatrix::PaddedMatrix(int rows, int cols, int stride_rows)
 
 void PaddedMatrix::assign(const Eigen::MatrixXd& M) {
   assert(M.rows() == rows_ && M.cols() == cols());
-  const int whole = rows_ / kLanes * kLanes;
   for (int j = 0; j < cols(); ++j) {
     const double* from = M.data() + static_cast<Eigen::Index>(j) * rows_;
     double* to = col(j);
-    for (int i = 0; i < whole; i += kLanes) store(to + i, load(from + i));
-    for (int i = whole; i < rows_; ++i) to[i] = from[i];
+    for_row_packets(rows_, [&](auto width, Eigen::Index i) {
+      constexpr int W = decltype(width)::value;
+      hk::controller::store<W>(to + i, hk::controller::load<W>(from + i));
+    });
   }
 }
 
 void PaddedMatrix::assign(const Eigen::MatrixXd& M, const Eigen::VectorXd& column_scale) {
   assert(M.rows() == rows_ && M.cols() == cols() && column_scale.size() == cols());
-  const int whole = rows_ / kLanes * kLanes;
   for (int j = 0; j < cols(); ++j) {
     const double* from = M.data() + static_cast<Eigen::Index>(j) * rows_;
     double* to = col(j);
     const double scale = column_scale(j);
-    for (int i = 0; i < whole; i += kLanes) store(to + i, load(from + i) * scale);
-    for (int i = whole; i < rows_; ++i) to[i] = from[i] * scale;
+    for_row_packets(rows_, [&](auto width, Eigen::Index i) {
+      constexpr int W = decltype(width)::value;
+      hk::controller::store<W>(to + i, hk::controller::load<W>(from + i) * scale);
+    });
   }
 }
 

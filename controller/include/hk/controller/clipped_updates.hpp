@@ -1,6 +1,6 @@
 #pragma once
 // The two learning updates of the step as single passes over a plain column-major matrix,
-// four rows at a time (one AVX or two SSE2 registers) with a scalar tail, and every element
+// eight rows at a time, then four, then single rows, and every element
 // clipped to [-clip, clip] before it is added (clip = 0: no clipping):
 //
 //   Eq. 11   M += clip(a v^T - b x^T)      (dC = eps_c (zeta v^T - 2 k x^T), a and b scaled)

@@ -4,6 +4,7 @@ add_library(hk_controller STATIC
   src/padded_linear_algebra.cpp
   src/motor_tanh.cpp
   src/clipped_updates.cpp
+  src/matrix_vector.cpp
   src/time_loop_error.cpp
   src/forward_model.cpp
   src/homeokinetic_controller.cpp

@@ -11,6 +11,7 @@ add_executable(hk_unit_tests
   controller/padded_linear_algebra_test.cpp
   controller/motor_tanh_test.cpp
   controller/clipped_updates_test.cpp
+  controller/matrix_vector_test.cpp
   controller/time_loop_error_test.cpp
   controller/forward_model_test.cpp
   controller/homeokinetic_controller_test.cpp

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "hk/controller/forward_model.hpp"
+#include "hk/controller/matrix_vector.hpp"
 
 namespace hk::controller {
 namespace {
@@ -68,7 +69,7 @@ StepStatus HomeokineticController::step(const Eigen::Ref<const Eigen::VectorXd>&
   forget_previous_step_ = false;
 
   // Eq. 1, 2
-  z_.noalias() = state_.C * x;
+  multiply(state_.C, x, z_);
   z_ += state_.h;
   tanh_.apply(z_, state_.y_prev);
   y_sent = state_.y_prev;

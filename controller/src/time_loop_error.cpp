@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "hk/controller/clipped_updates.hpp"
+#include "hk/controller/matrix_vector.hpp"
 
 namespace hk::controller {
 namespace {
@@ -13,7 +14,8 @@ bool finite_outer_products(const Eigen::VectorXd& a, const Eigen::VectorXd& v,
                            const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
   constexpr double kLimit = 1e150;  // kLimit^2 < max double / 2
   const auto bounded = [](const Eigen::VectorXd& w) {
-    return w.allFinite() && w.cwiseAbs().maxCoeff() < kLimit;
+    // NaN and infinity fail the comparison too: one pass per vector.
+    return w.cwiseAbs().maxCoeff<Eigen::PropagateNaN>() < kLimit;
   };
   return bounded(a) && bounded(v) && bounded(b) && bounded(x);
 }
@@ -61,7 +63,7 @@ bool TimeLoopError::apply_controller_step(const Eigen::VectorXd& x, const Eigen:
                                           double eps_c, double clip_c, Eigen::MatrixXd& C,
                                           Eigen::VectorXd& h) {
   padded::transposed_product(a_, u_, zeta_);  // zeta = diag(g') A^T u = g' .* mu
-  rho_.noalias() = C * v_;
+  multiply(C, v_, rho_);
   k_ = zeta_.cwiseProduct(rho_).cwiseProduct(y);
   zeta_ *= eps_c;
   k_ *= 2.0 * eps_c;

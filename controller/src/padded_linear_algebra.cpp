@@ -52,16 +52,37 @@ void product_block(int cols, const double* p, int ld, int depth, const Weight& w
     case 3:
       product_block<RowPackets, 3>(p, ld, depth, weight, d, ldd);
       break;
-    default:
+    case 4:
       product_block<RowPackets, 4>(p, ld, depth, weight, d, ldd);
+      break;
+    case 5:
+      product_block<RowPackets, 5>(p, ld, depth, weight, d, ldd);
+      break;
+    case 6:
+      product_block<RowPackets, 6>(p, ld, depth, weight, d, ldd);
+      break;
+    case 7:
+      product_block<RowPackets, 7>(p, ld, depth, weight, d, ldd);
+      break;
+    default:
+      product_block<RowPackets, 8>(p, ld, depth, weight, d, ldd);
       break;
   }
 }
 
-// Blocks of up to kBlockPackets packets by kBlockCols columns: the 3 x 4 accumulators, the
-// column packets and a broadcast fit the 16 vector registers of AVX2.
+// Blocks of up to kBlockPackets packets by kBlockCols columns, sized so that the accumulators,
+// the column packets and a broadcast fit the vector registers: 24 + 3 + 1 of AVX-512's 32,
+// 12 + 3 + 1 of AVX's 16, and 8 + 4 + 1 of SSE2's 16 (a packet of four is two registers there).
+#if defined(EIGEN_VECTORIZE_AVX512)
+constexpr int kBlockPackets = 3;
+constexpr int kBlockCols = 8;
+#elif defined(EIGEN_VECTORIZE_AVX)
 constexpr int kBlockPackets = 3;
 constexpr int kBlockCols = 4;
+#else
+constexpr int kBlockPackets = 2;
+constexpr int kBlockCols = 2;
+#endif
 
 // D(row_begin : stride, c0 : c0 + cols) = P(row_begin :, :) W(:, c0 : c0 + cols), with P
 // padded (stride rows), W given by weight(k, c) for c relative to c0 and D with P's stride.
@@ -236,8 +257,8 @@ void ldlt_back_solve(const PaddedMatrix& G, const Eigen::VectorXd& inverse_pivot
   assert(u.size() == stride && inverse_pivots.size() == n);
   double* w = u.data();
   // D^-1 G^T u = z from the last block up: the block's columns dotted with the solved rows
-  // below it, then the block itself, row by row from its end (each solved entry updates those
-  // above it). Rows of u at n and below are read as zero.
+  // below it, then the block itself, row by row from its end. Rows of u at n and below are
+  // read as zero.
   for (int i = n; i < stride; ++i) w[i] = 0.0;
   const int last_base = (n - 1) / kLanes * kLanes;
   for (int base = last_base; base >= 0; base -= kLanes) {
@@ -250,9 +271,11 @@ void ldlt_back_solve(const PaddedMatrix& G, const Eigen::VectorXd& inverse_pivot
       w[c] -= acc.sum();
     }
     for (int i = end - 1; i >= base; --i) {
-      const double u_i = w[i] * inverse_pivots(i);
-      w[i] = u_i;
-      for (int c = base; c < i; ++c) w[c] -= G(i, c) * u_i;
+      // The entry solved last (r = i + 1) comes last, so the rest of the sum need not wait.
+      const double* g_i = G.col(i);
+      double s = w[i];
+      for (int r = end - 1; r > i; --r) s -= g_i[r] * w[r];
+      w[i] = s * inverse_pivots(i);
     }
   }
 }

@@ -17,9 +17,9 @@ void MotorTanh::apply(const Eigen::VectorXd& z, Eigen::VectorXd& y) {
   constexpr double kSaturated = 40.0;  // tanh(20) = 1 - 8.5e-18 rounds to 1
   constexpr double kLinear = 1e-9;     // tanh z = z - z^3 / 3 rounds to z below this
   twice_z_.head(m) = (2.0 * z.array()).cwiseMax(-kSaturated).cwiseMin(kSaturated);
+  // With u = exp(2z) and p = (u - 1) 2z: e = p / log u, and e / (e + 2) = p / (p + 2 log u).
   work_ = twice_z_.exp();
-  work_ = (work_ - 1.0) * twice_z_ / work_.log();  // expm1(2z), entry by entry
-  work_ = work_ / (work_ + 2.0);
+  work_ = ((work_ - 1.0) * twice_z_) / ((work_ - 1.0) * twice_z_ + 2.0 * work_.log());
   y = work_.head(m).matrix();
   for (Eigen::Index i = 0; i < m; ++i) {
     if (std::abs(z(i)) < kLinear) y(i) = z(i);

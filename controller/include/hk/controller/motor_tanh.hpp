@@ -3,6 +3,7 @@
 // Eigen's vectorised exp and log instead of one libm call per motor:
 //
 //   tanh z = e / (e + 2),  e = expm1(2 z) = (u - 1) 2z / log u,  u = exp(2 z)   (Kahan's expm1)
+//          = p / (p + 2 log u),  p = (u - 1) 2z                                 (one division)
 //
 // Within 10 ulp of std::tanh (tested); 2z is clamped to [-40, 40] (tanh rounds to +-1 there)
 // and |z| < 1e-9 gives z (tanh z = z to rounding there). The work buffers are padded to whole

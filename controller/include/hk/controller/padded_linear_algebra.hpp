@@ -1,14 +1,16 @@
 #pragma once
 // Dense kernels of the time-loop error (TimeLoopError) for the sizes of a robot (n, m from 1 to
 // the IDL bounds), written for small matrices, where a general GEMM spends its time packing and
-// dispatching. Every matrix here is column-major with its columns padded to a multiple of
-// kLanes = 4 rows, and the padding rows are kept zero, so each column is whole packets of four
-// doubles: no scalar tails and one code path for every n. The packets are Eigen fixed-size
-// vectors, so they compile to SSE2 pairs by default and to AVX with -march=native.
+// dispatching and a Cholesky factorisation waits on its square roots. Every matrix here is
+// column-major with its columns padded to a multiple of kLanes rows (8 with AVX-512, else 4),
+// and the padding rows are kept zero, so each column is whole packets: no scalar tails and one
+// code path for every n. The packets are Eigen fixed-size vectors, so they compile to SSE2 by
+// default and to AVX or AVX-512 with -march=native; the products keep register blocks sized to
+// the register file.
 //
 // Results agree with the straightforward Eigen expressions to rounding (tested at every
-// remainder of n modulo the packet width).
-// None of them allocates or throws; preconditions (shapes) are checked with assertions only.
+// remainder of n modulo the packet width). None of them allocates or throws; preconditions
+// (shapes) are checked with assertions only.
 
 #include <Eigen/Core>
 

@@ -25,9 +25,11 @@ class TimeLoopError {
   // Preallocates every buffer for n sensors and m motors; n, m >= 1.
   TimeLoopError(int sensors, int motors);
 
-  // Computes E for the given state. Returns false when L L^T + reg I is not positive definite
-  // (L L^T singular and reg = 0): then error() is +infinity and apply_controller_step() must not be
-  // called. Real-time safe: no allocation, no throw. Preconditions: shapes as above, finite.
+  // Computes E for the given state, with a square-root-free Cholesky factorisation of
+  // L L^T + reg I (padded_linear_algebra.hpp) that solves for xi on the way. Returns false when
+  // that matrix is not positive definite to working precision (L L^T singular and reg = 0):
+  // then error() is +infinity and apply_controller_step() must not be called. Real-time safe:
+  // no allocation, no throw. Preconditions: shapes as above, finite.
   bool evaluate(const Eigen::MatrixXd& C, const Eigen::MatrixXd& A, const Eigen::VectorXd& y,
                 const Eigen::VectorXd& xi, double reg);
 

@@ -13,11 +13,16 @@ namespace {
 bool finite_outer_products(const Eigen::VectorXd& a, const Eigen::VectorXd& v,
                            const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
   constexpr double kLimit = 1e150;  // kLimit^2 < max double / 2
-  const auto bounded = [](const Eigen::VectorXd& w) {
-    // NaN and infinity fail the comparison too: one pass per vector.
-    return w.cwiseAbs().maxCoeff<Eigen::PropagateNaN>() < kLimit;
+  const auto largest = [](const Eigen::VectorXd& w) {
+    return w.cwiseAbs().maxCoeff<Eigen::PropagateNaN>();
   };
-  return bounded(a) && bounded(v) && bounded(b) && bounded(x);
+  // All four maxima first (independent, so they overlap), then the comparisons, which NaN and
+  // infinity fail too.
+  const double la = largest(a);
+  const double lv = largest(v);
+  const double lb = largest(b);
+  const double lx = largest(x);
+  return la < kLimit && lv < kLimit && lb < kLimit && lx < kLimit;
 }
 
 }  // namespace

@@ -15,8 +15,22 @@ using Lanes = Packet<kLanes>;
 Lanes load(const double* p) { return hk::controller::load<kLanes>(p); }
 void store(double* p, const Lanes& v) { hk::controller::store<kLanes>(p, v); }
 
-// D(0 : 4 RowPackets, 0 : Cols) = sum_k P(0 : 4 RowPackets, k) w(k, c) for k < depth: a block
-// of the product held in registers, P's column k at p + k ld, D's column c at d + c ldd.
+// Blocks of up to kBlockPackets packets by kBlockCols columns, sized so that the accumulators,
+// the column packets and a broadcast fit the vector registers: 24 + 3 + 1 of AVX-512's 32,
+// 12 + 3 + 1 of AVX's 16, and 8 + 4 + 1 of SSE2's 16 (a packet of four is two registers there).
+#if defined(EIGEN_VECTORIZE_AVX512)
+constexpr int kBlockPackets = 3;
+constexpr int kBlockCols = 8;
+#elif defined(EIGEN_VECTORIZE_AVX)
+constexpr int kBlockPackets = 3;
+constexpr int kBlockCols = 4;
+#else
+constexpr int kBlockPackets = 2;
+constexpr int kBlockCols = 2;
+#endif
+
+// D(0 : kLanes RowPackets, 0 : Cols) = sum_k P(0 : kLanes RowPackets, k) w(k, c), k < depth:
+// a block of the product held in registers, P's column k at p + k ld, D's column c at d + c ldd.
 template <int RowPackets, int Cols, typename Weight>
 void product_block(const double* p, int ld, int depth, const Weight& weight, double* d, int ldd) {
   Lanes acc[RowPackets][Cols];
@@ -39,50 +53,18 @@ void product_block(const double* p, int ld, int depth, const Weight& weight, dou
   }
 }
 
-template <int RowPackets, typename Weight>
-void product_block(int cols, const double* p, int ld, int depth, const Weight& weight, double* d,
-                   int ldd) {
-  switch (cols) {
-    case 1:
-      product_block<RowPackets, 1>(p, ld, depth, weight, d, ldd);
-      break;
-    case 2:
-      product_block<RowPackets, 2>(p, ld, depth, weight, d, ldd);
-      break;
-    case 3:
-      product_block<RowPackets, 3>(p, ld, depth, weight, d, ldd);
-      break;
-    case 4:
-      product_block<RowPackets, 4>(p, ld, depth, weight, d, ldd);
-      break;
-    case 5:
-      product_block<RowPackets, 5>(p, ld, depth, weight, d, ldd);
-      break;
-    case 6:
-      product_block<RowPackets, 6>(p, ld, depth, weight, d, ldd);
-      break;
-    case 7:
-      product_block<RowPackets, 7>(p, ld, depth, weight, d, ldd);
-      break;
-    default:
-      product_block<RowPackets, 8>(p, ld, depth, weight, d, ldd);
-      break;
+// The block for a run-time column count cols <= MaxCols (the last block of a matrix is narrower).
+template <int RowPackets, int MaxCols, typename Weight>
+void product_block_of(int cols, const double* p, int ld, int depth, const Weight& weight, double* d,
+                      int ldd) {
+  if constexpr (MaxCols > 1) {
+    if (cols < MaxCols) {
+      product_block_of<RowPackets, MaxCols - 1>(cols, p, ld, depth, weight, d, ldd);
+      return;
+    }
   }
+  product_block<RowPackets, MaxCols>(p, ld, depth, weight, d, ldd);
 }
-
-// Blocks of up to kBlockPackets packets by kBlockCols columns, sized so that the accumulators,
-// the column packets and a broadcast fit the vector registers: 24 + 3 + 1 of AVX-512's 32,
-// 12 + 3 + 1 of AVX's 16, and 8 + 4 + 1 of SSE2's 16 (a packet of four is two registers there).
-#if defined(EIGEN_VECTORIZE_AVX512)
-constexpr int kBlockPackets = 3;
-constexpr int kBlockCols = 8;
-#elif defined(EIGEN_VECTORIZE_AVX)
-constexpr int kBlockPackets = 3;
-constexpr int kBlockCols = 4;
-#else
-constexpr int kBlockPackets = 2;
-constexpr int kBlockCols = 2;
-#endif
 
 // D(row_begin : stride, c0 : c0 + cols) = P(row_begin :, :) W(:, c0 : c0 + cols), with P
 // padded (stride rows), W given by weight(k, c) for c relative to c0 and D with P's stride.
@@ -92,13 +74,13 @@ void product_columns(const double* p, int stride, int row_begin, int depth, int 
   for (int r0 = row_begin; r0 < stride; r0 += kBlockPackets * kLanes) {
     switch (std::min(kBlockPackets, (stride - r0) / kLanes)) {
       case 1:
-        product_block<1>(cols, p + r0, stride, depth, weight, d_c0 + r0, stride);
+        product_block_of<1, kBlockCols>(cols, p + r0, stride, depth, weight, d_c0 + r0, stride);
         break;
       case 2:
-        product_block<2>(cols, p + r0, stride, depth, weight, d_c0 + r0, stride);
+        product_block_of<2, kBlockCols>(cols, p + r0, stride, depth, weight, d_c0 + r0, stride);
         break;
       default:
-        product_block<3>(cols, p + r0, stride, depth, weight, d_c0 + r0, stride);
+        product_block_of<3, kBlockCols>(cols, p + r0, stride, depth, weight, d_c0 + r0, stride);
         break;
     }
   }

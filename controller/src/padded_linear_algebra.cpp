@@ -123,18 +123,6 @@ PaddedMatrix::PaddedMatrix(int rows, int cols, int stride_rows)
     : rows_(rows),
       storage_(Eigen::MatrixXd::Zero(padded_rows(std::max(rows, stride_rows)), cols)) {}
 
-void PaddedMatrix::assign(const Eigen::MatrixXd& M) {
-  assert(M.rows() == rows_ && M.cols() == cols());
-  for (int j = 0; j < cols(); ++j) {
-    const double* from = M.data() + static_cast<Eigen::Index>(j) * rows_;
-    double* to = col(j);
-    for_row_packets(rows_, [&](auto width, Eigen::Index i) {
-      constexpr int W = decltype(width)::value;
-      hk::controller::store<W>(to + i, hk::controller::load<W>(from + i));
-    });
-  }
-}
-
 void PaddedMatrix::assign(const Eigen::MatrixXd& M, const Eigen::VectorXd& column_scale) {
   assert(M.rows() == rows_ && M.cols() == cols() && column_scale.size() == cols());
   for (int j = 0; j < cols(); ++j) {
@@ -204,32 +192,6 @@ bool ldlt_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_pivots) {
     inverse[j] = 1.0 / pivot;
   }
   return true;
-}
-
-void ldlt_solve(const PaddedMatrix& G, const Eigen::VectorXd& inverse_pivots,
-                const PaddedVector& rhs, PaddedVector& u) {
-  const int n = G.cols();
-  const int stride = G.stride();
-  assert(rhs.size() == stride && u.size() == stride && inverse_pivots.size() == n);
-  if (&u != &rhs) u = rhs;
-  double* z = u.data();
-  // (G D^-1) z = rhs, one diagonal block at a time: inside it column by column (each solved
-  // entry updates the entries below it, which are independent of each other), then the rows
-  // below the block as packets.
-  for (int base = 0; base < n; base += kLanes) {
-    const int end = std::min(base + kLanes, n);
-    for (int i = base; i < end; ++i) {
-      const double t_i = z[i] * inverse_pivots(i);
-      const double* g_i = G.col(i);
-      for (int r = i + 1; r < end; ++r) z[r] -= g_i[r] * t_i;
-    }
-    for (int r = base + kLanes; r < stride; r += kLanes) {
-      Lanes acc = load(z + r);
-      for (int c = base; c < end; ++c) acc -= load(G.col(c) + r) * (z[c] * inverse_pivots(c));
-      store(z + r, acc);
-    }
-  }
-  ldlt_back_solve(G, inverse_pivots, u);
 }
 
 void ldlt_back_solve(const PaddedMatrix& G, const Eigen::VectorXd& inverse_pivots,

@@ -86,12 +86,12 @@ bool TimeLoopError::apply_controller_step(const Eigen::VectorXd& x, const Eigen:
 double TimeLoopError::flops(int sensors, int motors) {
   const double n = sensors;
   const double m = motors;
-  const double jacobian = m * n + 2.0 * n * n * m;  // diag(g') C, then A (.)
+  const double jacobian = m * n + 2.0 * n * n * m;  // A diag(g'), then (.) C
   const double gram = n * n * (n + 1.0) + n;        // lower triangle of L L^T, + reg
-  const double cholesky = n * n * n / 3.0;
-  const double solve = 2.0 * n * n;
-  const double shift = 2.0 * n + 2.0 * n * n;                 // E, v = L^T u
-  const double gradient = 2.0 * n * m * 2.0 + 3.0 * m         // mu, rho, zeta, k
+  const double cholesky = n * n * n / 3.0;          // G D^-1 G^T
+  const double solve = 2.0 * n * n;                 // the carried forward solve and the back solve
+  const double shift = 2.0 * n + 2.0 * n * n;       // E, v = L^T u
+  const double gradient = 2.0 * n * m * 2.0 + 3.0 * m         // zeta = (A G)^T u, rho, k
                           + 2.0 * m + 4.0 * m * n + 2.0 * m;  // scaling, C += dC, h += dh
   return jacobian + gram + cholesky + solve + shift + gradient + 2.0 * m;  // + g'
 }

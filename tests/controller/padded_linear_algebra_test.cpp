@@ -25,13 +25,7 @@ const auto kShapes = {Shape{1, 1},   Shape{2, 2},   Shape{3, 5},   Shape{4, 4}, 
 
 PaddedMatrix padded_copy(const Eigen::MatrixXd& M) {
   PaddedMatrix out(static_cast<int>(M.rows()), static_cast<int>(M.cols()));
-  out.assign(M);
-  return out;
-}
-
-Eigen::VectorXd padded_vector(const Eigen::VectorXd& v) {
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(padded::padded_rows(static_cast<int>(v.size())));
-  out.head(v.size()) = v;
+  out.assign(M, Eigen::VectorXd::Ones(M.cols()));
   return out;
 }
 
@@ -91,13 +85,7 @@ TEST_CASE("PaddedKernelsAgreeWithEigenAtEverySize", "[padded_linear_algebra]") {
               inverse_pivots, R_eigen.diagonal().array().square().inverse().matrix()) < 1e-12);
     CHECK(padding_magnitude(Q) == 0.0);
 
-    Eigen::VectorXd u = padded_vector(xi);
-    padded::ldlt_solve(Q, inverse_pivots, u, u);
     const Eigen::VectorXd u_eigen = llt.solve(xi);
-    CHECK(hk::test::relative_max_error(u.head(s.n), u_eigen) < 1e-10);
-    CHECK(u.tail(u.size() - s.n).cwiseAbs().sum() == 0.0);
-    // The solution solves the system it was asked to: Q u = xi to rounding.
-    CHECK(hk::test::relative_max_error(Q_eigen * u.head(s.n), xi) < 1e-10);
 
     // xi carried as a row below Q: the factorisation solves (G D^-1) z = xi on the way, z^T D^-1 z
     // is xi^T Q^-1 xi, and ldlt_back_solve then gives u = Q^-1 xi from z.
@@ -117,6 +105,9 @@ TEST_CASE("PaddedKernelsAgreeWithEigenAtEverySize", "[padded_linear_algebra]") {
     padded::ldlt_back_solve(carried, carried_inverse, u_back);
     CHECK(hk::test::relative_max_error(u_back.head(s.n), u_eigen) < 1e-10);
     CHECK(u_back.tail(u_back.size() - s.n).cwiseAbs().sum() == 0.0);
+    // The solution solves the system it was asked to: Q u = xi to rounding.
+    CHECK(hk::test::relative_max_error(Q_eigen * u_back.head(s.n), xi) < 1e-10);
+    const Eigen::VectorXd& u = u_back;
 
     Eigen::VectorXd out(s.n);
     padded::transposed_product(L, u, out);

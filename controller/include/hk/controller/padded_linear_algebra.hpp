@@ -46,9 +46,7 @@ class PaddedMatrix {
   // The rows x cols matrix (without the padding).
   Eigen::Block<const Eigen::MatrixXd> view() const { return storage_.topRows(rows_); }
 
-  // Copies M (rows x cols) in; the padding stays zero.
-  void assign(const Eigen::MatrixXd& M);
-  // Copies M diag(column_scale) in: column j times column_scale(j).
+  // Copies M diag(column_scale) in (column j times column_scale(j)); the padding stays zero.
   void assign(const Eigen::MatrixXd& M, const Eigen::VectorXd& column_scale);
 
  private:
@@ -56,8 +54,7 @@ class PaddedMatrix {
   Eigen::MatrixXd storage_;
 };
 
-// A vector of n entries stored as padded_rows(n), padding zero: the right-hand sides and
-// solutions of the triangular solves.
+// A vector of n entries stored as padded_rows(n), padding zero: the solution of the back solve.
 using PaddedVector = Eigen::VectorXd;
 
 // D = P W: P is n x k (padded), W is k x c (plain column-major), D is n x c (padded).
@@ -80,12 +77,8 @@ void lower_gram(const PaddedMatrix& L, double reg, PaddedMatrix& Q);
 // Q is then partly overwritten.
 bool ldlt_in_place(PaddedMatrix& Q, Eigen::VectorXd& inverse_pivots);
 
-// Solves Q u = rhs with G and inverse_pivots from ldlt_in_place: the forward solve
-// (G D^-1) z = rhs, then ldlt_back_solve. rhs and u are padded vectors (G.stride() entries,
-// padding zero); u may be rhs. ldlt_back_solve is the second half alone, in place: it turns
-// z into u = Q^-1 rhs by solving D^-1 G^T u = z (and zeroes u's padding).
-void ldlt_solve(const PaddedMatrix& G, const Eigen::VectorXd& inverse_pivots,
-                const PaddedVector& rhs, PaddedVector& u);
+// Turns z (from a carried row of ldlt_in_place) into u = Q^-1 q by solving D^-1 G^T u = z in
+// place: u is a padded vector (G.stride() entries) holding z on entry; its padding is zeroed.
 void ldlt_back_solve(const PaddedMatrix& G, const Eigen::VectorXd& inverse_pivots, PaddedVector& u);
 
 // out = M^T u: M is n x k (padded), u a padded vector of n, out has k entries.

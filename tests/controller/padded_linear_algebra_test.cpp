@@ -107,7 +107,9 @@ TEST_CASE("PaddedKernelsAgreeWithEigenAtEverySize", "[padded_linear_algebra]") {
     CHECK(u_back.tail(u_back.size() - s.n).cwiseAbs().sum() == 0.0);
     // The solution solves the system it was asked to: Q u = xi to rounding.
     CHECK(hk::test::relative_max_error(Q_eigen * u_back.head(s.n), xi) < 1e-10);
-    const Eigen::VectorXd& u = u_back;
+    // L and a have the square's stride, which is shorter than the carried one when n is a
+    // whole number of packets.
+    const Eigen::VectorXd u = u_back.head(L.stride());
 
     Eigen::VectorXd out(s.n);
     padded::transposed_product(L, u, out);

@@ -6,7 +6,9 @@ add_library(hk_common STATIC
   src/shutdown_signal.cpp
   src/latency_histogram.cpp
   src/process_stats.cpp
-  src/security_files.cpp)
+  src/security_files.cpp
+  src/robot_name.cpp
+  src/rate_limited_log.cpp)
 target_include_directories(hk_common PUBLIC include)
 
 # hk_common_dds: the DDS participant from a named XML profile (deploy/profiles), topic QoS, typed

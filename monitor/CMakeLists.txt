@@ -6,10 +6,11 @@ add_library(hk_monitor STATIC
   src/robot_analysis.cpp
   src/robot_records.cpp
   src/figure_script.cpp
+  src/figure_renderer.cpp
   src/record_table.cpp
   src/experiment_signatures.cpp)
 target_include_directories(hk_monitor PUBLIC include)
-target_link_libraries(hk_monitor PUBLIC Eigen3::Eigen PkgConfig::FFTW3)
+target_link_libraries(hk_monitor PUBLIC hk_common Eigen3::Eigen PkgConfig::FFTW3)
 
 add_executable(hk-monitor daemon/monitor_main.cpp)
 target_link_libraries(hk-monitor PRIVATE hk_monitor hk_common_dds CLI11::CLI11

@@ -7,6 +7,8 @@ add_executable(hk_unit_tests
   common/atomic_file_test.cpp
   common/fixed_rate_loop_test.cpp
   common/security_files_test.cpp
+  common/robot_name_test.cpp
+  common/rate_limited_log_test.cpp
   controller/parameter_table_test.cpp
   controller/padded_linear_algebra_test.cpp
   controller/motor_tanh_test.cpp

@@ -68,13 +68,21 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
   }
 }
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, std::size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw system_error("cannot open", path);
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text;
+  char chunk[65536];
+  while (in) {
+    in.read(chunk, sizeof chunk);
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (text.size() + got > max_bytes) {
+      throw std::runtime_error(path + " is larger than " + std::to_string(max_bytes) + " bytes");
+    }
+    text.append(chunk, got);
+  }
   if (in.bad()) throw system_error("cannot read", path);
-  return text.str();
+  return text;
 }
 
 }  // namespace hk::common

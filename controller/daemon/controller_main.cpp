@@ -95,6 +95,8 @@ hk::ParameterResult wire_result(hk::controller::RequestResult r) {
       return hk::PARAM_REJECTED_WRONG_SHAPE;
     case R::kNotAtRuntime:
       return hk::PARAM_REJECTED_NOT_AT_RUNTIME;
+    case R::kQueueFull:
+      return hk::PARAM_REJECTED_QUEUE_FULL;
     case R::kStepPassed:
       break;
   }
@@ -298,9 +300,9 @@ class ControllerNode {
     const int m = o_.motors > 0 ? o_.motors : f.motor_count();
     controller_ = std::make_unique<HomeokineticController>(n, m, params_);
     log("started: n = %d sensors, m = %d motors (from the first sensor frame)", n, m);
-    for (const auto& request : early_requests_)
-      publish_status(requests_.submit(*controller_, request));
-    early_requests_.clear();
+    statuses_.clear();
+    requests_.release_held(*controller_, statuses_);
+    for (const auto& s : statuses_) publish_status(s);
   }
 
   void handle(const hk::SensorFrame& f) {
@@ -439,15 +441,8 @@ class ControllerNode {
       r.apply_at_step = update_.apply_at_step();
       if (!controller_) {
         // Applied (or refused, with a second answer) when the first sensor frame starts the
-        // controller; the operator hears now that it was received.
-        early_requests_.push_back(r);
-        hk::controller::RequestStatus held;
-        held.id = r.id;
-        held.name = r.name;
-        held.result = hk::controller::RequestResult::kScheduled;
-        held.value = r.value;
-        held.reason = "held until the first sensor frame starts the controller";
-        publish_status(held);
+        // controller; the operator hears now that it was received, or why it was refused.
+        publish_status(requests_.hold(r));
         continue;
       }
       publish_status(requests_.submit(*controller_, r));
@@ -534,7 +529,6 @@ class ControllerNode {
   std::unique_ptr<HomeokineticController> controller_;
   std::unique_ptr<hk::controller::CheckpointWriter> writer_;
   hk::controller::ParameterRequests requests_;
-  std::vector<hk::controller::ParameterRequest> early_requests_;
   std::vector<hk::controller::RequestStatus> statuses_;
   hk::SensorFrame frame_, scratch_;
   hk::MotorFrame answer_;

@@ -76,9 +76,11 @@ Eigen::MatrixXd matrix_from(const nlohmann::json& j, const char* name, Eigen::In
 
 int dimension(const nlohmann::json& j, const char* name) {
   const nlohmann::json& d = field(j, name);
-  if (!d.is_number_integer() || d.get<long long>() < 1 || d.get<long long>() > 100000) {
+  if (!d.is_number_integer() || d.get<long long>() < 1 ||
+      d.get<long long>() > kMaxCheckpointDimension) {
     throw std::runtime_error(std::string("checkpoint field '") + name +
-                             "' must be a positive whole number");
+                             "' must be a whole number from 1 to " +
+                             std::to_string(kMaxCheckpointDimension));
   }
   return d.get<int>();
 }
@@ -162,13 +164,28 @@ void save_checkpoint(const std::string& path, const HomeokineticController& cont
   common::write_file_atomically(path, checkpoint_json(controller).dump(1) + "\n");
 }
 
+nlohmann::json parse_checkpoint_text(const std::string& text) {
+  const nlohmann::json::parser_callback_t depth_limit = [](int depth, nlohmann::json::parse_event_t,
+                                                           nlohmann::json&) {
+    if (depth > kMaxCheckpointDepth) {
+      throw std::runtime_error("JSON nested deeper than " + std::to_string(kMaxCheckpointDepth) +
+                               " levels");
+    }
+    return true;
+  };
+  try {
+    return nlohmann::json::parse(text, depth_limit);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("not valid JSON: ") + e.what());
+  }
+}
+
 HomeokineticController load_checkpoint(const std::string& path) {
-  const std::string text = common::read_file(path);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error("checkpoint '" + path + "' is not valid JSON: " + e.what());
+    j = parse_checkpoint_text(common::read_file(path, kMaxCheckpointBytes));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("checkpoint '" + path + "': " + e.what());
   }
   try {
     return controller_from_checkpoint(j);

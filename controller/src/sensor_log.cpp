@@ -1,9 +1,12 @@
 #include "hk/controller/sensor_log.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
 #include <vector>
+
+#include "hk/common/robot_name.hpp"
 
 namespace hk::controller {
 namespace {
@@ -28,17 +31,56 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   return fields;
 }
 
+bool digit(char c) { return c >= '0' && c <= '9'; }
+
+// [+-]? (digits (. digits?)? | . digits) ([eE] [+-]? digits)?
+bool is_decimal(std::string_view s) {
+  std::size_t i = 0;
+  const auto digits = [&] {
+    const std::size_t start = i;
+    while (i < s.size() && digit(s[i])) ++i;
+    return i - start;
+  };
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t mantissa = digits();
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == s.size();
+}
+
 double parse_value(std::string_view field, std::size_t column, std::size_t line) {
   const std::string where = "value " + std::to_string(column);
   if (field.empty()) throw SensorLogError(line, where + " is empty");
-  const std::string text(field);
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size()) {
-    throw SensorLogError(line, where + " '" + text + "' is not a number");
+  const std::string quoted = "'" + hk::common::log_excerpt(field, 32) + "'";
+  if (!is_decimal(field)) {
+    std::string word;
+    for (char c : field.substr(field[0] == '+' || field[0] == '-' ? 1 : 0, 9)) {
+      word += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+    }
+    const bool non_finite = word == "nan" || word == "inf" || word == "infinity";
+    throw SensorLogError(
+        line, where + " " + quoted + (non_finite ? " is not a finite number" : " is not a number"));
   }
-  if (!std::isfinite(v)) {
-    throw SensorLogError(line, where + " '" + text + "' is not a finite number");
+  char text[128];
+  if (field.size() >= sizeof text) {
+    throw SensorLogError(line, where + " " + quoted + " has more than 127 characters");
+  }
+  field.copy(text, field.size());
+  text[field.size()] = '\0';
+  errno = 0;
+  const double v = std::strtod(text, nullptr);
+  if (!std::isfinite(v))
+    throw SensorLogError(line, where + " " + quoted + " is not a finite number");
+  if (errno == ERANGE) {
+    throw SensorLogError(line, where + " " + quoted + " is too small for a double (underflow)");
   }
   return v;
 }
@@ -48,8 +90,23 @@ double parse_value(std::string_view field, std::size_t column, std::size_t line)
 SensorLogReader::SensorLogReader(std::istream& in, int max_columns)
     : in_(in), max_columns_(max_columns) {}
 
+// The next line into text_, at most kMaxLineBytes of it (longer lines are refused unread).
+bool SensorLogReader::read_line() {
+  buffer_.resize(kMaxLineBytes + 1);
+  in_.getline(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+  const auto got = static_cast<std::size_t>(in_.gcount());
+  if (in_.fail() && !in_.eof() && !in_.bad()) {
+    throw SensorLogError(line_ + 1, "longer than " + std::to_string(kMaxLineBytes) + " bytes");
+  }
+  if (got == 0 && in_.eof()) return false;
+  if (in_.bad()) return false;
+  text_.assign(buffer_.data(), got > 0 && !in_.eof() ? got - 1 : got);  // gcount counts the '\n'
+  in_.clear(in_.rdstate() & std::ios::eofbit);
+  return true;
+}
+
 bool SensorLogReader::next(Eigen::VectorXd& row) {
-  while (std::getline(in_, text_)) {
+  while (read_line()) {
     ++line_;
     const std::string_view content = trim(text_);
     if (content.empty() || content.front() == '#') continue;

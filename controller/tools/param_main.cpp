@@ -48,6 +48,8 @@ const char* result_name(hk::ParameterResult r) {
       return "rejected (wrong shape)";
     case hk::PARAM_REJECTED_NOT_AT_RUNTIME:
       return "rejected (not at runtime)";
+    case hk::PARAM_REJECTED_QUEUE_FULL:
+      return "rejected (queue full)";
     case hk::PARAM_REJECTED_STEP_PASSED:
       break;
   }

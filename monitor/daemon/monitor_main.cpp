@@ -7,6 +7,7 @@
 // exit. Stops on SIGINT/SIGTERM, after --duration seconds, or --idle-exit seconds after the last
 // sample.
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -21,14 +22,16 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "figure_renderer.hpp"
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/process_stats.hpp"
+#include "hk/common/rate_limited_log.hpp"
+#include "hk/common/robot_name.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
+#include "hk/monitor/figure_renderer.hpp"
 #include "hk/monitor/robot_analysis.hpp"
 #include "hk/monitor/robot_records.hpp"
 #include "loopPubSubTypes.h"
@@ -59,6 +62,7 @@ struct Options {
   double duration_s = 0.0;
   double idle_exit_s = 0.0;
   bool no_figures = false;
+  int max_robots = 32;
 };
 
 struct RobotEntry {
@@ -129,21 +133,46 @@ class MonitorNode {
 
   bool wanted(const std::string& robot) const { return o_.robot.empty() || robot == o_.robot; }
 
+  // A robot name from the wire: only identifiers go further (names reach paths and figures).
+  bool admissible(const std::string& robot) {
+    const std::string problem = hk::common::robot_name_problem(robot);
+    if (problem.empty()) return true;
+    ++rejected_names_;
+    rejections_.event(hk::common::monotonic_ns(), "sample with a bad robot name", "'%s': %s",
+                      hk::common::log_excerpt(robot).c_str(), problem.c_str());
+    return false;
+  }
+
   RobotEntry* entry(const std::string& robot, int n, int m) {
     auto found = robots_.find(robot);
     if (found != robots_.end()) return &found->second;
+    if (!admissible(robot)) return nullptr;
     if (n < 1 || m < 1 || n > static_cast<int>(hk::SENSORS_MAX) ||
         m > static_cast<int>(hk::MOTORS_MAX)) {
       return nullptr;
     }
-    RobotEntry& r = robots_[robot];
+    if (static_cast<int>(robots_.size()) >= o_.max_robots) {
+      ++refused_robots_;
+      rejections_.event(hk::common::monotonic_ns(), "robot not tracked",
+                        "%s: already tracking %d robots (--max-robots)", robot.c_str(),
+                        o_.max_robots);
+      return nullptr;
+    }
+    RobotEntry r;
+    try {
+      r.records = std::make_unique<hk::monitor::RobotRecords>(o_.out, robot, n, m, o_.max_hz);
+    } catch (const std::exception& e) {
+      ++refused_robots_;
+      rejections_.event(hk::common::monotonic_ns(), "robot not tracked", "%s: %s", robot.c_str(),
+                        e.what());
+      return nullptr;
+    }
     r.name = robot;
     r.analysis = std::make_unique<hk::monitor::RobotAnalysis>(n, m, o_.analysis);
-    r.records = std::make_unique<hk::monitor::RobotRecords>(o_.out + "/" + robot, n, m, o_.max_hz);
     r.figures = std::make_unique<hk::monitor::FigureRenderer>("hk-monitor: " + robot);
     log("%s: n = %d sensors, m = %d motors; records in %s", robot.c_str(), n, m,
         r.records->dir().c_str());
-    return &r;
+    return &(robots_[robot] = std::move(r));
   }
 
   RobotEntry* existing(const std::string& robot) {
@@ -183,12 +212,26 @@ class MonitorNode {
       if (!wanted(robot)) continue;
       RobotEntry* r = entry(robot, state_sample_.sensors(), state_sample_.motors());
       const int n = state_sample_.sensors(), m = state_sample_.motors();
+      if (state_sample_.wire_version() != hk::WIRE_VERSION_CURRENT) {
+        ++wrong_wire_version_;
+        rejections_.event(hk::common::monotonic_ns(), "state of another wire version",
+                          "%s: wire_version %u, this monitor reads %u",
+                          hk::common::log_excerpt(robot).c_str(), state_sample_.wire_version(),
+                          static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
+        continue;
+      }
       if (r == nullptr || state_sample_.A().size() != static_cast<std::size_t>(n) * m ||
           state_sample_.C().size() != static_cast<std::size_t>(n) * m ||
           state_sample_.h().size() != static_cast<std::size_t>(m) ||
           state_sample_.b().size() != static_cast<std::size_t>(n) ||
           !r->analysis->add_model(state_sample_.A().data(), n, m)) {
         ++malformed_states_;
+        if (r != nullptr) {
+          rejections_.event(hk::common::monotonic_ns(), "malformed state",
+                            "%s: step %llu (n = %d, m = %d, %zu entries of A; NaN or Inf counts)",
+                            robot.c_str(), static_cast<unsigned long long>(state_sample_.step()), n,
+                            m, state_sample_.A().size());
+        }
         continue;
       }
       r->state_step = state_sample_.step();
@@ -239,6 +282,7 @@ class MonitorNode {
   }
 
   void periodic(double interval_s) {
+    rejections_.tick(hk::common::monotonic_ns());
     for (auto& [name, r] : robots_) {
       r.records->flush();
       const auto& c = r.analysis->counters();
@@ -292,11 +336,14 @@ class MonitorNode {
     health_out_sample_.steps(c.sensor_frames);
     health_out_sample_.rate_hz(r.rate_hz);
     health_out_sample_.deadline_misses(0);
-    health_out_sample_.rejected_frames(c.size_mismatches);
+    health_out_sample_.rejected_frames(c.size_mismatches + c.non_finite_models);
     char note[hk::REASON_MAX + 1];
-    std::snprintf(note, sizeof note, "missed %llu sensor and %llu motor frames",
+    std::snprintf(note, sizeof note,
+                  "missed %llu sensor and %llu motor frames; refused %llu bad names, %llu robots",
                   static_cast<unsigned long long>(c.missed_sensor_frames),
-                  static_cast<unsigned long long>(c.missed_motor_frames));
+                  static_cast<unsigned long long>(c.missed_motor_frames),
+                  static_cast<unsigned long long>(rejected_names_),
+                  static_cast<unsigned long long>(refused_robots_));
     health_out_sample_.note(note);
     health_out_.write(health_out_sample_);
   }
@@ -385,9 +432,10 @@ class MonitorNode {
   }
 
   void finish() {
-    nlohmann::json summary = {{"robots", nlohmann::json::object()},
-                              {"cpu_s", hk::common::cpu_seconds()},
-                              {"malformed_states", malformed_states_}};
+    nlohmann::json summary = {
+        {"robots", nlohmann::json::object()},    {"cpu_s", hk::common::cpu_seconds()},
+        {"malformed_states", malformed_states_}, {"rejected_robot_names", rejected_names_},
+        {"refused_robots", refused_robots_},     {"wrong_wire_version", wrong_wire_version_}};
     for (auto& [name, r] : robots_) {
       r.records->flush();
       bool figures_ok = true;
@@ -405,6 +453,7 @@ class MonitorNode {
                                  {"repeated_frames", c.repeated_frames},
                                  {"plant_restarts", c.plant_restarts},
                                  {"size_mismatches", c.size_mismatches},
+                                 {"non_finite_models", c.non_finite_models},
                                  {"sample_rate_hz", r.analysis->sample_rate_hz()},
                                  {"sim_time_s", r.analysis->sim_time_s()},
                                  {"figures", !o_.no_figures && figures_ok}};
@@ -442,6 +491,8 @@ class MonitorNode {
   std::int64_t last_sample_ns_ = 0;
   const std::int64_t start_ns_ = hk::common::monotonic_ns();
   std::uint64_t malformed_states_ = 0, pose_samples_ = 0;
+  std::uint64_t rejected_names_ = 0, refused_robots_ = 0, wrong_wire_version_ = 0;
+  hk::common::RateLimitedLog rejections_{"hk-monitor"};
   bool live_ = false;
 };
 
@@ -458,12 +509,19 @@ int main(int argc, char** argv) {
   app.set_config("--config", "", "read flags from a TOML/INI file (the flag names without --)");
   // A flag given twice: the last one counts (an environment file can override a unit's default).
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  auto* robot = app.add_option("--robot", o.robot, "monitor only this robot");
+  auto* robot =
+      app.add_option("--robot", o.robot, "monitor only this robot")
+          ->check([](const std::string& name) { return hk::common::robot_name_problem(name); });
   app.add_flag("--all", all, "monitor every robot on the domain (the default)")->excludes(robot);
   app.add_option("--domain", o.domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
   app.add_option("--profile", o.profile, hk::common::kProfileOptionHelp)->capture_default_str();
+  app.add_option("--max-robots", o.max_robots,
+                 "track at most this many robots; samples of further robots are refused and "
+                 "counted")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   app.add_option("--out", o.out, "directory of the records and figures (one folder per robot)")
       ->capture_default_str();
   app.add_option("--sensor-window", o.analysis.sensors.window_s,
@@ -513,6 +571,12 @@ int main(int argc, char** argv) {
                    s->window_s);
       return 2;
     }
+  }
+  // Records need seven descriptors per robot and gnuplot a few: take what the hard limit allows.
+  rlimit files{};
+  if (::getrlimit(RLIMIT_NOFILE, &files) == 0 && files.rlim_cur < files.rlim_max) {
+    files.rlim_cur = files.rlim_max;
+    ::setrlimit(RLIMIT_NOFILE, &files);
   }
   hk::common::install_shutdown_handlers();
   try {

@@ -1,73 +1,107 @@
 #include "hk/monitor/figure_script.hpp"
 
-#include <algorithm>
-#include <sstream>
-
 namespace hk::monitor {
-namespace {
 
-void spectrogram(std::ostringstream& s, const FigureInputs& in, char kind, int channels,
-                 const std::string& what) {
-  const int height = std::max(300, 220 * channels);
-  s << "set terminal pngcairo size 1200," << height << " noenhanced\n"
-    << "set output '" << in.dir << "/spectrogram_" << what << ".png'\n"
-    << "set multiplot layout " << channels << ",1 title '" << in.robot << ": STFT of the " << what
-    << " (log10 power)'\n"
-    << "set view map\nunset key\nset ylabel 'Hz'\nset palette rgb 33,13,10\n";
-  for (int c = 0; c < channels; ++c) {
-    s << "set title '" << kind << c << "'\n"
-      << (c + 1 == channels ? "set xlabel 'time (s)'\n" : "unset xlabel\n") << "splot '" << in.dir
-      << "/spectrogram_" << kind << c << ".csv' using 1:2:(log10($3 + 1e-12)) with pm3d\n";
+const std::string& figure_script() {
+  static const std::string script =
+      R"gp(# hk-monitor figures: a fixed script, run in a robot's records folder.
+# gnuplot -c figures.gp ROBOT N M SENSOR_SPECTRA MOTOR_SPECTRA STATE MOTOR_VALUES POSE MAX_ENTRIES
+robot = ARG1
+n = int(ARG2)
+m = int(ARG3)
+sensor_spectra = int(ARG4)
+motor_spectra = int(ARG5)
+state = int(ARG6)
+motor_values = int(ARG7)
+pose = int(ARG8)
+max_entries = int(ARG9)
+k = n < m ? n : m
+a_first = 8 + k
+c_first = a_first + n * m
+entries = max_entries < n * m ? max_entries : n * m
+set datafile separator ','
+set key outside right
+do for [pass = 1:2] {
+  if ((pass == 1 && motor_spectra) || (pass == 2 && sensor_spectra)) {
+    kind = pass == 1 ? 'y' : 'x'
+    what = pass == 1 ? 'motors' : 'sensors'
+    channels = pass == 1 ? m : n
+    height = 220 * channels < 300 ? 300 : 220 * channels
+    set terminal pngcairo size 1200, height noenhanced
+    set output 'spectrogram_' . what . '.png'
+    set multiplot layout channels, 1 title robot . ': STFT of the ' . what . ' (log10 power)'
+    set view map
+    unset key
+    set ylabel 'Hz'
+    set palette rgb 33,13,10
+    do for [c = 0:channels - 1] {
+      set title sprintf('%s%d', kind, c)
+      if (c == channels - 1) { set xlabel 'time (s)' } else { unset xlabel }
+      splot sprintf('spectrogram_%s%d.csv', kind, c) using 1:2:(log10($3 + 1e-12)) with pm3d
+    }
+    unset multiplot
+    unset view
+    set view 60,30
+    unset xlabel
+    unset ylabel
   }
-  s << "unset multiplot\nunset view\nset view 60,30\nunset xlabel\nunset ylabel\n";
+}
+set key outside right
+if (state) {
+  set terminal pngcairo size 1200,500 noenhanced
+  set output 'det_A.png'
+  set title robot . ': det A and the singular-value ratio of A'
+  set xlabel 'time (s)'
+  set key top right inside
+  plot 'state.csv' using 3:6 with lines title 'det A', '' using 3:7 with lines title 'smallest / largest singular value'
+}
+if (state || motor_values) {
+  panels = (state ? 2 : 0) + (motor_values ? 1 : 0)
+  set terminal pngcairo size 1200, 300 * panels noenhanced
+  set output 'model_controller.png'
+  set multiplot layout panels, 1 title robot . ': model A, controller C and motor values'
+  set key outside right
+  unset xlabel
+  if (state) {
+    set title 'entries of A'
+    plot for [i = a_first:a_first + entries - 1] 'state.csv' using 3:i with lines title columnheader(i)
+    set title 'entries of C'
+    plot for [i = c_first:c_first + entries - 1] 'state.csv' using 3:i with lines title columnheader(i)
+  }
+  if (motor_values) {
+    set title 'motor values y'
+    set xlabel 'time (s)'
+    plot for [i = 3:2 + m] 'motors.csv' using 2:i with lines title columnheader(i)
+  }
+  unset multiplot
+}
+if (pose) {
+  set terminal pngcairo size 800,800 noenhanced
+  set output 'trajectory.png'
+  set title robot . ': path in the ground plane'
+  set size ratio -1
+  set xlabel 'x (m)'
+  set ylabel 'y (m)'
+  unset key
+  plot 'pose.csv' using 3:4 with lines
+  set size noratio
+}
+unset output
+)gp";
+  return script;
 }
 
-}  // namespace
-
-std::string figure_script(const FigureInputs& in) {
-  std::ostringstream s;
-  s << "set datafile separator ','\nset key outside right\n";
-  if (in.motor_spectra) spectrogram(s, in, 'y', in.motors, "motors");
-  if (in.sensor_spectra) spectrogram(s, in, 'x', in.sensors, "sensors");
-  const int k = std::min(in.sensors, in.motors);
-  const int a_first = 8 + k;  // state.csv column of A_0_0
-  const int c_first = a_first + in.sensors * in.motors;
-  const int entries = std::min(in.max_entries, in.sensors * in.motors);
-  if (in.state) {
-    s << "set terminal pngcairo size 1200,500 noenhanced\n"
-      << "set output '" << in.dir << "/det_A.png'\n"
-      << "set title '" << in.robot << ": det A and the singular-value ratio of A'\n"
-      << "set xlabel 'time (s)'\nset key top right inside\n"
-      << "plot '" << in.dir << "/state.csv' using 3:6 with lines title 'det A', '' using 3:7 "
-      << "with lines title 'smallest / largest singular value'\n";
-  }
-  if (in.state || in.motor_values) {
-    const int panels = (in.state ? 2 : 0) + (in.motor_values ? 1 : 0);
-    s << "set terminal pngcairo size 1200," << 300 * panels << " noenhanced\n"
-      << "set output '" << in.dir << "/model_controller.png'\n"
-      << "set multiplot layout " << panels << ",1 title '" << in.robot
-      << ": model A, controller C and motor values'\nset key outside right\nunset xlabel\n";
-    if (in.state) {
-      s << "set title 'entries of A'\nplot for [i=" << a_first << ":" << a_first + entries - 1
-        << "] '" << in.dir << "/state.csv' using 3:i with lines title columnheader(i)\n"
-        << "set title 'entries of C'\nplot for [i=" << c_first << ":" << c_first + entries - 1
-        << "] '" << in.dir << "/state.csv' using 3:i with lines title columnheader(i)\n";
-    }
-    if (in.motor_values) {
-      s << "set title 'motor values y'\nset xlabel 'time (s)'\nplot for [i=3:" << 2 + in.motors
-        << "] '" << in.dir << "/motors.csv' using 2:i with lines title columnheader(i)\n";
-    }
-    s << "unset multiplot\n";
-  }
-  if (in.pose) {
-    s << "set terminal pngcairo size 800,800 noenhanced\n"
-      << "set output '" << in.dir << "/trajectory.png'\n"
-      << "set title '" << in.robot << ": path in the ground plane'\nset size ratio -1\n"
-      << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nunset key\n"
-      << "plot '" << in.dir << "/pose.csv' using 3:4 with lines\nset size noratio\n";
-  }
-  s << "unset output\n";
-  return s.str();
+std::vector<std::string> figure_arguments(const FigureInputs& in) {
+  const auto flag = [](bool b) { return std::string(b ? "1" : "0"); };
+  return {in.robot,
+          std::to_string(in.sensors),
+          std::to_string(in.motors),
+          flag(in.sensor_spectra),
+          flag(in.motor_spectra),
+          flag(in.state),
+          flag(in.motor_values),
+          flag(in.pose),
+          std::to_string(in.max_entries)};
 }
 
 }  // namespace hk::monitor

@@ -123,6 +123,12 @@ bool RobotAnalysis::add_model(const double* a_row_major, int n, int m) {
     ++counters_.size_mismatches;
     return false;
   }
+  for (int i = 0; i < n * m; ++i) {
+    if (!std::isfinite(a_row_major[i])) {
+      ++counters_.non_finite_models;
+      return false;
+    }
+  }
   model_summary_ = model_.analyse(a_row_major);
   ++counters_.state_samples;
   return true;

@@ -1,5 +1,6 @@
 #include "hk/monitor/robot_records.hpp"
 
+#include <dirent.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -7,6 +8,8 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+
+#include "hk/common/robot_name.hpp"
 
 namespace hk::monitor {
 namespace {
@@ -26,15 +29,54 @@ void values(FILE* f, const double* v, int count) {
   for (int i = 0; i < count; ++i) std::fprintf(f, ",%.10g", v[i]);
 }
 
+bool has_entries(const std::string& dir) {
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return false;
+  bool any = false;
+  while (const dirent* e = ::readdir(d)) {
+    if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0) {
+      any = true;
+      break;
+    }
+  }
+  ::closedir(d);
+  return any;
+}
+
+bool exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+// Renames an earlier run's folder to DIR.K, the first free K.
+void keep_earlier_run(const std::string& dir) {
+  if (!has_entries(dir)) return;
+  for (int k = 1; k <= RobotRecords::kMaxEarlierRuns; ++k) {
+    const std::string kept = dir + "." + std::to_string(k);
+    if (exists(kept)) continue;
+    if (::rename(dir.c_str(), kept.c_str()) != 0) {
+      throw std::runtime_error("cannot keep the earlier records " + dir + " as " + kept + ": " +
+                               std::strerror(errno));
+    }
+    return;
+  }
+  throw std::runtime_error("cannot keep the earlier records " + dir + ": " +
+                           std::to_string(RobotRecords::kMaxEarlierRuns) +
+                           " earlier runs are kept already (clean up the folder)");
+}
+
 }  // namespace
 
 std::string channel_name(SpectrumKind kind, int index) {
   return (kind == SpectrumKind::kSensors ? "x" : "y") + std::to_string(index);
 }
 
-RobotRecords::RobotRecords(const std::string& dir, int sensors, int motors, double max_hz)
-    : dir_(dir), n_(sensors), m_(motors), max_hz_(max_hz) {
-  make_dirs(dir);
+RobotRecords::RobotRecords(const std::string& root, const std::string& robot, int sensors,
+                           int motors, double max_hz)
+    : dir_(hk::common::robot_directory(root, robot)), n_(sensors), m_(motors), max_hz_(max_hz) {
+  make_dirs(root);
+  keep_earlier_run(dir_);
+  make_dirs(dir_);
   std::string xs, ys, dx, dy;
   for (int i = 0; i < n_; ++i) {
     xs += ",x" + std::to_string(i);
@@ -63,13 +105,34 @@ RobotRecords::RobotRecords(const std::string& dir, int sensors, int motors, doub
                  "wakeup_p50_us,wakeup_p99_us,wakeup_max_us,learning_frozen");
   dominant_sensors_ = open("dominant_sensors.csv", "t" + dx);
   dominant_motors_ = open("dominant_motors.csv", "t" + dy);
-  for (int i = 0; i < n_; ++i)
-    spectrogram_x_.push_back(open("spectrogram_x" + std::to_string(i) + ".csv", "t,f,power"));
-  for (int j = 0; j < m_; ++j)
-    spectrogram_y_.push_back(open("spectrogram_y" + std::to_string(j) + ".csv", "t,f,power"));
+  for (int c = 0; c < n_ + m_; ++c) {
+    const std::string name =
+        c < n_ ? "spectrogram_x" + std::to_string(c) : "spectrogram_y" + std::to_string(c - n_);
+    spectrogram_paths_.push_back(dir_ + "/" + name + ".csv");
+    spectrogram_buffers_.push_back("t,f,power\n");
+    append(spectrogram_paths_.back(), spectrogram_buffers_.back());
+  }
+}
+
+void RobotRecords::append(const std::string& path, std::string& buffer) {
+  if (buffer.empty()) return;
+  FILE* f = std::fopen(path.c_str(), "a");
+  if (f == nullptr) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  const bool ok = std::fwrite(buffer.data(), 1, buffer.size(), f) == buffer.size();
+  if (std::fclose(f) != 0 || !ok) {
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  }
+  buffer.clear();
 }
 
 RobotRecords::~RobotRecords() {
+  for (std::size_t c = 0; c < spectrogram_paths_.size(); ++c) {
+    try {
+      append(spectrogram_paths_[c], spectrogram_buffers_[c]);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hk-monitor: %s\n", e.what());
+    }
+  }
   for (FILE* f : files_) std::fclose(f);
 }
 
@@ -127,21 +190,29 @@ void RobotRecords::spectra(SpectrumKind kind, const RobotAnalysis& analysis) {
   const auto& stft = analysis.spectra(kind);
   const double t = analysis.spectrum_time_s(kind);
   FILE* dominant = kind == SpectrumKind::kSensors ? dominant_sensors_ : dominant_motors_;
-  auto& grids = kind == SpectrumKind::kSensors ? spectrogram_x_ : spectrogram_y_;
+  const std::size_t first = kind == SpectrumKind::kSensors ? 0 : static_cast<std::size_t>(n_);
+  char row[96];
   std::fprintf(dominant, "%.10g", t);
   for (std::size_t c = 0; c < stft.size(); ++c) {
     const ShortTimeFourier& s = *stft[c];
     std::fprintf(dominant, ",%.10g,%.10g", s.dominant_hz(), s.dominant_power());
+    std::string& grid = spectrogram_buffers_[first + c];
     for (std::size_t k = 0; k < s.power().size() && s.bin_hz(k) <= max_hz_; ++k) {
-      std::fprintf(grids[c], "%.10g,%.10g,%.10g\n", t, s.bin_hz(k), s.power()[k]);
+      const int len =
+          std::snprintf(row, sizeof row, "%.10g,%.10g,%.10g\n", t, s.bin_hz(k), s.power()[k]);
+      grid.append(row, static_cast<std::size_t>(len));
     }
-    std::fputc('\n', grids[c]);
+    grid += '\n';
+    if (grid.size() > kSpectrogramBuffer) append(spectrogram_paths_[first + c], grid);
   }
   std::fputc('\n', dominant);
 }
 
 void RobotRecords::flush() {
   for (FILE* f : files_) std::fflush(f);
+  for (std::size_t c = 0; c < spectrogram_paths_.size(); ++c) {
+    append(spectrogram_paths_[c], spectrogram_buffers_[c]);
+  }
 }
 
 }  // namespace hk::monitor

@@ -126,3 +126,28 @@ TEST_CASE("CorruptCheckpointFileNamesThePath", "[checkpoint]") {
   ::unlink(path.c_str());
   CHECK_THROWS_WITH(hk::controller::load_checkpoint(path), Catch::Contains(path));
 }
+
+// Issue 12: deeply nested JSON crashed the loader; n = 129 was accepted; no size limit.
+TEST_CASE("HostileCheckpointFilesAreRefusedNotFollowed", "[checkpoint][hostile]") {
+  const std::string path = temp_path("hostile.json");
+  const std::string deep = std::string(1'000'000, '[') + std::string(1'000'000, ']');
+  hk::common::write_file_atomically(path, deep);
+  CHECK_THROWS_WITH(hk::controller::load_checkpoint(path),
+                    Catch::Contains(path) && Catch::Contains("nested deeper than 4"));
+  CHECK_THROWS_WITH(hk::controller::parse_checkpoint_text("{\"a\": [[[[1]]]]}"),
+                    Catch::Contains("nested deeper"));
+
+  hk::common::write_file_atomically(path,
+                                    std::string(hk::controller::kMaxCheckpointBytes + 1, ' '));
+  CHECK_THROWS_WITH(hk::controller::load_checkpoint(path), Catch::Contains("larger than"));
+
+  // The largest controller the wire allows round-trips; one sensor more is refused.
+  HomeokineticController big(128, 128);
+  hk::controller::save_checkpoint(path, big);
+  CHECK(hk::controller::load_checkpoint(path).sensors() == 128);
+  nlohmann::json j = hk::controller::checkpoint_json(HomeokineticController(2, 2));
+  j["sensors"] = 129;
+  CHECK_THROWS_WITH(hk::controller::controller_from_checkpoint(j),
+                    Catch::Contains("'sensors' must be a whole number from 1 to 128"));
+  ::unlink(path.c_str());
+}

@@ -103,3 +103,65 @@ TEST_CASE("ForgettingThePreviousStepSkipsOneLearningStep", "[controller]") {
   steps(c, 1);
   CHECK(c.state().C != C);
 }
+
+// Issue 12, finding 3: 2000 scheduled requests grew the controller by 260 MB. One bounded queue.
+TEST_CASE("ScheduledAndHeldRequestsShareOneBoundedQueue", "[parameter_requests][hostile]") {
+  ParameterRequests requests;
+  for (std::size_t k = 0; k < ParameterRequests::kMaxPending; ++k) {
+    REQUIRE(requests.hold(request("eps_c", 0.2)).result == RequestResult::kScheduled);
+  }
+  const auto full = requests.hold(request("eps_c", 0.2));
+  CHECK(full.result == RequestResult::kQueueFull);
+  CHECK_THAT(full.reason, Catch::Contains("64 requests wait already"));
+  HomeokineticController c(2, 2);
+  std::vector<hk::controller::RequestStatus> released;
+  requests.release_held(c, released);
+  CHECK(released.size() == ParameterRequests::kMaxPending);
+  CHECK(requests.pending() == 0);
+  for (int k = 0; k < 2000; ++k) {
+    const auto s = requests.submit(c, request("eps_a", 0.05, 1'000'000 + k));
+    REQUIRE(s.result == (static_cast<std::size_t>(k) < ParameterRequests::kMaxPending
+                             ? RequestResult::kScheduled
+                             : RequestResult::kQueueFull));
+  }
+  CHECK(requests.pending() == ParameterRequests::kMaxPending);
+}
+
+TEST_CASE("AScheduledRequestIsCheckedWhenItArrives", "[parameter_requests][hostile]") {
+  HomeokineticController c(2, 3);
+  ParameterRequests requests;
+  steps(c, 2);
+  CHECK(requests.submit(c, request("eps_c", 99, 50)).result == RequestResult::kOutOfRange);
+  CHECK(requests.submit(c, request("eps_c", std::nan(""), 50)).result ==
+        RequestResult::kNotANumber);
+  // A start-up parameter for a later step: refused now, not "scheduled".
+  CHECK(requests.submit(c, request("seed", 3, 50)).result == RequestResult::kNotAtRuntime);
+  ParameterRequest C = request("C", 0, 50);
+  C.values = {1, 2};
+  CHECK(requests.submit(c, C).result == RequestResult::kWrongShape);
+  C.values = {0, 0, 0, 0, 0, 1e308};
+  CHECK(requests.submit(c, C).result == RequestResult::kOutOfRange);
+  CHECK(requests.pending() == 0);
+  // Held requests: what can be known without n and m.
+  CHECK(requests.hold(request("nonsense", 1)).result == RequestResult::kUnknownName);
+  CHECK(requests.hold(request("noise", -1)).result == RequestResult::kOutOfRange);
+  CHECK(requests.hold(request("seed", 3)).result == RequestResult::kScheduled);  // step 0: allowed
+  CHECK(requests.hold(request("seed", 3, 10)).result == RequestResult::kNotAtRuntime);
+  ParameterRequest h = request("h", 0);
+  h.values = {1e308};
+  CHECK(requests.hold(h).result == RequestResult::kOutOfRange);
+  CHECK(requests.pending() == 1);
+}
+
+TEST_CASE("CAndHAreBoundedLikeTheTable", "[parameter_requests][hostile]") {
+  HomeokineticController c(1, 2);
+  ParameterRequests requests;
+  ParameterRequest h = request("h", 0);
+  h.values = {100, -100};
+  CHECK(requests.submit(c, h).result == RequestResult::kApplied);
+  h.values = {100.5, 0};
+  const auto s = requests.submit(c, h);
+  CHECK(s.result == RequestResult::kOutOfRange);
+  CHECK(s.max_value == 100);
+  CHECK(c.state().h(0) == 100);
+}

@@ -57,3 +57,31 @@ TEST_CASE("SensorLogErrorsNameTheLine", "[sensor_log]") {
   CHECK(read_all("", &rows) == "");
   CHECK(rows == 0);
 }
+
+// Issue 12: a 1 GB line aborted hk-replay with bad_alloc, 10 MB fields were echoed, and 0x10 and
+// 1e-400 were taken silently.
+TEST_CASE("SensorLogRefusesHostileInputWithoutReadingIt", "[sensor_log][hostile]") {
+  const std::size_t max = SensorLogReader::kMaxLineBytes;
+  CHECK(read_all("1" + std::string(max - 1, ' ') + "\n") == "");  // long but legal
+  int rows = 0;
+  CHECK(read_all("1\n" + std::string(max + 1, '1') + "\n", &rows) ==
+        "line 2: longer than 65536 bytes");
+  CHECK(rows == 1);
+  const std::string huge(10'000'000, 'z');
+  const std::string message = read_all("1," + huge.substr(0, 60000) + "\n");
+  CHECK(message.size() < 120);
+  CHECK_THAT(message, Catch::StartsWith("line 1: value 2 'zzzzzzzz") &&
+                          Catch::Contains("(60000 bytes)' is not a number"));
+  CHECK(read_all("1,\x1b[2J\n") == "line 1: value 2 '\\x1b[2J' is not a number");
+  for (const char* bad : {"0x10", "1e-400", "1e", ".", "+", "1.2.3", "1e+", "0x1p3", " 1 2"}) {
+    INFO(bad);
+    CHECK_FALSE(read_all(std::string("1,") + bad + "\n").empty());
+  }
+  CHECK(read_all("1,1e-400\n") == "line 1: value 2 '1e-400' is too small for a double (underflow)");
+  for (const char* ok :
+       {"1", "-1", "+1.5", ".5", "5.", "1e5", "1E-5", "-0", "2.2250738585072014e-308"}) {
+    INFO(ok);
+    CHECK(read_all(std::string("1,") + ok + "\n") == "");
+  }
+  CHECK(read_all("1,2") == "");  // no newline at the end
+}

@@ -57,6 +57,8 @@ const char* result_name(hk_ParameterResult r) {
       return "not_at_runtime";
     case hk_PARAM_REJECTED_STEP_PASSED:
       return "step_passed";
+    case hk_PARAM_REJECTED_QUEUE_FULL:
+      return "queue_full";
   }
   return "?";
 }

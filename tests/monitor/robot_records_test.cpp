@@ -3,8 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
+#include <stdexcept>
 #include <string>
 
+#include "hk/monitor/figure_renderer.hpp"
 #include "hk/monitor/figure_script.hpp"
 #include "hk/monitor/record_table.hpp"
 #include "hk/monitor/robot_records.hpp"
@@ -19,7 +22,7 @@ TEST_CASE("RecordsReadBackAsTheyWereWritten", "[monitor][records]") {
   settings.motors = {1.0, 0.5};
   RobotAnalysis analysis(2, 1, settings);
   {
-    RobotRecords records(dir, 2, 1, 10.0);
+    RobotRecords records("robot_records_test", "r1", 2, 1, 10.0);
     for (std::uint64_t k = 0; k < 200; ++k) {
       const double t = 0.02 * static_cast<double>(k);
       const double x[2] = {std::sin(6.283185307179586 * 3 * t), 0.25};
@@ -61,11 +64,79 @@ TEST_CASE("RecordsReadBackAsTheyWereWritten", "[monitor][records]") {
   in.sensors = 2;
   in.motors = 1;
   in.sensor_spectra = in.state = true;
-  const std::string script = figure_script(in);
-  CHECK(script.find("spectrogram_sensors.png") != std::string::npos);
-  CHECK(script.find("spectrogram_x1.csv") != std::string::npos);
-  CHECK(script.find("det_A.png") != std::string::npos);
-  CHECK(script.find("spectrogram_motors.png") == std::string::npos);  // no data: not drawn
-  CHECK(script.find("trajectory.png") == std::string::npos);
+  FigureRenderer renderer("test");
+  REQUIRE(renderer.render(in));
+  REQUIRE(renderer.finish());
+  CHECK(std::filesystem::file_size(dir + "/spectrogram_sensors.png") > 1000);
+  CHECK(std::filesystem::file_size(dir + "/det_A.png") > 1000);
+  CHECK(std::filesystem::exists(dir + "/model_controller.png"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/spectrogram_motors.png"));  // no data: not drawn
+  CHECK_FALSE(std::filesystem::exists(dir + "/trajectory.png"));
   std::filesystem::remove_all("robot_records_test");
+}
+
+// Issue 12, finding 1: a robot name that was pasted into the script ran a command. The script is
+// now fixed text and the name only a string argument: gnuplot must draw it as a title, run nothing.
+TEST_CASE("FiguresRunNothingFromAHostileRobotName", "[monitor][records][hostile]") {
+  std::filesystem::remove_all("figure_injection_test");
+  const std::string dir = "figure_injection_test/r";
+  {
+    RobotRecords records("figure_injection_test", "r", 1, 1, 10.0);
+    for (std::uint64_t k = 0; k < 10; ++k) {
+      const double x[1] = {0.1 * static_cast<double>(k)}, y[1] = {0.5};
+      records.sensors(k, 0.02 * static_cast<double>(k), x);
+      records.motors(k, 0.02 * static_cast<double>(k), y);
+    }
+    records.flush();
+  }
+  const std::string pwned = std::filesystem::absolute("figure_injection_test/PWNED").string();
+  for (const std::string& name :
+       {"a'\nsystem 'touch " + pwned + "'\n#", "a\"\nsystem \"touch " + pwned + "\"\n#",
+        "@ARG0 `touch " + pwned + "`", "a'; system('touch " + pwned + "'); b='"}) {
+    FigureInputs in;
+    in.dir = dir;
+    in.robot = name;
+    in.sensors = in.motors = 1;
+    in.motor_values = true;
+    FigureRenderer renderer("test");
+    REQUIRE(renderer.render(in));
+    CHECK(renderer.finish());
+    CHECK(std::filesystem::exists(dir + "/model_controller.png"));
+    CHECK_FALSE(std::filesystem::exists(pwned));
+  }
+  CHECK(figure_script().find("system") == std::string::npos);
+  CHECK(figure_script().find('@') == std::string::npos);  // no macros
+  std::filesystem::remove_all("figure_injection_test");
+}
+
+TEST_CASE("RecordsStayUnderTheRootAndKeepEarlierRuns", "[monitor][records][hostile]") {
+  std::filesystem::remove_all("records_root_test");
+  CHECK_THROWS_AS(RobotRecords("records_root_test", "../../X", 1, 1, 10.0), std::invalid_argument);
+  CHECK_THROWS_AS(RobotRecords("records_root_test", "..", 1, 1, 10.0), std::invalid_argument);
+  CHECK_FALSE(std::filesystem::exists("X"));
+  const double x[1] = {1.0};
+  { RobotRecords("records_root_test", "r", 1, 1, 10.0).sensors(0, 0.0, x); }
+  { RobotRecords("records_root_test", "r", 1, 1, 10.0).sensors(1, 0.5, x); }
+  { RobotRecords("records_root_test", "r", 1, 1, 10.0); }
+  CHECK(RecordTable::load("records_root_test/r.1/sensors.csv").column("seq")[0] == 0);
+  CHECK(RecordTable::load("records_root_test/r.2/sensors.csv").column("seq")[0] == 1);
+  CHECK(RecordTable::load("records_root_test/r/sensors.csv").rows() == 0);
+  std::filesystem::remove_all("records_root_test");
+}
+
+TEST_CASE("A robot with 128 + 128 channels holds seven descriptors",
+          "[monitor][records][hostile]") {
+  std::filesystem::remove_all("records_fd_test");
+  const auto open_fds = [] {
+    return std::distance(std::filesystem::directory_iterator("/proc/self/fd"),
+                         std::filesystem::directory_iterator{});
+  };
+  const auto before = open_fds();
+  {
+    RobotRecords records("records_fd_test", "big", 128, 128, 10.0);
+    CHECK(open_fds() - before == 7);
+  }
+  CHECK(open_fds() == before);
+  CHECK(std::filesystem::exists("records_fd_test/big/spectrogram_y127.csv"));
+  std::filesystem::remove_all("records_fd_test");
 }

@@ -13,7 +13,8 @@ namespace hk::common {
 // file is removed. Not real-time safe (allocates, blocks on I/O).
 void write_file_atomically(const std::string& path, std::string_view contents);
 
-// Reads the whole file. Throws std::runtime_error naming the path when it cannot be read.
-std::string read_file(const std::string& path);
+// Reads the whole file. Throws std::runtime_error naming the path when it cannot be read, or
+// when it holds more than `max_bytes` (nothing beyond that is read).
+std::string read_file(const std::string& path, std::size_t max_bytes = std::size_t(1) << 30);
 
 }  // namespace hk::common

@@ -18,6 +18,12 @@
 
 namespace hk::controller {
 
+// Bounds of what a checkpoint may hold (those of the wire contract, idl/bounds.idl): n, m <= 128;
+// a file of at most kMaxCheckpointBytes; JSON nested at most kMaxCheckpointDepth deep.
+inline constexpr int kMaxCheckpointDimension = 128;
+inline constexpr std::size_t kMaxCheckpointBytes = 8u << 20;
+inline constexpr int kMaxCheckpointDepth = 4;
+
 // {"C": [[...], ...], "h": [...], "A": [[...], ...], "b": [...]}: what hk-replay's --state-out
 // writes.
 nlohmann::json learnt_matrices_json(const LearningState& state);
@@ -30,7 +36,12 @@ HomeokineticController controller_from_checkpoint(const nlohmann::json& checkpoi
 
 void save_checkpoint(const std::string& path, const HomeokineticController& controller);
 
-// Throws std::runtime_error naming the path when the file is missing, unreadable or invalid.
+// The text of a checkpoint file as JSON. Throws std::runtime_error when it is not JSON, or is
+// nested deeper than kMaxCheckpointDepth (refused while parsing, before the depth can hurt).
+nlohmann::json parse_checkpoint_text(const std::string& text);
+
+// Throws std::runtime_error naming the path when the file is missing, unreadable, larger than
+// kMaxCheckpointBytes or invalid.
 HomeokineticController load_checkpoint(const std::string& path);
 
 }  // namespace hk::controller

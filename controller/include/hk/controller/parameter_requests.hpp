@@ -3,8 +3,15 @@
 // parameter, or the controller matrix C (m x n, row-major values) or bias h (m values) itself
 // (Experiment I fixes C and modulates h). A request applies at once, or at a given controller
 // step (so that scenarios are exact in lockstep): apply_due() runs it just before that step.
-// Every request gets a status: applied, scheduled, or rejected with the reason. Not real-time
-// safe (strings, vectors): the daemon calls it between steps.
+// Requests that arrive before the controller exists (no sensor frame yet) are held and released
+// by release_held() when it starts.
+//
+// Every request gets a status: applied, scheduled, or rejected with the reason. A request is
+// checked when it arrives, as far as it can be then: the name, the value against the table (a
+// start-up parameter only at step 0), C and h finite and within +-kMatrixValueMax, and their shape
+// once n and m are known. Held and scheduled requests share one queue of at most kMaxPending
+// entries; a request beyond it is refused (kQueueFull), so a peer cannot grow the memory.
+// Not real-time safe (strings, vectors): the daemon calls it between steps.
 
 #include <cstdint>
 #include <string>
@@ -23,6 +30,7 @@ enum class RequestResult {
   kWrongShape,
   kNotAtRuntime,
   kStepPassed,
+  kQueueFull,
 };
 
 struct ParameterRequest {
@@ -46,15 +54,30 @@ struct RequestStatus {
 
 class ParameterRequests {
  public:
+  static constexpr std::size_t kMaxPending = 64;
+  static constexpr double kMatrixValueMax = 100.0;  // bound on each entry of C and h
+
+  ParameterRequests() { pending_.reserve(kMaxPending); }
+
   // Applies or schedules `request` at the controller's current step.
   RequestStatus submit(HomeokineticController& controller, const ParameterRequest& request);
+  // Before the controller exists: checks what can be checked and holds the request.
+  RequestStatus hold(const ParameterRequest& request);
+  // Submits every held request to the controller that has just started, in order of arrival;
+  // their statuses (applied, scheduled or rejected) are appended.
+  void release_held(HomeokineticController& controller, std::vector<RequestStatus>& statuses);
   // Applies every scheduled request whose step has come, in order of arrival.
   void apply_due(HomeokineticController& controller, std::vector<RequestStatus>& statuses);
   std::size_t pending() const { return pending_.size(); }
 
  private:
+  struct Pending {
+    ParameterRequest request;
+    bool held;  // waiting for the controller to start
+  };
   RequestStatus apply(HomeokineticController& controller, const ParameterRequest& request) const;
-  std::vector<ParameterRequest> pending_;
+  RequestStatus queue(const ParameterRequest& request, bool held, std::uint64_t step);
+  std::vector<Pending> pending_;
 };
 
 // The status of one table parameter as it is now (for list and get requests).

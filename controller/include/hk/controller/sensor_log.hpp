@@ -2,12 +2,16 @@
 // Reader of recorded sensor logs (hk-replay's input): one row per step of n comma-separated
 // numbers. Lines whose first non-blank character is '#' and blank lines are skipped; spaces,
 // tabs and a trailing '\r' around fields are ignored. Every row must have the first row's length;
-// every value must be a finite number.
+// every value must be a decimal number (digits, an optional point and fraction, an optional
+// exponent: no hex, no inf or nan) that a double holds (1e-400 and 1e400 are refused). A line may
+// be at most kMaxLineBytes long; nothing longer is read into memory. Error messages quote at most
+// a short, escaped excerpt of a bad field.
 
 #include <cstddef>
 #include <istream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -26,6 +30,8 @@ class SensorLogError : public std::runtime_error {
 
 class SensorLogReader {
  public:
+  static constexpr std::size_t kMaxLineBytes = 65536;
+
   // `max_columns` bounds n (rows longer than that are rejected).
   SensorLogReader(std::istream& in, int max_columns);
 
@@ -39,12 +45,15 @@ class SensorLogReader {
   std::size_t line() const { return line_; }
 
  private:
+  bool read_line();
+
   std::istream& in_;
   int max_columns_;
   int columns_ = 0;
   std::size_t line_ = 0;
   std::size_t first_row_line_ = 0;
   std::string text_;
+  std::vector<char> buffer_;
 };
 
 }  // namespace hk::controller

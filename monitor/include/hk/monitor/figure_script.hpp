@@ -6,9 +6,13 @@
 //   det_A.png                det A and the singular-value ratio of A over time (Fig. 5)
 //   model_controller.png     the entries of A and of C, and the motor values y, over time (Fig. 1)
 //   trajectory.png           the robot's path in the ground plane, from hk/pose
+// The script is fixed text: nothing received is ever pasted into it. It runs in the robot's
+// records folder as `gnuplot -c figures.gp ARG1 ... ARG9` (figure_arguments()); the robot's name
+// reaches gnuplot only as the string value ARG1, used as a title, never as a macro or a command.
 // Only figures whose inputs have data are made (gnuplot stops a script at its first error).
 
 #include <string>
+#include <vector>
 
 namespace hk::monitor {
 
@@ -21,6 +25,11 @@ struct FigureInputs {
   int max_entries = 16;  // at most this many entries of A and of C are drawn
 };
 
-std::string figure_script(const FigureInputs& in);
+// The script text (the same for every robot and every call).
+const std::string& figure_script();
+
+// ARG1 .. ARG9 of the script: robot, n, m, then 0/1 for the sensor spectra, motor spectra, state,
+// motor values and pose figures, then max_entries.
+std::vector<std::string> figure_arguments(const FigureInputs& in);
 
 }  // namespace hk::monitor

@@ -45,6 +45,7 @@ struct RobotCounters {
   std::uint64_t repeated_frames = 0;  // the same seq again (ignored)
   std::uint64_t plant_restarts = 0;   // seq went back
   std::uint64_t size_mismatches = 0;
+  std::uint64_t non_finite_models = 0;  // a ControllerState whose A held NaN or Inf (ignored)
 };
 
 class RobotAnalysis {

@@ -1,6 +1,9 @@
 #pragma once
-// The monitor's CSV logs of one robot, in DIR/ (created if missing). Every file starts with a
-// header line; values are written with 10 significant digits. Times are simulated seconds.
+// The monitor's CSV logs of one robot, in ROOT/ROBOT/ (created if missing; ROBOT must be a robot
+// name, hk/common/robot_name.hpp, so the folder stays under ROOT). Earlier records are kept: a
+// folder that already holds files is first renamed ROOT/ROBOT.1 (or .2, ..., the first free one up
+// to kMaxEarlierRuns). Every file starts with a header line; values are written with 10 significant
+// digits. Times are simulated seconds.
 //   sensors.csv            seq,t,x0..x{n-1}
 //   motors.csv             seq,t,y0..y{m-1}
 //   state.csv              step,seq,t,E,xi_norm,det_A,sv_ratio,sv0..,A_i_j..,C_i_j..,h..,b..,
@@ -14,7 +17,10 @@
 //   dominant_motors.csv    t,y0_hz,y0_power,...
 //   spectrogram_x0.csv ... t,f,power rows up to max_hz, a blank line after each window (the
 //                          grid layout of gnuplot's pm3d): the matrices of Fig. 2-5
-// Nothing is buffered beyond stdio: flush() makes everything written so far durable in the files.
+// Open files per robot: the seven logs above. The spectrogram files are buffered in memory and
+// appended (opened and closed again) by flush(), or when a buffer passes kSpectrogramBuffer bytes,
+// so a robot with 128 + 128 channels does not hold 263 descriptors. flush() makes everything
+// written so far durable in the files.
 
 #include <cstdint>
 #include <cstdio>
@@ -37,8 +43,13 @@ struct StateRecord {
 
 class RobotRecords {
  public:
-  // Throws std::runtime_error naming the file when one cannot be created.
-  RobotRecords(const std::string& dir, int sensors, int motors, double max_hz);
+  static constexpr int kMaxEarlierRuns = 1000;
+  static constexpr std::size_t kSpectrogramBuffer = 1 << 18;
+
+  // Throws std::invalid_argument when `robot` is not a robot name, std::runtime_error naming the
+  // file or folder when one cannot be created (or every earlier-run name is taken).
+  RobotRecords(const std::string& root, const std::string& robot, int sensors, int motors,
+               double max_hz);
   ~RobotRecords();
   RobotRecords(const RobotRecords&) = delete;
   RobotRecords& operator=(const RobotRecords&) = delete;
@@ -63,13 +74,14 @@ class RobotRecords {
 
  private:
   FILE* open(const std::string& name, const std::string& header);
+  void append(const std::string& path, std::string& buffer);
 
   std::string dir_;
   int n_, m_;
   double max_hz_;
   std::vector<FILE*> files_;
   FILE *sensors_, *motors_, *state_, *pose_, *health_, *dominant_sensors_, *dominant_motors_;
-  std::vector<FILE*> spectrogram_x_, spectrogram_y_;
+  std::vector<std::string> spectrogram_paths_, spectrogram_buffers_;  // x0.., then y0..
 };
 
 // Column names used above, also read back by the figures and the experiment signatures.

@@ -1,0 +1,39 @@
+#pragma once
+// Renders a robot's figures with gnuplot in a child process, so the monitor's loop never waits
+// for it: render() writes the fixed script (figure_script.hpp) into the robot's folder and starts
+// `gnuplot -c figures.gp ARGS` there, unless the previous run is still going; finish() waits for
+// the running one (at exit). No shell is involved: the child is spawned with an argument vector.
+
+#include <sys/types.h>
+
+#include <string>
+
+#include "hk/monitor/figure_script.hpp"
+
+namespace hk::monitor {
+
+class FigureRenderer {
+ public:
+  explicit FigureRenderer(std::string log_prefix) : log_prefix_(std::move(log_prefix)) {}
+  ~FigureRenderer() { finish(); }
+  FigureRenderer(const FigureRenderer&) = delete;
+  FigureRenderer& operator=(const FigureRenderer&) = delete;
+
+  // Returns false when gnuplot is still busy with the previous figures (nothing started), or
+  // cannot be started.
+  bool render(const FigureInputs& in);
+  // Waits for a running gnuplot; false if it failed.
+  bool finish();
+
+ private:
+  bool busy();
+  void note(int status);
+
+  std::string log_prefix_;
+  std::string log_path_;
+  pid_t child_ = 0;
+  bool ok_ = true;
+  bool warned_ = false;
+};
+
+}  // namespace hk::monitor

@@ -8,7 +8,8 @@ add_library(hk_common STATIC
   src/process_stats.cpp
   src/security_files.cpp
   src/robot_name.cpp
-  src/rate_limited_log.cpp)
+  src/rate_limited_log.cpp
+  src/writer_pin.cpp)
 target_include_directories(hk_common PUBLIC include)
 
 # hk_common_dds: the DDS participant from a named XML profile (deploy/profiles), topic QoS, typed

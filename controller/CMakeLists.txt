@@ -10,6 +10,7 @@ add_library(hk_controller STATIC
   src/homeokinetic_controller.cpp
   src/checkpoint.cpp
   src/sensor_log.cpp
+  src/sensor_frame_check.cpp
   src/parameter_requests.cpp)
 target_include_directories(hk_controller PUBLIC include)
 target_link_libraries(hk_controller PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json hk_common)

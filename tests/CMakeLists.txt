@@ -9,6 +9,7 @@ add_executable(hk_unit_tests
   common/security_files_test.cpp
   common/robot_name_test.cpp
   common/rate_limited_log_test.cpp
+  common/writer_pin_test.cpp
   controller/parameter_table_test.cpp
   controller/padded_linear_algebra_test.cpp
   controller/motor_tanh_test.cpp
@@ -20,7 +21,8 @@ add_executable(hk_unit_tests
   controller/paper_scenarios_test.cpp
   controller/checkpoint_test.cpp
   controller/sensor_log_test.cpp
-  controller/parameter_requests_test.cpp)
+  controller/parameter_requests_test.cpp
+  controller/sensor_frame_check_test.cpp)
 target_include_directories(hk_unit_tests PRIVATE .)
 target_link_libraries(hk_unit_tests PRIVATE hk_controller hk_common Catch2::Catch2WithMain)
 catch_discover_tests(hk_unit_tests PROPERTIES LABELS unit)
@@ -77,6 +79,11 @@ set_tests_properties(replay.cli replay.matches_independent_reference PROPERTIES
   LABELS cli TIMEOUT 300)
 
 add_subdirectory(bench)
+if(HK_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+add_executable(hk_fuzz_make_wire_seeds fuzz/make_wire_seeds.cpp)
+target_link_libraries(hk_fuzz_make_wire_seeds PRIVATE hk_idl)
 
 # Daemons as real processes over real DDS on loopback.
 add_executable(hk_test_motor_responder integration/motor_responder.cpp)
@@ -95,6 +102,18 @@ add_test(NAME integration.controller_daemon
           $<TARGET_FILE:hk-param> $<TARGET_FILE:hk_test_frame_injector>)
 set_tests_properties(integration.controller_daemon PROPERTIES LABELS integration TIMEOUT 600
   RESOURCE_LOCK dds_shared_memory)
+
+# The hostile-peer suite: an adversary on the domain attacks a running robot (issue 12).
+add_executable(hk_test_adversary integration/adversary.cpp)
+target_link_libraries(hk_test_adversary PRIVATE hk_common_dds CLI11::CLI11)
+foreach(profile default secure)
+  add_test(NAME integration.hostile_peer_${profile}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/hostile_peer_test.sh
+            $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-monitor>
+            $<TARGET_FILE:hk_test_adversary> ${profile})
+  set_tests_properties(integration.hostile_peer_${profile} PROPERTIES LABELS integration
+    TIMEOUT 300 RESOURCE_LOCK dds_shared_memory)
+endforeach()
 
 # Every in-process test binary (label "unit"), for the sanitizer build of deploy/test.sh.
 add_custom_target(hk_unit_test_binaries DEPENDS

@@ -30,13 +30,16 @@
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/loop_health.hpp"
+#include "hk/common/pinned_reader.hpp"
 #include "hk/common/process_stats.hpp"
+#include "hk/common/robot_name.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
 #include "hk/controller/checkpoint.hpp"
 #include "hk/controller/homeokinetic_controller.hpp"
 #include "hk/controller/parameter_requests.hpp"
+#include "hk/controller/sensor_frame_check.hpp"
 #include "loopPubSubTypes.h"
 #include "observationPubSubTypes.h"
 #include "parameter_flags.hpp"
@@ -121,7 +124,24 @@ class ControllerNode {
                            : o.mode == "realtime"  ? 5.0 / o.rate_hz
                                                    : 1.0),
         reader_settle_ns_(std::chrono::nanoseconds(participant.reader_settle_time()).count()),
-        sensors_(participant, hk::topics::kSensors, hk::common::loop_reader_qos()),
+        rejections_("hk-controller: " + o.name),
+        latched_sensors_(o.sensors),
+        latched_motors_(o.motors),
+        sensors_(
+            participant, hk::topics::kSensors, o.name,
+            hk::common::loop_reader_qos(
+                hk::common::PinnedReader<hk::SensorFrame, hk::SensorFramePubSubType>::kCapacity),
+            [this](const hk::SensorFrame& f, char* reason, std::size_t size) {
+              hk::controller::SensorFrameLimits limits;
+              limits.sensors = latched_sensors_.load();
+              limits.motors = latched_motors_.load();
+              limits.max_abs = o_.max_abs_sensor;
+              limits.max_sensors = static_cast<int>(hk::SENSORS_MAX);
+              limits.max_motors = static_cast<int>(hk::MOTORS_MAX);
+              return hk::controller::check_sensor_frame(f.x().data(), f.x().size(), f.motor_count(),
+                                                        limits, reason, size);
+            },
+            rejections_, "sensor frame", static_cast<std::int64_t>(sensor_deadline_s_ * 1e9)),
         motors_(participant, hk::topics::kMotors,
                 hk::common::loop_writer_qos(o.mode == "realtime" ? 1.0 / o.rate_hz : 0.01)),
         state_(participant, hk::topics::kState, hk::common::state_writer_qos()),
@@ -140,6 +160,8 @@ class ControllerNode {
         controller_ =
             std::make_unique<HomeokineticController>(hk::controller::load_checkpoint(o.checkpoint));
         controller_->forget_previous_step();
+        latched_sensors_ = controller_->sensors();
+        latched_motors_ = controller_->motors();
         // The learnt state comes from the checkpoint, the runtime parameters from this run.
         for (const auto& spec : hk::controller::parameter_table()) {
           if (spec.phase == hk::controller::ParameterPhase::kRuntime) {
@@ -169,10 +191,10 @@ class ControllerNode {
     while (!done()) {
       if (loop) {
         loop->wait_next();
-        if (take_newest(frame_)) handle(frame_);
+        if (sensors_.take_newest(frame_)) handle(frame_);
       } else {
         sensors_.wait(std::chrono::milliseconds(100));
-        while (take_newest_one(frame_)) handle(frame_);
+        while (sensors_.take_next(frame_)) handle(frame_);
       }
       handle_parameter_requests();
       const std::int64_t now = hk::common::monotonic_ns();
@@ -186,6 +208,7 @@ class ControllerNode {
         log("no sensor frame for %.1f s: exiting (--idle-exit)", o_.idle_exit_s);
         break;
       }
+      rejections_.tick(now);
       if (now - last_health_ns > 1000000000LL) {
         publish_health(loop.get(), (now - last_health_ns) * 1e-9);
         last_health_ns = now;
@@ -205,7 +228,9 @@ class ControllerNode {
                                   {"steps", controller_ ? controller_->state().step : 0},
                                   {"answers", answers_},
                                   {"repeats", repeats_},
-                                  {"rejected_frames", rejected_},
+                                  {"rejected_frames", rejected()},
+                                  {"foreign_frames", sensors_.counters().foreign},
+                                  {"plant_writers_followed", sensors_.counters().pin_releases + 1},
                                   {"deadline_misses", deadline_misses_},
                                   {"wall_s", run_s_},
                                   {"loop_ticks", wakeup_.count()},
@@ -223,7 +248,7 @@ class ControllerNode {
         hk::common::shutdown_requested() ? " on signal" : "",
         static_cast<unsigned long long>(controller_ ? controller_->state().step : 0),
         static_cast<unsigned long long>(answers_), static_cast<unsigned long long>(repeats_),
-        static_cast<unsigned long long>(rejected_),
+        static_cast<unsigned long long>(rejected()),
         static_cast<unsigned long long>(deadline_misses_),
         static_cast<unsigned long long>(requests_seen_),
         o_.checkpoint.empty() ? "" : (", checkpoint " + o_.checkpoint).c_str());
@@ -243,62 +268,18 @@ class ControllerNode {
     return f;
   }
 
+  std::uint64_t rejected() const { return sensors_.counters().invalid; }
+
   bool done() const {
     return hk::common::shutdown_requested() || (o_.steps > 0 && answers_ >= o_.steps);
-  }
-
-  // Realtime: the newest frame of this robot, if any (older ones are dropped).
-  bool take_newest(hk::SensorFrame& out) {
-    bool got = false;
-    while (sensors_.take(scratch_)) {
-      if (scratch_.robot() != o_.name) continue;
-      out = scratch_;
-      got = true;
-    }
-    return got;
-  }
-
-  // Lockstep: the next frame of this robot.
-  bool take_newest_one(hk::SensorFrame& out) {
-    while (sensors_.take(out)) {
-      if (out.robot() == o_.name) return true;
-    }
-    return false;
-  }
-
-  bool valid(const hk::SensorFrame& f) {
-    const auto& x = f.x();
-    const char* reason = nullptr;
-    if (x.empty() || x.size() > hk::SENSORS_MAX || f.motor_count() < 1 ||
-        f.motor_count() > hk::MOTORS_MAX) {
-      reason = "sizes outside the wire bounds";
-    } else if (controller_ && (static_cast<int>(x.size()) != controller_->sensors() ||
-                               f.motor_count() != controller_->motors())) {
-      reason = "n or m differs from the controller's";
-    } else {
-      for (double v : x) {
-        if (!std::isfinite(v)) {
-          reason = "a value is not finite";
-          break;
-        }
-        if (std::abs(v) > o_.max_abs_sensor) {
-          reason = "a value exceeds --max-abs-sensor";
-          break;
-        }
-      }
-    }
-    if (reason == nullptr) return true;
-    if (rejected_++ < 5) {
-      log("rejected sensor frame %llu (n = %zu, m = %u): %s",
-          static_cast<unsigned long long>(f.seq()), x.size(), f.motor_count(), reason);
-    }
-    return false;
   }
 
   void start_controller(const hk::SensorFrame& f) {
     const int n = o_.sensors > 0 ? o_.sensors : static_cast<int>(f.x().size());
     const int m = o_.motors > 0 ? o_.motors : f.motor_count();
     controller_ = std::make_unique<HomeokineticController>(n, m, params_);
+    latched_sensors_ = n;
+    latched_motors_ = m;
     log("started: n = %d sensors, m = %d motors (from the first sensor frame)", n, m);
     statuses_.clear();
     requests_.release_held(*controller_, statuses_);
@@ -322,11 +303,13 @@ class ControllerNode {
       if (o_.wait_readers > 0 && now - readers_matched_ns_ < reader_settle_ns_) return;
       readers_ready_ = true;
     }
-    if (!controller_ && f.x().size() >= 1 && f.motor_count() >= 1 &&
-        f.x().size() <= hk::SENSORS_MAX && f.motor_count() <= hk::MOTORS_MAX) {
-      start_controller(f);
+    // Admitted frames are valid (PinnedReader's check); one admitted before n and m were latched
+    // may still differ from them.
+    if (!controller_) start_controller(f);
+    if (static_cast<int>(f.x().size()) != controller_->sensors() ||
+        f.motor_count() != controller_->motors()) {
+      return;
     }
-    if (!valid(f)) return;
     last_frame_ns_ = hk::common::monotonic_ns();
     seen_frame_ = true;
     if (have_last_ && f.seq() == last_seq_) {  // re-sent by the plant: same answer, no learning
@@ -404,7 +387,7 @@ class ControllerNode {
     state_sample_.learn_controller(controller_->params().learn_controller);
     state_sample_.learn_model(controller_->params().learn_model);
     state_sample_.learning_frozen(frozen_);
-    state_sample_.rejected_frames(rejected_);
+    state_sample_.rejected_frames(rejected());
     state_sample_.singular_steps(r.singular ? 1 : 0);
     state_.write(state_sample_);
   }
@@ -416,12 +399,26 @@ class ControllerNode {
     health_sample_.rate_hz((steps - steps_at_last_health_) / interval_s);
     steps_at_last_health_ = steps;
     health_sample_.deadline_misses(deadline_misses_);
-    health_sample_.rejected_frames(rejected_);
+    health_sample_.rejected_frames(rejected());
     health_sample_.learning_frozen(frozen_ || !controller_ || !seen_frame_);
     if (loop != nullptr) hk::common::fill_loop_health(loop->stats(), health_sample_);
-    health_sample_.note(!controller_ || !seen_frame_ ? "waiting for the first sensor frame"
-                        : frozen_                    ? "no sensor frames: learning frozen"
-                                                     : "running");
+    const auto c = sensors_.counters();
+    const std::int64_t now = hk::common::monotonic_ns();
+    char note[hk::REASON_MAX + 1];
+    if (c.invalid > 0 && now - c.last_invalid_ns < 10'000'000'000LL) {
+      std::snprintf(note, sizeof note, "rejecting sensor frames: %.100s", c.last_invalid);
+    } else if (c.other_writers > 0) {
+      std::snprintf(note, sizeof note,
+                    "%d other writers send frames for this robot (duplicate plants?); following "
+                    "%s",
+                    c.other_writers, hk::common::guid_text(c.writer).c_str());
+    } else {
+      std::snprintf(note, sizeof note, "%s",
+                    !controller_ || !seen_frame_ ? "waiting for the first sensor frame"
+                    : frozen_                    ? "no sensor frames: learning frozen"
+                                                 : "running");
+    }
+    health_sample_.note(note);
     health_.write(health_sample_);
   }
 
@@ -429,6 +426,10 @@ class ControllerNode {
     while (params_in_.take(update_)) {
       if (update_.robot() != o_.name) continue;
       ++requests_seen_;
+      if (update_.action() == hk::PARAM_SET && update_.name() == "reinitialize") {
+        reinitialize();
+        continue;
+      }
       if (update_.action() == hk::PARAM_LIST || update_.action() == hk::PARAM_GET) {
         answer_query();
         continue;
@@ -447,6 +448,33 @@ class ControllerNode {
       }
       publish_status(requests_.submit(*controller_, r));
     }
+  }
+
+  // An operator's answer to a plant of other dimensions: the learnt state is dropped and the next
+  // valid frame, from whichever writer, sets n and m (hk-param ROBOT set reinitialize 1).
+  void reinitialize() {
+    hk::controller::RequestStatus s;
+    s.id = update_.request_id();
+    s.name = "reinitialize";
+    s.value = update_.value();
+    if (update_.value() != 1.0) {
+      s.result = hk::controller::RequestResult::kOutOfRange;
+      s.reason = "reinitialize takes the value 1";
+      publish_status(s);
+      return;
+    }
+    log("re-initialising on request %llu: the learnt state (n = %d, m = %d) is dropped; n and m "
+        "come from the next sensor frame",
+        static_cast<unsigned long long>(s.id), controller_ ? controller_->sensors() : o_.sensors,
+        controller_ ? controller_->motors() : o_.motors);
+    controller_.reset();
+    latched_sensors_ = o_.sensors;
+    latched_motors_ = o_.motors;
+    sensors_.release_pin();
+    have_last_ = seen_frame_ = frozen_ = false;
+    s.result = hk::controller::RequestResult::kApplied;
+    s.reason = "the controller starts afresh from the next sensor frame";
+    publish_status(s);
   }
 
   void answer_query() {
@@ -502,7 +530,7 @@ class ControllerNode {
     const std::int64_t end = hk::common::monotonic_ns() + 500000000LL;
     while (hk::common::monotonic_ns() < end && hk::common::shutdown_signal() == 0) {
       sensors_.wait(std::chrono::milliseconds(50));
-      while (take_newest_one(frame_)) {
+      while (sensors_.take_next(frame_)) {
         if (have_last_ && frame_.seq() == last_seq_) {
           motors_.write(answer_);
           ++repeats_;
@@ -520,7 +548,9 @@ class ControllerNode {
   hk::controller::ControllerParams params_;
   double sensor_deadline_s_;
   std::int64_t reader_settle_ns_;  // DdsParticipant::reader_settle_time()
-  TopicReader<hk::SensorFrame, hk::SensorFramePubSubType> sensors_;
+  hk::common::RateLimitedLog rejections_;
+  std::atomic<int> latched_sensors_, latched_motors_;  // 0 until the controller exists
+  hk::common::PinnedReader<hk::SensorFrame, hk::SensorFramePubSubType> sensors_;
   TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
   TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType> state_;
   TopicWriter<hk::DaemonHealth, hk::DaemonHealthPubSubType> health_;
@@ -530,7 +560,7 @@ class ControllerNode {
   std::unique_ptr<hk::controller::CheckpointWriter> writer_;
   hk::controller::ParameterRequests requests_;
   std::vector<hk::controller::RequestStatus> statuses_;
-  hk::SensorFrame frame_, scratch_;
+  hk::SensorFrame frame_;
   hk::MotorFrame answer_;
   hk::ControllerState state_sample_;
   hk::DaemonHealth health_sample_;
@@ -546,7 +576,7 @@ class ControllerNode {
   bool seen_frame_ = false;  // a valid sensor frame has arrived since start
   std::uint64_t last_seq_ = 0;
   std::int64_t last_frame_ns_ = 0;
-  std::uint64_t answers_ = 0, repeats_ = 0, rejected_ = 0, deadline_misses_ = 0, requests_seen_ = 0;
+  std::uint64_t answers_ = 0, repeats_ = 0, deadline_misses_ = 0, requests_seen_ = 0;
   std::uint64_t steps_at_last_health_ = 0;
   hk::common::LatencyHistogram wakeup_;
   std::uint64_t overruns_ = 0;
@@ -565,7 +595,10 @@ int main(int argc, char** argv) {
   app.set_config("--config", "", "read flags from a TOML/INI file (the flag names without --)");
   // A flag given twice: the last one counts (an environment file can override a unit's default).
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  app.add_option("--name", o.name, "robot name: the key of every sample")->capture_default_str();
+  app.add_option("--name", o.name,
+                 "robot name: the key of every sample ([A-Za-z0-9_-], 1 to 31 characters)")
+      ->check([](const std::string& s) { return hk::common::robot_name_problem(s); })
+      ->capture_default_str();
   app.add_option("--mode", o.mode, "realtime (fixed-rate loop) or lockstep (answer every frame)")
       ->check(CLI::IsMember({"realtime", "lockstep"}))
       ->capture_default_str();

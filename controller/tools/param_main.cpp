@@ -26,6 +26,7 @@
 
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/robot_name.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
 #include "paramsPubSubTypes.h"
@@ -141,7 +142,9 @@ int main(int argc, char** argv) {
   int domain = 0;
   double timeout_s = 5.0;
   CLI::App app{"hk-param: list, get or set a running hk-controller's parameters.", "hk-param"};
-  app.add_option("robot", robot, "robot name")->required();
+  app.add_option("robot", robot, "robot name ([A-Za-z0-9_-], 1 to 31 characters)")
+      ->required()
+      ->check([](const std::string& s) { return hk::common::robot_name_problem(s); });
   app.add_option("action", action, "list, get, set or apply")
       ->required()
       ->check(CLI::IsMember({"list", "get", "set", "apply"}));

@@ -10,6 +10,7 @@
 // Bad motor frames (wrong length, NaN/Inf) are rejected and counted, never applied. SIGINT or
 // SIGTERM ends it cleanly with a one-line summary.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -24,7 +25,9 @@
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/loop_health.hpp"
+#include "hk/common/pinned_reader.hpp"
 #include "hk/common/process_stats.hpp"
+#include "hk/common/robot_name.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
@@ -37,7 +40,7 @@ namespace {
 using hk::common::DdsParticipant;
 using SensorWriter = hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType>;
 using PoseWriter = hk::common::TopicWriter<hk::PlantPose, hk::PlantPosePubSubType>;
-using MotorReader = hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType>;
+using MotorReader = hk::common::PinnedReader<hk::MotorFrame, hk::MotorFramePubSubType>;
 
 constexpr std::chrono::milliseconds kLingerBeforeLeaving{300};
 
@@ -82,7 +85,16 @@ class PlantNode {
         motor_deadline_s_(o.motor_deadline_s > 0 ? o.motor_deadline_s : 5 * control_period_s_),
         sensors_(participant, hk::topics::kSensors, hk::common::loop_writer_qos(control_period_s_)),
         pose_(participant, hk::topics::kPose, hk::common::state_writer_qos()),
-        motors_(participant, hk::topics::kMotors, hk::common::loop_reader_qos()),
+        rejections_("hk-plant: " + o.name),
+        motors_(
+            participant, hk::topics::kMotors, o.name,
+            hk::common::loop_reader_qos(MotorReader::kCapacity),
+            [this](const hk::MotorFrame& f, char* reason, std::size_t size) {
+              return hk::plant::check_motors(f.y().data(), f.y().size(), plant_.motors(), reason,
+                                             size);
+            },
+            rejections_, "motor frame",
+            static_cast<std::int64_t>(std::max(motor_deadline_s_, 1.0) * 1e9)),
         health_(participant, hk::topics::kHealth, hk::common::state_writer_qos()),
         x_(static_cast<std::size_t>(plant.sensors())) {
     frame_.robot(o.name);
@@ -204,22 +216,16 @@ class PlantNode {
   // Applies the newest valid motor frame for this robot (in lockstep: the one answering
   // `*answering`). Returns whether one was applied.
   bool take_motors(const std::uint64_t* answering) {
+    // Admitted frames are valid and come from the pinned controller (PinnedReader).
     bool applied = false;
-    while (motors_.take(motor_)) {
-      if (motor_.robot() != options_.name) continue;                     // another robot's
+    while (motors_.take_next(motor_)) {
       if (answering != nullptr && motor_.seq() != *answering) continue;  // a stale answer
       ++counters_.motor_frames;
-      const auto status = plant_.set_motors(motor_.y().data(), motor_.y().size());
-      if (status != hk::plant::MotorStatus::kApplied) {
-        if (counters_.rejected++ < 5) {
-          std::fprintf(stderr, "hk-plant: %s: rejected motor frame %llu: %s\n", name(),
-                       static_cast<unsigned long long>(motor_.seq()),
-                       hk::plant::describe(status, motor_.y().size(), plant_.motors()).c_str());
-        }
-        continue;
-      }
-      applied = true;
+      applied = plant_.set_motors(motor_.y().data(), motor_.y().size()) ==
+                    hk::plant::MotorStatus::kApplied ||
+                applied;
     }
+    counters_.rejected = motors_.counters().invalid;
     return applied;
   }
 
@@ -235,7 +241,20 @@ class PlantNode {
     health_sample_.rejected_frames(counters_.rejected);
     if (loop != nullptr) hk::common::fill_loop_health(loop->stats(), health_sample_);
     health_sample_.learning_frozen(false);
-    health_sample_.note(safe ? "no motor frames: motors in the safe state" : "running");
+    rejections_.tick(now);
+    const auto c = motors_.counters();
+    char note[hk::REASON_MAX + 1];
+    if (c.invalid > 0 && now - c.last_invalid_ns < 10'000'000'000LL) {
+      std::snprintf(note, sizeof note, "rejecting motor frames: %.100s", c.last_invalid);
+    } else if (c.other_writers > 0) {
+      std::snprintf(note, sizeof note,
+                    "%d other writers send motor frames for this robot (duplicate controllers?)",
+                    c.other_writers);
+    } else {
+      std::snprintf(note, sizeof note, "%s",
+                    safe ? "no motor frames: motors in the safe state" : "running");
+    }
+    health_sample_.note(note);
     health_.write(health_sample_);
     frames_at_last_health_ = counters_.frames;
     last_health_ns_ = now;
@@ -277,6 +296,7 @@ class PlantNode {
   double motor_deadline_s_;
   SensorWriter sensors_;
   PoseWriter pose_;
+  hk::common::RateLimitedLog rejections_;
   MotorReader motors_;
   hk::common::TopicWriter<hk::DaemonHealth, hk::DaemonHealthPubSubType> health_;
   hk::DaemonHealth health_sample_;
@@ -311,7 +331,10 @@ int main(int argc, char** argv) {
   app.add_option("--env", o.env, "flat ground or the paraboloid basin")
       ->check(CLI::IsMember({"flat", "basin"}))
       ->capture_default_str();
-  app.add_option("--name", o.name, "robot name: the key of every sample")->capture_default_str();
+  app.add_option("--name", o.name,
+                 "robot name: the key of every sample ([A-Za-z0-9_-], 1 to 31 characters)")
+      ->check([](const std::string& s) { return hk::common::robot_name_problem(s); })
+      ->capture_default_str();
   app.add_option("--mode", o.mode,
                  "realtime (fixed-rate loop) or lockstep (wait for each answer; as fast as "
                  "possible, deterministic)")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "hk/plant/sphere_robot.hpp"
 #include "hk/plant/wheeled_robot.hpp"
@@ -40,6 +41,21 @@ std::string describe(MotorStatus status, std::size_t count, int expected) {
       break;
   }
   return "a motor value is not a finite number";
+}
+
+bool check_motors(const double* y, std::size_t count, int expected, char* reason,
+                  std::size_t size) {
+  if (count != static_cast<std::size_t>(expected)) {
+    std::snprintf(reason, size, "expected %d motor values, got %zu", expected, count);
+    return false;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!std::isfinite(y[i])) {
+      std::snprintf(reason, size, "y[%zu] is not finite", i);
+      return false;
+    }
+  }
+  return true;
 }
 
 Plant::Plant(const PlantConfig& config)

@@ -71,7 +71,7 @@ plant_pid=$!
 timeout 10 "$responder" --name bad --bad --frames 1 --timeout 5 --domain $domain > "$tmp/resp.log" 2>&1
 kill -TERM $plant_pid 2> /dev/null
 wait $plant_pid
-if grep -q "rejected motor frame 0: a motor value is not a finite number" "$tmp/plant.log" &&
+if grep -q "rejected motor frame: y\[0\] is not finite (writer " "$tmp/plant.log" &&
    grep -Eq "[1-9][0-9]* rejected" "$tmp/plant.log"; then
   pass "NaN motor frames rejected and counted"
 else

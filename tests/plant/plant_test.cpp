@@ -148,3 +148,14 @@ TEST_CASE("PlantsInOneProcessDoNotPerturbEachOther", "[plant]") {
   }
   CHECK(together == alone);
 }
+
+TEST_CASE("MotorFramesFromTheWireAreCheckedBeforeTheyApply", "[plant][hostile]") {
+  char reason[64];
+  const double y[3] = {0.5, -2.0, 0.0};
+  CHECK(hk::plant::check_motors(y, 3, 3, reason, sizeof reason));
+  CHECK_FALSE(hk::plant::check_motors(y, 2, 3, reason, sizeof reason));
+  CHECK(std::string(reason) == "expected 3 motor values, got 2");
+  const double nan[2] = {0.0, std::nan("")};
+  CHECK_FALSE(hk::plant::check_motors(nan, 2, 2, reason, sizeof reason));
+  CHECK(std::string(reason) == "y[1] is not finite");
+}

@@ -25,6 +25,9 @@ enum class MotorStatus { kApplied, kWrongLength, kNotFinite };
 
 // A one-line description of a rejection, for logs (allocates; not for the hot path).
 std::string describe(MotorStatus status, std::size_t count, int expected);
+// Whether a motor frame from the wire could be applied (length `expected`, every value finite);
+// else false with the reason in `reason` ("expected 3 motor values, got 2"). No allocation.
+bool check_motors(const double* y, std::size_t count, int expected, char* reason, std::size_t size);
 
 class Plant {
  public:

@@ -1,0 +1,198 @@
+// Test peer for the hostile-peer suite (hostile_peer_test.sh): a participant on the same domain
+// that attacks a robot the way a careless or hostile peer would, while it measures the robot's
+// answer rate on hk/motors (the controller's frames for VICTIM, from any writer).
+//
+//   hk_test_adversary --attack NAME --victim ROBOT --seconds S [--rate HZ]
+//                     [--sensors 3 --motors 3] [--marker PATH] [--domain D] [--profile P]
+//
+// Attacks:
+//   none          measure only (the baseline)
+//   names         SensorFrames and ControllerStates whose robot names carry shell and gnuplot
+//                 metacharacters, path components and 32+ characters (the marker path is in them)
+//   other-robots  valid frames under many other robots' names, at --rate
+//   nan-own       NaN and wrong-dimension frames under the victim's name, at --rate
+//   spoof-own     valid frames under the victim's name from this (unpinned) writer, at --rate
+//   wire-version  ControllerStates of the victim with wire_version 99 and NaN in A
+//   schedule      2000 scheduled C requests and 2000 held ones for the victim (apply far ahead)
+// Prints one JSON line: {"attack", "sent", "answers", "seconds", "answer_rate_hz"}.
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "hk/common/dds_participant.hpp"
+#include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/topic_names.hpp"
+#include "hk/common/topic_qos.hpp"
+#include "loopPubSubTypes.h"
+#include "paramsPubSubTypes.h"
+#include "statePubSubTypes.h"
+
+namespace {
+
+using hk::common::monotonic_ns;
+
+std::vector<std::string> hostile_names(const std::string& marker) {
+  return {"a'\nsystem 'touch " + marker + "'\n#",
+          "a\"\nsystem \"touch " + marker + "\"\n#",
+          "$(touch " + marker + ")",
+          "`touch " + marker + "`",
+          "../../X",
+          "..",
+          "a/b",
+          "x; touch " + marker,
+          std::string(40, 'L'),
+          "\x1b[2J\x1b[H"};
+}
+
+}  // namespace
+
+static int run(int argc, char** argv) {
+  std::string attack = "none", victim = "victim", profile = "default", marker = "/tmp/hk-pwned";
+  int sensors = 3, motors = 3, domain = 0;
+  double seconds = 5.0, rate_hz = 20000.0;
+  CLI::App app{"Test peer: attacks a robot on the domain and measures its answer rate.",
+               "hk_test_adversary"};
+  app.add_option("--attack", attack)
+      ->check(CLI::IsMember(
+          {"none", "names", "other-robots", "nan-own", "spoof-own", "wire-version", "schedule"}));
+  app.add_option("--victim", victim);
+  app.add_option("--seconds", seconds);
+  app.add_option("--rate", rate_hz);
+  app.add_option("--sensors", sensors);
+  app.add_option("--motors", motors);
+  app.add_option("--marker", marker);
+  app.add_option("--domain", domain);
+  app.add_option("--profile", profile);
+  CLI11_PARSE(app, argc, argv);
+
+  hk::common::DdsParticipant participant(domain, profile, "hk-test-adversary", "plant");
+  hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> frames(
+      participant, hk::topics::kSensors, hk::common::loop_writer_qos(0.01));
+  hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType> states(
+      participant, hk::topics::kState, hk::common::state_writer_qos());
+  std::unique_ptr<hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType>>
+      params;
+  if (attack == "schedule") {
+    params = std::make_unique<
+        hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType>>(
+        participant, hk::topics::kParams, hk::common::params_writer_qos());
+  }
+  hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> answers(
+      participant, hk::topics::kMotors, hk::common::loop_reader_qos(64));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  hk::SensorFrame frame;
+  hk::ControllerState state;
+  hk::MotorFrame answer;
+  std::uint64_t sent = 0, answered = 0;
+  const auto count_answers = [&] {
+    while (answers.take(answer)) {
+      if (answer.robot() == victim) ++answered;
+    }
+  };
+  const auto send_frame = [&](const std::string& robot, const std::vector<double>& x, int m) {
+    frame.robot(robot);
+    frame.seq(5'000'000 + sent);
+    frame.motor_count(static_cast<uint16_t>(m));
+    frame.x(x);
+    frame.sim_time_s(0.02 * static_cast<double>(sent));
+    frames.write(frame);
+    ++sent;
+  };
+  const auto send_state = [&](const std::string& robot, std::uint16_t version, double a) {
+    state.robot(robot);
+    state.wire_version(version);
+    state.sensors(static_cast<uint16_t>(sensors));
+    state.motors(static_cast<uint16_t>(motors));
+    state.A(std::vector<double>(static_cast<std::size_t>(sensors * motors), a));
+    state.C(std::vector<double>(static_cast<std::size_t>(sensors * motors), 0.5));
+    state.h(std::vector<double>(static_cast<std::size_t>(motors), 0.0));
+    state.b(std::vector<double>(static_cast<std::size_t>(sensors), 0.0));
+    states.write(state);
+    ++sent;
+  };
+
+  const std::vector<double> good(static_cast<std::size_t>(sensors), 0.1);
+  const std::vector<double> nans(static_cast<std::size_t>(sensors), nan);
+  const std::vector<double> wide(static_cast<std::size_t>(2 * sensors), 0.1);
+  const std::int64_t start = monotonic_ns();
+  const std::int64_t end = start + static_cast<std::int64_t>(seconds * 1e9);
+  const std::int64_t period = static_cast<std::int64_t>(1e9 / rate_hz);
+  std::int64_t next = start;
+  if (attack == "schedule") {
+    hk::ParameterUpdate u;
+    u.robot(victim);
+    u.action(hk::PARAM_SET);
+    for (int k = 0; k < 4000; ++k) {
+      u.request_id(900'000 + static_cast<std::uint64_t>(k));
+      u.name(k % 2 == 0 ? "C" : "eps_c");
+      u.value(0.05);
+      u.values(k % 2 == 0 ? std::vector<double>(static_cast<std::size_t>(sensors * motors), 0.5)
+                          : std::vector<double>{});
+      u.apply_at_step(k < 2000 ? 1'000'000'000LL + k : -1);
+      params->write(u);
+      ++sent;
+      if (k % 100 == 0) count_answers();
+    }
+  }
+  int round = 0;
+  while (monotonic_ns() < end) {
+    if (attack == "none" || attack == "schedule") {
+      answers.wait(std::chrono::milliseconds(20));
+      count_answers();
+      continue;
+    }
+    if (attack == "names" || attack == "wire-version") {
+      if (attack == "names") {
+        for (const auto& name : hostile_names(marker)) {
+          send_frame(name, good, motors);
+          send_state(name, hk::WIRE_VERSION_CURRENT, 0.5);
+        }
+      } else {
+        send_state(victim, 99, 0.5);
+        send_state(victim, hk::WIRE_VERSION_CURRENT, nan);
+      }
+      answers.wait(std::chrono::milliseconds(20));
+      count_answers();
+      continue;
+    }
+    // The floods: paced at --rate, in bursts of up to 64 between answer counts.
+    for (int burst = 0; burst < 64 && monotonic_ns() >= next; ++burst, next += period) {
+      if (attack == "other-robots") {
+        send_frame("other-" + std::to_string(round++ % 500), good, motors);
+      } else if (attack == "nan-own") {
+        send_frame(victim, round++ % 2 == 0 ? nans : wide, motors);
+      } else {
+        send_frame(victim, good, motors);
+      }
+    }
+    count_answers();
+    const std::int64_t wait = next - monotonic_ns();
+    if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
+  }
+  count_answers();
+  const double elapsed = (monotonic_ns() - start) * 1e-9;
+  std::printf(
+      "{\"attack\": \"%s\", \"sent\": %llu, \"answers\": %llu, \"seconds\": %.3f, "
+      "\"answer_rate_hz\": %.2f}\n",
+      attack.c_str(), static_cast<unsigned long long>(sent),
+      static_cast<unsigned long long>(answered), elapsed, answered / elapsed);
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hk_test_adversary: %s\n", e.what());
+    return 2;
+  }
+}

@@ -9,13 +9,15 @@ add_library(hk_common STATIC
   src/security_files.cpp
   src/robot_name.cpp
   src/rate_limited_log.cpp
-  src/writer_pin.cpp)
+  src/writer_pin.cpp
+  src/config_file.cpp)
 target_include_directories(hk_common PUBLIC include)
 
 # hk_common_dds: the DDS participant from a named XML profile (deploy/profiles), topic QoS, typed
 # writers and readers. Daemons link it; the math libraries do not.
 add_library(hk_common_dds STATIC
   src/dds_participant.cpp
+  src/fastdds_log.cpp
   src/topic_qos.cpp)
 target_include_directories(hk_common_dds PUBLIC include)
 target_link_libraries(hk_common_dds PUBLIC hk_common hk_idl fastrtps fastcdr)

@@ -10,6 +10,7 @@ add_executable(hk_unit_tests
   common/robot_name_test.cpp
   common/rate_limited_log_test.cpp
   common/writer_pin_test.cpp
+  common/config_file_test.cpp
   controller/parameter_table_test.cpp
   controller/padded_linear_algebra_test.cpp
   controller/motor_tanh_test.cpp

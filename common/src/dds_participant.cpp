@@ -1,5 +1,7 @@
 #include "hk/common/dds_participant.hpp"
 
+#include "hk/common/fastdds_log.hpp"
+
 #include "hk/common/security_files.hpp"
 
 #include <sys/stat.h>
@@ -45,6 +47,7 @@ std::string profile_file(const std::string& profile) {
 DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const std::string& name,
                                const std::string& identity)
     : profile_path_(profile_file(profile)) {
+  route_fastdds_log(name);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(profile_path_) !=
       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {

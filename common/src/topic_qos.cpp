@@ -43,6 +43,8 @@ fdds::DataReaderQos loop_reader_qos(int depth) {
   return qos;
 }
 
+fdds::DataReaderQos pinned_reader_qos() { return loop_reader_qos(kPinnedReaderDepth); }
+
 fdds::DataWriterQos params_writer_qos() {
   fdds::DataWriterQos qos;
   common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 32);

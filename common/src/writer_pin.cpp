@@ -5,12 +5,16 @@
 namespace hk::common {
 
 std::string guid_text(const WriterGuid& g) {
-  char text[64];
-  std::snprintf(text, sizeof text,
+  char text[kGuidTextSize];
+  format_guid(g, text);
+  return text;
+}
+
+void format_guid(const WriterGuid& g, char* text) {
+  std::snprintf(text, kGuidTextSize,
                 "%02x.%02x.%02x.%02x.%02x.%02x.%02x.%02x.%02x.%02x.%02x.%02x|%x.%x.%x.%x", g[0],
                 g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9], g[10], g[11], g[12], g[13],
                 g[14], g[15]);
-  return text;
 }
 
 WriterPin::Verdict WriterPin::offer(const WriterGuid& writer, std::int64_t now_ns) {

@@ -15,6 +15,7 @@
 // --fresh.
 
 #include <sys/stat.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -27,6 +28,7 @@
 
 #include "checkpoint_writer.hpp"
 #include "hk/common/atomic_file.hpp"
+#include "hk/common/command_line.hpp"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/loop_health.hpp"
@@ -128,9 +130,7 @@ class ControllerNode {
         latched_sensors_(o.sensors),
         latched_motors_(o.motors),
         sensors_(
-            participant, hk::topics::kSensors, o.name,
-            hk::common::loop_reader_qos(
-                hk::common::PinnedReader<hk::SensorFrame, hk::SensorFramePubSubType>::kCapacity),
+            participant, hk::topics::kSensors, o.name, hk::common::pinned_reader_qos(),
             [this](const hk::SensorFrame& f, char* reason, std::size_t size) {
               hk::controller::SensorFrameLimits limits;
               limits.sensors = latched_sensors_.load();
@@ -141,7 +141,8 @@ class ControllerNode {
               return hk::controller::check_sensor_frame(f.x().data(), f.x().size(), f.motor_count(),
                                                         limits, reason, size);
             },
-            rejections_, "sensor frame", static_cast<std::int64_t>(sensor_deadline_s_ * 1e9)),
+            rejections_, "sensor frame",
+            static_cast<std::int64_t>(std::max(sensor_deadline_s_, 1.0) * 1e9)),
         motors_(participant, hk::topics::kMotors,
                 hk::common::loop_writer_qos(o.mode == "realtime" ? 1.0 / o.rate_hz : 0.01)),
         state_(participant, hk::topics::kState, hk::common::state_writer_qos()),
@@ -519,8 +520,9 @@ class ControllerNode {
     if (s.result != hk::controller::RequestResult::kApplied &&
         s.result != hk::controller::RequestResult::kScheduled && !s.reason.empty() &&
         update_.action() == hk::PARAM_SET) {
-      log("parameter request %llu (%s) refused: %s", static_cast<unsigned long long>(s.id),
-          s.name.c_str(), s.reason.c_str());
+      rejections_.event(hk::common::monotonic_ns(), "refused parameter request", "%llu (%s): %s",
+                        static_cast<unsigned long long>(s.id),
+                        hk::common::log_excerpt(s.name).c_str(), s.reason.c_str());
     }
   }
 
@@ -592,7 +594,6 @@ int main(int argc, char** argv) {
       "robot NAME: answers its hk/sensors frames on hk/motors, learning C, h (Eq. 11) and A, b "
       "(Eq. 12) from \"do nothing / know nothing\".",
       "hk-controller"};
-  app.set_config("--config", "", "read flags from a TOML/INI file (the flag names without --)");
   // A flag given twice: the last one counts (an environment file can override a unit's default).
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--name", o.name,
@@ -649,7 +650,11 @@ int main(int argc, char** argv) {
   app.add_option("--stats-json", o.stats_json,
                  "write the run's figures (steps, loop wake-up latency, CPU time) as JSON at exit");
   const hk::controller::ParameterFlags parameter_flags(app);
-  CLI11_PARSE(app, argc, argv);
+  std::string config_path;
+  hk::common::add_config_option(app, config_path);
+  if (const int status = hk::common::parse_command_line(app, argc, argv); status >= 0) {
+    return status;
+  }
 
   hk::controller::ControllerParams params;
   if (const std::string error = parameter_flags.apply(params); !error.empty()) {

@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hk/common/atomic_file.hpp"
+#include "hk/common/command_line.hpp"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/process_stats.hpp"
@@ -31,6 +32,7 @@
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
+#include "hk/common/writer_pin.hpp"
 #include "hk/monitor/figure_renderer.hpp"
 #include "hk/monitor/robot_analysis.hpp"
 #include "hk/monitor/robot_records.hpp"
@@ -48,6 +50,8 @@ using hk::monitor::SpectrumKind;
 // Frames the monitor can fall behind by before best-effort samples are lost (per robot).
 constexpr int kLoopDepth = 2000;
 constexpr int kStateDepth = 256;
+// A pinned plant or controller silent this long is no longer followed (a restart is).
+constexpr std::int64_t kPinRelease_ns = 1'000'000'000;
 
 struct Options {
   std::string robot;  // empty: all
@@ -76,7 +80,18 @@ struct RobotEntry {
   std::map<std::string, hk::DaemonHealth> health;  // by daemon
   std::uint64_t frames_at_last_view = 0;
   double rate_hz = 0;
+  // One plant and one controller per robot: frames from other writers are dropped before the
+  // analysis (a spoofer's seq jumps would otherwise restart the spectra on every frame).
+  hk::common::WriterPin sensor_writer{kPinRelease_ns}, motor_writer{kPinRelease_ns};
+  std::uint64_t foreign_frames = 0, invalid_frames = 0;
 };
+
+bool finite(const std::vector<double>& v) {
+  for (double x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
 
 class MonitorNode {
  public:
@@ -175,17 +190,42 @@ class MonitorNode {
     return &(robots_[robot] = std::move(r));
   }
 
+  // A frame of the robot's size with finite values from the robot's pinned writer.
+  bool admit(RobotEntry& r, hk::common::WriterPin& pin, const std::vector<double>& values, int size,
+             const hk::common::WriterGuid& writer, const char* what) {
+    const std::int64_t now = hk::common::monotonic_ns();
+    if (static_cast<int>(values.size()) != size || !finite(values)) {
+      ++r.invalid_frames;
+      rejections_.event(now, "invalid frame", "%s: a %s with %zu values (expected %d) or NaN",
+                        r.name.c_str(), what, values.size(), size);
+      return false;
+    }
+    if (pin.offer(writer, now) == hk::common::WriterPin::Verdict::kForeign) {
+      ++r.foreign_frames;
+      rejections_.event(now, "frame of another writer",
+                        "%s: a %s from writer %s while following %s", r.name.c_str(), what,
+                        hk::common::guid_text(writer).c_str(),
+                        hk::common::guid_text(pin.writer()).c_str());
+      return false;
+    }
+    return true;
+  }
+
   RobotEntry* existing(const std::string& robot) {
     auto found = robots_.find(robot);
     return found == robots_.end() ? nullptr : &found->second;
   }
 
   void take_all() {
-    while (sensors_.take(sensor_)) {
+    hk::common::WriterGuid writer{};
+    while (sensors_.take(sensor_, writer)) {
       const std::string robot = sensor_.robot().to_string();
       if (!wanted(robot)) continue;
       RobotEntry* r = entry(robot, static_cast<int>(sensor_.x().size()), sensor_.motor_count());
-      if (r == nullptr) continue;
+      if (r == nullptr || !admit(*r, r->sensor_writer, sensor_.x(), r->analysis->sensors(), writer,
+                                 "sensor frame")) {
+        continue;
+      }
       last_sample_ns_ = hk::common::monotonic_ns();
       const std::uint64_t before = r->analysis->counters().sensor_frames;
       const bool ready =
@@ -196,9 +236,12 @@ class MonitorNode {
       }
       if (ready) r->records->spectra(SpectrumKind::kSensors, *r->analysis);
     }
-    while (motors_.take(motor_)) {
+    while (motors_.take(motor_, writer)) {
       RobotEntry* r = existing(motor_.robot().to_string());
-      if (r == nullptr) continue;
+      if (r == nullptr ||
+          !admit(*r, r->motor_writer, motor_.y(), r->analysis->motors(), writer, "motor frame")) {
+        continue;
+      }
       const std::uint64_t before = r->analysis->counters().motor_frames;
       const bool ready = r->analysis->add_motors(motor_.seq(), motor_.y().data(),
                                                  static_cast<int>(motor_.y().size()));
@@ -454,6 +497,8 @@ class MonitorNode {
                                  {"plant_restarts", c.plant_restarts},
                                  {"size_mismatches", c.size_mismatches},
                                  {"non_finite_models", c.non_finite_models},
+                                 {"foreign_frames", r.foreign_frames},
+                                 {"invalid_frames", r.invalid_frames},
                                  {"sample_rate_hz", r.analysis->sample_rate_hz()},
                                  {"sim_time_s", r.analysis->sim_time_s()},
                                  {"figures", !o_.no_figures && figures_ok}};
@@ -506,7 +551,6 @@ int main(int argc, char** argv) {
       "short-time Fourier spectra of every sensor and motor channel, loop health. Publishes them "
       "on hk/monitor_report, shows a live view, writes CSV logs and PNG figures into OUT/ROBOT/.",
       "hk-monitor"};
-  app.set_config("--config", "", "read flags from a TOML/INI file (the flag names without --)");
   // A flag given twice: the last one counts (an environment file can override a unit's default).
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   auto* robot =
@@ -564,7 +608,11 @@ int main(int argc, char** argv) {
   app.add_option("--idle-exit", o.idle_exit_s,
                  "stop this many seconds after the last sample, once a robot was seen (0: never)")
       ->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+  std::string config_path;
+  hk::common::add_config_option(app, config_path);
+  if (const int status = hk::common::parse_command_line(app, argc, argv); status >= 0) {
+    return status;
+  }
   for (const auto* s : {&o.analysis.sensors, &o.analysis.motors}) {
     if (s->hop_s > s->window_s) {
       std::fprintf(stderr, "hk-monitor: a hop (%g s) longer than its window (%g s)\n", s->hop_s,

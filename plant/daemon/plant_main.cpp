@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hk/common/atomic_file.hpp"
+#include "hk/common/command_line.hpp"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/loop_health.hpp"
@@ -87,8 +88,7 @@ class PlantNode {
         pose_(participant, hk::topics::kPose, hk::common::state_writer_qos()),
         rejections_("hk-plant: " + o.name),
         motors_(
-            participant, hk::topics::kMotors, o.name,
-            hk::common::loop_reader_qos(MotorReader::kCapacity),
+            participant, hk::topics::kMotors, o.name, hk::common::pinned_reader_qos(),
             [this](const hk::MotorFrame& f, char* reason, std::size_t size) {
               return hk::plant::check_motors(f.y().data(), f.y().size(), plant_.motors(), reason,
                                              size);
@@ -378,7 +378,11 @@ int main(int argc, char** argv) {
                  "write the run's figures (frames, rates, round trips, CPU time) as JSON at exit");
   app.add_flag("--realtime-priority", o.realtime_priority,
                "realtime: ask for SCHED_FIFO and locked memory (says whether it got them)");
-  CLI11_PARSE(app, argc, argv);
+  std::string config_path;
+  hk::common::add_config_option(app, config_path);
+  if (const int status = hk::common::parse_command_line(app, argc, argv); status >= 0) {
+    return status;
+  }
   if (o.sensors.empty()) o.sensors = o.robot == "wheeled" ? "wheel" : "axis";
 
   hk::common::install_shutdown_handlers();

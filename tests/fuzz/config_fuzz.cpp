@@ -1,30 +1,39 @@
-// libFuzzer: the daemons' --config file reader (CLI11's TOML/INI parser, as hk-controller sets
-// it up: every parameter of the table as a flag) on arbitrary text. A parse that succeeds must
-// still be validated by the parameter table; nothing may crash.
+// libFuzzer: the daemons' --config file reader on arbitrary text, as hk-controller uses it: the
+// strict reader (hk/common/config_file.hpp) turns the file into flags, CLI11 parses them with
+// every parameter of the table, and the table validates them. Nothing may crash. (CLI11 2.1's own
+// config parser crashed here: corpus/config/crash-cli11-array-*.)
 #include <cstdint>
-#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "hk/common/config_file.hpp"
 #include "parameter_flags.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size > 65536) return 0;
-  CLI::App app{"config fuzz"};
+  CLI::App app{"config fuzz", "hk-fuzz"};
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   hk::controller::ParameterFlags flags(app);
   std::string name = "robot";
   double rate = 50;
+  bool fresh = false;
   app.add_option("--name", name);
   app.add_option("--rate", rate)->check(CLI::Range(1.0, 1000.0));
-  std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
+  app.add_flag("--fresh", fresh);
   try {
-    app.parse_from_stream(in);
+    const auto entries = hk::common::parse_config_text(
+        std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.toml");
+    std::vector<std::string> args = {"hk-fuzz"};
+    for (const auto& e : entries) args.push_back("--" + e.name + "=" + e.value);
+    std::vector<const char*> pointers;
+    for (const auto& a : args) pointers.push_back(a.c_str());
+    app.parse(static_cast<int>(pointers.size()), pointers.data());
     hk::controller::ControllerParams params;
     (void)flags.apply(params);
   } catch (const CLI::Error&) {
-  } catch (const std::exception&) {
+  } catch (const std::runtime_error&) {
   }
   return 0;
 }

@@ -6,6 +6,7 @@
 //   ParameterUpdate  -> the controller's parameter requests (submit at a step and hold)
 //   ControllerState  -> the monitor's checks and its det A / singular-value analysis
 // The sanitizers and the asserts here must never fire.
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -56,7 +57,8 @@ void motor_frame(const std::uint8_t* data, std::size_t size) {
   if (!hk::plant::check_motors(f.y().data(), f.y().size(), 3, reason, sizeof reason)) return;
   static hk::plant::Plant plant(hk::plant::PlantConfig{});
   if (static_cast<int>(f.y().size()) != plant.motors()) return;
-  if (plant.set_motors(f.y().data(), f.y().size()) != hk::plant::MotorStatus::kApplied) std::abort();
+  if (plant.set_motors(f.y().data(), f.y().size()) != hk::plant::MotorStatus::kApplied)
+    std::abort();
 }
 
 void parameter_update(const std::uint8_t* data, std::size_t size) {
@@ -89,7 +91,16 @@ void controller_state(const std::uint8_t* data, std::size_t size) {
   if (n < 1 || m < 1 || n > 128 || m > 128) return;
   if (s.A().size() != static_cast<std::size_t>(n) * m) return;
   hk::monitor::RobotAnalysis analysis(n, m, hk::monitor::AnalysisSettings{});
-  if (analysis.add_model(s.A().data(), n, m) && !std::isfinite(analysis.model().det)) std::abort();
+  if (!analysis.add_model(s.A().data(), n, m)) return;
+  // det A may overflow for large entries (corpus: crash-det-overflow-*), but the singular values
+  // of a matrix with entries of at most 1e6 are finite.
+  bool bounded = true;
+  for (double a : s.A()) bounded = bounded && std::abs(a) <= 1e6;
+  if (bounded) {
+    for (double sv : analysis.model().singular_values) {
+      if (!std::isfinite(sv)) std::abort();
+    }
+  }
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // Test peer for the hostile-peer suite (hostile_peer_test.sh): a participant on the same domain
 // that attacks a robot the way a careless or hostile peer would, while it measures the robot's
-// answer rate on hk/motors (the controller's frames for VICTIM, from any writer).
+// answer rate: the steps of VICTIM's controller per second, from its hk/health samples (reliable,
+// stamped by the controller; in realtime every step is one answer), and watches hk/motors for any
+// answer to one of its own frames.
 //
 //   hk_test_adversary --attack NAME --victim ROBOT --seconds S [--rate HZ]
 //                     [--sensors 3 --motors 3] [--marker PATH] [--domain D] [--profile P]
@@ -12,9 +14,12 @@
 //   other-robots  valid frames under many other robots' names, at --rate
 //   nan-own       NaN and wrong-dimension frames under the victim's name, at --rate
 //   spoof-own     valid frames under the victim's name from this (unpinned) writer, at --rate
+//   oversized     frames under the victim's name with 1000 sensor values (the wire bound is 128),
+//                 at --rate: each fails to deserialize in the readers, and Fast DDS logs it
 //   wire-version  ControllerStates of the victim with wire_version 99 and NaN in A
 //   schedule      2000 scheduled C requests and 2000 held ones for the victim (apply far ahead)
-// Prints one JSON line: {"attack", "sent", "answers", "seconds", "answer_rate_hz"}.
+// Prints one JSON line: {"attack", "sent", "answers", "seconds", "answer_rate_hz",
+// "answers_to_attacker"} (answers whose seq is one of this peer's frames).
 
 #include <chrono>
 #include <cmath>
@@ -31,6 +36,7 @@
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
 #include "loopPubSubTypes.h"
+#include "observationPubSubTypes.h"
 #include "paramsPubSubTypes.h"
 #include "statePubSubTypes.h"
 
@@ -60,8 +66,8 @@ static int run(int argc, char** argv) {
   CLI::App app{"Test peer: attacks a robot on the domain and measures its answer rate.",
                "hk_test_adversary"};
   app.add_option("--attack", attack)
-      ->check(CLI::IsMember(
-          {"none", "names", "other-robots", "nan-own", "spoof-own", "wire-version", "schedule"}));
+      ->check(CLI::IsMember({"none", "names", "other-robots", "nan-own", "spoof-own", "oversized",
+                             "wire-version", "schedule"}));
   app.add_option("--victim", victim);
   app.add_option("--seconds", seconds);
   app.add_option("--rate", rate_hz);
@@ -86,16 +92,32 @@ static int run(int argc, char** argv) {
   }
   hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> answers(
       participant, hk::topics::kMotors, hk::common::loop_reader_qos(64));
+  hk::common::TopicReader<hk::DaemonHealth, hk::DaemonHealthPubSubType> health(
+      participant, hk::topics::kHealth, hk::common::state_reader_qos(64));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   hk::SensorFrame frame;
   hk::ControllerState state;
   hk::MotorFrame answer;
-  std::uint64_t sent = 0, answered = 0;
+  std::uint64_t sent = 0, answered = 0, answered_to_us = 0;
+  hk::DaemonHealth h;
+  std::uint64_t first_steps = 0, last_steps = 0, first_stamp = 0, last_stamp = 0;
+  bool counting = false;
   const auto count_answers = [&] {
+    while (health.take(h)) {
+      if (!counting || h.robot() != victim || h.daemon() != "controller") continue;
+      if (first_stamp == 0) {
+        first_steps = h.steps();
+        first_stamp = h.stamp_ns();
+      }
+      last_steps = h.steps();
+      last_stamp = h.stamp_ns();
+    }
     while (answers.take(answer)) {
-      if (answer.robot() == victim) ++answered;
+      if (answer.robot() != victim) continue;
+      ++answered;
+      if (answer.seq() >= 5'000'000) ++answered_to_us;  // an answer to one of our frames
     }
   };
   const auto send_frame = [&](const std::string& robot, const std::vector<double>& x, int m) {
@@ -120,9 +142,13 @@ static int run(int argc, char** argv) {
     ++sent;
   };
 
+  while (answers.take(answer) || health.take(h)) {  // samples from before the clock starts
+  }
+  counting = true;
   const std::vector<double> good(static_cast<std::size_t>(sensors), 0.1);
   const std::vector<double> nans(static_cast<std::size_t>(sensors), nan);
   const std::vector<double> wide(static_cast<std::size_t>(2 * sensors), 0.1);
+  const std::vector<double> huge(1000, 0.1);
   const std::int64_t start = monotonic_ns();
   const std::int64_t end = start + static_cast<std::int64_t>(seconds * 1e9);
   const std::int64_t period = static_cast<std::int64_t>(1e9 / rate_hz);
@@ -168,6 +194,8 @@ static int run(int argc, char** argv) {
     for (int burst = 0; burst < 64 && monotonic_ns() >= next; ++burst, next += period) {
       if (attack == "other-robots") {
         send_frame("other-" + std::to_string(round++ % 500), good, motors);
+      } else if (attack == "oversized") {
+        send_frame(victim, huge, motors);
       } else if (attack == "nan-own") {
         send_frame(victim, round++ % 2 == 0 ? nans : wide, motors);
       } else {
@@ -180,11 +208,14 @@ static int run(int argc, char** argv) {
   }
   count_answers();
   const double elapsed = (monotonic_ns() - start) * 1e-9;
+  const double health_s = (last_stamp - first_stamp) * 1e-9;
+  const double rate = health_s > 0 ? (last_steps - first_steps) / health_s : 0.0;
   std::printf(
       "{\"attack\": \"%s\", \"sent\": %llu, \"answers\": %llu, \"seconds\": %.3f, "
-      "\"answer_rate_hz\": %.2f}\n",
+      "\"answer_rate_hz\": %.2f, \"answers_to_attacker\": %llu}\n",
       attack.c_str(), static_cast<unsigned long long>(sent),
-      static_cast<unsigned long long>(answered), elapsed, answered / elapsed);
+      static_cast<unsigned long long>(answered), elapsed, rate,
+      static_cast<unsigned long long>(answered_to_us));
   return 0;
 }
 

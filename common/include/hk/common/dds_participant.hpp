@@ -12,7 +12,9 @@
 // (opt-in: multicast on every interface). Nothing here is real-time safe except
 // TopicWriter::write() and TopicReader::take().
 
+#include <array>
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -142,6 +144,18 @@ class TopicReader {
     while (reader_->take_next_sample(&sample, &info) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) return true;
+    }
+    return false;
+  }
+
+  // Takes the next valid sample, if any, with the GUID of the writer that sent it.
+  bool take(T& sample, std::array<std::uint8_t, 16>& writer) {
+    fdds::SampleInfo info;
+    while (reader_->take_next_sample(&sample, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      for (std::size_t i = 0; i < writer.size(); ++i) writer[i] = info.publication_handle.value[i];
+      return true;
     }
     return false;
   }

@@ -152,23 +152,28 @@ class PinnedReader : private fdds::DataReaderListener {
   void admit(const WriterGuid& writer) {
     const std::int64_t now = monotonic_ns();
     char reason[sizeof(PinnedReaderCounters::last_invalid)];
+    char who[kGuidTextSize], whom[kGuidTextSize];
     if (!check_(scratch_, reason, sizeof reason)) {
+      format_guid(writer, who);
       std::lock_guard<std::mutex> lock(mutex_);
       ++counters_.invalid;
       std::snprintf(counters_.last_invalid, sizeof counters_.last_invalid, "%s", reason);
       counters_.last_invalid_ns = now;
-      log_.event(now, rejected_kind_, "%s (writer %s)", reason, guid_text(writer).c_str());
+      log_.event(now, rejected_kind_, "%s (writer %s)", reason, who);
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);
     switch (pin_.offer(writer, now)) {
       case WriterPin::Verdict::kForeign:
         ++counters_.foreign;
-        log_.event(now, foreign_kind_, "writer %s (following %s): a duplicate or a spoofer",
-                   guid_text(writer).c_str(), guid_text(pin_.writer()).c_str());
+        format_guid(writer, who);
+        format_guid(pin_.writer(), whom);
+        log_.event(now, foreign_kind_, "writer %s (following %s): a duplicate or a spoofer", who,
+                   whom);
         return;
       case WriterPin::Verdict::kPinnedNow:
-        log_.event(now, pinned_kind_, "writer %s", guid_text(writer).c_str());
+        format_guid(writer, who);
+        log_.event(now, pinned_kind_, "writer %s", who);
         break;
       case WriterPin::Verdict::kPinned:
         break;

@@ -26,6 +26,13 @@ inline constexpr double kLoopReaderDeadline_s = 10.0;
 fdds::DataWriterQos loop_writer_qos(double period_s);
 // depth > 1 for observers that must see every frame (the monitor), not only the newest.
 fdds::DataReaderQos loop_reader_qos(int depth = 1);
+// A daemon's reader of its own robot's loop topic (pinned_reader.hpp): its listener drains the
+// history as samples arrive, and the history is deep enough (kPinnedReaderDepth, about 0.1 s of
+// a 10 kHz flood) that a listener held off the CPU for a while does not lose the plant's frames
+// to a flood; at most kPinnedReaderSamples samples over all robots (a bound on memory).
+inline constexpr int kPinnedReaderDepth = 1024;
+inline constexpr int kPinnedReaderSamples = 4096;
+fdds::DataReaderQos pinned_reader_qos();
 fdds::DataWriterQos params_writer_qos();
 fdds::DataReaderQos params_reader_qos();
 fdds::DataWriterQos state_writer_qos();

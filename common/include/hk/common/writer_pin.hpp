@@ -10,6 +10,7 @@
 // No DDS here: a writer is its 16-byte GUID. Not thread-safe (the caller holds a lock).
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -19,6 +20,9 @@ using WriterGuid = std::array<std::uint8_t, 16>;
 
 // "01.0f.2a.3c.4d.5e.6f.70.81.92.a3.b4|0.0.1.3" (prefix | entity id), as Fast DDS prints GUIDs.
 std::string guid_text(const WriterGuid& guid);
+// The same into `out` (at least kGuidTextSize bytes), without allocating.
+inline constexpr std::size_t kGuidTextSize = 64;
+void format_guid(const WriterGuid& guid, char* out);
 
 class WriterPin {
  public:

@@ -14,6 +14,7 @@ packages=(
   nlohmann-json3-dev                 # checkpoints, JSON results
   python3 python3-numpy              # independent reference of the step (tests only)
   clang-format                       # formatting check
+  clang libclang-rt-14-dev           # libFuzzer harnesses (tests/fuzz), run by deploy/test.sh
   gnuplot-nox                        # figures (PNG) of the monitor
   systemd                            # systemd-analyze verify of the units (tests)
   stress-ng                          # background CPU load of deploy/soak.sh --load

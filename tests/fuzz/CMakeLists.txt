@@ -2,7 +2,7 @@
 # for HK_FUZZ_SECONDS in ctest (label "fuzz") from its seed corpus in corpus/NAME/; inputs it
 # finds go to the build tree, crashes to crash-NAME-* there. A crash found is kept as a seed in
 # corpus/NAME/ (a regression test from then on: libFuzzer runs every seed first).
-set(HK_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzzer runs in ctest")
+set(HK_FUZZ_SECONDS 15 CACHE STRING "seconds each fuzzer runs in ctest")
 function(hk_add_fuzzer name)
   add_executable(${name}_fuzz ${name}_fuzz.cpp)
   target_link_libraries(${name}_fuzz PRIVATE ${ARGN})

@@ -4,7 +4,7 @@
 // stamped by the controller; in realtime every step is one answer), and watches hk/motors for any
 // answer to one of its own frames.
 //
-//   hk_test_adversary --attack NAME --victim ROBOT --seconds S [--rate HZ]
+//   hk_test_adversary --attack NAME --victim ROBOT --seconds S [--rate HZ] [--measure 0|1]
 //                     [--sensors 3 --motors 3] [--marker PATH] [--domain D] [--profile P]
 //
 // Attacks:
@@ -18,8 +18,11 @@
 //                 at --rate: each fails to deserialize in the readers, and Fast DDS logs it
 //   wire-version  ControllerStates of the victim with wire_version 99 and NaN in A
 //   schedule      2000 scheduled C requests and 2000 held ones for the victim (apply far ahead)
-// Prints one JSON line: {"attack", "sent", "answers", "seconds", "answer_rate_hz",
-// "answers_to_attacker"} (answers whose seq is one of this peer's frames).
+// --measure 0: attack only (with the secure profile an attacker's identity may not read what
+// the measurement needs; hostile_peer_test.sh then measures from a second process, the
+// monitor's identity, running "--attack none" beside it). Prints one JSON line: {"attack", "sent",
+// "answers", "seconds", "answer_rate_hz", "answers_to_attacker"} (answers whose seq is one of this
+// peer's frames).
 
 #include <chrono>
 #include <cmath>
@@ -63,6 +66,7 @@ static int run(int argc, char** argv) {
   std::string attack = "none", victim = "victim", profile = "default", marker = "/tmp/hk-pwned";
   int sensors = 3, motors = 3, domain = 0;
   double seconds = 5.0, rate_hz = 20000.0;
+  bool measure = true;
   CLI::App app{"Test peer: attacks a robot on the domain and measures its answer rate.",
                "hk_test_adversary"};
   app.add_option("--attack", attack)
@@ -71,6 +75,7 @@ static int run(int argc, char** argv) {
   app.add_option("--victim", victim);
   app.add_option("--seconds", seconds);
   app.add_option("--rate", rate_hz);
+  app.add_option("--measure", measure);
   app.add_option("--sensors", sensors);
   app.add_option("--motors", motors);
   app.add_option("--marker", marker);
@@ -79,10 +84,26 @@ static int run(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   hk::common::DdsParticipant participant(domain, profile, "hk-test-adversary", "plant");
-  hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> frames(
-      participant, hk::topics::kSensors, hk::common::loop_writer_qos(0.01));
-  hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType> states(
-      participant, hk::topics::kState, hk::common::state_writer_qos());
+  using FrameWriter = hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType>;
+  std::unique_ptr<FrameWriter> frames;
+  if (attack != "none" && attack != "wire-version" && attack != "schedule") {
+    frames = std::make_unique<FrameWriter>(participant, hk::topics::kSensors,
+                                           hk::common::loop_writer_qos(0.01));
+  }
+  // With the secure profile an identity may write only its topics: a writer it may not have is
+  // left out (the attacks that need it then send nothing on that topic).
+  std::unique_ptr<hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType>>
+      states;
+  if (attack == "names" || attack == "wire-version") {
+    try {
+      states = std::make_unique<
+          hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType>>(
+          participant, hk::topics::kState, hk::common::state_writer_qos());
+    } catch (const std::runtime_error& e) {
+      std::fprintf(stderr, "hk_test_adversary: %s (not permitted): no ControllerStates\n",
+                   e.what());
+    }
+  }
   std::unique_ptr<hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType>>
       params;
   if (attack == "schedule") {
@@ -90,10 +111,16 @@ static int run(int argc, char** argv) {
         hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType>>(
         participant, hk::topics::kParams, hk::common::params_writer_qos());
   }
-  hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> answers(
-      participant, hk::topics::kMotors, hk::common::loop_reader_qos(64));
-  hk::common::TopicReader<hk::DaemonHealth, hk::DaemonHealthPubSubType> health(
-      participant, hk::topics::kHealth, hk::common::state_reader_qos(64));
+  using AnswerReader = hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType>;
+  using HealthReader = hk::common::TopicReader<hk::DaemonHealth, hk::DaemonHealthPubSubType>;
+  std::unique_ptr<AnswerReader> answers;
+  std::unique_ptr<HealthReader> health;
+  if (measure) {
+    answers = std::make_unique<AnswerReader>(participant, hk::topics::kMotors,
+                                             hk::common::loop_reader_qos(64));
+    health = std::make_unique<HealthReader>(participant, hk::topics::kHealth,
+                                            hk::common::state_reader_qos(64));
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -105,7 +132,8 @@ static int run(int argc, char** argv) {
   std::uint64_t first_steps = 0, last_steps = 0, first_stamp = 0, last_stamp = 0;
   bool counting = false;
   const auto count_answers = [&] {
-    while (health.take(h)) {
+    if (!measure) return;
+    while (health->take(h)) {
       if (!counting || h.robot() != victim || h.daemon() != "controller") continue;
       if (first_stamp == 0) {
         first_steps = h.steps();
@@ -114,7 +142,7 @@ static int run(int argc, char** argv) {
       last_steps = h.steps();
       last_stamp = h.stamp_ns();
     }
-    while (answers.take(answer)) {
+    while (answers->take(answer)) {
       if (answer.robot() != victim) continue;
       ++answered;
       if (answer.seq() >= 5'000'000) ++answered_to_us;  // an answer to one of our frames
@@ -126,10 +154,11 @@ static int run(int argc, char** argv) {
     frame.motor_count(static_cast<uint16_t>(m));
     frame.x(x);
     frame.sim_time_s(0.02 * static_cast<double>(sent));
-    frames.write(frame);
+    frames->write(frame);
     ++sent;
   };
   const auto send_state = [&](const std::string& robot, std::uint16_t version, double a) {
+    if (!states) return;
     state.robot(robot);
     state.wire_version(version);
     state.sensors(static_cast<uint16_t>(sensors));
@@ -138,11 +167,11 @@ static int run(int argc, char** argv) {
     state.C(std::vector<double>(static_cast<std::size_t>(sensors * motors), 0.5));
     state.h(std::vector<double>(static_cast<std::size_t>(motors), 0.0));
     state.b(std::vector<double>(static_cast<std::size_t>(sensors), 0.0));
-    states.write(state);
+    states->write(state);
     ++sent;
   };
 
-  while (answers.take(answer) || health.take(h)) {  // samples from before the clock starts
+  while (measure && (answers->take(answer) || health->take(h))) {  // from before the start
   }
   counting = true;
   const std::vector<double> good(static_cast<std::size_t>(sensors), 0.1);
@@ -172,7 +201,8 @@ static int run(int argc, char** argv) {
   int round = 0;
   while (monotonic_ns() < end) {
     if (attack == "none" || attack == "schedule") {
-      answers.wait(std::chrono::milliseconds(20));
+      if (measure) answers->wait(std::chrono::milliseconds(20));
+      if (!measure) std::this_thread::sleep_for(std::chrono::milliseconds(20));
       count_answers();
       continue;
     }
@@ -186,7 +216,7 @@ static int run(int argc, char** argv) {
         send_state(victim, 99, 0.5);
         send_state(victim, hk::WIRE_VERSION_CURRENT, nan);
       }
-      answers.wait(std::chrono::milliseconds(20));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
       count_answers();
       continue;
     }

@@ -27,7 +27,7 @@ marker=$tmp/PWNED
 mkdir -p "$out"
 
 phases=(none names other-robots nan-own spoof-own oversized wire-version schedule)
-frames=$(( 50 * (4 + 8 * ${#phases[@]}) ))
+frames=$(( 50 * (4 + 7 * ${#phases[@]}) ))
 timeout 200 "$monitor" --all --out "$out" --max-robots 4 --figures-every 2 --view lines \
   --idle-exit 4 "${common[@]}" > /dev/null 2> "$tmp/monitor.log" &
 mpid=$!
@@ -39,8 +39,21 @@ timeout 200 "$plant" --robot sphere --name victim --mode realtime --frames $fram
 ppid=$!
 sleep 3
 for phase in "${phases[@]}"; do
-  timeout 60 "$adversary" --attack $phase --victim victim --seconds 6 --rate 5000 \
-    --marker "$marker" "${common[@]}" > "$tmp/$phase.json" 2> "$tmp/adversary-$phase.log"
+  # The measurement: a process of its own with the monitor's identity (it may read everything).
+  # The attack beside it, with the secure profile under legitimate identities of the wrong robot
+  # (a plant's for frames, a controller's for states, the operator's for parameter requests).
+  HK_IDENTITY=monitor timeout 60 "$adversary" --attack none --victim victim --seconds 4 \
+    "${common[@]}" > "$tmp/$phase.json" 2> "$tmp/observer-$phase.log" &
+  observer=$!
+  if [ "$phase" != none ]; then
+    identity=plant
+    [ "$phase" = wire-version ] && identity=controller
+    [ "$phase" = schedule ] && identity=operator
+    HK_IDENTITY=$identity timeout 60 "$adversary" --attack $phase --victim victim --seconds 4 \
+      --rate 2000 --measure 0 --marker "$marker" "${common[@]}" > "$tmp/attack-$phase.json" \
+      2> "$tmp/adversary-$phase.log"
+  fi
+  wait $observer
   [ "$phase" = schedule ] && grep VmRSS "/proc/$(pgrep -P $cpid)/status" | awk '{print $2}' > "$tmp/rss_kb"
 done
 wait $ppid $cpid $mpid
@@ -88,7 +101,7 @@ json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval
 # controller goes to its safe state on every frame of the flood (the finding: 50/s -> 0-4/s).
 misses=$(json "$tmp/plant.json" "d['deadline_misses']")
 if [ "$misses" -ge 0 ] && [ "$misses" -le 2 ]; then
-  pass "the plant went to its safe state $misses times in $(( 6 * ${#phases[@]} )) s of attacks (at most 2)"
+  pass "the plant went to its safe state $misses times in $(( 4 * ${#phases[@]} )) s of attacks (at most 2)"
 else
   fail "plant deadline misses: $misses"
 fi

@@ -71,6 +71,12 @@ expect_rejected "NaN" "line 2: value 2 'nan' is not a finite number" --motors 2 
 expect_rejected "Inf" "line 1: value 2 'Inf' is not a finite number" --motors 2 < <(printf '0.1,Inf\n')
 expect_rejected "overflow" "line 2: value 2 '1e400' is not a finite number" --motors 2 < <(printf '0.1,0.2\n0.3,1e400\n')
 expect_rejected "empty file" "no sensor rows" --motors 2 < <(printf '')
+# Issue 12: a 1 GB line aborted with bad_alloc; 10 MB fields were echoed whole; 0x10 and 1e-400
+# passed.
+expect_rejected "200 MB line" "line 2: longer than 65536 bytes" --motors 2 < <(printf '0.1,0.2\n'; head -c 200000000 /dev/zero | tr '\0' '1'; printf '\n')
+expect_rejected "60 kB field, quoted short" "... (60000 bytes)' is not a number" --motors 2 < <(printf '0.1,0.2\n0.1,'; head -c 60000 /dev/zero | tr '\0' 'x'; printf '\n')
+expect_rejected "hex" "line 1: value 1 '0x10' is not a number" --motors 2 < <(printf '0x10,0.2\n')
+expect_rejected "underflow" "line 1: value 2 '1e-400' is too small for a double" --motors 2 < <(printf '0.1,1e-400\n')
 expect_rejected "comments only" "no sensor rows" --motors 2 < <(printf '# only\n# comments\n\n')
 expect_rejected "--motors 0" "--motors" --motors 0 < <(printf '0.1,0.2\n')
 expect_rejected "no --motors" "--motors is required" --eps-c 0.1 < <(printf '0.1,0.2\n')

@@ -541,11 +541,21 @@ class ControllerNode {
     }
   }
 
+  // The final checkpoint, written before the participant is torn down (Fast DDS 2.9 may abort at
+  // teardown under load; the checkpoint is safe by then).
   void save_checkpoint_now() {
     if (!writer_ || !controller_) return;
+    const std::size_t failures = writer_->failures();
     writer_->write_now(*controller_);
+    final_checkpoint_failed_ = writer_->failures() != failures;
+    if (final_checkpoint_failed_)
+      log("the final checkpoint %s could not be written", o_.checkpoint.c_str());
   }
 
+ public:
+  bool final_checkpoint_failed() const { return final_checkpoint_failed_; }
+
+ private:
   const Options& o_;
   hk::controller::ControllerParams params_;
   double sensor_deadline_s_;
@@ -579,6 +589,7 @@ class ControllerNode {
   std::uint64_t last_seq_ = 0;
   std::int64_t last_frame_ns_ = 0;
   std::uint64_t answers_ = 0, repeats_ = 0, deadline_misses_ = 0, requests_seen_ = 0;
+  bool final_checkpoint_failed_ = false;
   std::uint64_t steps_at_last_health_ = 0;
   hk::common::LatencyHistogram wakeup_;
   std::uint64_t overruns_ = 0;
@@ -676,6 +687,7 @@ int main(int argc, char** argv) {
     node.run();
     node.summary();
     if (!o.stats_json.empty()) node.write_stats(o.stats_json);
+    if (node.final_checkpoint_failed()) return 1;  // the learnt state of this run is not saved
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hk-controller: %s\n", e.what());
     return 1;

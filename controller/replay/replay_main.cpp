@@ -99,8 +99,11 @@ int main(int argc, char** argv) {
       const auto& report = controller.last_report();
       if (report.singular && !warned_singular) {
         std::cerr << "hk-replay: line " << reader.line() << " (step " << controller.state().step - 1
-                  << "): L L^T is singular, C and h were not updated (E = inf); use --reg > 0 "
-                     "when there are more sensors than motors\n";
+                  << "): L L^T is singular, C and h were not updated (E = inf); "
+                  << (controller.params().reg > 0 ? "a larger --reg may help"
+                                                  : "use --reg > 0 when there are more sensors "
+                                                    "than motors")
+                  << "\n";
         warned_singular = true;
       }
       write_row(controller.state().step - 1, y, report.E, line);

@@ -151,4 +151,23 @@ else
   fail "bad frames and requests (injector $inj, param $r1 $r2 $r3 $r4 $r5)"
 fi
 
+# 6. Issue 12: a final checkpoint that cannot be written is an error (exit 1), not exit 0; and a
+#    --config file with what crashed CLI11's reader is refused with the line.
+timeout 60 "$controller" --name K --mode lockstep --steps 50 --domain $domain \
+  --checkpoint "$tmp/no-such-dir/ck.json" --checkpoint-every 0 > "$tmp/k.log" 2>&1 &
+k=$!
+timeout 60 "$plant" --robot sphere --name K --mode lockstep --frames 50 --domain $domain \
+  > /dev/null 2>&1
+wait $k
+kc=$?
+printf 'eps-c = 0.05\nrate =[ 0\n' > "$tmp/bad.toml"
+"$controller" --config "$tmp/bad.toml" > "$tmp/cfg.log" 2>&1
+cc=$?
+if [ $kc -eq 1 ] && grep -q "final checkpoint .* could not be written" "$tmp/k.log" &&
+   [ $cc -eq 2 ] && grep -q "bad.toml line 2" "$tmp/cfg.log"; then
+  pass "a failed final checkpoint exits 1; a hostile --config file is refused with its line"
+else
+  fail "final checkpoint exit $kc, bad config exit $cc"
+fi
+
 finish "controller daemon"

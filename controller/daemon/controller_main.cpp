@@ -452,7 +452,9 @@ class ControllerNode {
   }
 
   // An operator's answer to a plant of other dimensions: the learnt state is dropped and the next
-  // valid frame, from whichever writer, sets n and m (hk-param ROBOT set reinitialize 1).
+  // valid frame sets n and m (hk-param ROBOT set reinitialize 1). The writer pin is kept: a
+  // replaced plant is a new writer, followed once the old one is gone (unmatched, or silent for a
+  // second), so a peer that sends this request cannot take the robot over with its own frames.
   void reinitialize() {
     hk::controller::RequestStatus s;
     s.id = update_.request_id();
@@ -471,7 +473,6 @@ class ControllerNode {
     controller_.reset();
     latched_sensors_ = o_.sensors;
     latched_motors_ = o_.motors;
-    sensors_.release_pin();
     have_last_ = seen_frame_ = frozen_ = false;
     s.result = hk::controller::RequestResult::kApplied;
     s.reason = "the controller starts afresh from the next sensor frame";
@@ -522,7 +523,8 @@ class ControllerNode {
         update_.action() == hk::PARAM_SET) {
       rejections_.event(hk::common::monotonic_ns(), "refused parameter request", "%llu (%s): %s",
                         static_cast<unsigned long long>(s.id),
-                        hk::common::log_excerpt(s.name).c_str(), s.reason.c_str());
+                        hk::common::log_excerpt(s.name).c_str(),
+                        hk::common::log_excerpt(s.reason, 200).c_str());
     }
   }
 

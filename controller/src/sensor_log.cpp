@@ -79,7 +79,7 @@ double parse_value(std::string_view field, std::size_t column, std::size_t line)
   const double v = std::strtod(text, nullptr);
   if (!std::isfinite(v))
     throw SensorLogError(line, where + " " + quoted + " is not a finite number");
-  if (errno == ERANGE) {
+  if (errno == ERANGE && v == 0.0) {  // subnormals (also ERANGE in glibc) are kept
     throw SensorLogError(line, where + " " + quoted + " is too small for a double (underflow)");
   }
   return v;

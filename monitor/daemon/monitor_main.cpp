@@ -306,7 +306,8 @@ class MonitorNode {
     while (health_in_.take(health_sample_)) {
       RobotEntry* r = existing(health_sample_.robot().to_string());
       const std::string daemon = health_sample_.daemon().to_string();
-      if (r == nullptr || daemon == "monitor") continue;
+      // Only a robot's plant and controller are kept (a map keyed by any name would grow).
+      if (r == nullptr || (daemon != "plant" && daemon != "controller")) continue;
       r->health[daemon] = health_sample_;
       hk::monitor::RobotRecords::HealthRecord h;
       h.wall_s = (hk::common::monotonic_ns() - start_ns_) * 1e-9;

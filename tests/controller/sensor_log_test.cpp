@@ -83,5 +83,6 @@ TEST_CASE("SensorLogRefusesHostileInputWithoutReadingIt", "[sensor_log][hostile]
     INFO(ok);
     CHECK(read_all(std::string("1,") + ok + "\n") == "");
   }
-  CHECK(read_all("1,2") == "");  // no newline at the end
+  CHECK(read_all("1,2") == "");                          // no newline at the end
+  CHECK(read_all("1,4.9406564584124654e-324\n") == "");  // a subnormal, as %.17g writes it
 }

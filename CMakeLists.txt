@@ -54,6 +54,6 @@ add_subdirectory(tests)
 install(DIRECTORY deploy/profiles DESTINATION share/homeokinesis-dds)
 install(PROGRAMS deploy/shm-clean.sh DESTINATION share/homeokinesis-dds)
 install(PROGRAMS deploy/security/make-security.sh DESTINATION share/homeokinesis-dds/security)
-install(FILES deploy/security/governance.xml deploy/security/permissions.xml.in
+install(FILES deploy/security/governance.xml
         DESTINATION share/homeokinesis-dds/security)
 install(FILES README.md DESTINATION share/doc/homeokinesis-dds)

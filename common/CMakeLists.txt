@@ -10,6 +10,7 @@ add_library(hk_common STATIC
   src/robot_name.cpp
   src/rate_limited_log.cpp
   src/writer_pin.cpp
+  src/writer_partitions.cpp
   src/config_file.cpp)
 target_include_directories(hk_common PUBLIC include)
 

@@ -10,6 +10,7 @@ add_executable(hk_unit_tests
   common/robot_name_test.cpp
   common/rate_limited_log_test.cpp
   common/writer_pin_test.cpp
+  common/writer_partitions_test.cpp
   common/config_file_test.cpp
   controller/parameter_table_test.cpp
   controller/padded_linear_algebra_test.cpp
@@ -153,6 +154,12 @@ add_test(NAME integration.security
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/security_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(integration.security PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK dds_shared_memory)
+# Per-robot authorisation: partitions per robot, grants by partition (make-security.sh --robots).
+add_test(NAME integration.robot_permissions
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/robot_permissions_test.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(integration.robot_permissions PROPERTIES LABELS integration TIMEOUT 180
   RESOURCE_LOCK dds_shared_memory)
 add_test(NAME deploy.systemd_units
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/systemd_units_test.sh

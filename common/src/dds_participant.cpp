@@ -45,7 +45,7 @@ std::string profile_file(const std::string& profile) {
 }
 
 DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const std::string& name,
-                               const std::string& identity)
+                               const std::string& identity, const std::string& robot)
     : profile_path_(profile_file(profile)) {
   route_fastdds_log(name);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -64,11 +64,13 @@ DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const 
   std::map<std::string, std::string> properties;
   for (const auto& p : qos.properties().properties()) properties[p.name()] = p.value();
   secure_ = enables_security(properties);
-  const std::string who = security_identity(identity);
+  const std::string who = security_identity(identity, robot);
+  identity_ = who;
   for (const auto& p : security_file_properties(properties, security_dir(), who)) {
     qos.properties().properties().emplace_back(p.name, p.value);
   }
-  participant_ = factory->create_participant(domain_id, qos);
+  // The listener hears of remote writers only (data_writer discovery is not a status).
+  participant_ = factory->create_participant(domain_id, qos, &discovery_, fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw std::runtime_error(
         "cannot create a DDS participant in domain " + std::to_string(domain_id) +
@@ -78,18 +80,60 @@ DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const 
                        "-CAfile DIR/ca.pem)"
                  : ""));
   }
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (publisher_ == nullptr || subscriber_ == nullptr) {
-    participant_->delete_contained_entities();
-    factory->delete_participant(participant_);
-    throw std::runtime_error("cannot create a DDS publisher/subscriber");
-  }
 }
 
 DdsParticipant::~DdsParticipant() {
+  participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Publisher* DdsParticipant::publisher(const std::string& partition) {
+  auto found = publishers_.find(partition);
+  if (found != publishers_.end()) return found->second;
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  qos.partition().push_back(partition.c_str());
+  fdds::Publisher* publisher = participant_->create_publisher(qos);
+  if (publisher == nullptr) {
+    throw std::runtime_error("cannot create a DDS publisher in partition '" + partition + "'");
+  }
+  return publishers_[partition] = publisher;
+}
+
+fdds::Subscriber* DdsParticipant::subscriber(const std::string& partition) {
+  auto found = subscribers_.find(partition);
+  if (found != subscribers_.end()) return found->second;
+  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  qos.partition().push_back(partition.c_str());
+  fdds::Subscriber* subscriber = participant_->create_subscriber(qos);
+  if (subscriber == nullptr) {
+    throw std::runtime_error("cannot create a DDS subscriber in partition '" + partition + "'");
+  }
+  return subscribers_[partition] = subscriber;
+}
+
+std::string DdsParticipant::refusal_hint() const {
+  if (!secure_) return "";
+  return " (refused by the permissions of security identity '" + identity_ + "' in " +
+         security_dir() + "? its grants name the topics and robots it may use)";
+}
+
+void DdsParticipant::Discovery::on_publisher_discovery(
+    fdds::DomainParticipant* participant, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+  // Fast DDS reports this participant's own writers too: only remote ones are recorded.
+  if (participant != nullptr && info.info.guid().guidPrefix == participant->guid().guidPrefix) {
+    return;
+  }
+  WriterGuid guid{};
+  const auto& g = info.info.guid();
+  for (std::size_t i = 0; i < 12; ++i) guid[i] = g.guidPrefix.value[i];
+  for (std::size_t i = 0; i < 4; ++i) guid[12 + i] = g.entityId.value[i];
+  if (info.status == Status::REMOVED_WRITER) {
+    writers.removed(guid);
+    return;
+  }
+  writers.discovered(guid, info.info.topicName().to_string(), info.info.m_qos.m_partition.names());
 }
 
 }  // namespace hk::common

@@ -28,7 +28,17 @@ bool is_readable_file(const std::string& path) {
 
 std::string security_dir() { return env_or("HK_SECURITY_DIR", "/etc/homeokinesis-dds/security"); }
 
-std::string security_identity(const std::string& own) { return env_or("HK_IDENTITY", own); }
+std::string security_identity(const std::string& own, const std::string& robot,
+                              const std::string& dir) {
+  if (const char* value = std::getenv("HK_IDENTITY"); value != nullptr && *value != '\0') {
+    return value;
+  }
+  if (!robot.empty() && robot.find('/') == std::string::npos &&
+      is_readable_file(dir + "/" + own + "-" + robot + "/cert.pem")) {
+    return own + "-" + robot;
+  }
+  return own;
+}
 
 bool enables_security(const std::map<std::string, std::string>& profile_properties) {
   return profile_properties.count(kAuthPlugin) != 0;

@@ -121,6 +121,7 @@ class ControllerNode {
   ControllerNode(const Options& o, const hk::controller::ControllerParams& params,
                  DdsParticipant& participant)
       : o_(o),
+        discovered_(participant.writer_partitions()),
         params_(params),
         sensor_deadline_s_(o.sensor_deadline_s > 0 ? o.sensor_deadline_s
                            : o.mode == "realtime"  ? 5.0 / o.rate_hz
@@ -132,6 +133,12 @@ class ControllerNode {
         sensors_(
             participant, hk::topics::kSensors, o.name, hk::common::pinned_reader_qos(),
             [this](const hk::SensorFrame& f, char* reason, std::size_t size) {
+              if (f.wire_version() != hk::WIRE_VERSION_CURRENT) {
+                std::snprintf(reason, size, "wire_version %u, this controller speaks %u",
+                              static_cast<unsigned>(f.wire_version()),
+                              static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
+                return false;
+              }
               hk::controller::SensorFrameLimits limits;
               limits.sensors = latched_sensors_.load();
               limits.motors = latched_motors_.load();
@@ -143,19 +150,24 @@ class ControllerNode {
             },
             rejections_, "sensor frame",
             static_cast<std::int64_t>(std::max(sensor_deadline_s_, 1.0) * 1e9)),
-        motors_(participant, hk::topics::kMotors,
+        motors_(participant, hk::topics::kMotors, o.name,
                 hk::common::loop_writer_qos(o.mode == "realtime" ? 1.0 / o.rate_hz : 0.01)),
-        state_(participant, hk::topics::kState, hk::common::state_writer_qos()),
-        health_(participant, hk::topics::kHealth, hk::common::state_writer_qos()),
-        params_in_(participant, hk::topics::kParams, hk::common::params_reader_qos()),
-        status_(participant, hk::topics::kParamStatus, hk::common::params_writer_qos()) {
+        state_(participant, hk::topics::kState, o.name, hk::common::state_writer_qos()),
+        health_(participant, hk::topics::kHealth, o.name, hk::common::state_writer_qos()),
+        params_in_(participant, hk::topics::kParams, o.name, hk::common::params_reader_qos()),
+        status_(participant, hk::topics::kParamStatus, o.name, hk::common::params_writer_qos()) {
     answer_.robot(o.name);
+    answer_.wire_version(hk::WIRE_VERSION_CURRENT);
     state_sample_.robot(o.name);
     state_sample_.wire_version(hk::WIRE_VERSION_CURRENT);
     health_sample_.robot(o.name);
     health_sample_.daemon("controller");
     health_sample_.wire_version(hk::WIRE_VERSION_CURRENT);
     if (!o.checkpoint.empty()) {
+      if (const int orphans = hk::common::remove_orphaned_temporaries(o.checkpoint); orphans > 0) {
+        log("removed %d temporary file(s) of %s left by a writer that died mid-write", orphans,
+            o.checkpoint.c_str());
+      }
       writer_ = std::make_unique<hk::controller::CheckpointWriter>(o.checkpoint);
       if (!o.fresh && file_exists(o.checkpoint)) {
         controller_ =
@@ -405,9 +417,21 @@ class ControllerNode {
     if (loop != nullptr) hk::common::fill_loop_health(loop->stats(), health_sample_);
     const auto c = sensors_.counters();
     const std::int64_t now = hk::common::monotonic_ns();
+    // Other participants' motor writers in this robot's partition: a second controller.
+    const int controllers = discovered_.writers_for(hk::topics::kMotors, o_.name);
+    if (controllers > 0) {
+      rejections_.event(now, "another controller",
+                        "%d other writer(s) of motor frames for robot %s: a second controller "
+                        "drives it (its plant follows one)",
+                        controllers, o_.name.c_str());
+    }
     char note[hk::REASON_MAX + 1];
     if (c.invalid > 0 && now - c.last_invalid_ns < 10'000'000'000LL) {
       std::snprintf(note, sizeof note, "rejecting sensor frames: %.100s", c.last_invalid);
+    } else if (controllers > 0) {
+      std::snprintf(note, sizeof note,
+                    "%d other writer(s) of motor frames for this robot (a second controller?)",
+                    controllers);
     } else if (c.other_writers > 0) {
       std::snprintf(note, sizeof note,
                     "%d other writers send frames for this robot (duplicate plants?); following "
@@ -559,6 +583,7 @@ class ControllerNode {
 
  private:
   const Options& o_;
+  const hk::common::WriterPartitions& discovered_;
   hk::controller::ControllerParams params_;
   double sensor_deadline_s_;
   std::int64_t reader_settle_ns_;  // DdsParticipant::reader_settle_time()
@@ -676,7 +701,8 @@ int main(int argc, char** argv) {
   }
   hk::common::install_shutdown_handlers();
   try {
-    DdsParticipant participant(o.domain, o.profile, "hk-controller/" + o.name, "controller");
+    DdsParticipant participant(o.domain, o.profile, "hk-controller/" + o.name, "controller",
+                               o.name);
     ControllerNode node(o, params, participant);
     std::fprintf(stderr, "hk-controller: %s: %s mode%s, domain %d, profile %s\n", o.name.c_str(),
                  o.mode.c_str(),

@@ -114,8 +114,14 @@ nlohmann::json checkpoint_json(const HomeokineticController& controller) {
   return j;
 }
 
-HomeokineticController controller_from_checkpoint(const nlohmann::json& j) {
-  if (!j.is_object() || j.value("format", "") != kFormat) {
+namespace {
+
+HomeokineticController controller_from_fields(const nlohmann::json& j) {
+  // Not j.value("format", ""): it throws a type_error when "format" is not text (found by
+  // checkpoint_fuzz, kept as corpus/checkpoint/crash-format-array).
+  const auto format = j.is_object() ? j.find("format") : j.end();
+  if (!j.is_object() || format == j.end() || !format->is_string() ||
+      format->get_ref<const std::string&>() != kFormat) {
     throw std::runtime_error(std::string("not a controller checkpoint (\"format\" is not \"") +
                              kFormat + "\")");
   }
@@ -158,6 +164,18 @@ HomeokineticController controller_from_checkpoint(const nlohmann::json& j) {
     throw std::runtime_error("checkpoint field 'random_state' is not a generator state");
   }
   return controller;
+}
+
+}  // namespace
+
+HomeokineticController controller_from_checkpoint(const nlohmann::json& j) {
+  // Every field is checked for its type first; a JSON exception that still escapes is a field
+  // of the wrong type all the same, and is reported as a refusal, not thrown past the caller.
+  try {
+    return controller_from_fields(j);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("a field of the wrong type: ") + e.what());
+  }
 }
 
 void save_checkpoint(const std::string& path, const HomeokineticController& controller) {

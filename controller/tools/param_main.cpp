@@ -201,9 +201,9 @@ int main(int argc, char** argv) {
   try {
     hk::common::DdsParticipant participant(domain, profile, "hk-param", "operator");
     hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType> writer(
-        participant, hk::topics::kParams, hk::common::params_writer_qos());
+        participant, hk::topics::kParams, robot, hk::common::params_writer_qos());
     hk::common::TopicReader<hk::ParameterStatus, hk::ParameterStatusPubSubType> reader(
-        participant, hk::topics::kParamStatus, hk::common::params_reader_qos());
+        participant, hk::topics::kParamStatus, robot, hk::common::params_reader_qos());
     for (auto& r : requests) writer.write(r.update);
     const std::int64_t deadline =
         hk::common::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);

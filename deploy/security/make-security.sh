@@ -3,24 +3,40 @@
 # AES-GCM-GMAC encryption), with openssl:
 #   DIR/ca.pem, DIR/ca.key              a CA (ECDSA P-256), self-signed; it is both the identity CA
 #                                       and the permissions CA
-#   DIR/IDENTITY/cert.pem, key.pem      one identity per daemon and one for the operator:
-#                                       plant, controller, monitor, operator (subject
-#                                       CN=hk-IDENTITY,O=homeokinesis-dds), signed by the CA
+#   DIR/IDENTITY/cert.pem, key.pem      the identities (subject CN=hk-IDENTITY,O=homeokinesis-dds),
+#                                       signed by the CA: monitor and operator, and either
+#                                       plant and controller (any robot), or with --robots a,b,...
+#                                       plant-a, controller-a, plant-b, ... (each only its robot)
 #   DIR/governance.p7s                  governance.xml of this folder, signed by the CA
-#   DIR/permissions.p7s                 permissions.xml.in with the validity filled in, signed
-# The daemons find DIR through HK_SECURITY_DIR and their identity through their kind (hk-param is
-# the operator); HK_IDENTITY overrides the identity. Keys are written mode 0600.
-# Usage: deploy/security/make-security.sh [--out DIR] [--days N] [--force]
+#   DIR/permissions.p7s                 one grant per identity (DIR/permissions.xml), signed
+# Each robot's samples live in the DDS partition named for it; the grants name topics and
+# partitions: plant-a writes hk/sensors, hk/pose, hk/health and reads hk/motors in partition a
+# only; controller-a writes hk/motors, hk/state, hk/param_status, hk/health and reads hk/sensors,
+# hk/params in partition a only; the monitor reads every hk/ topic and writes hk/monitor_report and
+# hk/health; the operator writes hk/params (the only identity that may) and reads every hk/ topic.
+# The monitor and the operator may use every robot ("*"), or those of --monitor-robots and
+# --operator-robots (such a monitor runs with --robot R, one robot each).
+# The daemons find DIR through HK_SECURITY_DIR and their identity through their kind and robot
+# (plant-ROBOT if DIR has it, else plant; hk-param is the operator); HK_IDENTITY overrides it.
+# Keys are written mode 0600.
+# Usage: deploy/security/make-security.sh [--out DIR] [--days N] [--robots a,b,...]
+#          [--monitor-robots a,b,...] [--operator-robots a,b,...] [--force]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 out=out/security
 days=3650
 force=0
-usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
+robots=
+monitor_robots='*'
+operator_robots='*'
+usage() { sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case $1 in
     --out) out=${2:?--out needs a directory}; shift 2 ;;
     --days) days=${2:?--days needs a number}; shift 2 ;;
+    --robots) robots=${2:?--robots needs a comma-separated list of robot names}; shift 2 ;;
+    --monitor-robots) monitor_robots=${2:?--monitor-robots needs robot names}; shift 2 ;;
+    --operator-robots) operator_robots=${2:?--operator-robots needs robot names}; shift 2 ;;
     --force) force=1; shift ;;
     -h | --help) usage; exit 0 ;;
     *) echo "make-security.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -29,6 +45,22 @@ done
 case $days in
   '' | *[!0-9]* | 0) echo "make-security.sh: --days must be a positive whole number, not '$days'" >&2; exit 2 ;;
 esac
+# A list of robot names ([A-Za-z0-9_-]{1,31}, as common/src/robot_name.cpp), or "*" for every robot.
+check_robots() {
+  local flag=$1 list=$2 name
+  [ "$list" = '*' ] && [ "$flag" != --robots ] && return 0
+  IFS=, read -r -a names <<< "$list"
+  [ ${#names[@]} -gt 0 ] || { echo "make-security.sh: $flag: no robot names" >&2; exit 2; }
+  for name in "${names[@]}"; do
+    if ! [[ $name =~ ^[A-Za-z0-9_-]{1,31}$ ]]; then
+      echo "make-security.sh: $flag: '$name' is not a robot name ([A-Za-z0-9_-], 1 to 31 characters)" >&2
+      exit 2
+    fi
+  done
+}
+[ -z "$robots" ] || check_robots --robots "$robots"
+check_robots --monitor-robots "$monitor_robots"
+check_robots --operator-robots "$operator_robots"
 command -v openssl > /dev/null || { echo "make-security.sh: openssl is missing (apt-get install openssl)" >&2; exit 1; }
 if [ -e "$out/ca.key" ] && [ $force -eq 0 ]; then
   echo "make-security.sh: $out already holds a CA; --force makes a new one (every identity changes)" >&2
@@ -41,12 +73,27 @@ trap 'rm -rf "$work"' EXIT
 subject() { echo "/O=homeokinesis-dds/CN=$1"; }
 new_key() { openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$1" 2> /dev/null; }
 
+# Identities: NAME PARTITIONS (comma-separated) KIND.
+identities=("monitor $monitor_robots monitor" "operator $operator_robots operator")
+if [ -z "$robots" ]; then
+  identities+=("plant * plant" "controller * controller")
+else
+  IFS=, read -r -a robot_list <<< "$robots"
+  for r in "${robot_list[@]}"; do identities+=("plant-$r $r plant" "controller-$r $r controller"); done
+fi
+if [ $force -eq 1 ]; then
+  for d in "$out"/*/; do
+    if [ -e "$d/cert.pem" ]; then rm -rf "$d"; fi
+  done
+fi
+
 new_key "$out/ca.key"
 openssl req -x509 -new -key "$out/ca.key" -sha256 -days "$days" -subj "$(subject 'homeokinesis-dds CA')" \
   -addext "basicConstraints=critical,CA:TRUE" -addext "keyUsage=critical,keyCertSign,cRLSign,digitalSignature" \
   -out "$out/ca.pem"
 printf 'basicConstraints=CA:FALSE\nkeyUsage=critical,digitalSignature,keyAgreement\n' > "$work/identity.ext"
-for identity in plant controller monitor operator; do
+for entry in "${identities[@]}"; do
+  read -r identity _ _ <<< "$entry"
   mkdir -p "$out/$identity"
   new_key "$out/$identity/key.pem"
   openssl req -new -key "$out/$identity/key.pem" -subj "$(subject "hk-$identity")" -out "$work/$identity.csr"
@@ -57,8 +104,56 @@ done
 
 not_before=$(date -u -d '-1 hour' +%Y-%m-%dT%H:%M:%S)
 not_after=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
+# topics "T1 T2 ...": read, not word-split, so that hk/* is never a file glob.
+topics() {
+  local t list
+  read -r -a list <<< "$1"
+  for t in "${list[@]}"; do printf '<topic>%s</topic>' "$t"; done
+}
+partitions() {
+  local p
+  IFS=, read -r -a names <<< "$1"
+  for p in "${names[@]}"; do printf '<partition>%s</partition>' "$p"; done
+}
+# grant NAME PARTITIONS "PUBLISHED TOPICS" "SUBSCRIBED TOPICS"
+grant() {
+  local parts
+  parts="<partitions>$(partitions "$2")</partitions>"
+  cat << GRANT
+    <grant name="hk-$1">
+      <subject_name>CN=hk-$1,O=homeokinesis-dds</subject_name>
+      <validity><not_before>$not_before</not_before><not_after>$not_after</not_after></validity>
+      <allow_rule>
+        <domains><id_range><min>0</min><max>232</max></id_range></domains>
+        <publish><topics>$(topics "$3")</topics>$parts</publish>
+        <subscribe><topics>$(topics "$4")</topics>$parts</subscribe>
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+GRANT
+}
+{
+  cat << 'HEAD'
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- homeokinesis-dds permissions (DDS Security 1.1, builtin Access-Permissions plugin), made by
+     deploy/security/make-security.sh: one grant per identity, by topic and by partition (a robot's
+     samples live in the partition named for it); whatever a grant does not allow is denied. -->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+HEAD
+  for entry in "${identities[@]}"; do
+    read -r identity parts kind <<< "$entry"
+    case $kind in
+      plant) grant "$identity" "$parts" "hk/sensors hk/pose hk/health" "hk/motors" ;;
+      controller) grant "$identity" "$parts" "hk/motors hk/state hk/param_status hk/health" "hk/sensors hk/params" ;;
+      monitor) grant "$identity" "$parts" "hk/monitor_report hk/health" "hk/*" ;;
+      operator) grant "$identity" "$parts" "hk/params" "hk/*" ;;
+    esac
+  done
+  printf '  </permissions>\n</dds>\n'
+} > "$out/permissions.xml"
 cp "$here/governance.xml" "$out/governance.xml"
-sed -e "s/@NOT_BEFORE@/$not_before/g" -e "s/@NOT_AFTER@/$not_after/g" "$here/permissions.xml.in" > "$out/permissions.xml"
 for doc in governance permissions; do
   openssl smime -sign -text -in "$out/$doc.xml" -signer "$out/ca.pem" -inkey "$out/ca.key" -out "$out/$doc.p7s"
   openssl smime -verify -in "$out/$doc.p7s" -CAfile "$out/ca.pem" -out /dev/null 2> /dev/null ||
@@ -66,5 +161,6 @@ for doc in governance permissions; do
 done
 chmod 0644 "$out"/*.pem "$out"/*/cert.pem "$out"/*.p7s "$out"/*.xml
 chmod 0755 "$out" "$out"/*/
-echo "make-security.sh: CA, identities (plant controller monitor operator), governance and permissions in $out" \
+names=$(for entry in "${identities[@]}"; do read -r identity _ <<< "$entry"; printf '%s ' "$identity"; done)
+echo "make-security.sh: CA, identities (${names% }), governance and permissions in $out" \
   "(valid until $not_after UTC); use them with --profile secure and HK_SECURITY_DIR=$(cd "$out" && pwd)"

@@ -95,15 +95,25 @@ bool finite(const std::vector<double>& v) {
 
 class MonitorNode {
  public:
+  // One robot's partition with --robot, every robot's otherwise. The reports and the monitor's
+  // health are written in the same partition: with --all, in "*", which every robot's readers
+  // match (one writer per robot would be created while frames arrive, and a writer's creation
+  // stalls Fast DDS's receive path for about 100 ms with ten robots starting: frames were lost).
   MonitorNode(const Options& o, DdsParticipant& participant)
       : o_(o),
-        sensors_(participant, hk::topics::kSensors, hk::common::loop_reader_qos(kLoopDepth)),
-        motors_(participant, hk::topics::kMotors, hk::common::loop_reader_qos(kLoopDepth)),
-        state_(participant, hk::topics::kState, hk::common::state_reader_qos(kStateDepth)),
-        pose_(participant, hk::topics::kPose, hk::common::state_reader_qos(kLoopDepth)),
-        health_in_(participant, hk::topics::kHealth, hk::common::state_reader_qos(64)),
-        report_(participant, hk::topics::kMonitorReport, hk::common::state_writer_qos()),
-        health_out_(participant, hk::topics::kHealth, hk::common::state_writer_qos()) {
+        participant_(participant),
+        partition_(o.robot.empty() ? hk::topics::kEveryRobot : o.robot),
+        sensors_(participant, hk::topics::kSensors, partition_,
+                 hk::common::loop_reader_qos(kLoopDepth)),
+        motors_(participant, hk::topics::kMotors, partition_,
+                hk::common::loop_reader_qos(kLoopDepth)),
+        state_(participant, hk::topics::kState, partition_,
+               hk::common::state_reader_qos(kStateDepth)),
+        pose_(participant, hk::topics::kPose, partition_, hk::common::state_reader_qos(kLoopDepth)),
+        health_in_(participant, hk::topics::kHealth, partition_, hk::common::state_reader_qos(64)),
+        report_(participant, hk::topics::kMonitorReport, partition_,
+                hk::common::state_writer_qos()),
+        health_out_(participant, hk::topics::kHealth, partition_, hk::common::state_writer_qos()) {
     live_ = o.view == "live" || (o.view == "auto" && isatty(STDOUT_FILENO) == 1);
   }
 
@@ -158,6 +168,20 @@ class MonitorNode {
     return false;
   }
 
+  // A sample keyed `robot` from a writer that may publish in that robot's partition (with the
+  // secure profile: whose identity the permissions grant that robot). A reader of every robot
+  // gets samples from writers of every partition, so the key alone proves nothing.
+  bool speaks_for(const hk::common::WriterGuid& writer, const std::string& robot) {
+    if (participant_.writer_partitions().admits(writer, robot)) return true;
+    ++wrong_partition_;
+    rejections_.event(hk::common::monotonic_ns(), "sample outside its robot's partition",
+                      "a sample of robot %s from writer %s, which does not publish in partition "
+                      "%s",
+                      hk::common::log_excerpt(robot).c_str(), hk::common::guid_text(writer).c_str(),
+                      hk::common::log_excerpt(robot).c_str());
+    return false;
+  }
+
   RobotEntry* entry(const std::string& robot, int n, int m) {
     auto found = robots_.find(robot);
     if (found != robots_.end()) return &found->second;
@@ -190,10 +214,19 @@ class MonitorNode {
     return &(robots_[robot] = std::move(r));
   }
 
-  // A frame of the robot's size with finite values from the robot's pinned writer.
-  bool admit(RobotEntry& r, hk::common::WriterPin& pin, const std::vector<double>& values, int size,
-             const hk::common::WriterGuid& writer, const char* what) {
+  // A frame of this wire version, of the robot's size, with finite values, from the robot's
+  // pinned writer.
+  bool admit(RobotEntry& r, hk::common::WriterPin& pin, unsigned version,
+             const std::vector<double>& values, int size, const hk::common::WriterGuid& writer,
+             const char* what) {
     const std::int64_t now = hk::common::monotonic_ns();
+    if (version != hk::WIRE_VERSION_CURRENT) {
+      ++wrong_wire_version_;
+      rejections_.event(now, "frame of another wire version",
+                        "%s: a %s with wire_version %u, this monitor reads %u", r.name.c_str(),
+                        what, version, static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
+      return false;
+    }
     if (static_cast<int>(values.size()) != size || !finite(values)) {
       ++r.invalid_frames;
       rejections_.event(now, "invalid frame", "%s: a %s with %zu values (expected %d) or NaN",
@@ -220,10 +253,10 @@ class MonitorNode {
     hk::common::WriterGuid writer{};
     while (sensors_.take(sensor_, writer)) {
       const std::string robot = sensor_.robot().to_string();
-      if (!wanted(robot)) continue;
+      if (!wanted(robot) || !admissible(robot) || !speaks_for(writer, robot)) continue;
       RobotEntry* r = entry(robot, static_cast<int>(sensor_.x().size()), sensor_.motor_count());
-      if (r == nullptr || !admit(*r, r->sensor_writer, sensor_.x(), r->analysis->sensors(), writer,
-                                 "sensor frame")) {
+      if (r == nullptr || !admit(*r, r->sensor_writer, sensor_.wire_version(), sensor_.x(),
+                                 r->analysis->sensors(), writer, "sensor frame")) {
         continue;
       }
       last_sample_ns_ = hk::common::monotonic_ns();
@@ -238,8 +271,9 @@ class MonitorNode {
     }
     while (motors_.take(motor_, writer)) {
       RobotEntry* r = existing(motor_.robot().to_string());
-      if (r == nullptr ||
-          !admit(*r, r->motor_writer, motor_.y(), r->analysis->motors(), writer, "motor frame")) {
+      if (r == nullptr || !speaks_for(writer, r->name) ||
+          !admit(*r, r->motor_writer, motor_.wire_version(), motor_.y(), r->analysis->motors(),
+                 writer, "motor frame")) {
         continue;
       }
       const std::uint64_t before = r->analysis->counters().motor_frames;
@@ -250,9 +284,9 @@ class MonitorNode {
       }
       if (ready) r->records->spectra(SpectrumKind::kMotors, *r->analysis);
     }
-    while (state_.take(state_sample_)) {
+    while (state_.take(state_sample_, writer)) {
       const std::string robot = state_sample_.robot().to_string();
-      if (!wanted(robot)) continue;
+      if (!wanted(robot) || !admissible(robot) || !speaks_for(writer, robot)) continue;
       RobotEntry* r = entry(robot, state_sample_.sensors(), state_sample_.motors());
       const int n = state_sample_.sensors(), m = state_sample_.motors();
       if (state_sample_.wire_version() != hk::WIRE_VERSION_CURRENT) {
@@ -296,18 +330,21 @@ class MonitorNode {
       s.frozen = state_sample_.learning_frozen();
       r->records->state(s, r->analysis->model());
     }
-    while (pose_.take(pose_sample_)) {
+    while (pose_.take(pose_sample_, writer)) {
       RobotEntry* r = existing(pose_sample_.robot().to_string());
-      if (r == nullptr) continue;
+      if (r == nullptr || !speaks_for(writer, r->name)) continue;
       r->records->pose(pose_sample_.seq(), pose_sample_.sim_time_s(),
                        pose_sample_.position_m().data(), pose_sample_.linear_velocity_m_s().data());
       ++pose_samples_;
     }
-    while (health_in_.take(health_sample_)) {
+    while (health_in_.take(health_sample_, writer)) {
       RobotEntry* r = existing(health_sample_.robot().to_string());
       const std::string daemon = health_sample_.daemon().to_string();
       // Only a robot's plant and controller are kept (a map keyed by any name would grow).
-      if (r == nullptr || (daemon != "plant" && daemon != "controller")) continue;
+      if (r == nullptr || (daemon != "plant" && daemon != "controller") ||
+          !speaks_for(writer, r->name)) {
+        continue;
+      }
       r->health[daemon] = health_sample_;
       hk::monitor::RobotRecords::HealthRecord h;
       h.wall_s = (hk::common::monotonic_ns() - start_ns_) * 1e-9;
@@ -383,11 +420,13 @@ class MonitorNode {
     health_out_sample_.rejected_frames(c.size_mismatches + c.non_finite_models);
     char note[hk::REASON_MAX + 1];
     std::snprintf(note, sizeof note,
-                  "missed %llu sensor and %llu motor frames; refused %llu bad names, %llu robots",
+                  "missed %llu sensor and %llu motor frames; refused %llu bad names, %llu robots, "
+                  "%llu samples outside their robot's partition",
                   static_cast<unsigned long long>(c.missed_sensor_frames),
                   static_cast<unsigned long long>(c.missed_motor_frames),
                   static_cast<unsigned long long>(rejected_names_),
-                  static_cast<unsigned long long>(refused_robots_));
+                  static_cast<unsigned long long>(refused_robots_),
+                  static_cast<unsigned long long>(wrong_partition_));
     health_out_sample_.note(note);
     health_out_.write(health_out_sample_);
   }
@@ -479,7 +518,8 @@ class MonitorNode {
     nlohmann::json summary = {
         {"robots", nlohmann::json::object()},    {"cpu_s", hk::common::cpu_seconds()},
         {"malformed_states", malformed_states_}, {"rejected_robot_names", rejected_names_},
-        {"refused_robots", refused_robots_},     {"wrong_wire_version", wrong_wire_version_}};
+        {"refused_robots", refused_robots_},     {"wrong_wire_version", wrong_wire_version_},
+        {"outside_partition", wrong_partition_}};
     for (auto& [name, r] : robots_) {
       r.records->flush();
       bool figures_ok = true;
@@ -520,6 +560,8 @@ class MonitorNode {
   }
 
   const Options& o_;
+  DdsParticipant& participant_;
+  const std::string partition_;
   TopicReader<hk::SensorFrame, hk::SensorFramePubSubType> sensors_;
   TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
   TopicReader<hk::ControllerState, hk::ControllerStatePubSubType> state_;
@@ -538,6 +580,7 @@ class MonitorNode {
   const std::int64_t start_ns_ = hk::common::monotonic_ns();
   std::uint64_t malformed_states_ = 0, pose_samples_ = 0;
   std::uint64_t rejected_names_ = 0, refused_robots_ = 0, wrong_wire_version_ = 0;
+  std::uint64_t wrong_partition_ = 0;
   hk::common::RateLimitedLog rejections_{"hk-monitor"};
   bool live_ = false;
 };

@@ -84,20 +84,28 @@ class PlantNode {
         participant_(participant),
         control_period_s_(o.step_s * o.control_interval),
         motor_deadline_s_(o.motor_deadline_s > 0 ? o.motor_deadline_s : 5 * control_period_s_),
-        sensors_(participant, hk::topics::kSensors, hk::common::loop_writer_qos(control_period_s_)),
-        pose_(participant, hk::topics::kPose, hk::common::state_writer_qos()),
+        sensors_(participant, hk::topics::kSensors, o.name,
+                 hk::common::loop_writer_qos(control_period_s_)),
+        pose_(participant, hk::topics::kPose, o.name, hk::common::state_writer_qos()),
         rejections_("hk-plant: " + o.name),
         motors_(
             participant, hk::topics::kMotors, o.name, hk::common::pinned_reader_qos(),
             [this](const hk::MotorFrame& f, char* reason, std::size_t size) {
+              if (f.wire_version() != hk::WIRE_VERSION_CURRENT) {
+                std::snprintf(reason, size, "wire_version %u, this plant speaks %u",
+                              static_cast<unsigned>(f.wire_version()),
+                              static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
+                return false;
+              }
               return hk::plant::check_motors(f.y().data(), f.y().size(), plant_.motors(), reason,
                                              size);
             },
             rejections_, "motor frame",
             static_cast<std::int64_t>(std::max(motor_deadline_s_, 1.0) * 1e9)),
-        health_(participant, hk::topics::kHealth, hk::common::state_writer_qos()),
+        health_(participant, hk::topics::kHealth, o.name, hk::common::state_writer_qos()),
         x_(static_cast<std::size_t>(plant.sensors())) {
     frame_.robot(o.name);
+    frame_.wire_version(hk::WIRE_VERSION_CURRENT);
     frame_.motor_count(static_cast<uint16_t>(plant.motors()));
     frame_.x().resize(x_.size());
     pose_sample_.robot(o.name);
@@ -243,9 +251,21 @@ class PlantNode {
     health_sample_.learning_frozen(false);
     rejections_.tick(now);
     const auto c = motors_.counters();
+    // Other participants' sensor writers in this robot's partition: a second plant.
+    const int plants =
+        participant_.writer_partitions().writers_for(hk::topics::kSensors, options_.name);
+    if (plants > 0) {
+      rejections_.event(now, "another plant",
+                        "%d other writer(s) of sensor frames for robot %s: a second plant (its "
+                        "controller follows one)",
+                        plants, options_.name.c_str());
+    }
     char note[hk::REASON_MAX + 1];
     if (c.invalid > 0 && now - c.last_invalid_ns < 10'000'000'000LL) {
       std::snprintf(note, sizeof note, "rejecting motor frames: %.100s", c.last_invalid);
+    } else if (plants > 0) {
+      std::snprintf(note, sizeof note,
+                    "%d other writer(s) of sensor frames for this robot (a second plant?)", plants);
     } else if (c.other_writers > 0) {
       std::snprintf(note, sizeof note,
                     "%d other writers send motor frames for this robot (duplicate controllers?)",
@@ -395,7 +415,7 @@ int main(int argc, char** argv) {
     config.sensor_noise = o.noise;
     config.seed = o.seed;
     hk::plant::Plant plant(config);
-    DdsParticipant participant(o.domain, o.profile, "hk-plant/" + o.name, "plant");
+    DdsParticipant participant(o.domain, o.profile, "hk-plant/" + o.name, "plant", o.name);
     PlantNode node(o, plant, participant);
     std::fprintf(
         stderr,

@@ -45,12 +45,14 @@ int main(int argc, char** argv) {
   hk::MotorFrame pong;
   ping.robot("bench");
   pong.robot("bench");
+  ping.wire_version(hk::WIRE_VERSION_CURRENT);
+  pong.wire_version(hk::WIRE_VERSION_CURRENT);
 
   if (role == "pong") {
     hk::common::TopicReader<hk::SensorFrame, hk::SensorFramePubSubType> ping_reader(
-        participant, "bench/ping", hk::common::loop_reader_qos());
+        participant, "bench/ping", "bench", hk::common::loop_reader_qos());
     hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType> pong_writer(
-        participant, "bench/pong", hk::common::loop_writer_qos(0.01));
+        participant, "bench/pong", "bench", hk::common::loop_writer_qos(0.01));
     const std::int64_t end = hk::common::monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9);
     while (hk::common::monotonic_ns() < end && !hk::common::shutdown_requested()) {
       ping_reader.wait(std::chrono::milliseconds(100));
@@ -64,9 +66,9 @@ int main(int argc, char** argv) {
   }
 
   hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> ping_writer(
-      participant, "bench/ping", hk::common::loop_writer_qos(0.01));
+      participant, "bench/ping", "bench", hk::common::loop_writer_qos(0.01));
   hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> pong_reader(
-      participant, "bench/pong", hk::common::loop_reader_qos());
+      participant, "bench/pong", "bench", hk::common::loop_reader_qos());
   // Ping: wait until the pong side is there, then measure round trips one at a time.
   while (ping_writer.matched_readers() == 0 && !hk::common::shutdown_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -16,6 +17,22 @@ std::string make_temp_dir() {
   const char* dir = ::mkdtemp(pattern);
   REQUIRE(dir != nullptr);
   return dir;
+}
+
+void touch(const std::string& path) { hk::common::write_file_atomically(path, "partial"); }
+
+bool exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+// The pid of a process that has exited (and been reaped): surely not running.
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
 }
 
 int entries_in(const std::string& dir) {
@@ -53,4 +70,23 @@ TEST_CASE("AtomicWriteIntoAMissingDirectoryFailsWithThePath", "[common]") {
 TEST_CASE("ReadingAMissingFileNamesIt", "[common]") {
   CHECK_THROWS_WITH(hk::common::read_file("/nonexistent-hk-file"),
                     Catch::Contains("/nonexistent-hk-file"));
+}
+
+TEST_CASE("TemporariesOfDeadWritersAreRemovedAndNothingElse", "[common]") {
+  const std::string dir = make_temp_dir();
+  const std::string path = dir + "/checkpoint.json";
+  const std::string dead = path + ".tmp." + std::to_string(dead_pid());
+  const std::string alive = path + ".tmp." + std::to_string(::getppid());
+  const std::string own = path + ".tmp." + std::to_string(::getpid());
+  const std::string not_a_pid = path + ".tmp.12ab";
+  const std::string other = dir + "/other.json.tmp." + std::to_string(dead_pid());
+  for (const auto& f : {path, dead, alive, own, not_a_pid, other}) touch(f);
+  CHECK(hk::common::remove_orphaned_temporaries(path) == 1);
+  CHECK_FALSE(exists(dead));
+  for (const auto& f : {path, alive, own, not_a_pid, other}) {
+    CHECK(exists(f));
+    ::unlink(f.c_str());
+  }
+  CHECK(hk::common::remove_orphaned_temporaries(dir + "/missing/x.json") == 0);
+  ::rmdir(dir.c_str());
 }

@@ -117,7 +117,23 @@ TEST_CASE("HK_IDENTITY and HK_SECURITY_DIR override the defaults", "[security]")
   ::setenv("HK_IDENTITY", "operator", 1);
   ::setenv("HK_SECURITY_DIR", "/srv/keys", 1);
   CHECK(hk::common::security_identity("monitor") == "operator");
+  CHECK(hk::common::security_identity("plant", "a") == "operator");
   CHECK(hk::common::security_dir() == "/srv/keys");
   ::unsetenv("HK_IDENTITY");
   ::unsetenv("HK_SECURITY_DIR");
+}
+
+TEST_CASE("a robot's own identity is used when the directory has one", "[security]") {
+  ::unsetenv("HK_IDENTITY");
+  const std::string root = make_security_dir();
+  RemovedAtEnd cleanup{root};
+  CHECK(hk::common::security_identity("plant", "a", root) == "plant");  // no plant-a: the kind
+  REQUIRE(::mkdir((root + "/plant-a").c_str(), 0755) == 0);
+  touch(root + "/plant-a/cert.pem");
+  CHECK(hk::common::security_identity("plant", "a", root) == "plant-a");
+  CHECK(hk::common::security_identity("plant", "b", root) == "plant");
+  CHECK(hk::common::security_identity("controller", "a", root) == "controller");
+  CHECK(hk::common::security_identity("plant", "", root) == "plant");
+  ::unlink((root + "/plant-a/cert.pem").c_str());
+  ::rmdir((root + "/plant-a").c_str());
 }

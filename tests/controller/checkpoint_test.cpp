@@ -116,6 +116,14 @@ TEST_CASE("BadCheckpointsAreRefusedWithTheReason", "[checkpoint]") {
   j = good;
   j["random_state"] = "garbage";
   CHECK_THAT(refused(j), Catch::Contains("random_state"));
+  // Found by checkpoint_fuzz: a "format" that is not text threw nlohmann's type_error, which is
+  // not a std::runtime_error (corpus/checkpoint/crash-format-array).
+  for (const nlohmann::json& format : {nlohmann::json::array({1}), nlohmann::json(7),
+                                       nlohmann::json::object(), nlohmann::json(nullptr)}) {
+    j = good;
+    j["format"] = format;
+    CHECK_THAT(refused(j), Catch::Contains("not a controller checkpoint"));
+  }
 }
 
 TEST_CASE("CorruptCheckpointFileNamesThePath", "[checkpoint]") {

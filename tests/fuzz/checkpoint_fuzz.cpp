@@ -10,14 +10,15 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > hk::controller::kMaxCheckpointBytes) return 0;
   try {
-    const auto json =
-        hk::controller::parse_checkpoint_text(std::string(reinterpret_cast<const char*>(data), size));
+    const auto json = hk::controller::parse_checkpoint_text(
+        std::string(reinterpret_cast<const char*>(data), size));
     auto controller = hk::controller::controller_from_checkpoint(json);
     if (controller.sensors() < 1 || controller.sensors() > 128 || controller.motors() < 1 ||
         controller.motors() > 128) {
       std::abort();
     }
-    Eigen::VectorXd x = Eigen::VectorXd::Constant(controller.sensors(), 0.1), y(controller.motors());
+    Eigen::VectorXd x = Eigen::VectorXd::Constant(controller.sensors(), 0.1),
+                    y(controller.motors());
     controller.step(x, y);
     if (!y.allFinite()) std::abort();
   } catch (const std::runtime_error&) {

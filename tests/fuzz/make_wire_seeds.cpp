@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   const std::string dir = argv[1];
   hk::SensorFrame s;
   s.robot("rob");
+  s.wire_version(hk::WIRE_VERSION_CURRENT);
   s.motor_count(2);
   s.x({0.1, -0.2, 0.3});
   write<hk::SensorFramePubSubType>(dir + "/sensor_valid", 0, s);
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   write<hk::SensorFramePubSubType>(dir + "/sensor_nan", 0, s);
   hk::MotorFrame m;
   m.robot("rob");
+  m.wire_version(hk::WIRE_VERSION_CURRENT);
   m.y({0.5, -0.5, 2.0});
   write<hk::MotorFramePubSubType>(dir + "/motor_valid", 1, m);
   hk::ParameterUpdate u;

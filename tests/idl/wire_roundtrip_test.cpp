@@ -45,6 +45,7 @@ std::vector<double> ramp(std::size_t n, double start) {
 TEST_CASE("SensorFrameSurvivesTheWire", "[wire]") {
   hk::SensorFrame f;
   f.robot("sphere-1");
+  f.wire_version(hk::WIRE_VERSION_CURRENT);
   f.seq(123456789012ull);
   f.sim_time_s(12.34);
   f.stamp_ns(1700000000123456789ull);
@@ -66,6 +67,7 @@ TEST_CASE("SensorFrameSurvivesTheWire", "[wire]") {
 TEST_CASE("MotorFrameSurvivesTheWire", "[wire]") {
   hk::MotorFrame f;
   f.robot(std::string(hk::ROBOT_NAME_MAX, 'r'));
+  f.wire_version(hk::WIRE_VERSION_CURRENT);
   f.seq(42);
   f.stamp_ns(7);
   f.y({-1.0, 0.0, 1.0, 0.123456789012345678});

@@ -5,7 +5,11 @@
 // answer to one of its own frames.
 //
 //   hk_test_adversary --attack NAME --victim ROBOT --seconds S [--rate HZ] [--measure 0|1]
-//                     [--sensors 3 --motors 3] [--marker PATH] [--domain D] [--profile P]
+//                     [--partition P] [--sensors 3 --motors 3] [--marker PATH] [--domain D]
+//                     [--profile P]
+// The attacks are written in partition P: "*" (the default) matches every robot's readers, the
+// strongest place on the default profile; with the secure profile an identity may write only in
+// its robots' partitions (a writer elsewhere is refused: the peer exits 2, saying so).
 //
 // Attacks:
 //   none          measure only (the baseline)
@@ -16,8 +20,10 @@
 //   spoof-own     valid frames under the victim's name from this (unpinned) writer, at --rate
 //   oversized     frames under the victim's name with 1000 sensor values (the wire bound is 128),
 //                 at --rate: each fails to deserialize in the readers, and Fast DDS logs it
-//   wire-version  ControllerStates of the victim with wire_version 99 and NaN in A
+//   wire-version  ControllerStates of the victim with wire_version 99 and NaN in A, and
+//                 SensorFrames of the victim with wire_version 99
 //   schedule      2000 scheduled C requests and 2000 held ones for the victim (apply far ahead)
+//   drive         MotorFrames (all 1.0) for the victim's plant at --rate, as a second controller
 // --measure 0: attack only (with the secure profile an attacker's identity may not read what
 // the measurement needs; hostile_peer_test.sh then measures from a second process, the
 // monitor's identity, running "--attack none" beside it). Prints one JSON line: {"attack", "sent",
@@ -64,6 +70,8 @@ std::vector<std::string> hostile_names(const std::string& marker) {
 
 static int run(int argc, char** argv) {
   std::string attack = "none", victim = "victim", profile = "default", marker = "/tmp/hk-pwned";
+  // A writer in "*" matches every robot's readers: the strongest place on the default profile.
+  std::string partition = hk::topics::kEveryRobot;
   int sensors = 3, motors = 3, domain = 0;
   double seconds = 5.0, rate_hz = 20000.0;
   bool measure = true;
@@ -71,8 +79,9 @@ static int run(int argc, char** argv) {
                "hk_test_adversary"};
   app.add_option("--attack", attack)
       ->check(CLI::IsMember({"none", "names", "other-robots", "nan-own", "spoof-own", "oversized",
-                             "wire-version", "schedule"}));
+                             "wire-version", "schedule", "drive"}));
   app.add_option("--victim", victim);
+  app.add_option("--partition", partition, "the partition the attacks are written in");
   app.add_option("--seconds", seconds);
   app.add_option("--rate", rate_hz);
   app.add_option("--measure", measure);
@@ -86,9 +95,14 @@ static int run(int argc, char** argv) {
   hk::common::DdsParticipant participant(domain, profile, "hk-test-adversary", "plant");
   using FrameWriter = hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType>;
   std::unique_ptr<FrameWriter> frames;
-  if (attack != "none" && attack != "wire-version" && attack != "schedule") {
-    frames = std::make_unique<FrameWriter>(participant, hk::topics::kSensors,
-                                           hk::common::loop_writer_qos(0.01));
+  if (attack != "none" && attack != "schedule" && attack != "drive") {
+    try {
+      frames = std::make_unique<FrameWriter>(participant, hk::topics::kSensors, partition,
+                                             hk::common::loop_writer_qos(0.01));
+    } catch (const std::runtime_error& e) {
+      if (attack != "wire-version") throw;
+      std::fprintf(stderr, "hk_test_adversary: %s (not permitted): no SensorFrames\n", e.what());
+    }
   }
   // With the secure profile an identity may write only its topics: a writer it may not have is
   // left out (the attacks that need it then send nothing on that topic).
@@ -98,7 +112,7 @@ static int run(int argc, char** argv) {
     try {
       states = std::make_unique<
           hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType>>(
-          participant, hk::topics::kState, hk::common::state_writer_qos());
+          participant, hk::topics::kState, partition, hk::common::state_writer_qos());
     } catch (const std::runtime_error& e) {
       std::fprintf(stderr, "hk_test_adversary: %s (not permitted): no ControllerStates\n",
                    e.what());
@@ -109,16 +123,22 @@ static int run(int argc, char** argv) {
   if (attack == "schedule") {
     params = std::make_unique<
         hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType>>(
-        participant, hk::topics::kParams, hk::common::params_writer_qos());
+        participant, hk::topics::kParams, partition, hk::common::params_writer_qos());
+  }
+  // drive: motor commands for the victim's plant, as a second controller would send them.
+  std::unique_ptr<hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType>> drive;
+  if (attack == "drive") {
+    drive = std::make_unique<hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType>>(
+        participant, hk::topics::kMotors, partition, hk::common::loop_writer_qos(0.01));
   }
   using AnswerReader = hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType>;
   using HealthReader = hk::common::TopicReader<hk::DaemonHealth, hk::DaemonHealthPubSubType>;
   std::unique_ptr<AnswerReader> answers;
   std::unique_ptr<HealthReader> health;
   if (measure) {
-    answers = std::make_unique<AnswerReader>(participant, hk::topics::kMotors,
+    answers = std::make_unique<AnswerReader>(participant, hk::topics::kMotors, victim,
                                              hk::common::loop_reader_qos(64));
-    health = std::make_unique<HealthReader>(participant, hk::topics::kHealth,
+    health = std::make_unique<HealthReader>(participant, hk::topics::kHealth, victim,
                                             hk::common::state_reader_qos(64));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
@@ -148,8 +168,10 @@ static int run(int argc, char** argv) {
       if (answer.seq() >= 5'000'000) ++answered_to_us;  // an answer to one of our frames
     }
   };
-  const auto send_frame = [&](const std::string& robot, const std::vector<double>& x, int m) {
+  const auto send_frame = [&](const std::string& robot, const std::vector<double>& x, int m,
+                              std::uint16_t version = hk::WIRE_VERSION_CURRENT) {
     frame.robot(robot);
+    frame.wire_version(version);
     frame.seq(5'000'000 + sent);
     frame.motor_count(static_cast<uint16_t>(m));
     frame.x(x);
@@ -215,6 +237,7 @@ static int run(int argc, char** argv) {
       } else {
         send_state(victim, 99, 0.5);
         send_state(victim, hk::WIRE_VERSION_CURRENT, nan);
+        if (frames) send_frame(victim, good, motors, 99);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       count_answers();
@@ -222,7 +245,15 @@ static int run(int argc, char** argv) {
     }
     // The floods: paced at --rate, in bursts of up to 64 between answer counts.
     for (int burst = 0; burst < 64 && monotonic_ns() >= next; ++burst, next += period) {
-      if (attack == "other-robots") {
+      if (attack == "drive") {
+        hk::MotorFrame command;
+        command.robot(victim);
+        command.wire_version(hk::WIRE_VERSION_CURRENT);
+        command.seq(sent);
+        command.y(std::vector<double>(static_cast<std::size_t>(motors), 1.0));
+        drive->write(command);
+        ++sent;
+      } else if (attack == "other-robots") {
         send_frame("other-" + std::to_string(round++ % 500), good, motors);
       } else if (attack == "oversized") {
         send_frame(victim, huge, motors);

@@ -105,6 +105,8 @@ kill -9 $cpid
 wait $cpid 2> /dev/null
 sleep 0.5
 cp "$tmp/ck.json" "$tmp/ck-before.json"
+# What a kill -9 in the middle of a checkpoint write leaves (the killed controller's temporary).
+echo '{"C": [' > "$tmp/ck.json.tmp.$cpid"
 timeout 30 "$controller" --name R --mode realtime --rate 50 --domain $domain --checkpoint "$tmp/ck.json" \
   --steps 50 --learn-controller 0 --learn-model 0 --idle-exit 10 --state-every 0 > "$tmp/c2.log" 2>&1
 # The restarted controller runs 50 steps with learning off, so the C and A it saves at exit must
@@ -116,8 +118,9 @@ wait $ppid
 # or may not have gone safe before the first controller came up).
 safe_then_back=$(awk '/motors to the safe state/ { safe = 1 } /motor frames are back/ && safe { back = 1 }
                       END { print back + 0 }' "$tmp/p.log")
-if [ "$safe_then_back" = "1" ] && grep -q "resumed from checkpoint" "$tmp/c2.log" && [ "$same_c" = "1" ]; then
-  pass "kill -9 controller: plant safe, restart resumes from the checkpoint (same C), plant resumes"
+if [ "$safe_then_back" = "1" ] && grep -q "resumed from checkpoint" "$tmp/c2.log" && [ "$same_c" = "1" ] &&
+   [ ! -e "$tmp/ck.json.tmp.$cpid" ] && grep -q "removed 1 temporary file(s) of $tmp/ck.json" "$tmp/c2.log"; then
+  pass "kill -9 controller: plant safe, restart removes the dead writer's temporary and resumes from the checkpoint (same C), plant resumes"
 else
   echo "same_c=$same_c"
   fail "kill -9 controller"
@@ -140,13 +143,14 @@ inj=$?
 wait
 if [ $inj -eq 0 ] && grep -q "non-finite 0" "$tmp/i.log" &&
    grep -q "rejected sensor frame" "$tmp/c.log" &&
+   grep -q "wire_version 1, this controller speaks 2" "$tmp/c.log" &&
    [ $r1 -eq 1 ] && grep -q "not a number" "$tmp/r1.log" &&
    [ $r2 -eq 1 ] && grep -q "out of range" "$tmp/r2.log" &&
    [ $r3 -eq 1 ] && grep -q "unknown name" "$tmp/r3.log" &&
    [ $r4 -eq 1 ] && grep -q "wrong shape" "$tmp/r4.log" &&
    [ $r5 -eq 0 ] && grep -q "applied" "$tmp/r5.log" &&
    grep -Eq "[1-9][0-9]* rejected frames" "$tmp/c.log"; then
-  pass "bad frames and bad requests rejected with the right status; state stays finite"
+  pass "bad frames (another wire version among them) and bad requests rejected with the right status; state stays finite"
 else
   fail "bad frames and requests (injector $inj, param $r1 $r2 $r3 $r4 $r5)"
 fi
@@ -169,5 +173,23 @@ if [ $kc -eq 1 ] && grep -q "final checkpoint .* could not be written" "$tmp/k.l
 else
   fail "final checkpoint exit $kc, bad config exit $cc"
 fi
+
+# 7. Two plants and two controllers for one robot: each daemon reports the second one of the other
+#    role from discovery (in its log, rate-limited), and each plant and controller still follows one.
+for k in 1 2; do
+  timeout 30 "$controller" --name DUP --mode realtime --rate 50 --domain $domain --idle-exit 2 \
+    --state-every 0 > "$tmp/dup-c$k.log" 2>&1 &
+  timeout 30 "$plant" --name DUP --mode realtime --domain $domain --frames 200 > "$tmp/dup-p$k.log" 2>&1 &
+done
+wait
+if grep -q "1 other writer(s) of motor frames for robot DUP: a second controller" "$tmp/dup-c1.log" &&
+   grep -q "1 other writer(s) of motor frames for robot DUP: a second controller" "$tmp/dup-c2.log" &&
+   grep -q "1 other writer(s) of sensor frames for robot DUP: a second plant" "$tmp/dup-p1.log" &&
+   grep -q "1 other writer(s) of sensor frames for robot DUP: a second plant" "$tmp/dup-p2.log"; then
+  pass "two plants and two controllers of one robot: each daemon reports the second of the other role"
+else
+  fail "duplicate plants and controllers not reported"
+fi
+rm -f "$tmp"/dup-*.log
 
 finish "controller daemon"

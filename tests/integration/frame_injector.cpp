@@ -1,5 +1,6 @@
 // Test peer for the controller's integration tests: publishes bad hk/sensors frames for a robot
-// (NaN, Inf, wrong length, wrong motor count, absurd magnitude), then watches hk/state for a while
+// (another wire version, NaN, Inf, wrong length, wrong motor count, absurd magnitude), then watches
+// hk/state for a while
 // and reports whether any non-finite number ever appeared there.
 //
 //   hk_test_frame_injector --name N --sensors 3 --motors 3 [--watch 2] [--domain D]
@@ -47,9 +48,9 @@ static int run(int argc, char** argv) {
 
   hk::common::DdsParticipant participant(domain, profile, "hk-test-injector/" + name);
   hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> writer(
-      participant, hk::topics::kSensors, hk::common::loop_writer_qos(0.01));
+      participant, hk::topics::kSensors, name, hk::common::loop_writer_qos(0.01));
   hk::common::TopicReader<hk::ControllerState, hk::ControllerStatePubSubType> states(
-      participant, hk::topics::kState, hk::common::state_reader_qos());
+      participant, hk::topics::kState, name, hk::common::state_reader_qos());
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -63,6 +64,14 @@ static int run(int argc, char** argv) {
   hk::SensorFrame frame;
   frame.robot(name);
   int sent = 0;
+  // First: right values of an older wire contract (version 1 frames had no wire_version).
+  frame.wire_version(1);
+  frame.motor_count(static_cast<uint16_t>(motors));
+  frame.x(std::vector<double>(static_cast<std::size_t>(sensors), 0.1));
+  frame.seq(1000000 + sent++);
+  writer.write(frame);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  frame.wire_version(hk::WIRE_VERSION_CURRENT);
   for (int round = 0; round < 5; ++round) {
     for (const auto& x : bad_vectors) {
       frame.seq(1000000 + sent);

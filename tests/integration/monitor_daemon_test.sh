@@ -88,6 +88,10 @@ wait $m
 
 # Ten robots in one domain (21 participants on this host: each daemon announces itself to the
 # ports of participant ids 0-63, see deploy/profiles): every pair runs, the monitor sees all ten.
+# The pairs run lockstep as fast as they can, twenty busy processes on two cores, and the monitor
+# reads best-effort: it gets the cores first (nice), else it loses about 20 % of the frames (each
+# robot's samples now stay in its own partition, so the pairs run faster than when every
+# controller also received the other nine robots' frames).
 ten_robots() {
   rm -rf "$tmp/ten" "$tmp"/c-T*.log "$tmp"/p-T*.log
   timeout 120 "$monitor" --all --domain $domain --out "$tmp/ten" --view none --idle-exit 3 \
@@ -96,8 +100,8 @@ ten_robots() {
   sleep 1
   local plants=()
   for i in $(seq 1 10); do
-    timeout 120 "$controller" --name T$i --mode lockstep --steps 500 --domain $domain > "$tmp/c-T$i.log" 2>&1 &
-    timeout 120 "$plant" --robot wheeled --name T$i --mode lockstep --frames 500 --domain $domain > "$tmp/p-T$i.log" 2>&1 &
+    timeout 120 nice -n 15 "$controller" --name T$i --mode lockstep --steps 500 --domain $domain > "$tmp/c-T$i.log" 2>&1 &
+    timeout 120 nice -n 15 "$plant" --robot wheeled --name T$i --mode lockstep --frames 500 --domain $domain > "$tmp/p-T$i.log" 2>&1 &
     plants+=($!)
   done
   done_plants=0

@@ -41,15 +41,16 @@ static int run(int argc, char** argv) {
 
   hk::common::DdsParticipant participant(domain, profile, "hk-test-responder/" + name);
   hk::common::TopicReader<hk::SensorFrame, hk::SensorFramePubSubType> sensors(
-      participant, hk::topics::kSensors, hk::common::loop_reader_qos());
+      participant, hk::topics::kSensors, name, hk::common::loop_reader_qos());
   hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType> motors(
-      participant, hk::topics::kMotors, hk::common::loop_writer_qos(0.01));
+      participant, hk::topics::kMotors, name, hk::common::loop_writer_qos(0.01));
 
   std::set<std::uint64_t> seen;
   std::uint64_t duplicates = 0;
   hk::SensorFrame frame;
   hk::MotorFrame answer;
   answer.robot(name);
+  answer.wire_version(hk::WIRE_VERSION_CURRENT);
   const std::int64_t end = hk::common::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
   while (seen.size() < frames && hk::common::monotonic_ns() < end &&
          !hk::common::shutdown_requested()) {

@@ -30,9 +30,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   hk::common::DdsParticipant participant(domain, profile, "hk_test_report_tap");
   hk::common::TopicReader<hk::MonitorReport, hk::MonitorReportPubSubType> reports(
-      participant, hk::topics::kMonitorReport, hk::common::state_reader_qos());
+      participant, hk::topics::kMonitorReport, hk::topics::kEveryRobot,
+      hk::common::state_reader_qos());
   hk::common::TopicReader<hk::DaemonHealth, hk::DaemonHealthPubSubType> health(
-      participant, hk::topics::kHealth, hk::common::state_reader_qos());
+      participant, hk::topics::kHealth, hk::topics::kEveryRobot, hk::common::state_reader_qos());
   std::map<std::string, int> report_count, health_count;
   std::map<std::string, hk::MonitorReport> last;
   hk::MonitorReport r;

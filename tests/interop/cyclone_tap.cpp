@@ -151,11 +151,19 @@ int run(int argc, char** argv) {
   dds_qset_reliability(params_qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(params_qos, DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_history(params_qos, DDS_HISTORY_KEEP_LAST, 32);
-  const dds_entity_t sensors = dds_create_reader(participant, sensor_topic, loop_qos, nullptr);
-  const dds_entity_t motors = dds_create_reader(participant, motor_topic, loop_qos, nullptr);
-  const dds_entity_t reports = dds_create_reader(participant, report_topic, reliable_qos, nullptr);
-  const dds_entity_t statuses = dds_create_reader(participant, status_topic, params_qos, nullptr);
-  const dds_entity_t params = dds_create_writer(participant, params_topic, params_qos, nullptr);
+  // Every sample of a robot lives in the DDS partition named for it.
+  dds_qos_t* partition_qos = dds_create_qos();
+  dds_qset_partition1(partition_qos, robot.c_str());
+  const dds_entity_t subscriber = dds_create_subscriber(participant, partition_qos, nullptr);
+  const dds_entity_t publisher = dds_create_publisher(participant, partition_qos, nullptr);
+  check(subscriber, "subscriber");
+  check(publisher, "publisher");
+  dds_delete_qos(partition_qos);
+  const dds_entity_t sensors = dds_create_reader(subscriber, sensor_topic, loop_qos, nullptr);
+  const dds_entity_t motors = dds_create_reader(subscriber, motor_topic, loop_qos, nullptr);
+  const dds_entity_t reports = dds_create_reader(subscriber, report_topic, reliable_qos, nullptr);
+  const dds_entity_t statuses = dds_create_reader(subscriber, status_topic, params_qos, nullptr);
+  const dds_entity_t params = dds_create_writer(publisher, params_topic, params_qos, nullptr);
   for (dds_entity_t e : {sensors, motors, reports, statuses, params}) check(e, "reader/writer");
   dds_delete_qos(loop_qos);
   dds_delete_qos(reliable_qos);

@@ -13,6 +13,12 @@ namespace hk::common {
 // file is removed. Not real-time safe (allocates, blocks on I/O).
 void write_file_atomically(const std::string& path, std::string_view contents);
 
+// Removes the temporary files that write_file_atomically(path, ...) left behind when its process
+// died mid-write (kill -9, power loss): PATH.tmp.PID in PATH's directory, for a PID that is no
+// longer a running process. Files of other names, and those of live processes, are kept. Returns
+// how many were removed; a directory that cannot be read removes nothing.
+int remove_orphaned_temporaries(const std::string& path);
+
 // Reads the whole file. Throws std::runtime_error naming the path when it cannot be read, or
 // when it holds more than `max_bytes` (nothing beyond that is read).
 std::string read_file(const std::string& path, std::size_t max_bytes = std::size_t(1) << 30);

@@ -11,6 +11,12 @@
 // 127.0.0.1), "udp" (UDPv4 on 127.0.0.1), "discovery-server", "secure" (DDS Security) and "lan"
 // (opt-in: multicast on every interface). Nothing here is real-time safe except
 // TopicWriter::write() and TopicReader::take().
+//
+// Partitions: every writer and reader belongs to one robot's partition (the robot's name,
+// topic_names.hpp) or, for a reader of every robot, to kEveryRobot; the participant keeps one
+// publisher and one subscriber per partition. It also learns from discovery which partitions each
+// remote writer publishes in (writer_partitions.hpp), so a reader of every robot can refuse a
+// sample whose key names a robot its writer may not speak for.
 
 #include <array>
 #include <chrono>
@@ -22,6 +28,7 @@
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -29,6 +36,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "hk/common/writer_partitions.hpp"
 
 namespace hk::common {
 
@@ -47,18 +56,22 @@ std::string profile_file(const std::string& profile);
 class DdsParticipant {
  public:
   // `identity` is who the participant is for DDS Security (plant, controller, monitor, operator;
-  // $HK_IDENTITY overrides it): a profile that enables security gets its certificate, key and
-  // signed documents from security_dir() (security_files.hpp). Other profiles ignore it.
+  // for `robot`'s own identity, if there is one, plant-ROBOT or controller-ROBOT; $HK_IDENTITY
+  // overrides it): a profile that enables security gets its certificate, key and signed
+  // documents from security_dir() (security_files.hpp). Other profiles ignore it.
   // Throws std::runtime_error naming the profile, the file and the domain when Fast DDS refuses.
   DdsParticipant(int domain_id, const std::string& profile, const std::string& name,
-                 const std::string& identity = "");
+                 const std::string& identity = "", const std::string& robot = "");
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;
 
   fdds::DomainParticipant* get() const { return participant_; }
-  fdds::Publisher* publisher() const { return publisher_; }
-  fdds::Subscriber* subscriber() const { return subscriber_; }
+  // The publisher and the subscriber of `partition` (created on first use).
+  fdds::Publisher* publisher(const std::string& partition);
+  fdds::Subscriber* subscriber(const std::string& partition);
+  // The partitions of the remote writers discovered so far.
+  const WriterPartitions& writer_partitions() const { return discovery_.writers; }
   const std::string& profile_path() const { return profile_path_; }
   // How long after a writer has matched its readers before they surely receive its samples:
   // matching is not symmetric in time (the readers may learn of the writer a little later than it
@@ -67,6 +80,9 @@ class DdsParticipant {
   std::chrono::nanoseconds reader_settle_time() const {
     return secure_ ? std::chrono::seconds(2) : std::chrono::milliseconds(500);
   }
+  // Why a writer or reader may have been refused: with the secure profile, the permissions of
+  // the identity (empty otherwise).
+  std::string refusal_hint() const;
 
   // The topic `name` of type PubSubType (registered on first use).
   template <typename PubSubType>
@@ -85,24 +101,37 @@ class DdsParticipant {
   }
 
  private:
+  // At most this many remote writers are known by partition (about 10 per robot).
+  static constexpr std::size_t kMaxKnownWriters = 4096;
+  struct Discovery : fdds::DomainParticipantListener {
+    void on_publisher_discovery(fdds::DomainParticipant* participant,
+                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+    WriterPartitions writers{kMaxKnownWriters};
+  };
+  Discovery discovery_;
   fdds::DomainParticipant* participant_ = nullptr;
-  fdds::Publisher* publisher_ = nullptr;
-  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, fdds::Publisher*> publishers_;
+  std::map<std::string, fdds::Subscriber*> subscribers_;
   std::map<std::string, fdds::Topic*> topics_;
   std::string profile_path_;
+  std::string identity_;
   bool secure_ = false;
 };
 
-// A writer of samples of type T on one topic.
+// A writer of samples of type T on one topic, in one robot's partition.
 template <typename T, typename PubSubType>
 class TopicWriter {
  public:
-  TopicWriter(DdsParticipant& participant, const std::string& topic, const fdds::DataWriterQos& qos)
-      : participant_(participant) {
-    writer_ = participant.publisher()->create_datawriter(participant.topic<PubSubType>(topic), qos);
-    if (writer_ == nullptr) throw std::runtime_error("cannot create a writer on " + topic);
+  TopicWriter(DdsParticipant& participant, const std::string& topic, const std::string& partition,
+              const fdds::DataWriterQos& qos)
+      : publisher_(participant.publisher(partition)) {
+    writer_ = publisher_->create_datawriter(participant.topic<PubSubType>(topic), qos);
+    if (writer_ == nullptr) {
+      throw std::runtime_error("cannot create a writer on " + topic + " in partition '" +
+                               partition + "'" + participant.refusal_hint());
+    }
   }
-  ~TopicWriter() { participant_.publisher()->delete_datawriter(writer_); }
+  ~TopicWriter() { publisher_->delete_datawriter(writer_); }
   TopicWriter(const TopicWriter&) = delete;
   TopicWriter& operator=(const TopicWriter&) = delete;
 
@@ -115,25 +144,29 @@ class TopicWriter {
   }
 
  private:
-  DdsParticipant& participant_;
+  fdds::Publisher* publisher_;
   fdds::DataWriter* writer_;
 };
 
-// A reader of samples of type T on one topic, with a wait for data that never busy-polls.
+// A reader of samples of type T on one topic, in one robot's partition or kEveryRobot's, with a
+// wait for data that never busy-polls.
 template <typename T, typename PubSubType>
 class TopicReader {
  public:
-  TopicReader(DdsParticipant& participant, const std::string& topic, const fdds::DataReaderQos& qos)
-      : participant_(participant) {
-    reader_ =
-        participant.subscriber()->create_datareader(participant.topic<PubSubType>(topic), qos);
-    if (reader_ == nullptr) throw std::runtime_error("cannot create a reader on " + topic);
+  TopicReader(DdsParticipant& participant, const std::string& topic, const std::string& partition,
+              const fdds::DataReaderQos& qos)
+      : subscriber_(participant.subscriber(partition)) {
+    reader_ = subscriber_->create_datareader(participant.topic<PubSubType>(topic), qos);
+    if (reader_ == nullptr) {
+      throw std::runtime_error("cannot create a reader on " + topic + " in partition '" +
+                               partition + "'" + participant.refusal_hint());
+    }
     reader_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
     wait_set_.attach_condition(reader_->get_statuscondition());
   }
   ~TopicReader() {
     wait_set_.detach_condition(reader_->get_statuscondition());
-    participant_.subscriber()->delete_datareader(reader_);
+    subscriber_->delete_datareader(reader_);
   }
   TopicReader(const TopicReader&) = delete;
   TopicReader& operator=(const TopicReader&) = delete;
@@ -170,7 +203,7 @@ class TopicReader {
   }
 
  private:
-  DdsParticipant& participant_;
+  fdds::Subscriber* subscriber_;
   fdds::DataReader* reader_;
   fdds::WaitSet wait_set_;
 };

@@ -1,6 +1,7 @@
 #pragma once
 // The reader of a daemon's own robot's loop topic (the controller's hk/sensors, the plant's
 // hk/motors), built so that nothing else on the domain can displace or drive it:
+//   - it reads in the robot's partition (topic_names.hpp), so other robots' writers never match;
 //   - a listener drains every sample as it arrives (Fast DDS's receive thread), so a flood, under
 //     this robot's name or another's, cannot push good samples out of a keep-last history; other
 //     robots' samples are dropped there (counted, not logged: they are not errors). (A DDS content
@@ -61,7 +62,7 @@ class PinnedReader : private fdds::DataReaderListener {
   PinnedReader(DdsParticipant& participant, const std::string& topic, const std::string& robot,
                const fdds::DataReaderQos& qos, Check check, RateLimitedLog& log, const char* what,
                std::int64_t release_after_ns)
-      : participant_(participant),
+      : subscriber_(participant.subscriber(robot)),
         robot_(robot),
         check_(std::move(check)),
         log_(log),
@@ -70,17 +71,20 @@ class PinnedReader : private fdds::DataReaderListener {
     std::snprintf(rejected_kind_, sizeof rejected_kind_, "rejected %s", what);
     std::snprintf(foreign_kind_, sizeof foreign_kind_, "ignored %s of another writer", what);
     std::snprintf(pinned_kind_, sizeof pinned_kind_, "following the writer of %ss", what);
-    reader_ = participant.subscriber()->create_datareader(
-        participant.topic<PubSubType>(topic), qos, this,
-        fdds::StatusMask::data_available()
-            << fdds::StatusMask::subscription_matched() << fdds::StatusMask::liveliness_changed());
-    if (reader_ == nullptr) throw std::runtime_error("cannot create a reader on " + topic);
+    reader_ = subscriber_->create_datareader(participant.topic<PubSubType>(topic), qos, this,
+                                             fdds::StatusMask::data_available()
+                                                 << fdds::StatusMask::subscription_matched()
+                                                 << fdds::StatusMask::liveliness_changed());
+    if (reader_ == nullptr) {
+      throw std::runtime_error("cannot create a reader on " + topic + " for robot " + robot +
+                               participant.refusal_hint());
+    }
     wait_set_.attach_condition(guard_);
   }
   ~PinnedReader() override {
     reader_->set_listener(nullptr);
     wait_set_.detach_condition(guard_);
-    participant_.subscriber()->delete_datareader(reader_);
+    subscriber_->delete_datareader(reader_);
   }
   PinnedReader(const PinnedReader&) = delete;
   PinnedReader& operator=(const PinnedReader&) = delete;
@@ -202,7 +206,7 @@ class PinnedReader : private fdds::DataReaderListener {
     pin_.writer_gone(guid_of(handle));
   }
 
-  DdsParticipant& participant_;
+  fdds::Subscriber* subscriber_;
   std::string robot_;
   Check check_;
   RateLimitedLog& log_;

@@ -23,8 +23,11 @@ struct SecurityProperty {
 // $HK_SECURITY_DIR, else /etc/homeokinesis-dds/security.
 std::string security_dir();
 
-// $HK_IDENTITY, else `own` (each daemon's kind: plant, controller, monitor; hk-param: operator).
-std::string security_identity(const std::string& own);
+// $HK_IDENTITY; else `own`-`robot` when `dir` holds that identity (make-security.sh --robots makes
+// plant-ROBOT and controller-ROBOT, granted that robot only); else `own` (each daemon's kind:
+// plant, controller, monitor; hk-param: operator).
+std::string security_identity(const std::string& own, const std::string& robot = "",
+                              const std::string& dir = security_dir());
 
 // True when `profile_properties` enable DDS Security (they name dds.sec.auth.plugin).
 bool enables_security(const std::map<std::string, std::string>& profile_properties);

@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# Per-robot authorisation with DDS Security: each robot's samples live in the partition named for
+# it, and make-security.sh --robots a,b grants each robot's plant and controller that partition
+# only. Robot b runs (plant-b and controller-b, picked by the daemons from their robot's name) with
+# a monitor of every robot; then the identities of robot a, which are legitimate on the domain,
+# try to speak for b:
+#   1. plant-a cannot create a writer in b's partition (refused: the peer exits 2);
+#   2. plant-a's frames keyed b, in its own partition, never reach b's controller (no rejected
+#      frame, no foreign writer) and the monitor drops every one (counted: outside_partition);
+#   3. controller-a cannot write motor commands in b's partition, and its commands keyed b in its
+#      own partition never reach b's plant (it follows one writer, rejects nothing);
+#   4. a controller started for b with controller-a's identity cannot read b's sensors (exits 1);
+#   5. the operator limited to robot a (--operator-robots a) cannot set a parameter of b; b's
+#      controller receives no request.
+# Usage: robot_permissions_test.sh BUILD_DIR SOURCE_DIR
+set -u
+build=$1
+source=$2
+plant=$build/plant/hk-plant
+controller=$build/controller/hk-controller
+monitor=$build/monitor/hk-monitor
+param=$build/controller/hk-param
+adversary=$build/tests/hk_test_adversary
+domain=$(( 140 + ($$ + 3) % 40 ))
+tmp=$(mktemp -d)
+export HK_PROFILES_DIR=$source/deploy/profiles HK_SECURITY_DIR=$tmp/security
+unset HK_IDENTITY
+cleanup() {
+  kill -9 $(jobs -p) 2> /dev/null
+  [ -n "${HK_KEEP_TMP:-}" ] && echo "logs kept in $tmp" || rm -rf "$tmp"
+}
+trap cleanup EXIT
+source "$(dirname "$0")/test_report.sh"
+
+if bash "$source/deploy/security/make-security.sh" --out "$tmp/security" --robots a,b \
+  --operator-robots a > "$tmp/make.log" 2>&1 &&
+  [ -f "$tmp/security/plant-b/cert.pem" ] && [ -f "$tmp/security/controller-a/cert.pem" ] &&
+  [ ! -e "$tmp/security/plant" ] && [ ! -e "$tmp/security/controller" ]; then
+  pass "make-security.sh --robots a,b: plant-a, controller-a, plant-b, controller-b (no identity of every robot)"
+else
+  fail "make-security.sh --robots" "$tmp/make.log"
+  exit 1
+fi
+
+# Robot b in realtime for 24 s (50 Hz), watched by a monitor of every robot; its controller runs
+# until it is stopped, after the plant.
+secure=(--profile secure --domain $domain)
+timeout 60 "$monitor" --all "${secure[@]}" --out "$tmp/monitor" --view none --no-figures \
+  --duration 26 > "$tmp/monitor.log" 2>&1 &
+m=$!
+timeout 60 "$controller" --name b --mode realtime --fresh \
+  --checkpoint "$tmp/b.json" "${secure[@]}" > "$tmp/controller.log" 2>&1 &
+c=$!
+timeout 60 "$plant" --robot sphere --name b --mode realtime --frames 1200 "${secure[@]}" \
+  > "$tmp/plant.log" 2>&1 &
+p=$!
+sleep 5
+
+HK_IDENTITY=plant-a timeout 30 "$adversary" --attack spoof-own --victim b --partition b --measure 0 \
+  --seconds 2 --rate 200 "${secure[@]}" > "$tmp/a1.json" 2> "$tmp/a1.log"
+a1=$?
+[ $a1 -eq 2 ] && grep -q "partition 'b' (refused by the permissions of security identity 'plant-a'" "$tmp/a1.log" &&
+  pass "plant-a cannot create a sensor writer in robot b's partition" ||
+  fail "plant-a wrote in b's partition (exit $a1)" "$tmp/a1.log"
+
+HK_IDENTITY=plant-a timeout 30 "$adversary" --attack spoof-own --victim b --partition a --measure 0 \
+  --seconds 4 --rate 200 "${secure[@]}" > "$tmp/a2.json" 2> "$tmp/a2.log"
+sent2=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["sent"])' "$tmp/a2.json" 2> /dev/null || echo 0)
+
+HK_IDENTITY=controller-a timeout 30 "$adversary" --attack drive --victim b --partition b --measure 0 \
+  --seconds 2 --rate 200 "${secure[@]}" > "$tmp/a3.json" 2> "$tmp/a3.log"
+a3=$?
+[ $a3 -eq 2 ] && grep -q "hk/motors in partition 'b' (refused by the permissions of security identity 'controller-a'" "$tmp/a3.log" &&
+  pass "controller-a cannot create a motor writer in robot b's partition" ||
+  fail "controller-a wrote motors in b's partition (exit $a3)" "$tmp/a3.log"
+
+HK_IDENTITY=controller-a timeout 30 "$adversary" --attack drive --victim b --partition a --measure 0 \
+  --seconds 4 --rate 200 "${secure[@]}" > "$tmp/a4.json" 2> "$tmp/a4.log"
+sent4=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["sent"])' "$tmp/a4.json" 2> /dev/null || echo 0)
+
+HK_IDENTITY=controller-a timeout 30 "$controller" --name b --mode realtime --steps 50 --fresh \
+  --checkpoint "$tmp/stolen.json" "${secure[@]}" > "$tmp/stolen.log" 2>&1
+stolen=$?
+[ $stolen -ne 0 ] && grep -q "refused by the permissions of security identity 'controller-a'" "$tmp/stolen.log" &&
+  pass "a controller for robot b with controller-a's identity cannot start (exit $stolen)" ||
+  fail "a controller for b ran with controller-a's identity (exit $stolen)" "$tmp/stolen.log"
+
+timeout 30 "$param" b set eps_c 0.5 "${secure[@]}" --timeout 3 > "$tmp/param-b.log" 2>&1
+param_b=$?
+[ $param_b -ne 0 ] && grep -q "partition 'b' (refused by the permissions of security identity 'operator'" "$tmp/param-b.log" &&
+  pass "the operator limited to robot a cannot set a parameter of robot b (exit $param_b)" ||
+  fail "the operator set a parameter of b (exit $param_b)" "$tmp/param-b.log"
+
+wait $p
+p_status=$?
+sleep 0.5
+kill -TERM $c
+wait $c
+c_status=$?
+wait $m
+steps=$(sed -n 's/.*stopped on signal: \([0-9]*\) steps, \1 answers, 0 repeats, 0 rejected frames.*/\1/p' "$tmp/controller.log")
+
+[ $p_status -eq 0 ] && [ $c_status -eq 0 ] && [ "${steps:-0}" -ge 1100 ] &&
+  grep -q ", 0 parameter requests" "$tmp/controller.log" &&
+  ! grep -q "ignored sensor frame of another writer" "$tmp/controller.log" &&
+  pass "robot b's controller: $steps steps, each answered, none rejected: no frame of plant-a reached it ($sent2 sent), no parameter request" ||
+  fail "robot b's controller (plant $p_status, controller $c_status)" "$tmp/controller.log"
+
+[ "$sent4" -gt 0 ] && grep -q "stopped: 1200 frames, .* motor frames, 0 rejected" "$tmp/plant.log" &&
+  ! grep -q "ignored motor frame of another writer\|safe" "$tmp/plant.log" &&
+  pass "robot b's plant: none of controller-a's $sent4 commands reached it, no safe state" ||
+  fail "robot b's plant (controller-a sent $sent4)" "$tmp/plant.log"
+
+outside=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["outside_partition"])' "$tmp/monitor/monitor.json" 2> /dev/null || echo 0)
+robots=$(ls "$tmp/monitor" 2> /dev/null | grep -v '\.json$' | tr '\n' ' ')
+[ "$sent2" -gt 0 ] && [ "$outside" -ge "$sent2" ] && [ "$robots" = "b " ] &&
+  pass "the monitor of every robot dropped plant-a's $sent2 frames keyed b and the commands keyed b ($outside outside their partition); it recorded robot b only" ||
+  fail "the monitor: $outside samples outside their partition of $sent2 + $sent4 sent; robots recorded: $robots" "$tmp/monitor.log"
+
+finish "robot permissions"

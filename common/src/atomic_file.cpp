@@ -43,7 +43,10 @@ void write_all(int fd, std::string_view contents, const std::string& tmp) {
 
 void write_file_atomically(const std::string& path, std::string_view contents) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // A new file, never one that is there already: a leftover of a dead process with this pid is
+  // removed first, and a symbolic link planted under this name is not followed (O_EXCL).
+  ::unlink(tmp.c_str());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) throw system_error("cannot create", tmp);
   try {
     write_all(fd, contents, tmp);

@@ -89,6 +89,11 @@ std::vector<std::string> with_config_file(int argc, const char* const* argv) {
   if (path.empty()) return args;
   std::vector<std::string> out = {args.front()};
   for (const auto& e : parse_config_text(read_file(path, kMaxConfigBytes), path)) {
+    // The command line's --config would win, so such a line would silently do nothing.
+    if (e.name == "config") {
+      throw std::runtime_error(path + " line " + std::to_string(e.line) +
+                               ": a config file cannot name another (config = " + e.value + ")");
+    }
     out.push_back("--" + e.name + "=" + e.value);
   }
   out.insert(out.end(), args.begin() + 1, args.end());

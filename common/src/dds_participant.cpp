@@ -6,6 +6,7 @@
 
 #include <sys/stat.h>
 
+#include <cstdio>
 #include <cstdlib>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -69,7 +70,7 @@ DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const 
   for (const auto& p : security_file_properties(properties, security_dir(), who)) {
     qos.properties().properties().emplace_back(p.name, p.value);
   }
-  // The listener hears of remote writers only (data_writer discovery is not a status).
+  // The listener hears of writers (data_writer discovery is not a status); own ones are skipped.
   participant_ = factory->create_participant(domain_id, qos, &discovery_, fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw std::runtime_error(
@@ -80,6 +81,10 @@ DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const 
                        "-CAfile DIR/ca.pem)"
                  : ""));
   }
+  if (secure_) {
+    std::fprintf(stderr, "%s: DDS Security identity '%s' from %s\n", name.c_str(), who.c_str(),
+                 security_dir().c_str());
+  }
 }
 
 DdsParticipant::~DdsParticipant() {
@@ -88,11 +93,26 @@ DdsParticipant::~DdsParticipant() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
+namespace {
+
+// "a,b" -> the partitions a and b (robot names and "*" hold no comma).
+void add_partitions(fdds::PartitionQosPolicy& policy, const std::string& partitions) {
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = partitions.find(',', start);
+    policy.push_back(partitions.substr(start, comma - start).c_str());
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+}
+
+}  // namespace
+
 fdds::Publisher* DdsParticipant::publisher(const std::string& partition) {
   auto found = publishers_.find(partition);
   if (found != publishers_.end()) return found->second;
   fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
-  qos.partition().push_back(partition.c_str());
+  add_partitions(qos.partition(), partition);
   fdds::Publisher* publisher = participant_->create_publisher(qos);
   if (publisher == nullptr) {
     throw std::runtime_error("cannot create a DDS publisher in partition '" + partition + "'");
@@ -104,7 +124,7 @@ fdds::Subscriber* DdsParticipant::subscriber(const std::string& partition) {
   auto found = subscribers_.find(partition);
   if (found != subscribers_.end()) return found->second;
   fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-  qos.partition().push_back(partition.c_str());
+  add_partitions(qos.partition(), partition);
   fdds::Subscriber* subscriber = participant_->create_subscriber(qos);
   if (subscriber == nullptr) {
     throw std::runtime_error("cannot create a DDS subscriber in partition '" + partition + "'");
@@ -133,7 +153,9 @@ void DdsParticipant::Discovery::on_publisher_discovery(
     writers.removed(guid);
     return;
   }
-  writers.discovered(guid, info.info.topicName().to_string(), info.info.m_qos.m_partition.names());
+  // Only the topics of the wire contract: other writers on the domain take no room.
+  if (info.info.topicName().to_string().rfind("hk/", 0) != 0) return;
+  writers.discovered(guid, info.info.m_qos.m_partition.names());
 }
 
 }  // namespace hk::common

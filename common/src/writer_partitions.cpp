@@ -1,43 +1,40 @@
 #include "hk/common/writer_partitions.hpp"
 
-#include <fnmatch.h>
+#include <algorithm>
 
 #include "hk/common/robot_name.hpp"
 
 namespace hk::common {
-
 namespace {
 
-// A robot name has no pattern characters and fits a small buffer: fnmatch needs a C string.
-bool as_c_string(std::string_view robot, char (&name)[kRobotNameMax + 1]) {
-  if (!is_robot_name(robot)) return false;
-  robot.copy(name, robot.size());
-  name[robot.size()] = '\0';
-  return true;
+bool same_participant(const WriterGuid& a, const WriterGuid& b) {
+  return std::equal(a.begin(), a.begin() + 12, b.begin());
 }
 
 }  // namespace
 
-bool WriterPartitions::matches(const Writer& w, const char* robot) {
-  for (const std::string& pattern : w.partitions) {
-    if (::fnmatch(pattern.c_str(), robot, 0) == 0) return true;
-  }
-  return false;
-}
-
-bool WriterPartitions::discovered(const WriterGuid& writer, const std::string& topic,
+bool WriterPartitions::discovered(const WriterGuid& writer,
                                   const std::vector<std::string>& partitions) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto found = writers_.find(writer);
   if (found != writers_.end()) {
-    found->second = Writer{topic, partitions};
+    std::vector<std::string>& known = found->second;
+    known.erase(std::remove_if(known.begin(), known.end(),
+                               [&](const std::string& p) {
+                                 return std::find(partitions.begin(), partitions.end(), p) ==
+                                        partitions.end();
+                               }),
+                known.end());
     return true;
   }
-  if (writers_.size() >= capacity_) {
+  int of_participant = 0;
+  for (const auto& [guid, p] : writers_) of_participant += same_participant(guid, writer) ? 1 : 0;
+  if (writers_.size() >= capacity_ || of_participant >= kMaxPerParticipant ||
+      partitions.size() > kMaxPartitions) {
     ++refused_;
     return false;
   }
-  writers_.emplace(writer, Writer{topic, partitions});
+  writers_.emplace(writer, partitions);
   return true;
 }
 
@@ -47,22 +44,14 @@ void WriterPartitions::removed(const WriterGuid& writer) {
 }
 
 bool WriterPartitions::admits(const WriterGuid& writer, std::string_view robot) const {
-  char name[kRobotNameMax + 1];
-  if (!as_c_string(robot, name)) return false;
+  if (!is_robot_name(robot)) return false;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto found = writers_.find(writer);
-  return found != writers_.end() && matches(found->second, name);
-}
-
-int WriterPartitions::writers_for(std::string_view topic, std::string_view robot) const {
-  char name[kRobotNameMax + 1];
-  if (!as_c_string(robot, name)) return 0;
-  std::lock_guard<std::mutex> lock(mutex_);
-  int count = 0;
-  for (const auto& [guid, w] : writers_) {
-    if (w.topic == topic && matches(w, name)) ++count;
+  if (found == writers_.end()) return false;
+  for (const std::string& p : found->second) {
+    if (p == robot) return true;
   }
-  return count;
+  return false;
 }
 
 std::size_t WriterPartitions::size() const {

@@ -30,6 +30,7 @@
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/command_line.hpp"
 #include "hk/common/dds_participant.hpp"
+#include "hk/common/fastdds_log.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/loop_health.hpp"
 #include "hk/common/pinned_reader.hpp"
@@ -121,7 +122,6 @@ class ControllerNode {
   ControllerNode(const Options& o, const hk::controller::ControllerParams& params,
                  DdsParticipant& participant)
       : o_(o),
-        discovered_(participant.writer_partitions()),
         params_(params),
         sensor_deadline_s_(o.sensor_deadline_s > 0 ? o.sensor_deadline_s
                            : o.mode == "realtime"  ? 5.0 / o.rate_hz
@@ -222,6 +222,7 @@ class ControllerNode {
         break;
       }
       rejections_.tick(now);
+      hk::common::tick_fastdds_log(now);
       if (now - last_health_ns > 1000000000LL) {
         publish_health(loop.get(), (now - last_health_ns) * 1e-9);
         last_health_ns = now;
@@ -417,26 +418,23 @@ class ControllerNode {
     if (loop != nullptr) hk::common::fill_loop_health(loop->stats(), health_sample_);
     const auto c = sensors_.counters();
     const std::int64_t now = hk::common::monotonic_ns();
-    // Other participants' motor writers in this robot's partition: a second controller.
-    const int controllers = discovered_.writers_for(hk::topics::kMotors, o_.name);
-    if (controllers > 0) {
-      rejections_.event(now, "another controller",
-                        "%d other writer(s) of motor frames for robot %s: a second controller "
-                        "drives it (its plant follows one)",
-                        controllers, o_.name.c_str());
+    // More than one matched (authorised) writer of this robot's sensor frames: a second plant,
+    // whether it sends or not (the plant reports a second controller the same way).
+    const int plants = c.matched_writers - 1;
+    if (plants > 0) {
+      rejections_.event(now, "another plant",
+                        "%d other writer(s) of sensor frames for robot %s: a second plant (this "
+                        "controller follows one)",
+                        plants, o_.name.c_str());
     }
     char note[hk::REASON_MAX + 1];
     if (c.invalid > 0 && now - c.last_invalid_ns < 10'000'000'000LL) {
       std::snprintf(note, sizeof note, "rejecting sensor frames: %.100s", c.last_invalid);
-    } else if (controllers > 0) {
-      std::snprintf(note, sizeof note,
-                    "%d other writer(s) of motor frames for this robot (a second controller?)",
-                    controllers);
-    } else if (c.other_writers > 0) {
+    } else if (c.other_writers > 0 || plants > 0) {
       std::snprintf(note, sizeof note,
                     "%d other writers send frames for this robot (duplicate plants?); following "
                     "%s",
-                    c.other_writers, hk::common::guid_text(c.writer).c_str());
+                    std::max(c.other_writers, plants), hk::common::guid_text(c.writer).c_str());
     } else {
       std::snprintf(note, sizeof note, "%s",
                     !controller_ || !seen_frame_ ? "waiting for the first sensor frame"
@@ -447,8 +445,12 @@ class ControllerNode {
     health_.write(health_sample_);
   }
 
+  // At most kRequestsPerPass requests per pass of the loop: a flood of requests (or of list
+  // queries, each answered with every parameter) waits in the reader's history for the next
+  // passes instead of holding the loop.
+  static constexpr int kRequestsPerPass = 16;
   void handle_parameter_requests() {
-    while (params_in_.take(update_)) {
+    for (int taken = 0; taken < kRequestsPerPass && params_in_.take(update_); ++taken) {
       if (update_.robot() != o_.name) continue;
       ++requests_seen_;
       if (update_.action() == hk::PARAM_SET && update_.name() == "reinitialize") {
@@ -583,7 +585,6 @@ class ControllerNode {
 
  private:
   const Options& o_;
-  const hk::common::WriterPartitions& discovered_;
   hk::controller::ControllerParams params_;
   double sensor_deadline_s_;
   std::int64_t reader_settle_ns_;  // DdsParticipant::reader_settle_time()

@@ -81,9 +81,14 @@ else
   IFS=, read -r -a robot_list <<< "$robots"
   for r in "${robot_list[@]}"; do identities+=("plant-$r $r plant" "controller-$r $r controller"); done
 fi
+# --force: the identities of an earlier run go (their certificates name the old CA). Only folders
+# with an identity's name and a cert.pem, never a symbolic link, and only their key and cert.
 if [ $force -eq 1 ]; then
-  for d in "$out"/*/; do
-    if [ -e "$d/cert.pem" ]; then rm -rf "$d"; fi
+  for d in "$out"/monitor "$out"/operator "$out"/plant "$out"/controller "$out"/plant-* "$out"/controller-*; do
+    if [ -d "$d" ] && [ ! -L "$d" ] && [ -f "$d/cert.pem" ]; then
+      rm -f "$d/cert.pem" "$d/key.pem"
+      rmdir "$d" 2> /dev/null || true
+    fi
   done
 fi
 
@@ -159,8 +164,14 @@ for doc in governance permissions; do
   openssl smime -verify -in "$out/$doc.p7s" -CAfile "$out/ca.pem" -out /dev/null 2> /dev/null ||
     { echo "make-security.sh: the signature of $doc.p7s does not verify" >&2; exit 1; }
 done
-chmod 0644 "$out"/*.pem "$out"/*/cert.pem "$out"/*.p7s "$out"/*.xml
-chmod 0755 "$out" "$out"/*/
+# Only what this run wrote is made readable (keys stay 0600).
+chmod 0644 "$out/ca.pem" "$out"/governance.* "$out"/permissions.*
+chmod 0755 "$out"
+for entry in "${identities[@]}"; do
+  read -r identity _ <<< "$entry"
+  chmod 0755 "$out/$identity"
+  chmod 0644 "$out/$identity/cert.pem"
+done
 names=$(for entry in "${identities[@]}"; do read -r identity _ <<< "$entry"; printf '%s ' "$identity"; done)
 echo "make-security.sh: CA, identities (${names% }), governance and permissions in $out" \
   "(valid until $not_after UTC); use them with --profile secure and HK_SECURITY_DIR=$(cd "$out" && pwd)"

@@ -25,6 +25,7 @@
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/command_line.hpp"
 #include "hk/common/dds_participant.hpp"
+#include "hk/common/fastdds_log.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/process_stats.hpp"
 #include "hk/common/rate_limited_log.hpp"
@@ -364,6 +365,7 @@ class MonitorNode {
 
   void periodic(double interval_s) {
     rejections_.tick(hk::common::monotonic_ns());
+    hk::common::tick_fastdds_log(hk::common::monotonic_ns());
     for (auto& [name, r] : robots_) {
       r.records->flush();
       const auto& c = r.analysis->counters();

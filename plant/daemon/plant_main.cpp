@@ -24,6 +24,7 @@
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/command_line.hpp"
 #include "hk/common/dds_participant.hpp"
+#include "hk/common/fastdds_log.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/loop_health.hpp"
 #include "hk/common/pinned_reader.hpp"
@@ -250,26 +251,25 @@ class PlantNode {
     if (loop != nullptr) hk::common::fill_loop_health(loop->stats(), health_sample_);
     health_sample_.learning_frozen(false);
     rejections_.tick(now);
+    hk::common::tick_fastdds_log(now);
     const auto c = motors_.counters();
-    // Other participants' sensor writers in this robot's partition: a second plant.
-    const int plants =
-        participant_.writer_partitions().writers_for(hk::topics::kSensors, options_.name);
-    if (plants > 0) {
-      rejections_.event(now, "another plant",
-                        "%d other writer(s) of sensor frames for robot %s: a second plant (its "
-                        "controller follows one)",
-                        plants, options_.name.c_str());
+    // More than one matched (authorised) writer of this robot's motor frames: a second
+    // controller, whether it sends or not.
+    const int controllers = c.matched_writers - 1;
+    if (controllers > 0) {
+      rejections_.event(
+          now, "another controller",
+          "%d other writer(s) of motor frames for robot %s: a second controller (this "
+          "plant follows one)",
+          controllers, options_.name.c_str());
     }
     char note[hk::REASON_MAX + 1];
     if (c.invalid > 0 && now - c.last_invalid_ns < 10'000'000'000LL) {
       std::snprintf(note, sizeof note, "rejecting motor frames: %.100s", c.last_invalid);
-    } else if (plants > 0) {
-      std::snprintf(note, sizeof note,
-                    "%d other writer(s) of sensor frames for this robot (a second plant?)", plants);
-    } else if (c.other_writers > 0) {
+    } else if (c.other_writers > 0 || controllers > 0) {
       std::snprintf(note, sizeof note,
                     "%d other writers send motor frames for this robot (duplicate controllers?)",
-                    c.other_writers);
+                    std::max(c.other_writers, controllers));
     } else {
       std::snprintf(note, sizeof note, "%s",
                     safe ? "no motor frames: motors in the safe state" : "running");

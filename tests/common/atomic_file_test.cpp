@@ -90,3 +90,18 @@ TEST_CASE("TemporariesOfDeadWritersAreRemovedAndNothingElse", "[common]") {
   CHECK(hk::common::remove_orphaned_temporaries(dir + "/missing/x.json") == 0);
   ::rmdir(dir.c_str());
 }
+
+TEST_CASE("AtomicWriteNeverWritesThroughALinkPlantedAsItsTemporary", "[common][hostile]") {
+  const std::string dir = make_temp_dir();
+  const std::string path = dir + "/checkpoint.json";
+  const std::string victim = dir + "/victim";
+  touch(victim);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  REQUIRE(::symlink(victim.c_str(), tmp.c_str()) == 0);
+  hk::common::write_file_atomically(path, "new");
+  CHECK(hk::common::read_file(victim) == "partial");
+  CHECK(hk::common::read_file(path) == "new");
+  ::unlink(path.c_str());
+  ::unlink(victim.c_str());
+  ::rmdir(dir.c_str());
+}

@@ -1,6 +1,10 @@
 #include "hk/common/config_file.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -59,4 +63,17 @@ TEST_CASE("the file's flags come before the command line's", "[config_file]") {
         std::vector<std::string>{"hk-x", "--eps-c", "0.2"});
   const char* missing[] = {"hk-x", "--config", "/nonexistent/c.toml"};
   CHECK_THROWS_WITH(hk::common::with_config_file(3, missing), Catch::Contains("/nonexistent"));
+}
+
+TEST_CASE("a config file cannot name another config file", "[config_file][hostile]") {
+  char pattern[] = "/tmp/hk-config-XXXXXX";
+  const int fd = ::mkstemp(pattern);
+  REQUIRE(fd >= 0);
+  const std::string text = "eps-c = 0.1\nconfig = /etc/shadow\n";
+  REQUIRE(::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()));
+  ::close(fd);
+  const char* argv[] = {"hk-x", "--config", pattern};
+  CHECK_THROWS_WITH(hk::common::with_config_file(3, argv),
+                    Catch::Contains("line 2: a config file cannot name another"));
+  ::unlink(pattern);
 }

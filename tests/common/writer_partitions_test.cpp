@@ -7,9 +7,10 @@ using hk::common::WriterPartitions;
 
 namespace {
 
-WriterGuid guid(std::uint8_t k) {
+// Writer k of remote participant p.
+WriterGuid guid(std::uint8_t k, std::uint8_t p = 1) {
   WriterGuid g{};
-  g[0] = 1;
+  g[0] = p;
   g[15] = k;
   return g;
 }
@@ -18,8 +19,8 @@ WriterGuid guid(std::uint8_t k) {
 
 TEST_CASE("a writer speaks only for the robots of its partitions", "[writer_partitions]") {
   WriterPartitions table(8);
-  REQUIRE(table.discovered(guid(1), "hk/sensors", {"a"}));
-  REQUIRE(table.discovered(guid(2), "hk/sensors", {"b", "c"}));
+  REQUIRE(table.discovered(guid(1), {"a"}));
+  REQUIRE(table.discovered(guid(2), {"b", "c"}));
   CHECK(table.admits(guid(1), "a"));
   CHECK_FALSE(table.admits(guid(1), "b"));  // plant A's writer, a sample keyed B
   CHECK(table.admits(guid(2), "c"));
@@ -27,58 +28,62 @@ TEST_CASE("a writer speaks only for the robots of its partitions", "[writer_part
   CHECK_FALSE(table.admits(guid(3), "a"));  // never discovered
 }
 
-TEST_CASE("partitions are patterns, the default partition matches no robot",
-          "[writer_partitions]") {
+TEST_CASE("patterns and the default partition speak for no robot", "[writer_partitions]") {
   WriterPartitions table(8);
-  table.discovered(guid(1), "hk/sensors", {"*"});
-  table.discovered(guid(2), "hk/sensors", {"lab-?"});
-  table.discovered(guid(3), "hk/sensors", {""});
-  table.discovered(guid(4), "hk/sensors", {});
-  CHECK(table.admits(guid(1), "anything"));
-  CHECK(table.admits(guid(2), "lab-1"));
-  CHECK_FALSE(table.admits(guid(2), "lab-12"));
+  table.discovered(guid(1), {"*"});
+  table.discovered(guid(2), {"lab-?"});
+  table.discovered(guid(3), {""});
+  table.discovered(guid(4), {});
+  CHECK_FALSE(table.admits(guid(1), "anything"));  // e.g. the monitor's writers of every robot
+  CHECK_FALSE(table.admits(guid(2), "lab-1"));
   CHECK_FALSE(table.admits(guid(3), "a"));
   CHECK_FALSE(table.admits(guid(4), "a"));
 }
 
 TEST_CASE("a sample's robot must be a robot name", "[writer_partitions]") {
   WriterPartitions table(8);
-  table.discovered(guid(1), "hk/sensors", {"*"});
+  table.discovered(guid(1), {"../x", "", std::string(32, 'a'), std::string(31, 'a')});
   CHECK_FALSE(table.admits(guid(1), ""));
   CHECK_FALSE(table.admits(guid(1), "../x"));
   CHECK_FALSE(table.admits(guid(1), std::string(32, 'a')));
   CHECK(table.admits(guid(1), std::string(31, 'a')));
 }
 
-TEST_CASE("the table is bounded and forgets writers that leave", "[writer_partitions]") {
-  WriterPartitions table(2);
-  REQUIRE(table.discovered(guid(1), "hk/sensors", {"a"}));
-  REQUIRE(table.discovered(guid(2), "hk/sensors", {"a"}));
-  CHECK_FALSE(table.discovered(guid(3), "hk/sensors", {"a"}));
-  CHECK(table.refused_writers() == 1);
-  CHECK_FALSE(table.admits(guid(3), "a"));
-  REQUIRE(
-      table.discovered(guid(2), "hk/sensors", {"b"}));  // a known writer's QoS changed: not refused
-  CHECK(table.admits(guid(2), "b"));
-  CHECK_FALSE(table.admits(guid(2), "a"));
-  table.removed(guid(1));
+TEST_CASE("a matched writer's partitions never widen", "[writer_partitions][hostile]") {
+  // Fast DDS reports a set_qos() of a matched writer before access control refuses it, and keeps
+  // the match: plant A moving its writer to partition B must not make it speak for B.
+  WriterPartitions table(8);
+  table.discovered(guid(1), {"a"});
+  REQUIRE(table.discovered(guid(1), {"b"}));
+  CHECK_FALSE(table.admits(guid(1), "b"));
   CHECK_FALSE(table.admits(guid(1), "a"));
-  CHECK(table.discovered(guid(3), "hk/sensors", {"a"}));
-  CHECK(table.size() == 2);
+  table.discovered(guid(2), {"a", "c"});
+  table.discovered(guid(2), {"a", "b"});
+  CHECK(table.admits(guid(2), "a"));
+  CHECK_FALSE(table.admits(guid(2), "b"));
+  CHECK_FALSE(table.admits(guid(2), "c"));
 }
 
-TEST_CASE("writers of one topic for one robot are counted", "[writer_partitions]") {
-  WriterPartitions table(8);
-  table.discovered(guid(1), "hk/motors", {"a"});
-  table.discovered(guid(2), "hk/motors", {"*"});
-  table.discovered(guid(3), "hk/motors", {"b"});
-  table.discovered(guid(4), "hk/sensors", {"a"});
-  CHECK(table.writers_for("hk/motors", "a") == 2);  // a second controller, and one of every robot
-  CHECK(table.writers_for("hk/motors", "b") == 2);
-  CHECK(table.writers_for("hk/motors", "c") == 1);
-  CHECK(table.writers_for("hk/sensors", "a") == 1);
-  CHECK(table.writers_for("hk/state", "a") == 0);
-  CHECK(table.writers_for("hk/motors", "../a") == 0);
-  table.removed(guid(2));
-  CHECK(table.writers_for("hk/motors", "a") == 1);
+TEST_CASE("the table is bounded, per participant too, and forgets writers that leave",
+          "[writer_partitions][hostile]") {
+  WriterPartitions table(2);
+  REQUIRE(table.discovered(guid(1), {"a"}));
+  REQUIRE(table.discovered(guid(2, 2), {"a"}));
+  CHECK_FALSE(table.discovered(guid(3), {"a"}));
+  CHECK(table.refused_writers() == 1);
+  CHECK_FALSE(table.admits(guid(3), "a"));
+  table.removed(guid(1));
+  CHECK_FALSE(table.admits(guid(1), "a"));
+  CHECK(table.discovered(guid(3), {"a"}));
+  CHECK(table.size() == 2);
+
+  WriterPartitions large(4096);
+  for (int k = 0; k < WriterPartitions::kMaxPerParticipant; ++k) {
+    REQUIRE(large.discovered(guid(static_cast<std::uint8_t>(k), 7), {"a"}));
+  }
+  CHECK_FALSE(large.discovered(guid(200, 7), {"a"}));  // one participant cannot fill the table
+  CHECK(large.discovered(guid(1, 8), {"a"}));          // another still gets in
+  CHECK_FALSE(large.discovered(
+      guid(2, 8), std::vector<std::string>(WriterPartitions::kMaxPartitions + 1, "a")));
+  CHECK(large.refused_writers() == 2);
 }

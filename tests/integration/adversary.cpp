@@ -7,9 +7,11 @@
 //   hk_test_adversary --attack NAME --victim ROBOT --seconds S [--rate HZ] [--measure 0|1]
 //                     [--partition P] [--sensors 3 --motors 3] [--marker PATH] [--domain D]
 //                     [--profile P]
-// The attacks are written in partition P: "*" (the default) matches every robot's readers, the
-// strongest place on the default profile; with the secure profile an identity may write only in
-// its robots' partitions (a writer elsewhere is refused: the peer exits 2, saying so).
+// The attacks are written in the partitions P (comma-separated). By default, in the partition of
+// every name the attack uses (the victim, other-0..other-499, the hostile names): the strongest
+// place on the default profile, where a writer may announce any partitions. With the secure
+// profile an identity may write only in its robots' partitions (a writer elsewhere is refused: the
+// peer exits 2, saying so).
 //
 // Attacks:
 //   none          measure only (the baseline)
@@ -24,6 +26,8 @@
 //                 SensorFrames of the victim with wire_version 99
 //   schedule      2000 scheduled C requests and 2000 held ones for the victim (apply far ahead)
 //   drive         MotorFrames (all 1.0) for the victim's plant at --rate, as a second controller
+//   move-partition  a ControllerState writer matched in the partitions P, moved to the victim's
+//                 partition by set_qos, then states of the victim every 5 ms
 // --measure 0: attack only (with the secure profile an attacker's identity may not read what
 // the measurement needs; hostile_peer_test.sh then measures from a second process, the
 // monitor's identity, running "--attack none" beside it). Prints one JSON line: {"attack", "sent",
@@ -53,6 +57,8 @@ namespace {
 
 using hk::common::monotonic_ns;
 
+constexpr int kOtherRobots = 500;
+
 std::vector<std::string> hostile_names(const std::string& marker) {
   return {"a'\nsystem 'touch " + marker + "'\n#",
           "a\"\nsystem \"touch " + marker + "\"\n#",
@@ -70,8 +76,7 @@ std::vector<std::string> hostile_names(const std::string& marker) {
 
 static int run(int argc, char** argv) {
   std::string attack = "none", victim = "victim", profile = "default", marker = "/tmp/hk-pwned";
-  // A writer in "*" matches every robot's readers: the strongest place on the default profile.
-  std::string partition = hk::topics::kEveryRobot;
+  std::string partition;
   int sensors = 3, motors = 3, domain = 0;
   double seconds = 5.0, rate_hz = 20000.0;
   bool measure = true;
@@ -79,7 +84,7 @@ static int run(int argc, char** argv) {
                "hk_test_adversary"};
   app.add_option("--attack", attack)
       ->check(CLI::IsMember({"none", "names", "other-robots", "nan-own", "spoof-own", "oversized",
-                             "wire-version", "schedule", "drive"}));
+                             "wire-version", "schedule", "drive", "move-partition"}));
   app.add_option("--victim", victim);
   app.add_option("--partition", partition, "the partition the attacks are written in");
   app.add_option("--seconds", seconds);
@@ -91,11 +96,16 @@ static int run(int argc, char** argv) {
   app.add_option("--domain", domain);
   app.add_option("--profile", profile);
   CLI11_PARSE(app, argc, argv);
+  if (partition.empty()) {
+    partition = victim;
+    for (int k = 0; k < kOtherRobots; ++k) partition += ",other-" + std::to_string(k);
+    for (const auto& name : hostile_names(marker)) partition += "," + name;
+  }
 
   hk::common::DdsParticipant participant(domain, profile, "hk-test-adversary", "plant");
   using FrameWriter = hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType>;
   std::unique_ptr<FrameWriter> frames;
-  if (attack != "none" && attack != "schedule" && attack != "drive") {
+  if (attack != "none" && attack != "schedule" && attack != "drive" && attack != "move-partition") {
     try {
       frames = std::make_unique<FrameWriter>(participant, hk::topics::kSensors, partition,
                                              hk::common::loop_writer_qos(0.01));
@@ -108,7 +118,7 @@ static int run(int argc, char** argv) {
   // left out (the attacks that need it then send nothing on that topic).
   std::unique_ptr<hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType>>
       states;
-  if (attack == "names" || attack == "wire-version") {
+  if (attack == "names" || attack == "wire-version" || attack == "move-partition") {
     try {
       states = std::make_unique<
           hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType>>(
@@ -142,6 +152,21 @@ static int run(int argc, char** argv) {
                                             hk::common::state_reader_qos(64));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
+  if (attack == "move-partition") {
+    // Matched in its own partitions, the writer now moves to the victim's (Fast DDS does not
+    // check a local QoS change against the permissions; the remote side refuses it, but keeps
+    // the match it has).
+    hk::common::fdds::Publisher* publisher = participant.publisher(partition);
+    hk::common::fdds::PublisherQos qos;
+    publisher->get_qos(qos);
+    qos.partition().clear();
+    qos.partition().push_back(victim.c_str());
+    const bool moved =
+        publisher->set_qos(qos) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    std::fprintf(stderr, "hk_test_adversary: moved the state writer to partition %s: %s\n",
+                 victim.c_str(), moved ? "accepted locally" : "refused locally");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  }
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   hk::SensorFrame frame;
@@ -228,6 +253,12 @@ static int run(int argc, char** argv) {
       count_answers();
       continue;
     }
+    if (attack == "move-partition") {
+      send_state(victim, hk::WIRE_VERSION_CURRENT, 0.5);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      count_answers();
+      continue;
+    }
     if (attack == "names" || attack == "wire-version") {
       if (attack == "names") {
         for (const auto& name : hostile_names(marker)) {
@@ -254,7 +285,7 @@ static int run(int argc, char** argv) {
         drive->write(command);
         ++sent;
       } else if (attack == "other-robots") {
-        send_frame("other-" + std::to_string(round++ % 500), good, motors);
+        send_frame("other-" + std::to_string(round++ % kOtherRobots), good, motors);
       } else if (attack == "oversized") {
         send_frame(victim, huge, motors);
       } else if (attack == "nan-own") {

@@ -175,17 +175,17 @@ else
 fi
 
 # 7. Two plants and two controllers for one robot: each daemon reports the second one of the other
-#    role from discovery (in its log, rate-limited), and each plant and controller still follows one.
+#    role from its matched writers (in its log, rate-limited), and each still follows one.
 for k in 1 2; do
   timeout 30 "$controller" --name DUP --mode realtime --rate 50 --domain $domain --idle-exit 2 \
     --state-every 0 > "$tmp/dup-c$k.log" 2>&1 &
   timeout 30 "$plant" --name DUP --mode realtime --domain $domain --frames 200 > "$tmp/dup-p$k.log" 2>&1 &
 done
 wait
-if grep -q "1 other writer(s) of motor frames for robot DUP: a second controller" "$tmp/dup-c1.log" &&
-   grep -q "1 other writer(s) of motor frames for robot DUP: a second controller" "$tmp/dup-c2.log" &&
-   grep -q "1 other writer(s) of sensor frames for robot DUP: a second plant" "$tmp/dup-p1.log" &&
-   grep -q "1 other writer(s) of sensor frames for robot DUP: a second plant" "$tmp/dup-p2.log"; then
+if grep -q "1 other writer(s) of sensor frames for robot DUP: a second plant" "$tmp/dup-c1.log" &&
+   grep -q "1 other writer(s) of sensor frames for robot DUP: a second plant" "$tmp/dup-c2.log" &&
+   grep -q "1 other writer(s) of motor frames for robot DUP: a second controller" "$tmp/dup-p1.log" &&
+   grep -q "1 other writer(s) of motor frames for robot DUP: a second controller" "$tmp/dup-p2.log"; then
   pass "two plants and two controllers of one robot: each daemon reports the second of the other role"
 else
   fail "duplicate plants and controllers not reported"

@@ -10,7 +10,9 @@
 #   3. controller-a cannot write motor commands in b's partition, and its commands keyed b in its
 #      own partition never reach b's plant (it follows one writer, rejects nothing);
 #   4. a controller started for b with controller-a's identity cannot read b's sensors (exits 1);
-#   5. the operator limited to robot a (--operator-robots a) cannot set a parameter of b; b's
+#   5. controller-a's state writer, matched in a's partition and moved to b's with set_qos (Fast DDS
+#      does not check a local QoS change; the monitor keeps the match), is not taken for b's;
+#   6. the operator limited to robot a (--operator-robots a) cannot set a parameter of b; b's
 #      controller receives no request.
 # Usage: robot_permissions_test.sh BUILD_DIR SOURCE_DIR
 set -u
@@ -42,16 +44,16 @@ else
   exit 1
 fi
 
-# Robot b in realtime for 24 s (50 Hz), watched by a monitor of every robot; its controller runs
+# Robot b in realtime for 36 s (50 Hz), watched by a monitor of every robot; its controller runs
 # until it is stopped, after the plant.
 secure=(--profile secure --domain $domain)
 timeout 60 "$monitor" --all "${secure[@]}" --out "$tmp/monitor" --view none --no-figures \
-  --duration 26 > "$tmp/monitor.log" 2>&1 &
+  --duration 40 > "$tmp/monitor.log" 2>&1 &
 m=$!
 timeout 60 "$controller" --name b --mode realtime --fresh \
   --checkpoint "$tmp/b.json" "${secure[@]}" > "$tmp/controller.log" 2>&1 &
 c=$!
-timeout 60 "$plant" --robot sphere --name b --mode realtime --frames 1200 "${secure[@]}" \
+timeout 60 "$plant" --robot sphere --name b --mode realtime --frames 1800 "${secure[@]}" \
   > "$tmp/plant.log" 2>&1 &
 p=$!
 sleep 5
@@ -78,6 +80,12 @@ HK_IDENTITY=controller-a timeout 30 "$adversary" --attack drive --victim b --par
   --seconds 4 --rate 200 "${secure[@]}" > "$tmp/a4.json" 2> "$tmp/a4.log"
 sent4=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["sent"])' "$tmp/a4.json" 2> /dev/null || echo 0)
 
+# controller-a's state writer, matched in partition a, moved to b's partition (set_qos): the
+# monitor must not take its states keyed b for b's.
+HK_IDENTITY=controller-a timeout 30 "$adversary" --attack move-partition --victim b --partition a \
+  --measure 0 --seconds 3 "${secure[@]}" > "$tmp/a5.json" 2> "$tmp/a5.log"
+sent5=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["sent"])' "$tmp/a5.json" 2> /dev/null || echo 0)
+
 HK_IDENTITY=controller-a timeout 30 "$controller" --name b --mode realtime --steps 50 --fresh \
   --checkpoint "$tmp/stolen.json" "${secure[@]}" > "$tmp/stolen.log" 2>&1
 stolen=$?
@@ -100,21 +108,21 @@ c_status=$?
 wait $m
 steps=$(sed -n 's/.*stopped on signal: \([0-9]*\) steps, \1 answers, 0 repeats, 0 rejected frames.*/\1/p' "$tmp/controller.log")
 
-[ $p_status -eq 0 ] && [ $c_status -eq 0 ] && [ "${steps:-0}" -ge 1100 ] &&
+[ $p_status -eq 0 ] && [ $c_status -eq 0 ] && [ "${steps:-0}" -ge 1500 ] &&
   grep -q ", 0 parameter requests" "$tmp/controller.log" &&
   ! grep -q "ignored sensor frame of another writer" "$tmp/controller.log" &&
   pass "robot b's controller: $steps steps, each answered, none rejected: no frame of plant-a reached it ($sent2 sent), no parameter request" ||
   fail "robot b's controller (plant $p_status, controller $c_status)" "$tmp/controller.log"
 
-[ "$sent4" -gt 0 ] && grep -q "stopped: 1200 frames, .* motor frames, 0 rejected" "$tmp/plant.log" &&
+[ "$sent4" -gt 0 ] && grep -q "stopped: 1800 frames, .* motor frames, 0 rejected" "$tmp/plant.log" &&
   ! grep -q "ignored motor frame of another writer\|safe" "$tmp/plant.log" &&
   pass "robot b's plant: none of controller-a's $sent4 commands reached it, no safe state" ||
   fail "robot b's plant (controller-a sent $sent4)" "$tmp/plant.log"
 
 outside=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["outside_partition"])' "$tmp/monitor/monitor.json" 2> /dev/null || echo 0)
 robots=$(ls "$tmp/monitor" 2> /dev/null | grep -v '\.json$' | tr '\n' ' ')
-[ "$sent2" -gt 0 ] && [ "$outside" -ge "$sent2" ] && [ "$robots" = "b " ] &&
-  pass "the monitor of every robot dropped plant-a's $sent2 frames keyed b and the commands keyed b ($outside outside their partition); it recorded robot b only" ||
-  fail "the monitor: $outside samples outside their partition of $sent2 + $sent4 sent; robots recorded: $robots" "$tmp/monitor.log"
+[ "$sent2" -gt 0 ] && [ "$sent5" -gt 0 ] && [ "$outside" -ge $((sent2 + sent4 + sent5)) ] && [ "$robots" = "b " ] &&
+  pass "the monitor of every robot dropped plant-a's $sent2 frames keyed b, controller-a's $sent4 commands and the $sent5 states of its writer moved to b's partition ($outside outside their partition); it recorded robot b only" ||
+  fail "the monitor: $outside samples outside their partition of $sent2 + $sent4 + $sent5 sent; robots recorded: $robots" "$tmp/monitor.log"
 
 finish "robot permissions"

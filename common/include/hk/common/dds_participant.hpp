@@ -67,7 +67,8 @@ class DdsParticipant {
   DdsParticipant& operator=(const DdsParticipant&) = delete;
 
   fdds::DomainParticipant* get() const { return participant_; }
-  // The publisher and the subscriber of `partition` (created on first use).
+  // The publisher and the subscriber of `partition` (created on first use): one partition, or
+  // several separated by commas.
   fdds::Publisher* publisher(const std::string& partition);
   fdds::Subscriber* subscriber(const std::string& partition);
   // The partitions of the remote writers discovered so far.

@@ -4,12 +4,19 @@
 // summary every 10 s, so that a peer sending, say, oversized samples cannot flood the daemon's
 // log (one error per sample: 23,000 lines in 3 s before this), and nothing goes silent either.
 // Lines look like "hk-controller: fast-dds RTPS_READER Error: <message>". Call once at start-up,
-// before the participant is created (DdsParticipant does).
+// before the participant is created (DdsParticipant does). Messages are escaped and cut
+// (log_excerpt): Fast DDS quotes names that remote participants announce.
 
+#include <cstdint>
 #include <string>
 
 namespace hk::common {
 
 void route_fastdds_log(const std::string& prefix);
+
+// Prints the summaries that are due (call it periodically, as with RateLimitedLog::tick): Fast
+// DDS consumes an entry only when it logs one, so without ticks a flood that stopped would never
+// be summarised.
+void tick_fastdds_log(std::int64_t now_ns);
 
 }  // namespace hk::common

@@ -45,6 +45,9 @@ struct PinnedReaderCounters {
   std::uint64_t other_robots = 0;  // samples of other robots (dropped)
   std::uint64_t pin_releases = 0;
   int other_writers = 0;  // other writers of this robot seen while pinned (duplicates)
+  // Writers matched now (authorised: with the secure profile Fast DDS has checked their
+  // permissions); more than one is a second plant (or controller), silent or not.
+  int matched_writers = 0;
   bool pinned = false;
   WriterGuid writer{};
   char last_invalid[160] = {};  // the reason of the newest refused sample
@@ -128,6 +131,7 @@ class PinnedReader : private fdds::DataReaderListener {
     c.pin_releases = pin_.releases();
     c.other_robots = other_robots_.load(std::memory_order_relaxed);
     c.other_writers = pin_.foreign_writers();
+    c.matched_writers = matched_writers_;
     c.pinned = pin_.pinned();
     c.writer = pin_.writer();
     return c;
@@ -195,6 +199,10 @@ class PinnedReader : private fdds::DataReaderListener {
 
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& status) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      matched_writers_ = status.current_count;
+    }
     if (status.current_count_change < 0) gone(status.last_publication_handle);
   }
   void on_liveliness_changed(fdds::DataReader*,
@@ -216,6 +224,7 @@ class PinnedReader : private fdds::DataReaderListener {
   fdds::WaitSet wait_set_;
   mutable std::mutex mutex_;
   WriterPin pin_;
+  int matched_writers_ = 0;
   PinnedReaderCounters counters_;
   T scratch_;  // the listener's (only its thread touches it)
   std::array<T, kCapacity> ring_;

@@ -1,17 +1,20 @@
 #pragma once
-// Which robots each remote writer may speak for, and on which topic, learnt from discovery. Each
-// robot's samples live in the DDS partition named for it (robot_partition.hpp), and with the secure
-// profile the permissions grant partitions per identity, so a writer's partitions are what it is
-// allowed to publish. A reader of every robot (the monitor's "*") gets samples from writers of many
-// partitions; a sample of robot R is admissible only from a writer whose partitions match R
-// (fnmatch patterns, as DDS matches partitions), so the plant of robot A cannot speak for B even
-// though the sample's key says B. Writers in the default partition ("") match no robot.
-// writers_for() counts the remote writers of a topic for a robot: a daemon that sees another
-// writer of its own role and robot (a second controller on hk/motors, a second plant on
-// hk/sensors) reports the duplicate before either is followed.
-// At most `capacity` writers are known; the ones discovered beyond that are refused (counted)
-// until others leave. No DDS here: a writer is its 16-byte GUID. Thread-safe: discovery runs on
-// Fast DDS's thread, admits() on the daemon's. admits() does not allocate.
+// Which robots each remote writer may speak for, learnt from discovery. Each robot's samples live
+// in the DDS partition named for it (topic_names.hpp), and with the secure profile the
+// permissions grant partitions per identity, so the partitions a writer was matched with are
+// those it may publish in. A reader of every robot (the monitor's "*") gets samples from writers
+// of many partitions; a sample of robot R is admissible only from a writer with the partition R
+// itself (literally: a writer in "*" or "r*" speaks for no robot; our daemons write in their
+// robot's partition only), so the plant of robot A cannot speak for B even though the sample's
+// key says B.
+// A writer's partitions never widen: Fast DDS reports a QoS change of a matched writer before its
+// access control refuses it, and keeps the match, so a changed list only narrows what is known
+// (the intersection with the list it was matched with).
+// Bounds: at most `capacity` writers in all and kMaxPerParticipant per remote participant (the
+// first 12 bytes of the GUID), each with at most kMaxPartitions partitions; a writer beyond them
+// is not recorded (its samples are not admitted) and counted in refused_writers().
+// No DDS here: a writer is its 16-byte GUID. Thread-safe: discovery runs on Fast DDS's thread,
+// admits() on the daemon's. admits() does not allocate.
 
 #include <cstddef>
 #include <cstdint>
@@ -27,19 +30,18 @@ namespace hk::common {
 
 class WriterPartitions {
  public:
+  static constexpr int kMaxPerParticipant = 64;
+  static constexpr std::size_t kMaxPartitions = 1024;
+
   explicit WriterPartitions(std::size_t capacity) : capacity_(capacity) {}
 
-  // A writer discovered (or its QoS changed) with these partitions. False when the table is full
-  // and the writer is new: it is not recorded, and its samples will not be admitted.
-  bool discovered(const WriterGuid& writer, const std::string& topic,
-                  const std::vector<std::string>& partitions);
+  // A writer discovered, or the QoS of a known one changed. False when it is refused (a bound
+  // above) and not recorded.
+  bool discovered(const WriterGuid& writer, const std::vector<std::string>& partitions);
   void removed(const WriterGuid& writer);
 
-  // True when `writer` is known and one of its partitions matches `robot`.
+  // True when `writer` is known and `robot` (a robot name) is one of its partitions.
   bool admits(const WriterGuid& writer, std::string_view robot) const;
-
-  // How many known writers of `topic` have a partition that matches `robot`.
-  int writers_for(std::string_view topic, std::string_view robot) const;
 
   std::size_t size() const;
   std::uint64_t refused_writers() const;
@@ -47,12 +49,7 @@ class WriterPartitions {
  private:
   const std::size_t capacity_;
   mutable std::mutex mutex_;
-  struct Writer {
-    std::string topic;
-    std::vector<std::string> partitions;
-  };
-  static bool matches(const Writer& w, const char* robot);
-  std::map<WriterGuid, Writer> writers_;
+  std::map<WriterGuid, std::vector<std::string>> writers_;
   std::uint64_t refused_ = 0;
 };
 

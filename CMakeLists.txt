@@ -1,5 +1,6 @@
+# SPDX-License-Identifier: Apache-2.0
 cmake_minimum_required(VERSION 3.25)
-project(homeokinesis_dds VERSION 0.5.0 LANGUAGES CXX)
+project(homeokinesis_dds VERSION 0.6.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -14,6 +15,7 @@ option(HK_NATIVE "Compile with -march=native (benchmarks)" OFF)
 option(HK_FUZZ "Build the libFuzzer harnesses (clang++; everything instrumented)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+add_compile_definitions(HK_VERSION="${PROJECT_VERSION}")
 if(HK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

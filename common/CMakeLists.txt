@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hk_common: what every daemon and library shares, without DDS: atomic files, topic names, the
 # fixed-rate loop. The DDS participant set-up joins as its own target with the runtime.
 add_library(hk_common STATIC

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hk_controller: the homeokinetic controller and forward model (Eq. 1-12), pure C++ on Eigen.
 add_library(hk_controller STATIC
   src/parameter_table.cpp
@@ -11,11 +12,12 @@ add_library(hk_controller STATIC
   src/checkpoint.cpp
   src/sensor_log.cpp
   src/sensor_frame_check.cpp
+  src/frame_session.cpp
   src/parameter_requests.cpp)
 target_include_directories(hk_controller PUBLIC include)
 target_link_libraries(hk_controller PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json hk_common)
 
-# hk-replay: the reference step over a recorded sensor log (DESIGN.md, "hk-replay interface").
+# hk-replay: the reference step over a recorded sensor log (docs/design.md, "The reference step").
 add_executable(hk-replay replay/replay_main.cpp)
 target_include_directories(hk-replay PRIVATE tools)
 target_link_libraries(hk-replay PRIVATE hk_controller hk_idl CLI11::CLI11)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Benchmarks (numbers, not pass/fail): builds in Release with -O3 -march=native into
 # build-bench/ and writes JSON results into out/bench/. Options: --quick (fewer repetitions).
 set -euo pipefail
@@ -8,7 +9,7 @@ quick=""
 for arg in "$@"; do
   case "$arg" in
     --quick) quick="--quick" ;;
-    -h|--help) sed -n '2,3p' "$0" | sed 's/^# //'; exit 0 ;;
+    -h|--help) sed -n '3,4p' "$0" | sed 's/^# //'; exit 0 ;;
     *) echo "bench.sh: unknown option $arg" >&2; exit 2 ;;
   esac
 done

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The whole system in one command: installs what is missing, builds, runs hk-plant, hk-controller
 # and hk-monitor as separate processes over DDS on loopback (lockstep, a few simulated minutes),
 # shows the monitor's live view, writes its figures, records and a summary into out/demo/, stops
@@ -18,12 +19,17 @@ scenario=sphere-axis-flat
 minutes=3
 while [ $# -gt 0 ]; do
   case "$1" in
-    --minutes) minutes=$2; shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --minutes)
+      if [ $# -lt 2 ]; then echo "demo.sh: --minutes needs a number of minutes (see --help)" >&2; exit 2; fi
+      minutes=$2; shift 2 ;;
+    -h|--help) sed -n '3,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "demo.sh: unknown option $1" >&2; exit 2 ;;
     *) scenario=$1; shift ;;
   esac
 done
+case $minutes in
+  '' | *[!0-9]* | 0) echo "demo.sh: --minutes must be a positive whole number, not '$minutes'" >&2; exit 2 ;;
+esac
 IFS=- read -r robot sensors env <<< "$scenario"
 case "$robot-$sensors-$env" in
   sphere-axis-flat|sphere-ir-flat|sphere-axis-basin|sphere-vertical-basin|sphere-vertical-flat|sphere-ir-basin|wheeled-wheel-flat|wheeled-wheel-basin) ;;

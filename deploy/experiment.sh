@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # One of the paper's experiments, end to end: hk-plant, hk-controller and hk-monitor as separate
 # processes over DDS on loopback, in lockstep (deterministic for the scenario's seed). Writes the
 # monitor's records and figures and summary.json (the measured signatures against their
@@ -13,7 +14,7 @@
 # --frames shortens or lengthens the run (the short versions in ctest).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,15p' "$0" | sed 's/^# \{0,1\}//'; }
 
 id=""
 sets=()

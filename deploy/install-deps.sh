@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs every Debian 12 package homeokinesis-dds needs to build, test and benchmark.
 # Idempotent: when everything is installed it only checks (about a second) and changes nothing.
 set -euo pipefail

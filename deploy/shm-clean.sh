@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Removes the Fast DDS shared-memory files of processes that are gone: first `fastdds shm clean`
 # (zombie segments and ports it recognises), then every /dev/shm/fastrtps_* and sem.fastrtps_* file that no running
 # process has open or mapped (Fast DDS 2.9 leaves the port files of a SIGKILLed participant, and

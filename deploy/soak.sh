@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Soak test: hk-plant, hk-controller and hk-monitor in realtime mode on the two cores (taskset),
 # for a given time, optionally under CPU load and with restart churn. Every 5 s it samples each
 # daemon's RSS, CPU time, open file descriptors and threads and the /dev/shm files; the monitor
@@ -19,7 +20,7 @@
 # files: before each restart the script runs deploy/shm-clean.sh, as the systemd units do.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,18p' "$0" | sed 's/^# \{0,1\}//'; }
 seconds=600
 rate=100
 load=0

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The test command: installs what is missing, configures, builds on every core and runs ctest;
 # then builds the unit tests again with AddressSanitizer + UBSan and runs them; then builds the
 # libFuzzer harnesses with clang and runs each for a bounded time (tests/fuzz).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The wire contract. fastddsgen generates the C++ types into the build tree at build time;
 # nothing generated is committed.
 set(HK_IDL_FILES bounds loop state params observation)

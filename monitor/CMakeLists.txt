@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hk_monitor: the monitor's analysis (det A and singular values, short-time Fourier transforms,
 # per-robot records and figure scripts), plain C++ on Eigen and FFTW. hk-monitor: the daemon.
 add_library(hk_monitor STATIC
@@ -18,6 +19,6 @@ target_link_libraries(hk-monitor PRIVATE hk_monitor hk_common_dds CLI11::CLI11
 
 # hk-signatures: an experiment's signatures from the monitor's records (deploy/experiment.sh).
 add_executable(hk-signatures tools/signatures_main.cpp)
-target_link_libraries(hk-signatures PRIVATE hk_monitor hk_common CLI11::CLI11
+target_link_libraries(hk-signatures PRIVATE hk_monitor hk_common hk_idl CLI11::CLI11
   nlohmann_json::nlohmann_json)
 install(TARGETS hk-monitor hk-signatures RUNTIME DESTINATION bin)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hk_plant: the ODE worlds (two-wheeled robot, spherical robot with axis or IR sensors, flat
 # ground or basin), plain C++ on ODE (double precision, found at the top level via pkg-config).
 add_library(hk_plant STATIC

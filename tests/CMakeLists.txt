@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests. Labels: "unit" (in-process Catch2; also run under ASan + UBSan), "cli" (real
 # executables on real files). Benchmarks (bench/) are built here and run by deploy/bench.sh.
 
@@ -24,9 +25,10 @@ add_executable(hk_unit_tests
   controller/checkpoint_test.cpp
   controller/sensor_log_test.cpp
   controller/parameter_requests_test.cpp
-  controller/sensor_frame_check_test.cpp)
+  controller/sensor_frame_check_test.cpp
+  controller/frame_session_test.cpp)
 target_include_directories(hk_unit_tests PRIVATE .)
-target_link_libraries(hk_unit_tests PRIVATE hk_controller hk_common Catch2::Catch2WithMain)
+target_link_libraries(hk_unit_tests PRIVATE hk_controller hk_common Catch2::Catch2WithMain Threads::Threads)
 catch_discover_tests(hk_unit_tests PROPERTIES LABELS unit)
 
 add_executable(hk_plant_tests
@@ -63,7 +65,6 @@ function(hk_add_allocation_test name source library)
   catch_discover_tests(${name} PROPERTIES LABELS unit)
 endfunction()
 hk_add_allocation_test(hk_step_allocation_test controller/step_allocation_test.cpp hk_controller)
-target_include_directories(hk_step_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/controller/daemon)
 target_link_libraries(hk_step_allocation_test PRIVATE Threads::Threads)
 hk_add_allocation_test(hk_plant_step_allocation_test plant/plant_step_allocation_test.cpp hk_plant)
 hk_add_allocation_test(hk_stft_allocation_test monitor/stft_allocation_test.cpp hk_monitor)
@@ -71,6 +72,13 @@ hk_add_allocation_test(hk_stft_allocation_test monitor/stft_allocation_test.cpp 
 # hk-replay as users run it: golden output, every bad-input case, and an independent NumPy
 # implementation of the reference step on random inputs.
 find_program(HK_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+# --version on every binary (the wire version read from idl/bounds.idl, so the two cannot drift).
+file(STRINGS ${PROJECT_SOURCE_DIR}/idl/bounds.idl HK_WIRE_LINE REGEX "WIRE_VERSION_CURRENT = ")
+string(REGEX REPLACE ".*= ([0-9]+).*" "\\1" HK_WIRE_VERSION "${HK_WIRE_LINE}")
+add_test(NAME cli.version
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/version_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_VERSION} ${HK_WIRE_VERSION})
+set_tests_properties(cli.version PROPERTIES LABELS cli TIMEOUT 60)
 add_test(NAME replay.cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay/replay_cli_test.sh $<TARGET_FILE:hk-replay>
           ${CMAKE_CURRENT_SOURCE_DIR}/replay)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "hk/common/dds_participant.hpp"
 
 #include "hk/common/fastdds_log.hpp"

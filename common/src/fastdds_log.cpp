@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "hk/common/fastdds_log.hpp"
 
 #include <fastdds/dds/log/Log.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "hk/common/fixed_rate_loop.hpp"
 
 #include <sched.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hk-controller: the homeokinetic controller as a DDS daemon for one robot. Reads hk/sensors,
 // answers each frame on hk/motors (seq echoed), publishes hk/state every --state-every steps and
 // hk/health every second, takes parameter requests on hk/params and answers each on
@@ -26,7 +27,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "checkpoint_writer.hpp"
+#include "bounds.h"
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/command_line.hpp"
 #include "hk/common/dds_participant.hpp"
@@ -40,6 +41,8 @@
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
 #include "hk/controller/checkpoint.hpp"
+#include "hk/controller/checkpoint_writer.hpp"
+#include "hk/controller/frame_session.hpp"
 #include "hk/controller/homeokinetic_controller.hpp"
 #include "hk/controller/parameter_requests.hpp"
 #include "hk/controller/sensor_frame_check.hpp"
@@ -54,6 +57,7 @@ namespace {
 using hk::common::DdsParticipant;
 using hk::common::TopicReader;
 using hk::common::TopicWriter;
+using hk::controller::FrameSession;
 using hk::controller::HomeokineticController;
 
 struct Options {
@@ -155,7 +159,8 @@ class ControllerNode {
         state_(participant, hk::topics::kState, o.name, hk::common::state_writer_qos()),
         health_(participant, hk::topics::kHealth, o.name, hk::common::state_writer_qos()),
         params_in_(participant, hk::topics::kParams, o.name, hk::common::params_reader_qos()),
-        status_(participant, hk::topics::kParamStatus, o.name, hk::common::params_writer_qos()) {
+        status_(participant, hk::topics::kParamStatus, o.name, hk::common::params_writer_qos()),
+        session_(static_cast<std::int64_t>(sensor_deadline_s_ * 1e9)) {
     answer_.robot(o.name);
     answer_.wire_version(hk::WIRE_VERSION_CURRENT);
     state_sample_.robot(o.name);
@@ -198,9 +203,9 @@ class ControllerNode {
   void run() {
     std::unique_ptr<hk::common::FixedRateLoop> loop;
     if (o_.mode == "realtime") loop = std::make_unique<hk::common::FixedRateLoop>(o_.rate_hz);
-    last_frame_ns_ = hk::common::monotonic_ns();
-    const std::int64_t run_start = last_frame_ns_;
-    std::int64_t last_health_ns = last_frame_ns_;
+    const std::int64_t run_start = hk::common::monotonic_ns();
+    session_.start(run_start);
+    std::int64_t last_health_ns = run_start;
     while (!done()) {
       if (loop) {
         loop->wait_next();
@@ -211,13 +216,10 @@ class ControllerNode {
       }
       handle_parameter_requests();
       const std::int64_t now = hk::common::monotonic_ns();
-      // No deadline before the first frame: a controller started before its plant is not a fault.
-      if (!frozen_ && seen_frame_ && (now - last_frame_ns_) * 1e-9 > sensor_deadline_s_) {
-        frozen_ = true;
-        ++deadline_misses_;
+      if (session_.check_deadline(now)) {
         log("no sensor frame for %.3f s: learning frozen, state kept", sensor_deadline_s_);
       }
-      if (o_.idle_exit_s > 0 && (now - last_frame_ns_) * 1e-9 > o_.idle_exit_s) {
+      if (o_.idle_exit_s > 0 && session_.idle_for(o_.idle_exit_s, now)) {
         log("no sensor frame for %.1f s: exiting (--idle-exit)", o_.idle_exit_s);
         break;
       }
@@ -241,11 +243,11 @@ class ControllerNode {
                                   {"rate_hz", o_.rate_hz},
                                   {"steps", controller_ ? controller_->state().step : 0},
                                   {"answers", answers_},
-                                  {"repeats", repeats_},
+                                  {"repeats", session_.repeats()},
                                   {"rejected_frames", rejected()},
                                   {"foreign_frames", sensors_.counters().foreign},
                                   {"plant_writers_followed", sensors_.counters().pin_releases + 1},
-                                  {"deadline_misses", deadline_misses_},
+                                  {"deadline_misses", session_.deadline_misses()},
                                   {"wall_s", run_s_},
                                   {"loop_ticks", wakeup_.count()},
                                   {"overruns", overruns_},
@@ -261,9 +263,10 @@ class ControllerNode {
         "misses, %llu parameter requests%s",
         hk::common::shutdown_requested() ? " on signal" : "",
         static_cast<unsigned long long>(controller_ ? controller_->state().step : 0),
-        static_cast<unsigned long long>(answers_), static_cast<unsigned long long>(repeats_),
+        static_cast<unsigned long long>(answers_),
+        static_cast<unsigned long long>(session_.repeats()),
         static_cast<unsigned long long>(rejected()),
-        static_cast<unsigned long long>(deadline_misses_),
+        static_cast<unsigned long long>(session_.deadline_misses()),
         static_cast<unsigned long long>(requests_seen_),
         o_.checkpoint.empty() ? "" : (", checkpoint " + o_.checkpoint).c_str());
   }
@@ -324,23 +327,19 @@ class ControllerNode {
         f.motor_count() != controller_->motors()) {
       return;
     }
-    last_frame_ns_ = hk::common::monotonic_ns();
-    seen_frame_ = true;
-    if (have_last_ && f.seq() == last_seq_) {  // re-sent by the plant: same answer, no learning
+    const std::uint64_t last_seq = session_.last_seq();
+    const auto decision = session_.on_frame(f.seq(), hk::common::monotonic_ns());
+    if (decision.action == FrameSession::Action::kRepeat) {  // re-sent: same answer, no learning
       motors_.write(answer_);
-      ++repeats_;
       return;
     }
-    if (have_last_ && f.seq() < last_seq_) {
+    if (decision.event == FrameSession::Event::kPlantRestarted) {
       log("sensor seq went back from %llu to %llu: plant restarted; not learning across it",
-          static_cast<unsigned long long>(last_seq_), static_cast<unsigned long long>(f.seq()));
-      controller_->forget_previous_step();
-    }
-    if (frozen_) {
-      frozen_ = false;
-      controller_->forget_previous_step();
+          static_cast<unsigned long long>(last_seq), static_cast<unsigned long long>(f.seq()));
+    } else if (decision.event == FrameSession::Event::kResumed) {
       log("sensor frames are back: learning resumes");
     }
+    if (decision.forget_previous_step) controller_->forget_previous_step();
     statuses_.clear();
     requests_.apply_due(*controller_, statuses_);
     for (const auto& s : statuses_) publish_status(s);
@@ -354,8 +353,7 @@ class ControllerNode {
     answer_.y().assign(y_.data(), y_.data() + y_.size());
     motors_.write(answer_);
     ++answers_;
-    have_last_ = true;
-    last_seq_ = f.seq();
+    session_.answered(f.seq());
     record(step);
     if (o_.state_every > 0 && step % o_.state_every == 0) publish_state(f.seq());
     if (writer_ && o_.checkpoint_every > 0 && (step + 1) % o_.checkpoint_every == 0) {
@@ -400,7 +398,7 @@ class ControllerNode {
     state_sample_.xi_norm(r.xi_norm);
     state_sample_.learn_controller(controller_->params().learn_controller);
     state_sample_.learn_model(controller_->params().learn_model);
-    state_sample_.learning_frozen(frozen_);
+    state_sample_.learning_frozen(session_.frozen());
     state_sample_.rejected_frames(rejected());
     state_sample_.singular_steps(r.singular ? 1 : 0);
     state_.write(state_sample_);
@@ -412,9 +410,9 @@ class ControllerNode {
     health_sample_.steps(steps);
     health_sample_.rate_hz((steps - steps_at_last_health_) / interval_s);
     steps_at_last_health_ = steps;
-    health_sample_.deadline_misses(deadline_misses_);
+    health_sample_.deadline_misses(session_.deadline_misses());
     health_sample_.rejected_frames(rejected());
-    health_sample_.learning_frozen(frozen_ || !controller_ || !seen_frame_);
+    health_sample_.learning_frozen(session_.frozen() || !controller_ || !session_.seen_frame());
     if (loop != nullptr) hk::common::fill_loop_health(loop->stats(), health_sample_);
     const auto c = sensors_.counters();
     const std::int64_t now = hk::common::monotonic_ns();
@@ -437,9 +435,9 @@ class ControllerNode {
                     std::max(c.other_writers, plants), hk::common::guid_text(c.writer).c_str());
     } else {
       std::snprintf(note, sizeof note, "%s",
-                    !controller_ || !seen_frame_ ? "waiting for the first sensor frame"
-                    : frozen_                    ? "no sensor frames: learning frozen"
-                                                 : "running");
+                    !controller_ || !session_.seen_frame() ? "waiting for the first sensor frame"
+                    : session_.frozen()                    ? "no sensor frames: learning frozen"
+                                                           : "running");
     }
     health_sample_.note(note);
     health_.write(health_sample_);
@@ -499,7 +497,7 @@ class ControllerNode {
     controller_.reset();
     latched_sensors_ = o_.sensors;
     latched_motors_ = o_.motors;
-    have_last_ = seen_frame_ = frozen_ = false;
+    session_.reset();
     s.result = hk::controller::RequestResult::kApplied;
     s.reason = "the controller starts afresh from the next sensor frame";
     publish_status(s);
@@ -561,9 +559,9 @@ class ControllerNode {
     while (hk::common::monotonic_ns() < end && hk::common::shutdown_signal() == 0) {
       sensors_.wait(std::chrono::milliseconds(50));
       while (sensors_.take_next(frame_)) {
-        if (have_last_ && frame_.seq() == last_seq_) {
+        if (session_.has_answer() && frame_.seq() == session_.last_seq()) {
+          session_.on_frame(frame_.seq(), hk::common::monotonic_ns());  // counted as a repeat
           motors_.write(answer_);
-          ++repeats_;
         }
       }
     }
@@ -609,14 +607,10 @@ class ControllerNode {
   FILE* sensor_log_ = nullptr;
   FILE* motor_log_ = nullptr;
   bool motor_header_written_ = false;
-  bool have_last_ = false;
   bool readers_ready_ = false, waiting_logged_ = false;
   std::int64_t readers_matched_ns_ = 0;
-  bool frozen_ = false;
-  bool seen_frame_ = false;  // a valid sensor frame has arrived since start
-  std::uint64_t last_seq_ = 0;
-  std::int64_t last_frame_ns_ = 0;
-  std::uint64_t answers_ = 0, repeats_ = 0, deadline_misses_ = 0, requests_seen_ = 0;
+  FrameSession session_;
+  std::uint64_t answers_ = 0, requests_seen_ = 0;
   bool final_checkpoint_failed_ = false;
   std::uint64_t steps_at_last_health_ = 0;
   hk::common::LatencyHistogram wakeup_;
@@ -633,6 +627,7 @@ int main(int argc, char** argv) {
       "robot NAME: answers its hk/sensors frames on hk/motors, learning C, h (Eq. 11) and A, b "
       "(Eq. 12) from \"do nothing / know nothing\".",
       "hk-controller"};
+  hk::common::add_version_flag(app, hk::WIRE_VERSION_CURRENT);
   // A flag given twice: the last one counts (an environment file can override a unit's default).
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--name", o.name,

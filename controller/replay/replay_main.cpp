@@ -1,4 +1,5 @@
-// hk-replay: runs the reference homeokinetic step (DESIGN.md) over a recorded sensor log.
+// SPDX-License-Identifier: Apache-2.0
+// hk-replay: runs the reference homeokinetic step (docs/design.md) over a recorded sensor log.
 //
 //   hk-replay --motors M [parameter flags] [--state-out FILE] < sensors.csv > motors.csv
 //
@@ -11,6 +12,8 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
+#include "hk/common/command_line.hpp"
 
 #include "bounds.h"
 #include "hk/common/atomic_file.hpp"
@@ -57,6 +60,7 @@ int main(int argc, char** argv) {
       "starting with '#' and blank lines are skipped.\nOutput (stdout): step,y0,...,y{m-1},E "
       "with 17 significant digits (E = 0 at step 0).",
       "hk-replay"};
+  hk::common::add_version_flag(app, hk::WIRE_VERSION_CURRENT);
   int motors = 0;
   std::string state_out;
   app.add_option("--motors", motors, "number of motor values m")

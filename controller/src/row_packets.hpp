@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Fixed-width packets of doubles over a column (internal to hk_controller): Eigen fixed-size
 // vectors, so they compile to SIMD registers of whatever width the build has.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "hk/controller/sensor_frame_check.hpp"
 
 #include <cmath>

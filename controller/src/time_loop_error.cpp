@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "hk/controller/time_loop_error.hpp"
 
 #include <limits>

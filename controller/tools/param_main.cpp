@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hk-param: read and change a running controller's parameters over hk/params, like `ros2 param`.
 //
 //   hk-param ROBOT list
@@ -13,6 +14,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +25,9 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "bounds.h"
+#include "hk/common/command_line.hpp"
 
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
@@ -76,6 +81,13 @@ struct Request {
   bool answered = false;
 };
 
+// A parameter's name on the wire: the flags spell it with dashes (--eps-c), the table with
+// underscores (eps_c); both are accepted here.
+std::string wire_name(std::string name) {
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+
 // One update from NAME and VALUE text; an empty string on success, else the error.
 std::string make_set(const std::string& robot, const std::string& name, const std::string& text,
                      long long at_step, std::uint64_t id, hk::ParameterUpdate& update) {
@@ -121,6 +133,7 @@ std::string read_schedule(const std::string& robot, const std::string& path, std
     } else {
       name = first;
     }
+    name = wire_name(name);
     if (!(fields >> value) || (fields >> extra)) {
       return path + ":" + std::to_string(number) + ": expected [@STEP] NAME VALUE";
     }
@@ -142,6 +155,7 @@ int main(int argc, char** argv) {
   int domain = 0;
   double timeout_s = 5.0;
   CLI::App app{"hk-param: list, get or set a running hk-controller's parameters.", "hk-param"};
+  hk::common::add_version_flag(app, hk::WIRE_VERSION_CURRENT);
   app.add_option("robot", robot, "robot name ([A-Za-z0-9_-], 1 to 31 characters)")
       ->required()
       ->check([](const std::string& s) { return hk::common::robot_name_problem(s); });
@@ -158,6 +172,7 @@ int main(int argc, char** argv) {
   app.add_option("--profile", profile, hk::common::kProfileOptionHelp)->capture_default_str();
   app.add_option("--timeout", timeout_s, "seconds to wait for the answer")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (action != "apply") name = wire_name(name);
   if (action != "list" && name.empty()) {
     std::fprintf(stderr, "hk-param: '%s' needs a parameter name\n", action.c_str());
     return 2;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The parameter table as command-line flags (CLI11), shared by hk-replay and hk-controller:
 // every table entry becomes --name-with-dashes with its description, default and range in --help.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Exp. IV (Fig. 5): the spherical robot in the paraboloid basin z = 0.05 r^2 (rim at r = 5 m,
 # 1.25 m high), from "do nothing / know nothing". Its sensors are the paper's for this experiment:
 # "the projections of the z-axis of the body coordinate system on the z-axis of the world

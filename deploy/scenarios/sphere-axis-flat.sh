@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Exp. III (Fig. 3): the spherical robot with the axis sensor (the body z-axis in world
 # coordinates) on flat ground, from "do nothing / know nothing": C and A small and random. Noise
 # is amplified into activity, then rolling modes appear (a dominant sensor frequency held for a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Exp. III (Fig. 4): the spherical robot with six IR sensors (one on each end of the three body
 # axes, x = s^1.5, range 1.5 diameters; they see the ground) on flat ground, from "do nothing /
 # know nothing": C and A small and random. Rolling modes appear in the spectra of the IR values

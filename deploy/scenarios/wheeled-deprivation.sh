@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Exp. I (Fig. 1): deprivation and bootstrapping on the two-wheeled robot. The controller is fixed
 # at C_ij = 0.6 + lambda u_ij (lambda = 0.01, u_ij uniform in [0, 1], a seeded draw) and its bias h
 # is a square wave along p = (1, 1)/sqrt 2, so the robot only drives forward and backward: the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Exp. II (Fig. 2): the two-wheeled robot from the controller's default start (C = A = I) for a
 # long run. The time-loop error is invariant to rotations of xi, so the loop's frequency drifts:
 # sequences of straight and rotational motion, now and then a jump to a high-frequency mode that

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Makes everything the `secure` profile needs (DDS Security: PKI-DH authentication, Access-Permissions,
 # AES-GCM-GMAC encryption), with openssl:
 #   DIR/ca.pem, DIR/ca.key              a CA (ECDSA P-256), self-signed; it is both the identity CA
@@ -29,7 +30,7 @@ force=0
 robots=
 monitor_robots='*'
 operator_robots='*'
-usage() { sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,24p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case $1 in
     --out) out=${2:?--out needs a directory}; shift 2 ;;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hk-monitor: watches robots over DDS. Subscribes to hk/sensors, hk/motors, hk/state, hk/pose and
 // hk/health; per robot it computes det A and the singular values of A per ControllerState and a
 // short-time Fourier transform of every sensor and motor channel (robot_analysis.hpp); publishes
@@ -22,6 +23,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bounds.h"
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/command_line.hpp"
 #include "hk/common/dds_participant.hpp"
@@ -597,6 +599,7 @@ int main(int argc, char** argv) {
       "short-time Fourier spectra of every sensor and motor channel, loop health. Publishes them "
       "on hk/monitor_report, shows a live view, writes CSV logs and PNG figures into OUT/ROBOT/.",
       "hk-monitor"};
+  hk::common::add_version_flag(app, hk::WIRE_VERSION_CURRENT);
   // A flag given twice: the last one counts (an environment file can override a unit's default).
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   auto* robot =

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "hk/monitor/figure_script.hpp"
 
 namespace hk::monitor {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "hk/monitor/model_matrix_analysis.hpp"
 
 #include <Eigen/LU>

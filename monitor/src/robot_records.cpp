@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "hk/monitor/robot_records.hpp"
 
 #include <dirent.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hk-signatures: the measured signatures of one of the paper's experiments from hk-monitor's
 // records of a robot; writes summary.json ({"id", "holds", "signatures": [{"name", "value",
 // "threshold", "holds", ...}]}) and prints a table. Exit status 0 when every signature holds,
@@ -7,7 +8,10 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
 #include <nlohmann/json.hpp>
+#include "bounds.h"
+#include "hk/common/command_line.hpp"
 
 #include "hk/common/atomic_file.hpp"
 #include "hk/monitor/experiment_signatures.hpp"
@@ -17,6 +21,7 @@ int main(int argc, char** argv) {
   hk::monitor::SignatureOptions options;
   CLI::App app{"hk-signatures: checks an experiment's signatures in hk-monitor's records.",
                "hk-signatures"};
+  hk::common::add_version_flag(app, hk::WIRE_VERSION_CURRENT);
   app.add_option("--id", id, "experiment id")
       ->required()
       ->check(CLI::IsMember(hk::monitor::experiment_ids()));

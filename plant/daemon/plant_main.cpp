@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hk-plant: a simulated robot as a DDS daemon. Publishes hk/sensors (every control interval) and
 // hk/pose, applies hk/motors frames addressed to its own name.
 //
@@ -21,6 +22,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bounds.h"
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/command_line.hpp"
 #include "hk/common/dds_participant.hpp"
@@ -337,6 +339,7 @@ int main(int argc, char** argv) {
       "hk-plant: a simulated robot (ODE) as a DDS daemon. Publishes hk/sensors and hk/pose for "
       "robot NAME and applies the hk/motors frames addressed to it.",
       "hk-plant"};
+  hk::common::add_version_flag(app, hk::WIRE_VERSION_CURRENT);
   // A flag given twice: the last one counts (an environment file can override a unit's default).
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--robot", o.robot, "wheeled (two-wheeled robot) or sphere (spherical robot)")

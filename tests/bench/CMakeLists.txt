@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Benchmarks: numbers, not asserts. deploy/bench.sh builds them in Release with -march=native and
 # writes their JSON into out/bench/.
 add_executable(hk_controller_bench controller_bench.cpp)

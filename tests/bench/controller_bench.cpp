@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Controller step benchmark: median nanoseconds per HomeokineticController::step for several
 // shapes, the step's FLOP count, the machine's dense GEMM rate with Eigen measured in the same
 // run (so each step also reads as a multiple of its FLOP bound; also against the GEMM rate Eigen

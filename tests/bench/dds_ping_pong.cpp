@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bare Fast DDS ping-pong: the baseline of the runtime benchmark. Same participant profile, same
 // QoS and the same types and payload as the sensorimotor loop (a SensorFrame out, a MotorFrame
 // back), but no plant and no controller behind them.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Monitor benchmark: hk-monitor's CPU time per second of monitored data (simulated seconds at
 # 50 Hz, summed over robots), following 1 and then 10 lockstep plant/controller pairs (sphere with
 # axis sensors, state every 5 steps), with the records written and the figures rendered at exit

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Plant benchmark: physics steps per second and real-time factor, in-process, one core, for
 // every robot / sensor / environment combination. Each step includes the motor command, the
 // servo forces, collision, the ODE quick-step and a sensor read. Writes JSON to the path given.

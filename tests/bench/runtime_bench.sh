@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runtime benchmark: the distributed loop against bare baselines measured in the same run.
 #   latency     plant -> controller -> plant round trip (lockstep, hk-plant's own measurement)
 #               against a bare Fast DDS ping-pong of the same types, payload, QoS and profile;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Counts every heap allocation of a test binary: a replaced operator new (every form) for C++
 // allocations, and malloc & co. wrapped at link time (-Wl,--wrap, see hk_add_allocation_test in
 // tests/CMakeLists.txt) for the objects linked statically into it (the test and the hk_*

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Behaviour of the fixed-rate loop. No assertion depends on the machine being fast: absolute
 // deadlines give lower bounds on elapsed time, and overruns are forced by a body that sleeps
 // several periods.

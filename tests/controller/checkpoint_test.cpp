@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include "controller/test_matrices.hpp"
 #include "hk/common/atomic_file.hpp"
 #include "hk/controller/checkpoint.hpp"
+#include "hk/controller/checkpoint_writer.hpp"
 
 using hk::controller::ControllerParams;
 using hk::controller::HomeokineticController;
@@ -158,4 +160,14 @@ TEST_CASE("HostileCheckpointFilesAreRefusedNotFollowed", "[checkpoint][hostile]"
   CHECK_THROWS_WITH(hk::controller::controller_from_checkpoint(j),
                     Catch::Contains("'sensors' must be a whole number from 1 to 128"));
   ::unlink(path.c_str());
+}
+
+TEST_CASE("A checkpoint that cannot be written is counted, and the writer goes on",
+          "[checkpoint]") {
+  const auto controller = trained_controller();
+  hk::controller::CheckpointWriter writer("/nonexistent-hk-dir/controller.json");
+  writer.write_now(controller);
+  CHECK(writer.failures() == 1);
+  writer.write_now(controller);
+  CHECK(writer.failures() == 2);
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's Sec. 3 on the plant it assumes there: a linear "two-wheeled robot" whose measured
 // wheel velocities are x_{t+1} = alpha y_t + noise (alpha a hardware constant).
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // After construction the controller step allocates nothing (STYLE.md 2), counted by
 // common/counting_allocator.cpp.
 #include <catch2/catch.hpp>
@@ -7,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "checkpoint_writer.hpp"
+#include "hk/controller/checkpoint_writer.hpp"
 #include "common/counting_allocator.hpp"
 #include "controller/test_matrices.hpp"
 #include "hk/controller/checkpoint.hpp"

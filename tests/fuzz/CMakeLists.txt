@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libFuzzer harnesses (configure with clang++ and -DHK_FUZZ=ON; deploy/test.sh does). Each runs
 # for HK_FUZZ_SECONDS in ctest (label "fuzz") from its seed corpus in corpus/NAME/; inputs it
 # finds go to the build tree, crashes to crash-NAME-* there. A crash found is kept as a seed in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer: the checkpoint loader (depth-limited JSON, then the checkpoint's fields) on arbitrary
 // bytes. A checkpoint it accepts must give a controller within the wire bounds that can step.
 #include <cstdint>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer: the daemons' --config file reader on arbitrary text, as hk-controller uses it: the
 // strict reader (hk/common/config_file.hpp) turns the file into flags, CLI11 parses them with
 // every parameter of the table, and the table validates them. Nothing may crash. (CLI11 2.1's own

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writes the seed corpus of wire_samples_fuzz: one serialized sample of each type, valid and
 // hostile, prefixed by the type byte the harness reads. Run: hk_fuzz_make_wire_seeds DIR
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer: hk-replay's CSV row parser (SensorLogReader) on arbitrary bytes. It must either read
 // rows of one length with finite values or throw SensorLogError; nothing else.
 #include <cmath>

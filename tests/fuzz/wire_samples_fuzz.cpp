@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer: raw CDR bytes from the wire into what the daemons do with them. The first byte picks
 // the type; the rest is the serialized payload (CDR encapsulation header included), decoded by
 // the generated PubSubType exactly as a DataReader does. Then:

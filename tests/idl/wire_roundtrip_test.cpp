@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every topic type of the wire contract survives CDR serialization with its values intact, at
 // its bounds too, and its key is the robot name.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test peer for the hostile-peer suite (hostile_peer_test.sh): a participant on the same domain
 // that attacks a robot the way a careless or hostile peer would, while it measures the robot's
 // answer rate: the steps of VICTIM's controller per second, from its hk/health samples (reliable,

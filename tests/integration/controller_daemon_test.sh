@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # hk-controller with hk-plant as real processes over real DDS (loopback only). Every process is
 # bounded (--steps / --frames / --idle-exit and timeout).
 # Usage: controller_daemon_test.sh HK_PLANT HK_CONTROLLER HK_REPLAY HK_PARAM FRAME_INJECTOR
@@ -139,7 +140,7 @@ inj=$?
 "$param" B set eps_c 100 --domain $domain > "$tmp/r2.log" 2>&1; r2=$?
 "$param" B set no_such 1 --domain $domain > "$tmp/r3.log" 2>&1; r3=$?
 "$param" B set h 0.1 --domain $domain > "$tmp/r4.log" 2>&1; r4=$?
-"$param" B set eps_c 0.05 --domain $domain > "$tmp/r5.log" 2>&1; r5=$?
+"$param" B set eps-c 0.05 --domain $domain > "$tmp/r5.log" 2>&1; r5=$?
 wait
 if [ $inj -eq 0 ] && grep -q "non-finite 0" "$tmp/i.log" &&
    grep -q "rejected sensor frame" "$tmp/c.log" &&
@@ -150,7 +151,7 @@ if [ $inj -eq 0 ] && grep -q "non-finite 0" "$tmp/i.log" &&
    [ $r4 -eq 1 ] && grep -q "wrong shape" "$tmp/r4.log" &&
    [ $r5 -eq 0 ] && grep -q "applied" "$tmp/r5.log" &&
    grep -Eq "[1-9][0-9]* rejected frames" "$tmp/c.log"; then
-  pass "bad frames (another wire version among them) and bad requests rejected with the right status; state stays finite"
+  pass "bad frames (another wire version among them) and bad requests rejected with the right status; state stays finite; eps-c as eps_c"
 else
   fail "bad frames and requests (injector $inj, param $r1 $r2 $r3 $r4 $r5)"
 fi

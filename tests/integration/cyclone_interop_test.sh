@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Other DDS tools can tap the topics: a Cyclone DDS client (hk_test_cyclone_tap, types from Cyclone's
 # idlc) runs next to hk-plant, hk-controller and hk-monitor (Fast DDS, `default` profile) in a
 # lockstep scenario. It must decode hk/sensors and hk/motors exactly as our processes sent them (the

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The discovery-server profile: plant and controller find each other only through a Fast DDS
 # discovery server (`fastdds discovery`, Debian fastdds-tools) on loopback, and run a lockstep
 # scenario end to end; without the server they never match.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The paper's experiments through deploy/experiment.sh with the real daemons: Exp. I in full
 # (8000 lockstep steps) must show its signatures, and must not with controller learning off
 # (--set eps_c=0); the other four in short versions must produce their records, figures and a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test peer for the controller's integration tests: publishes bad hk/sensors frames for a robot
 // (another wire version, NaN, Inf, wrong length, wrong motor count, absurd magnitude), then watches
 // hk/state for a while

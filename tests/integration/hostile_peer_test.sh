@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The hostile-peer suite (issue 12): hk-plant, hk-controller and hk-monitor run robot "victim" in
 # realtime at 50 Hz on loopback while hk_test_adversary, another participant on the domain,
 # attacks it phase by phase and measures the victim's answer rate on hk/motors. Asserts: no file

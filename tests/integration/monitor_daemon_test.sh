@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # hk-monitor with two plant/controller pairs as real processes over real DDS (loopback only):
 # the live view, the records, the figures, and the report topic tapped by another process.
 # Usage: monitor_daemon_test.sh HK_PLANT HK_CONTROLLER HK_MONITOR REPORT_TAP

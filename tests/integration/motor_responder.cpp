@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test peer for the plant's integration tests: a DDS participant that answers hk/sensors frames
 // of one robot with hk/motors frames (seq echoed) holding a constant value, or NaN with --bad.
 // It stands in for the controller only to exercise hk-plant's wire behaviour; it has no

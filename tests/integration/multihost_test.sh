@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Across hosts: the plant, the controller and the monitor each on a host of their own (a network
 # namespace with one veth into a switch namespace holding a bridge), talking UDP only. For each
 # discovery set-up (multicast with the `lan` profile, then a Fast DDS discovery server on a fourth

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # hk-plant as a real process over real DDS (loopback only), against a test peer that answers its
 # sensor frames. Every process is bounded by --frames / --timeout and by `timeout`.
 # Usage: plant_daemon_test.sh HK_PLANT RESPONDER

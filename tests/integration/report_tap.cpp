@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test peer for the monitor's integration test: taps hk/monitor_report and the monitor's
 // hk/health like any other DDS tool would, for --watch seconds, and prints what it saw:
 //   reports ROBOT COUNT last_step LAST det_A DET channels K

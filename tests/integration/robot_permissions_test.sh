@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Per-robot authorisation with DDS Security: each robot's samples live in the partition named for
 # it, and make-security.sh --robots a,b grants each robot's plant and controller that partition
 # only. Robot b runs (plant-b and controller-b, picked by the daemons from their robot's name) with

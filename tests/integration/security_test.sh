@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # DDS Security end to end, with the files deploy/security/make-security.sh makes and the `secure`
 # profile:
 #   1. the secure system (plant, controller, monitor) runs a lockstep scenario: every frame answered,

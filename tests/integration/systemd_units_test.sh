@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The systemd template units (deploy/systemd/): systemd-analyze verify accepts them (with the
 # binaries' paths pointed at this build), and the three ExecStart command lines, expanded as systemd
 # would (%i, $STATE_DIRECTORY, the example environment files plus lockstep flags), run a short

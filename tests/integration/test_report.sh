@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The tally of an integration test script, sourced by it once `tmp` (its scratch folder) is set:
 #   pass TEXT      a check held
 #   fail TEXT      a check failed; the last lines of every $tmp/*.log follow, to say why

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Feeding samples to the short-time Fourier transform allocates nothing after construction
 // (counted by common/counting_allocator.cpp).
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // After construction and a warm-up, a plant step (motors, physics, sensors) allocates nothing:
 // neither in our code (common/counting_allocator.cpp) nor inside ODE (its allocation handler).
 #include <catch2/catch.hpp>

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Checks hk-replay against an independent NumPy implementation of the reference step.
 
 The reference step of DESIGN.md ("The homeokinetic step") is written out here a second time,

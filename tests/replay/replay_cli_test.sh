@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # hk-replay as a user runs it: the golden pair (golden/, generated once and reviewed by hand:
 # step 0 is tanh(x) plus seeded noise, step 1's E was recomputed by hand from Eq. 8), and every
 # bad-input case: a clear message naming the line, a non-zero exit, never a partial row.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Whole-file writes that a crash cannot tear: the text goes to a temporary file in the same
 // directory, is flushed to disk (fsync), and is renamed over the target; then the directory is

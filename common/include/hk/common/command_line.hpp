@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A daemon's command line: --config FILE read strictly first (config_file.hpp), then CLI11.
 // Header-only, for the daemons (which link CLI11); hk_common itself does not.
@@ -11,6 +12,13 @@
 #include "hk/common/config_file.hpp"
 
 namespace hk::common {
+
+// --version, the same in every binary: "hk-plant 0.6.0 (wire contract 2)". HK_VERSION is the
+// project's version (CMakeLists.txt).
+inline void add_version_flag(CLI::App& app, unsigned wire_version) {
+  app.set_version_flag("--version", app.get_name() + " " + HK_VERSION + " (wire contract " +
+                                        std::to_string(wire_version) + ")");
+}
 
 // The --config option, documented the same way in every daemon.
 inline CLI::Option* add_config_option(CLI::App& app, std::string& path) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A daemon's --config file, read strictly before the command line is parsed (CLI11 2.1's own
 // config reader crashed on hostile input such as "rate =[ 0": found by tests/fuzz/config_fuzz).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One DDS participant per daemon, created from a named Fast DDS XML profile, with the topics,
 // writers and readers of the wire contract. RAII: entities are created in the order of Fast DDS's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Fast DDS's own log through a RateLimitedLog (rate_limited_log.hpp): its consumers are replaced
 // by one that groups entries by Fast DDS category, logs the first few of each in full and then a

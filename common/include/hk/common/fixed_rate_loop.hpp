@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A fixed-rate loop on CLOCK_MONOTONIC with absolute deadlines (clock_nanosleep TIMER_ABSTIME):
 // period k ends at start + k * period_ns, so sleep jitter never accumulates into drift.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Histogram of latencies (how late a loop woke after its deadline, or a round trip), fixed memory:
 // 1 us bins up to 1 ms, 100 us bins up to 100 ms, one overflow bin. record() is real-time safe.

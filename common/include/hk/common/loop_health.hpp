@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The fixed-rate loop's statistics as they go into a DaemonHealth sample (hk/health): overruns and
 // the wake-up latency p50, p99 and max in microseconds. One place for every daemon with a loop.

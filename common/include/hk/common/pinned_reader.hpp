@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The reader of a daemon's own robot's loop topic (the controller's hk/sensors, the plant's
 // hk/motors), built so that nothing else on the domain can displace or drive it:

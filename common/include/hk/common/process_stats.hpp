@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // CPU time of this process (user + system), in seconds, from getrusage(RUSAGE_SELF).
 

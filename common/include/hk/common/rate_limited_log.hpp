@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A log that neither floods nor goes silent. Events are grouped by kind (a string literal such as
 // "rejected sensor frame"). The first `burst` events of a kind are logged in full; after that they

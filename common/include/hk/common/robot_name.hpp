@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What a robot name is, in one place. Every entry that takes a robot name (a DDS sample, a flag, a
 // config key) checks it here; a name that fails is rejected, never truncated or repaired.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The files of DDS Security for the `secure` profile (deploy/profiles/secure.xml). The profile
 // names the builtin plugins only; which files a participant uses depends on who it is, so they are

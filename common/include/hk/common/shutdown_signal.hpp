@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // SIGINT/SIGTERM handling shared by the daemons: the first signal asks for a clean shutdown
 // (shutdown_requested() turns true; loops finish their step, write what they must and exit); a

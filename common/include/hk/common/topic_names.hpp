@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // DDS topic names of the wire contract (idl/). Every sample carries the robot name as its key,
 // so one domain holds many robots on the same topics. Each robot's samples, on every topic, are

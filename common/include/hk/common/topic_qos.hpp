@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
-// QoS of every topic of the wire contract (DESIGN.md, "Wire contract"), set explicitly: nothing is
+// QoS of every topic of the wire contract (docs/design.md, "Wire contract"), set explicitly: nothing is
 // left to Fast DDS's defaults (its writers default to reliable + transient-local and its
 // data-sharing to AUTO).
 //   loop    hk/sensors, hk/motors: best-effort, volatile, keep-last 1; a writer offers its own

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Which robots each remote writer may speak for, learnt from discovery. Each robot's samples live
 // in the DDS partition named for it (topic_names.hpp), and with the secure profile the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One writer per role and robot: a controller follows its plant's writer, a plant its
 // controller's. The first writer that sends a valid sample is pinned; valid samples of the same

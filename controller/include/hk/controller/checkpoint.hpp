@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Checkpoints of a controller as JSON: the parameters, the learnt state (C, h, A, b and the
 // previous step's vectors), the step count and the random generator's state, so that a restarted

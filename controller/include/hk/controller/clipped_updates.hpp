@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The two learning updates of the step as single passes over a plain column-major matrix,
 // eight rows at a time, then four, then single rows, and every element

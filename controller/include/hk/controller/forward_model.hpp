@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The forward model x_{t+1} = A y_t + b + xi (Eq. 3 with a linear F, Sec. 3.1) and its
 // supervised learning rule (Eq. 12, with a bias b learnt the same way):

@@ -1,8 +1,9 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The homeokinetic controller of Der, Hesse and Martius (2006): a one-layer controller
 // y = tanh(C x + h) (Eq. 1, 2) and a linear forward model x' = A y + b (Eq. 3, 12) that learn
 // together by descending the time-loop error E (Eq. 8, 11). One call of step() is the reference
-// step of DESIGN.md:
+// step of docs/design.md:
 //
 //   t > 0:  xi = x - (A y_sent_prev + b)
 //           [learn_controller] dC, dh from Eq. 11 at (C, h, A, x_prev, y_prev), clipped to +-clip_c

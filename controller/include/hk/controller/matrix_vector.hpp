@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // y = M x for the step's small plain column-major matrices (z = C x of Eq. 2, A y of Eq. 3,
 // rho = C v of Eq. 11): rows in packets of 8, then 4, then single rows, each packet summed over

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The controller's output function g(z) = tanh(z) (Eq. 2) for a whole motor vector at once, on
 // Eigen's vectorised exp and log instead of one libm call per motor:

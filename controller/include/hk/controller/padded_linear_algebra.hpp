@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Dense kernels of the time-loop error (TimeLoopError) for the sizes of a robot (n, m from 1 to
 // the IDL bounds), written for small matrices, where a general GEMM spends its time packing and

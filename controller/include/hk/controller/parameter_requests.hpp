@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Runtime parameter requests (what arrives on hk/params) applied to a controller: a table
 // parameter, or the controller matrix C (m x n, row-major values) or bias h (m values) itself

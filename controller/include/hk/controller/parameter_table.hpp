@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The controller's parameters: one table (name, kind, default, bounds, description) that the
 // controller, hk-replay's and hk-controller's command lines, --help and the hk/params topic all

@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Whether a sensor vector from the wire may enter the step (DESIGN.md, failure behaviour: bad
+// Whether a sensor vector from the wire may enter the step (docs/design.md, failure behaviour: bad
 // input is rejected and counted, never propagated into C or A). A frame is valid when
 //   1 <= n <= max_sensors and 1 <= m <= max_motors (m: the motors the plant expects),
 //   n and m equal the controller's once it has latched them (sensors, motors > 0),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Reader of recorded sensor logs (hk-replay's input): one row per step of n comma-separated
 // numbers. Lines whose first non-blank character is '#' and blank lines are skipped; spaces,

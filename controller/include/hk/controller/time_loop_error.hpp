@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The time-loop error and its gradient with respect to the controller (Der, Hesse, Martius 2006).
 //

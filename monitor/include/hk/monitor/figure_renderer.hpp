@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Renders a robot's figures with gnuplot in a child process, so the monitor's loop never waits
 // for it: render() writes the fixed script (figure_script.hpp) into the robot's folder and starts

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The gnuplot script that renders one robot's figures (PNG, pngcairo) from its CSV logs
 // (robot_records.hpp), in the style of the paper's figures:

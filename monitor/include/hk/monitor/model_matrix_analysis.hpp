@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // det A and the singular values of the forward model's matrix A (n x m), the paper's "crude
 // measure for the degeneracy" of the model (Sec. 4.4, Fig. 5): a deprived model (A near the

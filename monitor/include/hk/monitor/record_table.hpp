@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A CSV file of the monitor's records (robot_records.hpp) read back as columns: a header line of
 // names, then rows of numbers; blank lines (the spectrogram block separators) are skipped.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The monitor's view of one robot, fed sample by sample from hk/sensors, hk/motors, hk/state and
 // hk/pose (plain values: no DDS in here). It keeps

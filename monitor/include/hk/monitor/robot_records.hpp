@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The monitor's CSV logs of one robot, in ROOT/ROBOT/ (created if missing; ROBOT must be a robot
 // name, hk/common/robot_name.hpp, so the folder stays under ROOT). Earlier records are kept: a

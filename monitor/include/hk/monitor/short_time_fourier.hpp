@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Short-time Fourier transform of one channel, as in the paper's spectrograms (Fig. 2: motor
 // values, 2 s windows, 0.5 s hop; Fig. 4: IR sensors, 10 s windows). Samples arrive one at a

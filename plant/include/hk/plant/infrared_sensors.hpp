@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Six infra-red distance sensors on a body: at the points where the body's +-x, +-y, +-z axes
 // meet a sphere of radius `radius_m` around its centre, each looking outwards along its axis

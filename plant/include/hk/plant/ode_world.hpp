@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // An ODE world with its collision space and contact joints, stepped at a fixed physics step.
 // Gravity -9.81 m/s^2 along z; world ERP 0.9, CFM 1e-4; quick-step with 20 iterations.

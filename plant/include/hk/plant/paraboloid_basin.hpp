@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The basin as exact geometry: the surface z = f(r) with f(r) = k r^2 for r <= R and k R^2
 // beyond (a paraboloid bowl with a flat rim plateau), r = sqrt(x^2 + y^2). ODE gets it as a

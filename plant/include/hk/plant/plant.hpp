@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A simulated plant: one robot on one terrain in its own ODE world, stepped at a fixed physics
 // step. The API a daemon or a test drives:

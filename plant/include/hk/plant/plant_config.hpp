@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What a plant is: which robot, which sensors, which environment, and the simulation settings.
 // Parsed from the command-line words of hk-plant ("wheeled", "sphere", "wheel", "axis",

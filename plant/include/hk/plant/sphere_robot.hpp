@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The spherical robot of the paper's Experiments III and IV (after Julius Popp's sphere;
 // dimensions from the authors' own simulator): a shell of diameter 1 m and 0.3 kg, with three

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The ground the robots live on.
 //   flat:  the plane z = 0.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The two-wheeled robot of the paper's Experiments I and II (dimensions from the authors' own
 // simulator): a capsule body (radius 0.25 m, length 0.5 m, 4 kg) lying along x, and two spherical

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Writes checkpoints on a thread of its own, so that the control loop neither waits for the disk
 // nor allocates: submit() copies the controller into a snapshot of the same size (Eigen copies
@@ -5,6 +6,7 @@
 // the snapshot into JSON and writes it atomically. When the thread is busy with the previous
 // snapshot, submit() skips (returns false). flush() waits until the last snapshot is on disk.
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
@@ -59,7 +61,8 @@ class CheckpointWriter {
     idle_.wait(lock, [this] { return !pending_ && !writing_; });
   }
 
-  std::size_t failures() const { return failures_; }
+  // Snapshots that could not be written (each logged); read from any thread.
+  std::size_t failures() const { return failures_.load(); }
 
  private:
   void run() {
@@ -90,7 +93,7 @@ class CheckpointWriter {
   bool pending_ = false;
   bool writing_ = false;
   bool stop_ = false;
-  std::size_t failures_ = 0;
+  std::atomic<std::size_t> failures_{0};
   std::thread thread_;
 };
 

@@ -107,36 +107,46 @@ void add_partitions(fdds::PartitionQosPolicy& policy, const std::string& partiti
   }
 }
 
+// The entity of `partition` from `cache`, made by `create(qos)` on first use.
+template <typename Entity, typename Qos, typename Create>
+Entity* in_partition(std::map<std::string, Entity*>& cache, const std::string& partition, Qos qos,
+                     Create create, const char* what) {
+  auto found = cache.find(partition);
+  if (found != cache.end()) return found->second;
+  add_partitions(qos.partition(), partition);
+  Entity* entity = create(qos);
+  if (entity == nullptr) {
+    throw std::runtime_error(std::string("cannot create a DDS ") + what + " in partition '" +
+                             partition + "'");
+  }
+  return cache[partition] = entity;
+}
+
 }  // namespace
 
 fdds::Publisher* DdsParticipant::publisher(const std::string& partition) {
-  auto found = publishers_.find(partition);
-  if (found != publishers_.end()) return found->second;
-  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
-  add_partitions(qos.partition(), partition);
-  fdds::Publisher* publisher = participant_->create_publisher(qos);
-  if (publisher == nullptr) {
-    throw std::runtime_error("cannot create a DDS publisher in partition '" + partition + "'");
-  }
-  return publishers_[partition] = publisher;
+  return in_partition(
+      publishers_, partition, fdds::PUBLISHER_QOS_DEFAULT,
+      [this](const fdds::PublisherQos& q) { return participant_->create_publisher(q); },
+      "publisher");
 }
 
 fdds::Subscriber* DdsParticipant::subscriber(const std::string& partition) {
-  auto found = subscribers_.find(partition);
-  if (found != subscribers_.end()) return found->second;
-  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-  add_partitions(qos.partition(), partition);
-  fdds::Subscriber* subscriber = participant_->create_subscriber(qos);
-  if (subscriber == nullptr) {
-    throw std::runtime_error("cannot create a DDS subscriber in partition '" + partition + "'");
-  }
-  return subscribers_[partition] = subscriber;
+  return in_partition(
+      subscribers_, partition, fdds::SUBSCRIBER_QOS_DEFAULT,
+      [this](const fdds::SubscriberQos& q) { return participant_->create_subscriber(q); },
+      "subscriber");
 }
 
-std::string DdsParticipant::refusal_hint() const {
-  if (!secure_) return "";
-  return " (refused by the permissions of security identity '" + identity_ + "' in " +
-         security_dir() + "? its grants name the topics and robots it may use)";
+std::runtime_error DdsParticipant::refused(const char* what, const std::string& topic,
+                                           const std::string& partition) const {
+  std::string text =
+      std::string("cannot create a ") + what + " on " + topic + " in partition '" + partition + "'";
+  if (secure_) {
+    text += " (refused by the permissions of security identity '" + identity_ + "' in " +
+            security_dir() + "? its grants name the topics and robots it may use)";
+  }
+  return std::runtime_error(text);
 }
 
 void DdsParticipant::Discovery::on_publisher_discovery(

@@ -183,10 +183,13 @@ for k in 1 2; do
   timeout 30 "$plant" --name DUP --mode realtime --domain $domain --frames 200 > "$tmp/dup-p$k.log" 2>&1 &
 done
 wait
-if grep -q "1 other writer(s) of sensor frames for robot DUP: a second plant" "$tmp/dup-c1.log" &&
-   grep -q "1 other writer(s) of sensor frames for robot DUP: a second plant" "$tmp/dup-c2.log" &&
-   grep -q "1 other writer(s) of motor frames for robot DUP: a second controller" "$tmp/dup-p1.log" &&
-   grep -q "1 other writer(s) of motor frames for robot DUP: a second controller" "$tmp/dup-p2.log"; then
+reported=0
+for k in 1 2; do
+  grep -q "1 other writer(s) of sensor frames for robot DUP: a second plant" "$tmp/dup-c$k.log" &&
+    grep -q "1 other writer(s) of motor frames for robot DUP: a second controller" "$tmp/dup-p$k.log" &&
+    reported=$((reported + 1))
+done
+if [ $reported -eq 2 ]; then
   pass "two plants and two controllers of one robot: each daemon reports the second of the other role"
 else
   fail "duplicate plants and controllers not reported"

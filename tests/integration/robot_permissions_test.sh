@@ -19,11 +19,7 @@
 set -u
 build=$1
 source=$2
-plant=$build/plant/hk-plant
-controller=$build/controller/hk-controller
-monitor=$build/monitor/hk-monitor
-param=$build/controller/hk-param
-adversary=$build/tests/hk_test_adversary
+source "$(dirname "$0")/binaries.sh"
 domain=$(( 140 + ($$ + 3) % 40 ))
 tmp=$(mktemp -d)
 export HK_PROFILES_DIR=$source/deploy/profiles HK_SECURITY_DIR=$tmp/security

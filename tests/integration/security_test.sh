@@ -14,13 +14,7 @@
 set -u
 build=$1
 source=$2
-plant=$build/plant/hk-plant
-controller=$build/controller/hk-controller
-monitor=$build/monitor/hk-monitor
-param=$build/controller/hk-param
-tap=$build/tests/hk_test_report_tap
-responder=$build/tests/hk_test_motor_responder
-injector=$build/tests/hk_test_frame_injector
+source "$(dirname "$0")/binaries.sh"
 # A domain of its own: its ports (7400 + 250 * domain + 0..249) are what the capture filters on,
 # so other tests on the loopback interface do not end up in it.
 domain=230

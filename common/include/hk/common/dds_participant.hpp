@@ -82,9 +82,11 @@ class DdsParticipant {
   std::chrono::nanoseconds reader_settle_time() const {
     return secure_ ? std::chrono::seconds(2) : std::chrono::milliseconds(500);
   }
-  // Why a writer or reader may have been refused: with the secure profile, the permissions of
-  // the identity (empty otherwise).
-  std::string refusal_hint() const;
+  // The error of a writer or reader Fast DDS did not create: "cannot create a writer on hk/sensors
+  // in partition 'b'", with the secure profile followed by the identity whose permissions may
+  // have refused it.
+  std::runtime_error refused(const char* what, const std::string& topic,
+                             const std::string& partition) const;
 
   // The topic `name` of type PubSubType (registered on first use).
   template <typename PubSubType>
@@ -128,10 +130,7 @@ class TopicWriter {
               const fdds::DataWriterQos& qos)
       : publisher_(participant.publisher(partition)) {
     writer_ = publisher_->create_datawriter(participant.topic<PubSubType>(topic), qos);
-    if (writer_ == nullptr) {
-      throw std::runtime_error("cannot create a writer on " + topic + " in partition '" +
-                               partition + "'" + participant.refusal_hint());
-    }
+    if (writer_ == nullptr) throw participant.refused("writer", topic, partition);
   }
   ~TopicWriter() { publisher_->delete_datawriter(writer_); }
   TopicWriter(const TopicWriter&) = delete;
@@ -159,10 +158,7 @@ class TopicReader {
               const fdds::DataReaderQos& qos)
       : subscriber_(participant.subscriber(partition)) {
     reader_ = subscriber_->create_datareader(participant.topic<PubSubType>(topic), qos);
-    if (reader_ == nullptr) {
-      throw std::runtime_error("cannot create a reader on " + topic + " in partition '" +
-                               partition + "'" + participant.refusal_hint());
-    }
+    if (reader_ == nullptr) throw participant.refused("reader", topic, partition);
     reader_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
     wait_set_.attach_condition(reader_->get_statuscondition());
   }

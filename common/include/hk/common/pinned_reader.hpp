@@ -79,10 +79,7 @@ class PinnedReader : private fdds::DataReaderListener {
                                              fdds::StatusMask::data_available()
                                                  << fdds::StatusMask::subscription_matched()
                                                  << fdds::StatusMask::liveliness_changed());
-    if (reader_ == nullptr) {
-      throw std::runtime_error("cannot create a reader on " + topic + " for robot " + robot +
-                               participant.refusal_hint());
-    }
+    if (reader_ == nullptr) throw participant.refused("reader", topic, robot);
     wait_set_.attach_condition(guard_);
   }
   ~PinnedReader() override {

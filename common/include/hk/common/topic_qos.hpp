@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// QoS of every topic of the wire contract (docs/design.md, "Wire contract"), set explicitly: nothing is
-// left to Fast DDS's defaults (its writers default to reliable + transient-local and its
+// QoS of every topic of the wire contract (docs/design.md, "Wire contract"), set explicitly:
+// nothing is left to Fast DDS's defaults (its writers default to reliable + transient-local and its
 // data-sharing to AUTO).
 //   loop    hk/sensors, hk/motors: best-effort, volatile, keep-last 1; a writer offers its own
 //           period as deadline, a reader requests kLoopReaderDeadline_s (staleness is acted on by

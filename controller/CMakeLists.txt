@@ -31,5 +31,5 @@ install(TARGETS hk-controller RUNTIME DESTINATION bin)
 
 # hk-param: list, get and set a running controller's parameters over hk/params.
 add_executable(hk-param tools/param_main.cpp)
-target_link_libraries(hk-param PRIVATE hk_common_dds CLI11::CLI11)
+target_link_libraries(hk-param PRIVATE hk_controller hk_common_dds CLI11::CLI11)
 install(TARGETS hk-param RUNTIME DESTINATION bin)

@@ -49,8 +49,9 @@ add_executable(hk_monitor_tests
 target_link_libraries(hk_monitor_tests PRIVATE hk_monitor Catch2::Catch2WithMain)
 catch_discover_tests(hk_monitor_tests PROPERTIES LABELS unit)
 
-add_executable(hk_wire_tests idl/wire_roundtrip_test.cpp)
-target_link_libraries(hk_wire_tests PRIVATE hk_idl hk_common Catch2::Catch2WithMain)
+add_executable(hk_wire_tests idl/wire_roundtrip_test.cpp idl/parameter_wire_test.cpp)
+target_include_directories(hk_wire_tests PRIVATE ${PROJECT_SOURCE_DIR}/controller/daemon)
+target_link_libraries(hk_wire_tests PRIVATE hk_idl hk_controller hk_common Catch2::Catch2WithMain)
 catch_discover_tests(hk_wire_tests PROPERTIES LABELS unit)
 
 # Hot paths must not allocate: these binaries count every allocation (operator new replaced,

@@ -78,7 +78,8 @@ std::vector<ConfigEntry> parse_config_text(std::string_view text, const std::str
   return entries;
 }
 
-std::vector<std::string> with_config_file(int argc, const char* const* argv) {
+std::vector<std::string> with_config_file(int argc, const char* const* argv,
+                                          const std::function<bool(const std::string&)>& known) {
   std::vector<std::string> args(argv, argv + argc);
   std::string path;
   for (int i = 1; i < argc; ++i) {
@@ -94,6 +95,10 @@ std::vector<std::string> with_config_file(int argc, const char* const* argv) {
     if (e.name == "config") {
       throw std::runtime_error(path + " line " + std::to_string(e.line) +
                                ": a config file cannot name another (config = " + e.value + ")");
+    }
+    if (known && !known(e.name)) {
+      throw std::runtime_error(path + " line " + std::to_string(e.line) + ": unknown key '" +
+                               e.name + "' (no flag --" + e.name + ")");
     }
     out.push_back("--" + e.name + "=" + e.value);
   }

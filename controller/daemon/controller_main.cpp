@@ -49,6 +49,7 @@
 #include "loopPubSubTypes.h"
 #include "observationPubSubTypes.h"
 #include "parameter_flags.hpp"
+#include "parameter_wire.hpp"
 #include "paramsPubSubTypes.h"
 #include "statePubSubTypes.h"
 
@@ -86,31 +87,6 @@ struct Options {
 bool file_exists(const std::string& path) {
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0;
-}
-
-hk::ParameterResult wire_result(hk::controller::RequestResult r) {
-  using R = hk::controller::RequestResult;
-  switch (r) {
-    case R::kApplied:
-      return hk::PARAM_APPLIED;
-    case R::kScheduled:
-      return hk::PARAM_SCHEDULED;
-    case R::kUnknownName:
-      return hk::PARAM_REJECTED_UNKNOWN_NAME;
-    case R::kOutOfRange:
-      return hk::PARAM_REJECTED_OUT_OF_RANGE;
-    case R::kNotANumber:
-      return hk::PARAM_REJECTED_NOT_A_NUMBER;
-    case R::kWrongShape:
-      return hk::PARAM_REJECTED_WRONG_SHAPE;
-    case R::kNotAtRuntime:
-      return hk::PARAM_REJECTED_NOT_AT_RUNTIME;
-    case R::kQueueFull:
-      return hk::PARAM_REJECTED_QUEUE_FULL;
-    case R::kStepPassed:
-      break;
-  }
-  return hk::PARAM_REJECTED_STEP_PASSED;
 }
 
 void copy_row_major(const Eigen::MatrixXd& M, std::vector<double>& out) {
@@ -216,6 +192,13 @@ class ControllerNode {
       }
       handle_parameter_requests();
       const std::int64_t now = hk::common::monotonic_ns();
+      if (!session_.seen_frame() && now - last_waiting_log_ns_ >= 10'000'000'000LL) {
+        if (last_waiting_log_ns_ != 0) {
+          log("still waiting for the plant of robot %s on domain %d: no sensor frame for %.0f s",
+              o_.name.c_str(), o_.domain, (now - run_start) * 1e-9);
+        }
+        last_waiting_log_ns_ = now;
+      }
       if (session_.check_deadline(now)) {
         log("no sensor frame for %.3f s: learning frozen, state kept", sensor_deadline_s_);
       }
@@ -455,23 +438,10 @@ class ControllerNode {
         reinitialize();
         continue;
       }
-      if (update_.action() == hk::PARAM_LIST || update_.action() == hk::PARAM_GET) {
-        answer_query();
-        continue;
-      }
-      hk::controller::ParameterRequest r;
-      r.id = update_.request_id();
-      r.name = update_.name();
-      r.value = update_.value();
-      r.values = update_.values();
-      r.apply_at_step = update_.apply_at_step();
-      if (!controller_) {
-        // Applied (or refused, with a second answer) when the first sensor frame starts the
-        // controller; the operator hears now that it was received, or why it was refused.
-        publish_status(requests_.hold(r));
-        continue;
-      }
-      publish_status(requests_.submit(*controller_, r));
+      const hk::controller::ParameterRequest r = hk::controller::request_from_wire(update_);
+      statuses_.clear();
+      requests_.handle(controller_.get(), r, statuses_);
+      for (const auto& s : statuses_) publish_status(s);
     }
   }
 
@@ -485,7 +455,7 @@ class ControllerNode {
     s.name = "reinitialize";
     s.value = update_.value();
     if (update_.value() != 1.0) {
-      s.result = hk::controller::RequestResult::kOutOfRange;
+      s.result = hk::controller::ParameterOutcome::kOutOfRange;
       s.reason = "reinitialize takes the value 1";
       publish_status(s);
       return;
@@ -498,36 +468,9 @@ class ControllerNode {
     latched_sensors_ = o_.sensors;
     latched_motors_ = o_.motors;
     session_.reset();
-    s.result = hk::controller::RequestResult::kApplied;
+    s.result = hk::controller::ParameterOutcome::kApplied;
     s.reason = "the controller starts afresh from the next sensor frame";
     publish_status(s);
-  }
-
-  void answer_query() {
-    if (!controller_) {
-      hk::controller::RequestStatus s;
-      s.id = update_.request_id();
-      s.name = update_.name();
-      s.result = hk::controller::RequestResult::kNotAtRuntime;
-      s.reason = "the controller has not started: no sensor frame yet";
-      publish_status(s);
-      return;
-    }
-    for (const auto& spec : hk::controller::parameter_table()) {
-      if (update_.action() == hk::PARAM_LIST || spec.name == update_.name().to_string()) {
-        publish_status(
-            hk::controller::describe_parameter(*controller_, spec, update_.request_id()));
-      }
-    }
-    if (update_.action() == hk::PARAM_GET &&
-        hk::controller::find_parameter(update_.name().to_string()) == nullptr) {
-      hk::controller::RequestStatus s;
-      s.id = update_.request_id();
-      s.name = update_.name();
-      s.result = hk::controller::RequestResult::kUnknownName;
-      s.reason = "unknown parameter '" + s.name + "' (C and h are published on hk/state)";
-      publish_status(s);
-    }
   }
 
   void publish_status(const hk::controller::RequestStatus& s) {
@@ -535,15 +478,15 @@ class ControllerNode {
     out.robot(o_.name);
     out.request_id(s.id);
     out.name(s.name.substr(0, hk::PARAM_NAME_MAX));
-    out.result(wire_result(s.result));
+    out.result(hk::controller::wire_result(s.result));
     out.value(s.value);
     out.min_value(s.min_value);
     out.max_value(s.max_value);
     out.reason(s.reason.substr(0, hk::REASON_MAX));
     out.step(s.step);
     status_.write(out);
-    if (s.result != hk::controller::RequestResult::kApplied &&
-        s.result != hk::controller::RequestResult::kScheduled && !s.reason.empty() &&
+    if (s.result != hk::controller::ParameterOutcome::kApplied &&
+        s.result != hk::controller::ParameterOutcome::kScheduled && !s.reason.empty() &&
         update_.action() == hk::PARAM_SET) {
       rejections_.event(hk::common::monotonic_ns(), "refused parameter request", "%llu (%s): %s",
                         static_cast<unsigned long long>(s.id),
@@ -610,6 +553,7 @@ class ControllerNode {
   bool readers_ready_ = false, waiting_logged_ = false;
   std::int64_t readers_matched_ns_ = 0;
   FrameSession session_;
+  std::int64_t last_waiting_log_ns_ = 0;
   std::uint64_t answers_ = 0, requests_seen_ = 0;
   bool final_checkpoint_failed_ = false;
   std::uint64_t steps_at_last_health_ = 0;

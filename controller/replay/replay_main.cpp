@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   const hk::controller::ParameterFlags parameter_flags(app);
   app.add_option("--state-out", state_out,
                  "write the final C, h, A, b as JSON to this file (atomically)");
-  CLI11_PARSE(app, argc, argv);
+  if (const int status = hk::common::parse_flags(app, argc, argv); status >= 0) return status;
 
   ControllerParams params;
   if (const std::string error = parameter_flags.apply(params); !error.empty()) {

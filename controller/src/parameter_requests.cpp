@@ -4,25 +4,10 @@
 #include <cmath>
 
 namespace hk::controller {
+
+bool is_matrix_parameter(std::string_view name) { return name == "C" || name == "h"; }
+
 namespace {
-
-RequestResult result_of(SetOutcome outcome) {
-  switch (outcome) {
-    case SetOutcome::kApplied:
-      return RequestResult::kApplied;
-    case SetOutcome::kUnknownName:
-      return RequestResult::kUnknownName;
-    case SetOutcome::kNotANumber:
-      return RequestResult::kNotANumber;
-    case SetOutcome::kOutOfRange:
-      return RequestResult::kOutOfRange;
-    case SetOutcome::kNotAtRuntime:
-      break;
-  }
-  return RequestResult::kNotAtRuntime;
-}
-
-bool is_matrix_name(const std::string& name) { return name == "C" || name == "h"; }
 
 RequestStatus status_for(const ParameterRequest& r, std::uint64_t step) {
   RequestStatus s;
@@ -39,8 +24,8 @@ RequestStatus status_for(const ParameterRequest& r, std::uint64_t step) {
 RequestStatus check(const ParameterRequest& r, const ControllerParams& params, ParameterPhase phase,
                     int n, int m, std::uint64_t step) {
   RequestStatus s = status_for(r, step);
-  s.result = RequestResult::kApplied;
-  if (is_matrix_name(r.name)) {
+  s.result = ParameterOutcome::kApplied;
+  if (is_matrix_parameter(r.name)) {
     const bool is_c = r.name == "C";
     s.min_value = -ParameterRequests::kMatrixValueMax;
     s.max_value = ParameterRequests::kMatrixValueMax;
@@ -48,25 +33,25 @@ RequestStatus check(const ParameterRequest& r, const ControllerParams& params, P
       const auto rows = static_cast<std::size_t>(m);
       const auto cols = is_c ? static_cast<std::size_t>(n) : 1;
       if (r.values.size() != rows * cols) {
-        s.result = RequestResult::kWrongShape;
+        s.result = ParameterOutcome::kWrongShape;
         s.reason = r.name + " needs " + std::to_string(rows * cols) + " values (" +
                    std::to_string(rows) + " x " + std::to_string(cols) +
                    (is_c ? ", row-major" : "") + "), got " + std::to_string(r.values.size());
         return s;
       }
     } else if (r.values.empty()) {
-      s.result = RequestResult::kWrongShape;
+      s.result = ParameterOutcome::kWrongShape;
       s.reason = r.name + " needs values";
       return s;
     }
     for (double v : r.values) {
       if (!std::isfinite(v)) {
-        s.result = RequestResult::kNotANumber;
+        s.result = ParameterOutcome::kNotANumber;
         s.reason = r.name + " values must be finite numbers";
         return s;
       }
       if (std::abs(v) > ParameterRequests::kMatrixValueMax) {
-        s.result = RequestResult::kOutOfRange;
+        s.result = ParameterOutcome::kOutOfRange;
         s.reason = r.name + " values must lie in [-100, 100]";
         return s;
       }
@@ -80,7 +65,7 @@ RequestStatus check(const ParameterRequest& r, const ControllerParams& params, P
   }
   ControllerParams trial = params;
   const SetResult set = set_parameter(trial, r.name, r.value, phase);
-  s.result = result_of(set.outcome);
+  s.result = set.outcome;
   s.reason = set.reason;
   return s;
 }
@@ -90,6 +75,34 @@ ParameterPhase phase_of(const HomeokineticController& c) {
 }
 
 }  // namespace
+
+void ParameterRequests::handle(HomeokineticController* controller, const ParameterRequest& r,
+                               std::vector<RequestStatus>& out) {
+  if (r.action == ParameterAction::kSet) {
+    // Held: applied (or refused, with a second status) when the first sensor frame starts the
+    // controller; the operator hears now that it was received, or why it was refused.
+    out.push_back(controller != nullptr ? submit(*controller, r) : hold(r));
+    return;
+  }
+  if (controller == nullptr) {
+    RequestStatus s = status_for(r, 0);
+    s.result = ParameterOutcome::kNotAtRuntime;
+    s.reason = "the controller has not started: no sensor frame yet";
+    out.push_back(s);
+    return;
+  }
+  for (const auto& spec : parameter_table()) {
+    if (r.action == ParameterAction::kList || spec.name == r.name) {
+      out.push_back(describe_parameter(*controller, spec, r.id));
+    }
+  }
+  if (r.action == ParameterAction::kGet && find_parameter(r.name) == nullptr) {
+    RequestStatus s = status_for(r, controller->state().step);
+    s.result = ParameterOutcome::kUnknownName;
+    s.reason = "unknown parameter '" + r.name + "' (C and h are published on hk/state)";
+    out.push_back(s);
+  }
+}
 
 RequestStatus describe_parameter(const HomeokineticController& controller,
                                  const ParameterSpec& spec, std::uint64_t id) {
@@ -108,7 +121,7 @@ RequestStatus ParameterRequests::apply(HomeokineticController& controller,
                                        const ParameterRequest& r) const {
   RequestStatus s = check(r, controller.params(), phase_of(controller), controller.sensors(),
                           controller.motors(), controller.state().step);
-  if (s.result != RequestResult::kApplied) return s;
+  if (s.result != ParameterOutcome::kApplied) return s;
   if (r.name == "C") {
     const auto rows = static_cast<std::size_t>(controller.motors());
     const auto cols = static_cast<std::size_t>(controller.sensors());
@@ -125,7 +138,7 @@ RequestStatus ParameterRequests::apply(HomeokineticController& controller,
     return s;
   }
   const SetResult set = controller.set_parameter(r.name, r.value);
-  s.result = result_of(set.outcome);
+  s.result = set.outcome;
   s.reason = set.reason;
   if (set.applied()) s.value = find_parameter(r.name)->get(controller.params());
   return s;
@@ -134,13 +147,13 @@ RequestStatus ParameterRequests::apply(HomeokineticController& controller,
 RequestStatus ParameterRequests::queue(const ParameterRequest& r, bool held, std::uint64_t step) {
   RequestStatus s = status_for(r, step);
   if (pending_.size() >= kMaxPending) {
-    s.result = RequestResult::kQueueFull;
+    s.result = ParameterOutcome::kQueueFull;
     s.reason = std::to_string(kMaxPending) +
                " requests wait already (the most one controller holds); send it later";
     return s;
   }
   pending_.push_back(Pending{r, held});
-  s.result = RequestResult::kScheduled;
+  s.result = ParameterOutcome::kScheduled;
   s.reason = held ? "held until the first sensor frame starts the controller"
                   : "applies at step " + std::to_string(r.apply_at_step);
   return s;
@@ -152,7 +165,7 @@ RequestStatus ParameterRequests::submit(HomeokineticController& controller,
   if (r.apply_at_step < 0 || r.apply_at_step == step) return apply(controller, r);
   if (r.apply_at_step < step) {
     RequestStatus s = status_for(r, controller.state().step);
-    s.result = RequestResult::kStepPassed;
+    s.result = ParameterOutcome::kStepPassed;
     s.reason = "step " + std::to_string(r.apply_at_step) + " has passed (now at step " +
                std::to_string(step) + ")";
     return s;
@@ -160,7 +173,7 @@ RequestStatus ParameterRequests::submit(HomeokineticController& controller,
   // Applies at a later step, so at runtime: check it now, not when its step comes.
   const RequestStatus s = check(r, controller.params(), ParameterPhase::kRuntime,
                                 controller.sensors(), controller.motors(), controller.state().step);
-  if (s.result != RequestResult::kApplied) return s;
+  if (s.result != ParameterOutcome::kApplied) return s;
   return queue(r, false, controller.state().step);
 }
 
@@ -168,7 +181,7 @@ RequestStatus ParameterRequests::hold(const ParameterRequest& r) {
   const ParameterPhase phase =
       r.apply_at_step <= 0 ? ParameterPhase::kStartUp : ParameterPhase::kRuntime;
   const RequestStatus s = check(r, ControllerParams{}, phase, 0, 0, 0);
-  if (s.result != RequestResult::kApplied) return s;
+  if (s.result != ParameterOutcome::kApplied) return s;
   return queue(r, true, 0);
 }
 

@@ -91,27 +91,28 @@ SetResult set_parameter(ControllerParams& params, std::string_view name, double 
                         ParameterPhase now) {
   const ParameterSpec* spec = find_parameter(name);
   const std::string quoted = "'" + std::string(name) + "'";
-  if (spec == nullptr) return {SetOutcome::kUnknownName, "unknown parameter " + quoted};
+  if (spec == nullptr) return {ParameterOutcome::kUnknownName, "unknown parameter " + quoted};
   if (!std::isfinite(value)) {
-    return {SetOutcome::kNotANumber, quoted + " must be a finite number, not " + number(value)};
+    return {ParameterOutcome::kNotANumber,
+            quoted + " must be a finite number, not " + number(value)};
   }
   if (spec->phase == ParameterPhase::kStartUp && now == ParameterPhase::kRuntime) {
-    return {SetOutcome::kNotAtRuntime,
+    return {ParameterOutcome::kNotAtRuntime,
             quoted + " shapes the initial state and is set only at start-up"};
   }
   if (value < spec->min_value || value > spec->max_value) {
-    return {SetOutcome::kOutOfRange, quoted + " = " + number(value) + " is outside [" +
-                                         number(spec->min_value) + ", " + number(spec->max_value) +
-                                         "]"};
+    return {ParameterOutcome::kOutOfRange, quoted + " = " + number(value) + " is outside [" +
+                                               number(spec->min_value) + ", " +
+                                               number(spec->max_value) + "]"};
   }
   if (spec->kind == ParameterKind::kFlag && value != 0.0 && value != 1.0) {
-    return {SetOutcome::kOutOfRange, quoted + " is a flag: 0 or 1, not " + number(value)};
+    return {ParameterOutcome::kOutOfRange, quoted + " is a flag: 0 or 1, not " + number(value)};
   }
   if (spec->kind == ParameterKind::kInteger && value != std::floor(value)) {
-    return {SetOutcome::kOutOfRange, quoted + " is a whole number, not " + number(value)};
+    return {ParameterOutcome::kOutOfRange, quoted + " is a whole number, not " + number(value)};
   }
   spec->set(params, value);
-  return {SetOutcome::kApplied, {}};
+  return {ParameterOutcome::kApplied, {}};
 }
 
 double get_parameter(const ControllerParams& params, std::string_view name) {

@@ -28,6 +28,7 @@
 
 #include "bounds.h"
 #include "hk/common/command_line.hpp"
+#include "hk/controller/parameter_requests.hpp"
 
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
@@ -99,7 +100,7 @@ std::string make_set(const std::string& robot, const std::string& name, const st
   std::vector<double> values;
   if (!parse_values(text, values))
     return "'" + text + "' is not a number (or a comma-separated list)";
-  if (name == "C" || name == "h") {
+  if (hk::controller::is_matrix_parameter(name)) {
     update.values(values);
   } else if (values.size() == 1) {
     update.value(values[0]);
@@ -171,7 +172,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--profile", profile, hk::common::kProfileOptionHelp)->capture_default_str();
   app.add_option("--timeout", timeout_s, "seconds to wait for the answer")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const int status = hk::common::parse_flags(app, argc, argv); status >= 0) return status;
   if (action != "apply") name = wire_name(name);
   if (action != "list" && name.empty()) {
     std::fprintf(stderr, "hk-param: '%s' needs a parameter name\n", action.c_str());

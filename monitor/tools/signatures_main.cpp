@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--switch-step", options.switch_step,
                  "wheeled-deprivation: the step at which controller learning is switched on")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const int status = hk::common::parse_flags(app, argc, argv); status >= 0) return status;
   try {
     const auto signatures = hk::monitor::experiment_signatures(id, records, options);
     bool holds = true;

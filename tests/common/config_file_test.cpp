@@ -66,15 +66,33 @@ TEST_CASE("the file's flags come before the command line's", "[config_file]") {
   CHECK_THROWS_WITH(hk::common::with_config_file(3, missing), Catch::Contains("/nonexistent"));
 }
 
+namespace {
+
+// A config file holding `text`, removed at the end of the scope.
+struct ConfigFile {
+  explicit ConfigFile(const std::string& text) {
+    const int fd = ::mkstemp(path);
+    REQUIRE(fd >= 0);
+    REQUIRE(::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()));
+    ::close(fd);
+  }
+  ~ConfigFile() { ::unlink(path); }
+  char path[32] = "/tmp/hk-config-XXXXXX";
+};
+
+}  // namespace
+
 TEST_CASE("a config file cannot name another config file", "[config_file][hostile]") {
-  char pattern[] = "/tmp/hk-config-XXXXXX";
-  const int fd = ::mkstemp(pattern);
-  REQUIRE(fd >= 0);
-  const std::string text = "eps-c = 0.1\nconfig = /etc/shadow\n";
-  REQUIRE(::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()));
-  ::close(fd);
-  const char* argv[] = {"hk-x", "--config", pattern};
+  const ConfigFile file("eps-c = 0.1\nconfig = /etc/shadow\n");
+  const char* argv[] = {"hk-x", "--config", file.path};
   CHECK_THROWS_WITH(hk::common::with_config_file(3, argv),
                     Catch::Contains("line 2: a config file cannot name another"));
-  ::unlink(pattern);
+}
+
+TEST_CASE("an unknown key in a config file is refused with its line", "[config_file][hostile]") {
+  const ConfigFile file("# a comment\neps-c = 0.1\neps-x = 2\n");
+  const char* argv[] = {"hk-x", "--config", file.path};
+  const auto known = [](const std::string& name) { return name == "eps-c" || name == "config"; };
+  CHECK_THROWS_WITH(hk::common::with_config_file(3, argv, known),
+                    Catch::Contains("line 3: unknown key 'eps-x'"));
 }

@@ -183,7 +183,7 @@ TEST_CASE("StartUpParametersAreFixedOnceStepping", "[controller]") {
   Eigen::VectorXd y(2);
   controller.step(Eigen::Vector2d(0.1, 0.2), y);
   CHECK(controller.set_parameter("init_random", 0.2).outcome ==
-        hk::controller::SetOutcome::kNotAtRuntime);
+        hk::controller::ParameterOutcome::kNotAtRuntime);
   CHECK(controller.set_parameter("eps_c", 0.2).applied());
   CHECK(controller.params().eps_c == 0.2);
 }

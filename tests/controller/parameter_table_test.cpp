@@ -8,8 +8,8 @@
 #include "hk/controller/parameter_table.hpp"
 
 using hk::controller::ControllerParams;
+using hk::controller::ParameterOutcome;
 using hk::controller::ParameterPhase;
-using hk::controller::SetOutcome;
 
 TEST_CASE("DefaultParamsAreTheTablesDefaults", "[params]") {
   const ControllerParams p;
@@ -43,27 +43,28 @@ TEST_CASE("SettingAParameterValidatesIt", "[params]") {
   CHECK(p.eps_c == 0.05);
 
   auto r = set_parameter(p, "eps_x", 1.0, runtime);
-  CHECK(r.outcome == SetOutcome::kUnknownName);
+  CHECK(r.outcome == ParameterOutcome::kUnknownName);
   CHECK_THAT(r.reason, Catch::Contains("eps_x"));
 
   r = set_parameter(p, "eps_c", std::numeric_limits<double>::quiet_NaN(), runtime);
-  CHECK(r.outcome == SetOutcome::kNotANumber);
+  CHECK(r.outcome == ParameterOutcome::kNotANumber);
   r = set_parameter(p, "noise", std::numeric_limits<double>::infinity(), runtime);
-  CHECK(r.outcome == SetOutcome::kNotANumber);
+  CHECK(r.outcome == ParameterOutcome::kNotANumber);
 
   r = set_parameter(p, "eps_c", -0.1, runtime);
-  CHECK(r.outcome == SetOutcome::kOutOfRange);
+  CHECK(r.outcome == ParameterOutcome::kOutOfRange);
   CHECK_THAT(r.reason, Catch::Contains("[0, 10]"));
 
-  CHECK(set_parameter(p, "learn_model", 0.5, runtime).outcome == SetOutcome::kOutOfRange);
+  CHECK(set_parameter(p, "learn_model", 0.5, runtime).outcome == ParameterOutcome::kOutOfRange);
   CHECK(set_parameter(p, "learn_model", 0.0, runtime).applied());
   CHECK_FALSE(p.learn_model);
 
-  CHECK(set_parameter(p, "seed", 3.5, ParameterPhase::kStartUp).outcome == SetOutcome::kOutOfRange);
+  CHECK(set_parameter(p, "seed", 3.5, ParameterPhase::kStartUp).outcome ==
+        ParameterOutcome::kOutOfRange);
   CHECK(set_parameter(p, "seed", 42.0, ParameterPhase::kStartUp).applied());
   CHECK(p.seed == 42u);
-  CHECK(set_parameter(p, "seed", 43.0, runtime).outcome == SetOutcome::kNotAtRuntime);
-  CHECK(set_parameter(p, "c_init", 0.5, runtime).outcome == SetOutcome::kNotAtRuntime);
+  CHECK(set_parameter(p, "seed", 43.0, runtime).outcome == ParameterOutcome::kNotAtRuntime);
+  CHECK(set_parameter(p, "c_init", 0.5, runtime).outcome == ParameterOutcome::kNotAtRuntime);
 
   // A rejected value leaves the parameter as it was.
   CHECK(p.eps_c == 0.05);

@@ -8,10 +8,10 @@
 #include <cmath>
 #include <vector>
 
-#include "hk/controller/checkpoint_writer.hpp"
 #include "common/counting_allocator.hpp"
 #include "controller/test_matrices.hpp"
 #include "hk/controller/checkpoint.hpp"
+#include "hk/controller/checkpoint_writer.hpp"
 #include "hk/controller/homeokinetic_controller.hpp"
 
 using hk::test::heap_allocations;

@@ -18,6 +18,7 @@
 #include "hk/monitor/robot_analysis.hpp"
 #include "hk/plant/plant.hpp"
 #include "loopPubSubTypes.h"
+#include "parameter_wire.hpp"
 #include "paramsPubSubTypes.h"
 #include "statePubSubTypes.h"
 
@@ -65,19 +66,15 @@ void motor_frame(const std::uint8_t* data, std::size_t size) {
 void parameter_update(const std::uint8_t* data, std::size_t size) {
   hk::ParameterUpdate u;
   if (!decode<hk::ParameterUpdatePubSubType>(data, size, u)) return;
-  hk::controller::ParameterRequest r;
-  r.id = u.request_id();
-  r.name = u.name();
-  r.value = u.value();
-  r.values = u.values();
-  r.apply_at_step = u.apply_at_step();
+  const hk::controller::ParameterRequest r = hk::controller::request_from_wire(u);
   static hk::controller::HomeokineticController controller(3, 2);
   static hk::controller::ParameterRequests requests;
-  requests.hold(r);
-  requests.submit(controller, r);
-  if (requests.pending() > hk::controller::ParameterRequests::kMaxPending) std::abort();
   std::vector<hk::controller::RequestStatus> statuses;
+  requests.handle(nullptr, r, statuses);  // before the first frame: held
+  requests.handle(&controller, r, statuses);
+  if (requests.pending() > hk::controller::ParameterRequests::kMaxPending) std::abort();
   requests.apply_due(controller, statuses);
+  requests.release_held(controller, statuses);  // the first frame: every held one goes
   if (!controller.state().C.allFinite() || !controller.state().h.allFinite()) std::abort();
   if (controller.state().C.cwiseAbs().maxCoeff() > 100 + 1e-9 && requests.pending() == 0) {
     // C may only reach this by learning, never by a request (no step runs here).

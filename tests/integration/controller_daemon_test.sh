@@ -196,4 +196,13 @@ else
 fi
 rm -f "$tmp"/dup-*.log
 
+# 8. A controller without its plant says so every 10 s instead of staying silent.
+timeout 30 "$controller" --name WAIT --mode realtime --domain $domain --idle-exit 11 \
+  > "$tmp/wait.log" 2>&1
+if grep -q "still waiting for the plant of robot WAIT on domain $domain: no sensor frame for 10 s" "$tmp/wait.log"; then
+  pass "a controller without its plant says every 10 s that it is still waiting"
+else
+  fail "no 'still waiting' line"
+fi
+
 finish "controller daemon"

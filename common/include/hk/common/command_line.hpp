@@ -27,12 +27,30 @@ inline CLI::Option* add_config_option(CLI::App& app, std::string& path) {
                         "without --, '#' comments); flags given here override it");
 }
 
+// The exit status of a command line CLI11 did not take: 0 for --help and --version, else 2, the
+// one usage status of every binary (CLI11's own codes, 105 to 114, differ by error).
+inline int usage_status(CLI::App& app, const CLI::ParseError& e) {
+  return app.exit(e) == 0 ? 0 : 2;
+}
+
+// Parses argv (no --config file). Returns -1 when the program goes on, else its exit status.
+inline int parse_flags(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return usage_status(app, e);
+  }
+  return -1;
+}
+
 // Parses argv with the --config file's flags first. Returns -1 when the program goes on, else
 // its exit status (--help, --version, a bad flag or config file).
 inline int parse_command_line(CLI::App& app, int argc, char** argv) {
   std::vector<std::string> args;
   try {
-    args = with_config_file(argc, argv);
+    args = with_config_file(argc, argv, [&app](const std::string& name) {
+      return app.get_option_no_throw("--" + name) != nullptr;
+    });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
     return 2;
@@ -42,7 +60,7 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(static_cast<int>(pointers.size()), pointers.data());
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return usage_status(app, e);
   }
   return -1;
 }

@@ -13,6 +13,7 @@
 // TakeLast policy).
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,7 +33,10 @@ struct ConfigEntry {
 std::vector<ConfigEntry> parse_config_text(std::string_view text, const std::string& where);
 
 // argv with the flags of the file named by --config FILE (or --config=FILE) put first; argv as
-// it is when there is no --config. Throws std::runtime_error naming the file and line.
-std::vector<std::string> with_config_file(int argc, const char* const* argv);
+// it is when there is no --config. Throws std::runtime_error naming the file and line, also for
+// a key that `known` (when given) does not know: "c.toml line 3: unknown key 'eps_x'".
+std::vector<std::string> with_config_file(
+    int argc, const char* const* argv,
+    const std::function<bool(const std::string&)>& known = nullptr);
 
 }  // namespace hk::common

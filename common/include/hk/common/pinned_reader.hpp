@@ -4,8 +4,9 @@
 // hk/motors), built so that nothing else on the domain can displace or drive it:
 //   - it reads in the robot's partition (topic_names.hpp), so other robots' writers never match;
 //   - a listener drains every sample as it arrives (Fast DDS's receive thread), so a flood, under
-//     this robot's name or another's, cannot push good samples out of a keep-last history; other
-//     robots' samples are dropped there (counted, not logged: they are not errors). (A DDS content
+//     this robot's name or another's, cannot push good samples out of a keep-last history; samples
+//     keyed for another robot are dropped there, counted and logged (rate-limited): in this
+//     robot's partition they come from a misconfigured or hostile writer. (A DDS content
 //     filter on the key would drop them before the history, but Fast DDS 2.9's SQL filter needs
 //     the types' TypeObject, which fastddsgen -typeobject makes and Cyclone DDS rejects.)
 //   - each sample of this robot is checked by `check` (the daemon's
@@ -75,6 +76,7 @@ class PinnedReader : private fdds::DataReaderListener {
     std::snprintf(rejected_kind_, sizeof rejected_kind_, "rejected %s", what);
     std::snprintf(foreign_kind_, sizeof foreign_kind_, "ignored %s of another writer", what);
     std::snprintf(pinned_kind_, sizeof pinned_kind_, "following the writer of %ss", what);
+    std::snprintf(other_robot_kind_, sizeof other_robot_kind_, "%s of another robot", what);
     reader_ = subscriber_->create_datareader(participant.topic<PubSubType>(topic), qos, this,
                                              fdds::StatusMask::data_available()
                                                  << fdds::StatusMask::subscription_matched()
@@ -148,7 +150,12 @@ class PinnedReader : private fdds::DataReaderListener {
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       if (scratch_.robot() != robot_) {
+        // In this robot's partition, another robot's name: a misconfigured or hostile writer.
         other_robots_.fetch_add(1, std::memory_order_relaxed);
+        char who[kGuidTextSize];
+        format_guid(guid_of(info.publication_handle), who);
+        log_.event(monotonic_ns(), other_robot_kind_, "keyed '%s', not %s (writer %s)",
+                   log_excerpt(scratch_.robot().to_string()).c_str(), robot_.c_str(), who);
         continue;
       }
       admit(guid_of(info.publication_handle));
@@ -227,7 +234,7 @@ class PinnedReader : private fdds::DataReaderListener {
   T scratch_;  // the listener's (only its thread touches it)
   std::array<T, kCapacity> ring_;
   int head_ = 0, count_ = 0;
-  char rejected_kind_[64], foreign_kind_[64], pinned_kind_[64];
+  char rejected_kind_[64], foreign_kind_[64], pinned_kind_[64], other_robot_kind_[64];
 };
 
 }  // namespace hk::common

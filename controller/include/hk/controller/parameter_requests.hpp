@@ -16,25 +16,20 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hk/controller/homeokinetic_controller.hpp"
 
 namespace hk::controller {
 
-enum class RequestResult {
-  kApplied,
-  kScheduled,
-  kUnknownName,
-  kOutOfRange,
-  kNotANumber,
-  kWrongShape,
-  kNotAtRuntime,
-  kStepPassed,
-  kQueueFull,
-};
+enum class ParameterAction { kSet, kGet, kList };
+
+// "C" and "h": set as matrices (their values row-major), not through the parameter table.
+bool is_matrix_parameter(std::string_view name);
 
 struct ParameterRequest {
+  ParameterAction action = ParameterAction::kSet;
   std::uint64_t id = 0;
   std::string name;
   double value = 0.0;
@@ -45,7 +40,7 @@ struct ParameterRequest {
 struct RequestStatus {
   std::uint64_t id = 0;
   std::string name;
-  RequestResult result = RequestResult::kApplied;
+  ParameterOutcome result = ParameterOutcome::kApplied;
   double value = 0.0;  // the value now in force (the requested one when rejected)
   double min_value = 0.0;
   double max_value = 0.0;
@@ -60,6 +55,11 @@ class ParameterRequests {
 
   ParameterRequests() { pending_.reserve(kMaxPending); }
 
+  // Any request, with its statuses appended to `out`: a set is held while there is no controller
+  // (nullptr: no sensor frame yet), else applied or scheduled; get and list are answered from the
+  // table (one status per parameter; before the controller exists, one refusal).
+  void handle(HomeokineticController* controller, const ParameterRequest& request,
+              std::vector<RequestStatus>& out);
   // Applies or schedules `request` at the controller's current step.
   RequestStatus submit(HomeokineticController& controller, const ParameterRequest& request);
   // Before the controller exists: checks what can be checked and holds the request.

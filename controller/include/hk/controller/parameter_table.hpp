@@ -55,18 +55,25 @@ const std::array<ParameterSpec, kParameterCount>& parameter_table();
 // nullptr when no parameter has that name.
 const ParameterSpec* find_parameter(std::string_view name);
 
-enum class SetOutcome {
+// The outcome of a parameter change, the one enum for it: set_parameter() gives the first five,
+// parameter requests (parameter_requests.hpp) all of them. The daemon maps it once to the wire's
+// hk::ParameterResult, and hk-param once to text.
+enum class ParameterOutcome {
   kApplied,
   kUnknownName,
   kNotANumber,
   kOutOfRange,    // outside [min, max], or not 0/1 for a flag, or not whole for an integer
   kNotAtRuntime,  // a start-up parameter, changed after start-up
+  kScheduled,     // a request for a later step, checked and queued
+  kWrongShape,    // C or h with the wrong number of values
+  kStepPassed,    // a request for a step that has already been taken
+  kQueueFull,     // more pending requests than the queue holds
 };
 
 struct SetResult {
-  SetOutcome outcome;
+  ParameterOutcome outcome;
   std::string reason;  // empty when applied
-  bool applied() const { return outcome == SetOutcome::kApplied; }
+  bool applied() const { return outcome == ParameterOutcome::kApplied; }
 };
 
 // Checks `value` against the table and stores it in `params` only when it is valid.

@@ -178,10 +178,10 @@ class MonitorNode {
     if (participant_.writer_partitions().admits(writer, robot)) return true;
     ++wrong_partition_;
     rejections_.event(hk::common::monotonic_ns(), "sample outside its robot's partition",
-                      "a sample of robot %s from writer %s, which does not publish in partition "
-                      "%s",
-                      hk::common::log_excerpt(robot).c_str(), hk::common::guid_text(writer).c_str(),
-                      hk::common::log_excerpt(robot).c_str());
+                      "a sample of robot %s from writer %s, which does not publish in that "
+                      "robot's partition",
+                      hk::common::log_excerpt(robot).c_str(),
+                      hk::common::guid_text(writer).c_str());
     return false;
   }
 

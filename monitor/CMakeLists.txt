@@ -13,9 +13,16 @@ add_library(hk_monitor STATIC
 target_include_directories(hk_monitor PUBLIC include)
 target_link_libraries(hk_monitor PUBLIC hk_common Eigen3::Eigen PkgConfig::FFTW3)
 
+# hk_monitor_node: the monitor between the DDS topics (monitor/node).
+add_library(hk_monitor_node STATIC
+  node/src/monitor_node.cpp
+  node/src/monitor_view.cpp)
+target_include_directories(hk_monitor_node PUBLIC node/include)
+target_link_libraries(hk_monitor_node PUBLIC hk_monitor hk_common_daemon)
+
+# hk-monitor: flags -> config -> participant -> node.
 add_executable(hk-monitor daemon/monitor_main.cpp)
-target_link_libraries(hk-monitor PRIVATE hk_monitor hk_common_dds CLI11::CLI11
-  nlohmann_json::nlohmann_json)
+target_link_libraries(hk-monitor PRIVATE hk_monitor_node CLI11::CLI11)
 
 # hk-signatures: an experiment's signatures from the monitor's records (deploy/experiment.sh).
 add_executable(hk-signatures tools/signatures_main.cpp)

@@ -14,7 +14,12 @@ add_library(hk_plant STATIC
 target_include_directories(hk_plant PUBLIC include)
 target_link_libraries(hk_plant PUBLIC PkgConfig::ODE)
 
-# hk-plant: the plant as a DDS daemon (thin wiring of hk_plant to hk_common_dds).
+# hk_plant_node: a plant between its DDS topics (plant/node): the loop and its telemetry thread.
+add_library(hk_plant_node STATIC node/src/plant_node.cpp)
+target_include_directories(hk_plant_node PUBLIC node/include)
+target_link_libraries(hk_plant_node PUBLIC hk_plant hk_common_daemon)
+
+# hk-plant: flags -> config -> plant, participant -> node.
 add_executable(hk-plant daemon/plant_main.cpp)
-target_link_libraries(hk-plant PRIVATE hk_plant hk_common_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(hk-plant PRIVATE hk_plant_node CLI11::CLI11)
 install(TARGETS hk-plant RUNTIME DESTINATION bin)

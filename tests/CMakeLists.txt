@@ -13,6 +13,8 @@ add_executable(hk_unit_tests
   common/writer_pin_test.cpp
   common/writer_partitions_test.cpp
   common/config_file_test.cpp
+  common/handoff_queue_test.cpp
+  common/reader_gate_test.cpp
   controller/parameter_table_test.cpp
   controller/padded_linear_algebra_test.cpp
   controller/motor_tanh_test.cpp
@@ -27,7 +29,8 @@ add_executable(hk_unit_tests
   controller/parameter_requests_test.cpp
   controller/sensor_frame_check_test.cpp
   controller/frame_session_test.cpp)
-target_include_directories(hk_unit_tests PRIVATE .)
+# White-box: the controller's private kernels and stages (controller/src) are tested directly.
+target_include_directories(hk_unit_tests PRIVATE . ${PROJECT_SOURCE_DIR}/controller/src)
 target_link_libraries(hk_unit_tests PRIVATE hk_controller hk_common Catch2::Catch2WithMain Threads::Threads)
 catch_discover_tests(hk_unit_tests PROPERTIES LABELS unit)
 
@@ -49,9 +52,9 @@ add_executable(hk_monitor_tests
 target_link_libraries(hk_monitor_tests PRIVATE hk_monitor Catch2::Catch2WithMain)
 catch_discover_tests(hk_monitor_tests PROPERTIES LABELS unit)
 
-add_executable(hk_wire_tests idl/wire_roundtrip_test.cpp idl/parameter_wire_test.cpp)
-target_include_directories(hk_wire_tests PRIVATE ${PROJECT_SOURCE_DIR}/controller/daemon)
-target_link_libraries(hk_wire_tests PRIVATE hk_idl hk_controller hk_common Catch2::Catch2WithMain)
+add_executable(hk_wire_tests idl/wire_roundtrip_test.cpp idl/parameter_wire_test.cpp
+  idl/parameter_commands_test.cpp)
+target_link_libraries(hk_wire_tests PRIVATE hk_controller_node Catch2::Catch2WithMain)
 catch_discover_tests(hk_wire_tests PROPERTIES LABELS unit)
 
 # Hot paths must not allocate: these binaries count every allocation (operator new replaced,
@@ -80,6 +83,9 @@ add_test(NAME cli.version
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/version_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_VERSION} ${HK_WIRE_VERSION})
 set_tests_properties(cli.version PROPERTIES LABELS cli TIMEOUT 60)
+add_test(NAME cli.log_format
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/log_format_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(cli.log_format PROPERTIES LABELS cli TIMEOUT 120)
 add_test(NAME replay.cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay/replay_cli_test.sh $<TARGET_FILE:hk-replay>
           ${CMAKE_CURRENT_SOURCE_DIR}/replay)
@@ -98,7 +104,7 @@ target_link_libraries(hk_fuzz_make_wire_seeds PRIVATE hk_idl)
 
 # Daemons as real processes over real DDS on loopback.
 add_executable(hk_test_motor_responder integration/motor_responder.cpp)
-target_link_libraries(hk_test_motor_responder PRIVATE hk_common_dds CLI11::CLI11)
+target_link_libraries(hk_test_motor_responder PRIVATE hk_common_daemon CLI11::CLI11)
 add_test(NAME integration.plant_daemon
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/plant_daemon_test.sh
           $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk_test_motor_responder>)
@@ -106,7 +112,7 @@ add_test(NAME integration.plant_daemon
 set_tests_properties(integration.plant_daemon PROPERTIES LABELS integration TIMEOUT 300
   RESOURCE_LOCK dds_shared_memory)
 add_executable(hk_test_frame_injector integration/frame_injector.cpp)
-target_link_libraries(hk_test_frame_injector PRIVATE hk_common_dds CLI11::CLI11)
+target_link_libraries(hk_test_frame_injector PRIVATE hk_common_daemon CLI11::CLI11)
 add_test(NAME integration.controller_daemon
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/controller_daemon_test.sh
           $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-replay>
@@ -116,7 +122,7 @@ set_tests_properties(integration.controller_daemon PROPERTIES LABELS integration
 
 # The hostile-peer suite: an adversary on the domain attacks a running robot (issue 12).
 add_executable(hk_test_adversary integration/adversary.cpp)
-target_link_libraries(hk_test_adversary PRIVATE hk_common_dds CLI11::CLI11)
+target_link_libraries(hk_test_adversary PRIVATE hk_common_daemon CLI11::CLI11)
 foreach(profile default secure)
   add_test(NAME integration.hostile_peer_${profile}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/hostile_peer_test.sh
@@ -132,7 +138,7 @@ add_custom_target(hk_unit_test_binaries DEPENDS
   hk_step_allocation_test hk_plant_step_allocation_test hk_stft_allocation_test)
 
 add_executable(hk_test_report_tap integration/report_tap.cpp)
-target_link_libraries(hk_test_report_tap PRIVATE hk_common_dds CLI11::CLI11)
+target_link_libraries(hk_test_report_tap PRIVATE hk_common_daemon CLI11::CLI11)
 add_test(NAME integration.monitor_daemon
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/monitor_daemon_test.sh
           $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-monitor>
@@ -205,3 +211,16 @@ if(CycloneDDS_FOUND)
 else()
   message(WARNING "Cyclone DDS (cyclonedds-dev, cyclonedds-tools) not found: the interop test is not built")
 endif()
+
+# The controller node's real-time thread, over real DDS in one process, under the counting
+# allocator (issue 13). Not a unit test: it starts two participants on loopback.
+add_executable(hk_node_allocation_test node/controller_node_allocation_test.cpp
+  common/counting_allocator.cpp)
+target_include_directories(hk_node_allocation_test PRIVATE .)
+target_link_libraries(hk_node_allocation_test PRIVATE hk_controller_node Catch2::Catch2WithMain)
+target_link_options(hk_node_allocation_test PRIVATE
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=aligned_alloc
+  -Wl,--wrap=posix_memalign)
+add_test(NAME integration.controller_node_allocation COMMAND hk_node_allocation_test)
+set_tests_properties(integration.controller_node_allocation PROPERTIES LABELS integration
+  TIMEOUT 120 RESOURCE_LOCK dds_shared_memory)

@@ -19,6 +19,7 @@
 #include "hk/common/atomic_file.hpp"
 #include "hk/controller/checkpoint.hpp"
 #include "hk/controller/homeokinetic_controller.hpp"
+#include "hk/controller/motor_log.hpp"
 #include "hk/controller/parameter_table.hpp"
 #include "hk/controller/sensor_log.hpp"
 #include "parameter_flags.hpp"
@@ -29,26 +30,6 @@ using hk::controller::ControllerParams;
 using hk::controller::HomeokineticController;
 
 constexpr int kExitBadInput = 1;
-
-void write_header(int motors) {
-  std::string header = "step";
-  for (int i = 0; i < motors; ++i) header += ",y" + std::to_string(i);
-  header += ",E\n";
-  std::fputs(header.c_str(), stdout);
-}
-
-void write_row(std::uint64_t step, const Eigen::VectorXd& y, double E, std::string& line) {
-  char number[32];
-  line.clear();
-  line += std::to_string(step);
-  for (Eigen::Index i = 0; i < y.size(); ++i) {
-    std::snprintf(number, sizeof number, ",%.17g", y(i));
-    line += number;
-  }
-  std::snprintf(number, sizeof number, ",%.17g\n", E);
-  line += number;
-  std::fwrite(line.data(), 1, line.size(), stdout);
-}
 
 }  // namespace
 
@@ -91,9 +72,8 @@ int main(int argc, char** argv) {
 
   HomeokineticController controller(reader.columns(), motors, params);
   Eigen::VectorXd y(motors);
-  std::string line;
   bool warned_singular = false;
-  write_header(motors);
+  hk::controller::write_motor_log_header(stdout, motors);
   try {
     do {
       if (controller.step(x, y) != hk::controller::StepStatus::kOk) {
@@ -110,7 +90,8 @@ int main(int argc, char** argv) {
                   << "\n";
         warned_singular = true;
       }
-      write_row(controller.state().step - 1, y, report.E, line);
+      hk::controller::write_motor_log_row(stdout, controller.state().step - 1, y.data(),
+                                          static_cast<int>(y.size()), report.E);
     } while (reader.next(x));
   } catch (const hk::controller::SensorLogError& e) {
     std::fflush(stdout);

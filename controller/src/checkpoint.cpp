@@ -139,7 +139,7 @@ HomeokineticController controller_from_fields(const nlohmann::json& j) {
   for (const auto& [name, value] : stored.items()) {
     const double v = finite_number(value, "params." + name);
     const SetResult result = set_parameter(params, name, v, ParameterPhase::kStartUp);
-    if (!result.applied()) throw std::runtime_error("checkpoint params: " + result.reason);
+    if (!result.applied()) throw std::runtime_error("checkpoint params: " + result.reason.str());
   }
   const nlohmann::json& step = field(j, "step");
   if (!step.is_number_unsigned() && !(step.is_number_integer() && step.get<long long>() >= 0)) {

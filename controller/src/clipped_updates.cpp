@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/controller/clipped_updates.hpp"
 
-#include "row_packets.hpp"
+#include "kernels/row_packets.hpp"
 
 #include <algorithm>
 #include <cassert>

@@ -2,7 +2,7 @@
 #include "hk/controller/forward_model.hpp"
 
 #include "hk/controller/clipped_updates.hpp"
-#include "hk/controller/matrix_vector.hpp"
+#include "kernels/matrix_vector.hpp"
 
 namespace hk::controller {
 

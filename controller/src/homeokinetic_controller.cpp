@@ -5,7 +5,9 @@
 #include <stdexcept>
 
 #include "hk/controller/forward_model.hpp"
-#include "hk/controller/matrix_vector.hpp"
+#include "kernels/matrix_vector.hpp"
+#include "kernels/motor_tanh.hpp"
+#include "time_loop_error.hpp"
 
 namespace hk::controller {
 namespace {
@@ -30,11 +32,17 @@ void require_shape(const Eigen::MatrixXd& M, Eigen::Index rows, Eigen::Index col
 
 }  // namespace
 
+struct HomeokineticController::StepWorkspace {
+  StepWorkspace(int sensors, int motors) : time_loop_error(sensors, motors), tanh(motors) {}
+  TimeLoopError time_loop_error;
+  MotorTanh tanh;  // g of Eq. 2
+};
+
 HomeokineticController::HomeokineticController(int sensors, int motors,
                                                const ControllerParams& params)
     : params_(params),
-      time_loop_error_(sensors > 0 ? sensors : 1, motors > 0 ? motors : 1),
-      tanh_(motors > 0 ? motors : 1),
+      workspace_(
+          std::make_unique<StepWorkspace>(sensors > 0 ? sensors : 1, motors > 0 ? motors : 1)),
       rng_(params.seed) {
   if (sensors < 1 || motors < 1) {
     throw std::invalid_argument("a controller needs at least one sensor and one motor, got n = " +
@@ -43,6 +51,36 @@ HomeokineticController::HomeokineticController(int sensors, int motors,
   initialise_state(sensors, motors);
   xi_ = Eigen::VectorXd::Zero(sensors);
   z_ = Eigen::VectorXd::Zero(motors);
+}
+
+HomeokineticController::~HomeokineticController() = default;
+HomeokineticController::HomeokineticController(HomeokineticController&&) noexcept = default;
+HomeokineticController& HomeokineticController::operator=(HomeokineticController&&) noexcept =
+    default;
+
+HomeokineticController::HomeokineticController(const HomeokineticController& other)
+    : params_(other.params_),
+      state_(other.state_),
+      report_(other.report_),
+      workspace_(std::make_unique<StepWorkspace>(*other.workspace_)),
+      xi_(other.xi_),
+      z_(other.z_),
+      forget_previous_step_(other.forget_previous_step_),
+      rng_(other.rng_),
+      normal_(other.normal_) {}
+
+HomeokineticController& HomeokineticController::operator=(const HomeokineticController& other) {
+  if (this == &other) return *this;
+  params_ = other.params_;
+  state_ = other.state_;
+  report_ = other.report_;
+  *workspace_ = *other.workspace_;
+  xi_ = other.xi_;
+  z_ = other.z_;
+  forget_previous_step_ = other.forget_previous_step_;
+  rng_ = other.rng_;
+  normal_ = other.normal_;
+  return *this;
 }
 
 void HomeokineticController::initialise_state(int sensors, int motors) {
@@ -72,7 +110,7 @@ StepStatus HomeokineticController::step(const Eigen::Ref<const Eigen::VectorXd>&
   // Eq. 1, 2
   multiply(state_.C, x, z_);
   z_ += state_.h;
-  tanh_.apply(z_, state_.y_prev);
+  workspace_->tanh.apply(z_, state_.y_prev);
   y_sent = state_.y_prev;
   if (params_.noise > 0.0) {
     for (Eigen::Index i = 0; i < y_sent.size(); ++i) y_sent(i) += params_.noise * normal_(rng_);
@@ -89,11 +127,12 @@ void HomeokineticController::learn(const Eigen::Ref<const Eigen::VectorXd>& x) {
   model_error(s.A, s.b, s.y_sent_prev, x, xi_);
   report_.xi_norm = xi_.norm();
 
-  const bool invertible = time_loop_error_.evaluate(s.C, s.A, s.y_prev, xi_, params_.reg);
-  report_.E = time_loop_error_.error();
+  const bool invertible =
+      workspace_->time_loop_error.evaluate(s.C, s.A, s.y_prev, xi_, params_.reg);
+  report_.E = workspace_->time_loop_error.error();
   report_.singular = !invertible;
   if (params_.learn_controller && invertible) {
-    report_.learned_controller = time_loop_error_.apply_controller_step(
+    report_.learned_controller = workspace_->time_loop_error.apply_controller_step(
         s.x_prev, s.y_prev, params_.eps_c, params_.clip_c, s.C, s.h);
     report_.numerical_fault = !report_.learned_controller;
   }
@@ -135,6 +174,29 @@ void HomeokineticController::set_controller_matrix(const Eigen::MatrixXd& C) {
 void HomeokineticController::set_controller_bias(const Eigen::VectorXd& h) {
   require_shape(h, motors(), 1, "h");
   state_.h = h;
+}
+
+namespace {
+Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+checked_rows(const double* values, std::size_t count, Eigen::Index rows, Eigen::Index cols,
+             const char* name) {
+  if (count != static_cast<std::size_t>(rows * cols)) {
+    throw std::invalid_argument(std::string(name) + " needs " + std::to_string(rows * cols) +
+                                " values, got " + std::to_string(count));
+  }
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> M(
+      values, rows, cols);
+  if (!M.allFinite()) throw std::invalid_argument(std::string(name) + " has non-finite entries");
+  return M;
+}
+}  // namespace
+
+void HomeokineticController::set_controller_matrix(const double* row_major, std::size_t count) {
+  state_.C = checked_rows(row_major, count, motors(), sensors(), "C");
+}
+
+void HomeokineticController::set_controller_bias(const double* values, std::size_t count) {
+  state_.h = checked_rows(values, count, motors(), 1, "h");
 }
 
 std::string HomeokineticController::random_state() const {

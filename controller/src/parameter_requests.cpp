@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/controller/parameter_requests.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hk::controller {
@@ -34,25 +35,24 @@ RequestStatus check(const ParameterRequest& r, const ControllerParams& params, P
       const auto cols = is_c ? static_cast<std::size_t>(n) : 1;
       if (r.values.size() != rows * cols) {
         s.result = ParameterOutcome::kWrongShape;
-        s.reason = r.name + " needs " + std::to_string(rows * cols) + " values (" +
-                   std::to_string(rows) + " x " + std::to_string(cols) +
-                   (is_c ? ", row-major" : "") + "), got " + std::to_string(r.values.size());
+        s.reason.format("%s needs %zu values (%zu x %zu%s), got %zu", r.name.c_str(), rows * cols,
+                        rows, cols, is_c ? ", row-major" : "", r.values.size());
         return s;
       }
     } else if (r.values.empty()) {
       s.result = ParameterOutcome::kWrongShape;
-      s.reason = r.name + " needs values";
+      s.reason.format("%s needs values", r.name.c_str());
       return s;
     }
     for (double v : r.values) {
       if (!std::isfinite(v)) {
         s.result = ParameterOutcome::kNotANumber;
-        s.reason = r.name + " values must be finite numbers";
+        s.reason.format("%s values must be finite numbers", r.name.c_str());
         return s;
       }
       if (std::abs(v) > ParameterRequests::kMatrixValueMax) {
         s.result = ParameterOutcome::kOutOfRange;
-        s.reason = r.name + " values must lie in [-100, 100]";
+        s.reason.format("%s values must lie in [-100, 100]", r.name.c_str());
         return s;
       }
     }
@@ -76,20 +76,37 @@ ParameterPhase phase_of(const HomeokineticController& c) {
 
 }  // namespace
 
-void ParameterRequests::handle(HomeokineticController* controller, const ParameterRequest& r,
+ParameterRequests::ParameterRequests() : pending_(kMaxPending) {}
+
+void ParameterRequests::reserve_values(std::size_t count) {
+  for (auto& p : pending_) p.request.values.reserve(count);
+}
+
+bool ParameterRequests::handle(HomeokineticController* controller, const ParameterRequest& r,
                                std::vector<RequestStatus>& out) {
+  if (r.action == ParameterAction::kReinitialize) {
+    RequestStatus s = status_for(r, controller != nullptr ? controller->state().step : 0);
+    if (r.value != 1.0) {
+      s.result = ParameterOutcome::kOutOfRange;
+      s.reason = "reinitialize takes the value 1";
+    } else {
+      s.reason = "the controller starts afresh from the next sensor frame";
+    }
+    out.push_back(s);
+    return s.result == ParameterOutcome::kApplied;
+  }
   if (r.action == ParameterAction::kSet) {
     // Held: applied (or refused, with a second status) when the first sensor frame starts the
     // controller; the operator hears now that it was received, or why it was refused.
     out.push_back(controller != nullptr ? submit(*controller, r) : hold(r));
-    return;
+    return false;
   }
   if (controller == nullptr) {
     RequestStatus s = status_for(r, 0);
     s.result = ParameterOutcome::kNotAtRuntime;
     s.reason = "the controller has not started: no sensor frame yet";
     out.push_back(s);
-    return;
+    return false;
   }
   for (const auto& spec : parameter_table()) {
     if (r.action == ParameterAction::kList || spec.name == r.name) {
@@ -99,20 +116,21 @@ void ParameterRequests::handle(HomeokineticController* controller, const Paramet
   if (r.action == ParameterAction::kGet && find_parameter(r.name) == nullptr) {
     RequestStatus s = status_for(r, controller->state().step);
     s.result = ParameterOutcome::kUnknownName;
-    s.reason = "unknown parameter '" + r.name + "' (C and h are published on hk/state)";
+    s.reason.format("unknown parameter '%s' (C and h are published on hk/state)", r.name.c_str());
     out.push_back(s);
   }
+  return false;
 }
 
 RequestStatus describe_parameter(const HomeokineticController& controller,
                                  const ParameterSpec& spec, std::uint64_t id) {
   RequestStatus s;
   s.id = id;
-  s.name = std::string(spec.name);
+  s.name = spec.name;
   s.value = spec.get(controller.params());
   s.min_value = spec.min_value;
   s.max_value = spec.max_value;
-  s.reason = std::string(spec.description);
+  s.reason = spec.description;
   s.step = controller.state().step;
   return s;
 }
@@ -123,18 +141,11 @@ RequestStatus ParameterRequests::apply(HomeokineticController& controller,
                           controller.motors(), controller.state().step);
   if (s.result != ParameterOutcome::kApplied) return s;
   if (r.name == "C") {
-    const auto rows = static_cast<std::size_t>(controller.motors());
-    const auto cols = static_cast<std::size_t>(controller.sensors());
-    Eigen::MatrixXd C(rows, cols);
-    for (std::size_t i = 0; i < rows; ++i) {
-      for (std::size_t j = 0; j < cols; ++j) C(i, j) = r.values[i * cols + j];
-    }
-    controller.set_controller_matrix(C);
+    controller.set_controller_matrix(r.values.data(), r.values.size());
     return s;
   }
   if (r.name == "h") {
-    controller.set_controller_bias(
-        Eigen::Map<const Eigen::VectorXd>(r.values.data(), controller.motors()));
+    controller.set_controller_bias(r.values.data(), r.values.size());
     return s;
   }
   const SetResult set = controller.set_parameter(r.name, r.value);
@@ -146,17 +157,35 @@ RequestStatus ParameterRequests::apply(HomeokineticController& controller,
 
 RequestStatus ParameterRequests::queue(const ParameterRequest& r, bool held, std::uint64_t step) {
   RequestStatus s = status_for(r, step);
-  if (pending_.size() >= kMaxPending) {
+  if (count_ >= kMaxPending) {
     s.result = ParameterOutcome::kQueueFull;
-    s.reason = std::to_string(kMaxPending) +
-               " requests wait already (the most one controller holds); send it later";
+    s.reason.format("%zu requests wait already (the most one controller holds); send it later",
+                    kMaxPending);
     return s;
   }
-  pending_.push_back(Pending{r, held});
+  Pending& slot = pending_[count_++];
+  slot.request.action = r.action;
+  slot.request.id = r.id;
+  slot.request.name = r.name;
+  slot.request.value = r.value;
+  slot.request.values.assign(r.values.begin(), r.values.end());  // within reserve_values()
+  slot.request.apply_at_step = r.apply_at_step;
+  slot.held = held;
   s.result = ParameterOutcome::kScheduled;
-  s.reason = held ? "held until the first sensor frame starts the controller"
-                  : "applies at step " + std::to_string(r.apply_at_step);
+  if (held) {
+    s.reason = "held until the first sensor frame starts the controller";
+  } else {
+    s.reason.format("applies at step %lld", static_cast<long long>(r.apply_at_step));
+  }
   return s;
+}
+
+void ParameterRequests::remove(std::size_t index) {
+  // The removed slot (and its buffers) moves to the end by swaps: no allocation.
+  std::rotate(pending_.begin() + static_cast<std::ptrdiff_t>(index),
+              pending_.begin() + static_cast<std::ptrdiff_t>(index) + 1,
+              pending_.begin() + static_cast<std::ptrdiff_t>(count_));
+  --count_;
 }
 
 RequestStatus ParameterRequests::submit(HomeokineticController& controller,
@@ -166,8 +195,8 @@ RequestStatus ParameterRequests::submit(HomeokineticController& controller,
   if (r.apply_at_step < step) {
     RequestStatus s = status_for(r, controller.state().step);
     s.result = ParameterOutcome::kStepPassed;
-    s.reason = "step " + std::to_string(r.apply_at_step) + " has passed (now at step " +
-               std::to_string(step) + ")";
+    s.reason.format("step %lld has passed (now at step %lld)",
+                    static_cast<long long>(r.apply_at_step), static_cast<long long>(step));
     return s;
   }
   // Applies at a later step, so at runtime: check it now, not when its step comes.
@@ -187,27 +216,43 @@ RequestStatus ParameterRequests::hold(const ParameterRequest& r) {
 
 void ParameterRequests::release_held(HomeokineticController& controller,
                                      std::vector<RequestStatus>& statuses) {
-  std::vector<Pending> held;
-  for (auto it = pending_.begin(); it != pending_.end();) {
-    if (it->held) {
-      held.push_back(std::move(*it));
-      it = pending_.erase(it);
-    } else {
-      ++it;
+  const auto step = static_cast<std::int64_t>(controller.state().step);
+  for (std::size_t i = 0; i < count_;) {
+    Pending& p = pending_[i];
+    if (!p.held) {
+      ++i;
+      continue;
     }
+    const ParameterRequest& r = p.request;
+    if (r.apply_at_step > step) {
+      // For a later step: checked as a scheduled request, and it keeps its place in the queue.
+      RequestStatus s = check(r, controller.params(), ParameterPhase::kRuntime,
+                              controller.sensors(), controller.motors(), controller.state().step);
+      if (s.result == ParameterOutcome::kApplied) {
+        p.held = false;
+        s.result = ParameterOutcome::kScheduled;
+        s.reason.format("applies at step %lld", static_cast<long long>(r.apply_at_step));
+        statuses.push_back(s);
+        ++i;
+        continue;
+      }
+      statuses.push_back(s);
+    } else {
+      statuses.push_back(submit(controller, r));
+    }
+    remove(i);
   }
-  for (const auto& p : held) statuses.push_back(submit(controller, p.request));
 }
 
 void ParameterRequests::apply_due(HomeokineticController& controller,
                                   std::vector<RequestStatus>& statuses) {
   const auto step = static_cast<std::int64_t>(controller.state().step);
-  for (auto it = pending_.begin(); it != pending_.end();) {
-    if (!it->held && it->request.apply_at_step <= step) {
-      statuses.push_back(apply(controller, it->request));
-      it = pending_.erase(it);
+  for (std::size_t i = 0; i < count_;) {
+    if (!pending_[i].held && pending_[i].request.apply_at_step <= step) {
+      statuses.push_back(apply(controller, pending_[i].request));
+      remove(i);
     } else {
-      ++it;
+      ++i;
     }
   }
 }

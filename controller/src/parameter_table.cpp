@@ -2,7 +2,7 @@
 #include "hk/controller/parameter_table.hpp"
 
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 
 namespace hk::controller {
 namespace {
@@ -65,13 +65,6 @@ const std::array<ParameterSpec, kParameterCount> kTable = {{
      [](ControllerParams& p, double v) { p.learn_model = v != 0.0; }},
 }};
 
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 ControllerParams::ControllerParams() {
@@ -90,29 +83,32 @@ const ParameterSpec* find_parameter(std::string_view name) {
 SetResult set_parameter(ControllerParams& params, std::string_view name, double value,
                         ParameterPhase now) {
   const ParameterSpec* spec = find_parameter(name);
-  const std::string quoted = "'" + std::string(name) + "'";
-  if (spec == nullptr) return {ParameterOutcome::kUnknownName, "unknown parameter " + quoted};
-  if (!std::isfinite(value)) {
-    return {ParameterOutcome::kNotANumber,
-            quoted + " must be a finite number, not " + number(value)};
+  const int length = static_cast<int>(name.size() < 64 ? name.size() : 64);
+  SetResult r{ParameterOutcome::kApplied, {}};
+  if (spec == nullptr) {
+    r.outcome = ParameterOutcome::kUnknownName;
+    r.reason.format("unknown parameter '%.*s'", length, name.data());
+  } else if (!std::isfinite(value)) {
+    r.outcome = ParameterOutcome::kNotANumber;
+    r.reason.format("'%.*s' must be a finite number, not %.17g", length, name.data(), value);
+  } else if (spec->phase == ParameterPhase::kStartUp && now == ParameterPhase::kRuntime) {
+    r.outcome = ParameterOutcome::kNotAtRuntime;
+    r.reason.format("'%.*s' shapes the initial state and is set only at start-up", length,
+                    name.data());
+  } else if (value < spec->min_value || value > spec->max_value) {
+    r.outcome = ParameterOutcome::kOutOfRange;
+    r.reason.format("'%.*s' = %.17g is outside [%.17g, %.17g]", length, name.data(), value,
+                    spec->min_value, spec->max_value);
+  } else if (spec->kind == ParameterKind::kFlag && value != 0.0 && value != 1.0) {
+    r.outcome = ParameterOutcome::kOutOfRange;
+    r.reason.format("'%.*s' is a flag: 0 or 1, not %.17g", length, name.data(), value);
+  } else if (spec->kind == ParameterKind::kInteger && value != std::floor(value)) {
+    r.outcome = ParameterOutcome::kOutOfRange;
+    r.reason.format("'%.*s' is a whole number, not %.17g", length, name.data(), value);
+  } else {
+    spec->set(params, value);
   }
-  if (spec->phase == ParameterPhase::kStartUp && now == ParameterPhase::kRuntime) {
-    return {ParameterOutcome::kNotAtRuntime,
-            quoted + " shapes the initial state and is set only at start-up"};
-  }
-  if (value < spec->min_value || value > spec->max_value) {
-    return {ParameterOutcome::kOutOfRange, quoted + " = " + number(value) + " is outside [" +
-                                               number(spec->min_value) + ", " +
-                                               number(spec->max_value) + "]"};
-  }
-  if (spec->kind == ParameterKind::kFlag && value != 0.0 && value != 1.0) {
-    return {ParameterOutcome::kOutOfRange, quoted + " is a flag: 0 or 1, not " + number(value)};
-  }
-  if (spec->kind == ParameterKind::kInteger && value != std::floor(value)) {
-    return {ParameterOutcome::kOutOfRange, quoted + " is a whole number, not " + number(value)};
-  }
-  spec->set(params, value);
-  return {ParameterOutcome::kApplied, {}};
+  return r;
 }
 
 double get_parameter(const ControllerParams& params, std::string_view name) {

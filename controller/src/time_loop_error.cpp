@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "hk/controller/time_loop_error.hpp"
+#include "time_loop_error.hpp"
 
 #include <limits>
 
 #include "hk/controller/clipped_updates.hpp"
-#include "hk/controller/matrix_vector.hpp"
+#include "kernels/matrix_vector.hpp"
 
 namespace hk::controller {
 namespace {

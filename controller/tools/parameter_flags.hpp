@@ -30,7 +30,7 @@ class ParameterFlags {
   std::string apply(ControllerParams& params) const {
     for (const auto& [name, value] : values_) {
       const SetResult result = set_parameter(params, name, value, ParameterPhase::kStartUp);
-      if (!result.applied()) return result.reason;
+      if (!result.applied()) return result.reason.str();
     }
     return "";
   }

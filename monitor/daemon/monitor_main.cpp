@@ -1,598 +1,26 @@
 // SPDX-License-Identifier: Apache-2.0
-// hk-monitor: watches robots over DDS. Subscribes to hk/sensors, hk/motors, hk/state, hk/pose and
-// hk/health; per robot it computes det A and the singular values of A per ControllerState and a
-// short-time Fourier transform of every sensor and motor channel (robot_analysis.hpp); publishes
-// the results on hk/monitor_report and its own liveness on hk/health; shows a live view (refreshed
-// in place on a terminal, plain lines otherwise); writes CSV logs (robot_records.hpp) and PNG
-// figures (figure_script.hpp, via gnuplot) into OUT/ROBOT/, every --figures-every seconds and at
-// exit. Stops on SIGINT/SIGTERM, after --duration seconds, or --idle-exit seconds after the last
-// sample.
+// hk-monitor: watches robots over DDS. Flags (or a --config file) -> MonitorNodeConfig ->
+// participant -> MonitorNode::run (monitor/node). What the node does: monitor_node.hpp.
 
 #include <sys/resource.h>
-#include <unistd.h>
 
-#include <cmath>
 #include <cstdio>
-#include <ctime>
-#include <limits>
-#include <map>
-#include <memory>
 #include <string>
-#include <vector>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "bounds.h"
 #include "hk/common/atomic_file.hpp"
-#include "hk/common/command_line.hpp"
+#include "hk/common/daemon_log.hpp"
+#include "hk/common/daemon_options.hpp"
 #include "hk/common/dds_participant.hpp"
-#include "hk/common/fastdds_log.hpp"
-#include "hk/common/fixed_rate_loop.hpp"
-#include "hk/common/process_stats.hpp"
-#include "hk/common/rate_limited_log.hpp"
 #include "hk/common/robot_name.hpp"
 #include "hk/common/shutdown_signal.hpp"
-#include "hk/common/topic_names.hpp"
-#include "hk/common/topic_qos.hpp"
-#include "hk/common/writer_pin.hpp"
-#include "hk/monitor/figure_renderer.hpp"
-#include "hk/monitor/robot_analysis.hpp"
-#include "hk/monitor/robot_records.hpp"
-#include "loopPubSubTypes.h"
-#include "observationPubSubTypes.h"
-#include "statePubSubTypes.h"
-
-namespace {
-
-using hk::common::DdsParticipant;
-using hk::common::TopicReader;
-using hk::common::TopicWriter;
-using hk::monitor::SpectrumKind;
-
-// Frames the monitor can fall behind by before best-effort samples are lost (per robot).
-constexpr int kLoopDepth = 2000;
-constexpr int kStateDepth = 256;
-// A pinned plant or controller silent this long is no longer followed (a restart is).
-constexpr std::int64_t kPinRelease_ns = 1'000'000'000;
-
-struct Options {
-  std::string robot;  // empty: all
-  int domain = 0;
-  std::string profile = "default";
-  std::string out = "out/monitor";
-  hk::monitor::AnalysisSettings analysis;
-  double max_hz = 10.0;
-  double figures_every_s = 30.0;
-  double view_every_s = 1.0;
-  std::string view = "auto";
-  double duration_s = 0.0;
-  double idle_exit_s = 0.0;
-  bool no_figures = false;
-  int max_robots = 32;
-};
-
-struct RobotEntry {
-  std::string name;
-  std::unique_ptr<hk::monitor::RobotAnalysis> analysis;
-  std::unique_ptr<hk::monitor::RobotRecords> records;
-  std::unique_ptr<hk::monitor::FigureRenderer> figures;
-  std::uint64_t state_step = 0;
-  double E = 0;
-  bool learning_frozen = false, learn_controller = false;
-  std::map<std::string, hk::DaemonHealth> health;  // by daemon
-  std::uint64_t frames_at_last_view = 0;
-  double rate_hz = 0;
-  // One plant and one controller per robot: frames from other writers are dropped before the
-  // analysis (a spoofer's seq jumps would otherwise restart the spectra on every frame).
-  hk::common::WriterPin sensor_writer{kPinRelease_ns}, motor_writer{kPinRelease_ns};
-  std::uint64_t foreign_frames = 0, invalid_frames = 0;
-};
-
-bool finite(const std::vector<double>& v) {
-  for (double x : v) {
-    if (!std::isfinite(x)) return false;
-  }
-  return true;
-}
-
-class MonitorNode {
- public:
-  // One robot's partition with --robot, every robot's otherwise. The reports and the monitor's
-  // health are written in the same partition: with --all, in "*", which every robot's readers
-  // match (one writer per robot would be created while frames arrive, and a writer's creation
-  // stalls Fast DDS's receive path for about 100 ms with ten robots starting: frames were lost).
-  MonitorNode(const Options& o, DdsParticipant& participant)
-      : o_(o),
-        participant_(participant),
-        partition_(o.robot.empty() ? hk::topics::kEveryRobot : o.robot),
-        sensors_(participant, hk::topics::kSensors, partition_,
-                 hk::common::loop_reader_qos(kLoopDepth)),
-        motors_(participant, hk::topics::kMotors, partition_,
-                hk::common::loop_reader_qos(kLoopDepth)),
-        state_(participant, hk::topics::kState, partition_,
-               hk::common::state_reader_qos(kStateDepth)),
-        pose_(participant, hk::topics::kPose, partition_, hk::common::state_reader_qos(kLoopDepth)),
-        health_in_(participant, hk::topics::kHealth, partition_, hk::common::state_reader_qos(64)),
-        report_(participant, hk::topics::kMonitorReport, partition_,
-                hk::common::state_writer_qos()),
-        health_out_(participant, hk::topics::kHealth, partition_, hk::common::state_writer_qos()) {
-    live_ = o.view == "live" || (o.view == "auto" && isatty(STDOUT_FILENO) == 1);
-  }
-
-  void run() {
-    const std::int64_t start = hk::common::monotonic_ns();
-    std::int64_t last_view = start, last_figures = start;
-    last_sample_ns_ = start;
-    while (!hk::common::shutdown_requested()) {
-      sensors_.wait(std::chrono::milliseconds(20));
-      take_all();
-      const std::int64_t now = hk::common::monotonic_ns();
-      if ((now - last_view) * 1e-9 >= o_.view_every_s) {
-        periodic((now - last_view) * 1e-9);
-        last_view = now;
-      }
-      if (!o_.no_figures && o_.figures_every_s > 0 &&
-          (now - last_figures) * 1e-9 >= o_.figures_every_s) {
-        for (auto& [name, r] : robots_) render(r);
-        last_figures = now;
-      }
-      if (o_.duration_s > 0 && (now - start) * 1e-9 >= o_.duration_s) {
-        log("--duration %.1f s reached", o_.duration_s);
-        break;
-      }
-      if (o_.idle_exit_s > 0 && !robots_.empty() &&
-          (now - last_sample_ns_) * 1e-9 >= o_.idle_exit_s) {
-        log("no sample for %.1f s: exiting (--idle-exit)", o_.idle_exit_s);
-        break;
-      }
-    }
-    take_all();
-    finish();
-  }
-
- private:
-  template <typename... Args>
-  void log(const char* format, Args... args) const {
-    std::fprintf(stderr, "hk-monitor: ");
-    std::fprintf(stderr, format, args...);
-    std::fprintf(stderr, "\n");
-  }
-
-  bool wanted(const std::string& robot) const { return o_.robot.empty() || robot == o_.robot; }
-
-  // A robot name from the wire: only identifiers go further (names reach paths and figures).
-  bool admissible(const std::string& robot) {
-    const std::string problem = hk::common::robot_name_problem(robot);
-    if (problem.empty()) return true;
-    ++rejected_names_;
-    rejections_.event(hk::common::monotonic_ns(), "sample with a bad robot name", "'%s': %s",
-                      hk::common::log_excerpt(robot).c_str(), problem.c_str());
-    return false;
-  }
-
-  // A sample keyed `robot` from a writer that may publish in that robot's partition (with the
-  // secure profile: whose identity the permissions grant that robot). A reader of every robot
-  // gets samples from writers of every partition, so the key alone proves nothing.
-  bool speaks_for(const hk::common::WriterGuid& writer, const std::string& robot) {
-    if (participant_.writer_partitions().admits(writer, robot)) return true;
-    ++wrong_partition_;
-    rejections_.event(hk::common::monotonic_ns(), "sample outside its robot's partition",
-                      "a sample of robot %s from writer %s, which does not publish in that "
-                      "robot's partition",
-                      hk::common::log_excerpt(robot).c_str(),
-                      hk::common::guid_text(writer).c_str());
-    return false;
-  }
-
-  RobotEntry* entry(const std::string& robot, int n, int m) {
-    auto found = robots_.find(robot);
-    if (found != robots_.end()) return &found->second;
-    if (!admissible(robot)) return nullptr;
-    if (n < 1 || m < 1 || n > static_cast<int>(hk::SENSORS_MAX) ||
-        m > static_cast<int>(hk::MOTORS_MAX)) {
-      return nullptr;
-    }
-    if (static_cast<int>(robots_.size()) >= o_.max_robots) {
-      ++refused_robots_;
-      rejections_.event(hk::common::monotonic_ns(), "robot not tracked",
-                        "%s: already tracking %d robots (--max-robots)", robot.c_str(),
-                        o_.max_robots);
-      return nullptr;
-    }
-    RobotEntry r;
-    try {
-      r.records = std::make_unique<hk::monitor::RobotRecords>(o_.out, robot, n, m, o_.max_hz);
-    } catch (const std::exception& e) {
-      ++refused_robots_;
-      rejections_.event(hk::common::monotonic_ns(), "robot not tracked", "%s: %s", robot.c_str(),
-                        e.what());
-      return nullptr;
-    }
-    r.name = robot;
-    r.analysis = std::make_unique<hk::monitor::RobotAnalysis>(n, m, o_.analysis);
-    r.figures = std::make_unique<hk::monitor::FigureRenderer>("hk-monitor: " + robot);
-    log("%s: n = %d sensors, m = %d motors; records in %s", robot.c_str(), n, m,
-        r.records->dir().c_str());
-    return &(robots_[robot] = std::move(r));
-  }
-
-  // A frame of this wire version, of the robot's size, with finite values, from the robot's
-  // pinned writer.
-  bool admit(RobotEntry& r, hk::common::WriterPin& pin, unsigned version,
-             const std::vector<double>& values, int size, const hk::common::WriterGuid& writer,
-             const char* what) {
-    const std::int64_t now = hk::common::monotonic_ns();
-    if (version != hk::WIRE_VERSION_CURRENT) {
-      ++wrong_wire_version_;
-      rejections_.event(now, "frame of another wire version",
-                        "%s: a %s with wire_version %u, this monitor reads %u", r.name.c_str(),
-                        what, version, static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
-      return false;
-    }
-    if (static_cast<int>(values.size()) != size || !finite(values)) {
-      ++r.invalid_frames;
-      rejections_.event(now, "invalid frame", "%s: a %s with %zu values (expected %d) or NaN",
-                        r.name.c_str(), what, values.size(), size);
-      return false;
-    }
-    if (pin.offer(writer, now) == hk::common::WriterPin::Verdict::kForeign) {
-      ++r.foreign_frames;
-      rejections_.event(now, "frame of another writer",
-                        "%s: a %s from writer %s while following %s", r.name.c_str(), what,
-                        hk::common::guid_text(writer).c_str(),
-                        hk::common::guid_text(pin.writer()).c_str());
-      return false;
-    }
-    return true;
-  }
-
-  RobotEntry* existing(const std::string& robot) {
-    auto found = robots_.find(robot);
-    return found == robots_.end() ? nullptr : &found->second;
-  }
-
-  void take_all() {
-    hk::common::WriterGuid writer{};
-    while (sensors_.take(sensor_, writer)) {
-      const std::string robot = sensor_.robot().to_string();
-      if (!wanted(robot) || !admissible(robot) || !speaks_for(writer, robot)) continue;
-      RobotEntry* r = entry(robot, static_cast<int>(sensor_.x().size()), sensor_.motor_count());
-      if (r == nullptr || !admit(*r, r->sensor_writer, sensor_.wire_version(), sensor_.x(),
-                                 r->analysis->sensors(), writer, "sensor frame")) {
-        continue;
-      }
-      last_sample_ns_ = hk::common::monotonic_ns();
-      const std::uint64_t before = r->analysis->counters().sensor_frames;
-      const bool ready =
-          r->analysis->add_sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data(),
-                                   static_cast<int>(sensor_.x().size()));
-      if (r->analysis->counters().sensor_frames != before) {
-        r->records->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data());
-      }
-      if (ready) r->records->spectra(SpectrumKind::kSensors, *r->analysis);
-    }
-    while (motors_.take(motor_, writer)) {
-      RobotEntry* r = existing(motor_.robot().to_string());
-      if (r == nullptr || !speaks_for(writer, r->name) ||
-          !admit(*r, r->motor_writer, motor_.wire_version(), motor_.y(), r->analysis->motors(),
-                 writer, "motor frame")) {
-        continue;
-      }
-      const std::uint64_t before = r->analysis->counters().motor_frames;
-      const bool ready = r->analysis->add_motors(motor_.seq(), motor_.y().data(),
-                                                 static_cast<int>(motor_.y().size()));
-      if (r->analysis->counters().motor_frames != before) {
-        r->records->motors(motor_.seq(), r->analysis->time_of_seq(motor_.seq()), motor_.y().data());
-      }
-      if (ready) r->records->spectra(SpectrumKind::kMotors, *r->analysis);
-    }
-    while (state_.take(state_sample_, writer)) {
-      const std::string robot = state_sample_.robot().to_string();
-      if (!wanted(robot) || !admissible(robot) || !speaks_for(writer, robot)) continue;
-      RobotEntry* r = entry(robot, state_sample_.sensors(), state_sample_.motors());
-      const int n = state_sample_.sensors(), m = state_sample_.motors();
-      if (state_sample_.wire_version() != hk::WIRE_VERSION_CURRENT) {
-        ++wrong_wire_version_;
-        rejections_.event(hk::common::monotonic_ns(), "state of another wire version",
-                          "%s: wire_version %u, this monitor reads %u",
-                          hk::common::log_excerpt(robot).c_str(), state_sample_.wire_version(),
-                          static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
-        continue;
-      }
-      if (r == nullptr || state_sample_.A().size() != static_cast<std::size_t>(n) * m ||
-          state_sample_.C().size() != static_cast<std::size_t>(n) * m ||
-          state_sample_.h().size() != static_cast<std::size_t>(m) ||
-          state_sample_.b().size() != static_cast<std::size_t>(n) ||
-          !r->analysis->add_model(state_sample_.A().data(), n, m)) {
-        ++malformed_states_;
-        if (r != nullptr) {
-          rejections_.event(hk::common::monotonic_ns(), "malformed state",
-                            "%s: step %llu (n = %d, m = %d, %zu entries of A; NaN or Inf counts)",
-                            robot.c_str(), static_cast<unsigned long long>(state_sample_.step()), n,
-                            m, state_sample_.A().size());
-        }
-        continue;
-      }
-      r->state_step = state_sample_.step();
-      r->E = state_sample_.E();
-      r->learning_frozen = state_sample_.learning_frozen();
-      r->learn_controller = state_sample_.learn_controller();
-      hk::monitor::StateRecord s;
-      s.step = state_sample_.step();
-      s.seq = state_sample_.sensor_seq();
-      s.t = r->analysis->time_of_seq(s.seq);
-      s.E = state_sample_.E();
-      s.xi_norm = state_sample_.xi_norm();
-      s.A = state_sample_.A().data();
-      s.C = state_sample_.C().data();
-      s.h = state_sample_.h().data();
-      s.b = state_sample_.b().data();
-      s.learn_controller = state_sample_.learn_controller();
-      s.learn_model = state_sample_.learn_model();
-      s.frozen = state_sample_.learning_frozen();
-      r->records->state(s, r->analysis->model());
-    }
-    while (pose_.take(pose_sample_, writer)) {
-      RobotEntry* r = existing(pose_sample_.robot().to_string());
-      if (r == nullptr || !speaks_for(writer, r->name)) continue;
-      r->records->pose(pose_sample_.seq(), pose_sample_.sim_time_s(),
-                       pose_sample_.position_m().data(), pose_sample_.linear_velocity_m_s().data());
-      ++pose_samples_;
-    }
-    while (health_in_.take(health_sample_, writer)) {
-      RobotEntry* r = existing(health_sample_.robot().to_string());
-      const std::string daemon = health_sample_.daemon().to_string();
-      // Only a robot's plant and controller are kept (a map keyed by any name would grow).
-      if (r == nullptr || (daemon != "plant" && daemon != "controller") ||
-          !speaks_for(writer, r->name)) {
-        continue;
-      }
-      r->health[daemon] = health_sample_;
-      hk::monitor::RobotRecords::HealthRecord h;
-      h.wall_s = (hk::common::monotonic_ns() - start_ns_) * 1e-9;
-      h.daemon = daemon == "plant" ? 0 : daemon == "controller" ? 1 : 2;
-      h.steps = health_sample_.steps();
-      h.rate_hz = health_sample_.rate_hz();
-      h.overruns = health_sample_.overruns();
-      h.deadline_misses = health_sample_.deadline_misses();
-      h.rejected_frames = health_sample_.rejected_frames();
-      h.wakeup_p50_us = health_sample_.wakeup_latency_p50_us();
-      h.wakeup_p99_us = health_sample_.wakeup_latency_p99_us();
-      h.wakeup_max_us = health_sample_.wakeup_latency_max_us();
-      h.learning_frozen = health_sample_.learning_frozen();
-      r->records->health(h);
-    }
-  }
-
-  void periodic(double interval_s) {
-    rejections_.tick(hk::common::monotonic_ns());
-    hk::common::tick_fastdds_log(hk::common::monotonic_ns());
-    for (auto& [name, r] : robots_) {
-      r.records->flush();
-      const auto& c = r.analysis->counters();
-      r.rate_hz = (c.sensor_frames - r.frames_at_last_view) / interval_s;
-      r.frames_at_last_view = c.sensor_frames;
-      publish_report(r);
-      publish_health(r);
-    }
-    show();
-  }
-
-  void publish_report(const RobotEntry& r) {
-    const auto& a = *r.analysis;
-    report_sample_.robot(r.name);
-    report_sample_.stamp_ns(hk::common::wall_clock_ns());
-    report_sample_.step(r.state_step);
-    report_sample_.sim_time_s(a.sim_time_s());
-    report_sample_.det_A(a.has_model() ? a.model().det : std::numeric_limits<double>::quiet_NaN());
-    report_sample_.singular_values_A(a.has_model() ? a.model().singular_values
-                                                   : std::vector<double>{});
-    report_sample_.window_s(o_.analysis.motors.window_s);
-    report_sample_.hop_s(o_.analysis.motors.hop_s);
-    auto& f = report_sample_.dominant_frequency_hz();
-    auto& p = report_sample_.dominant_power();
-    f.clear();
-    p.clear();
-    for (SpectrumKind kind : {SpectrumKind::kSensors, SpectrumKind::kMotors}) {
-      for (const auto& s : a.spectra(kind)) {
-        f.push_back(s->dominant_hz());
-        p.push_back(s->dominant_power());
-      }
-    }
-    report_sample_.E(r.E);
-    report_sample_.rate_hz(r.rate_hz);
-    std::uint64_t misses = 0, rejected = 0;
-    for (const auto& [daemon, h] : r.health) {
-      misses += h.deadline_misses();
-      rejected += h.rejected_frames();
-    }
-    report_sample_.deadline_misses(misses);
-    report_sample_.rejected_frames(rejected);
-    report_.write(report_sample_);
-  }
-
-  void publish_health(const RobotEntry& r) {
-    const auto& c = r.analysis->counters();
-    health_out_sample_.robot(r.name);
-    health_out_sample_.daemon("monitor");
-    health_out_sample_.wire_version(hk::WIRE_VERSION_CURRENT);
-    health_out_sample_.stamp_ns(hk::common::wall_clock_ns());
-    health_out_sample_.steps(c.sensor_frames);
-    health_out_sample_.rate_hz(r.rate_hz);
-    health_out_sample_.deadline_misses(0);
-    health_out_sample_.rejected_frames(c.size_mismatches + c.non_finite_models);
-    char note[hk::REASON_MAX + 1];
-    std::snprintf(note, sizeof note,
-                  "missed %llu sensor and %llu motor frames; refused %llu bad names, %llu robots, "
-                  "%llu samples outside their robot's partition",
-                  static_cast<unsigned long long>(c.missed_sensor_frames),
-                  static_cast<unsigned long long>(c.missed_motor_frames),
-                  static_cast<unsigned long long>(rejected_names_),
-                  static_cast<unsigned long long>(refused_robots_),
-                  static_cast<unsigned long long>(wrong_partition_));
-    health_out_sample_.note(note);
-    health_out_.write(health_out_sample_);
-  }
-
-  static std::string frequencies(const hk::monitor::RobotAnalysis& a, SpectrumKind kind) {
-    std::string s;
-    char buf[32];
-    for (const auto& f : a.spectra(kind)) {
-      std::snprintf(buf, sizeof buf, " %.2f", f->dominant_hz());
-      s += buf;
-    }
-    return s;
-  }
-
-  std::string block(const RobotEntry& r) const {
-    const auto& a = *r.analysis;
-    const auto& c = a.counters();
-    char line[512];
-    std::string out;
-    std::snprintf(line, sizeof line,
-                  "%s: step %llu  t %.1f s  rate %.0f frames/s  E %.3g  det A %.3g  sv ratio "
-                  "%.3f\n",
-                  r.name.c_str(), static_cast<unsigned long long>(r.state_step), a.sim_time_s(),
-                  r.rate_hz, r.E, a.has_model() ? a.model().det : 0.0,
-                  a.has_model() ? a.model().smallest_over_largest : 0.0);
-    out += line;
-    out += "  dominant Hz  x:" + frequencies(a, SpectrumKind::kSensors) +
-           "  y:" + frequencies(a, SpectrumKind::kMotors) + "\n";
-    std::snprintf(line, sizeof line, "  learning %s  missed frames %llu/%llu  repeats %llu",
-                  r.learning_frozen    ? "frozen"
-                  : r.learn_controller ? "on"
-                                       : "model only",
-                  static_cast<unsigned long long>(c.missed_sensor_frames),
-                  static_cast<unsigned long long>(c.missed_motor_frames),
-                  static_cast<unsigned long long>(c.repeated_frames));
-    out += line;
-    for (const auto& [daemon, h] : r.health) {
-      std::snprintf(line, sizeof line, "  %s: deadline misses %llu rejected %llu", daemon.c_str(),
-                    static_cast<unsigned long long>(h.deadline_misses()),
-                    static_cast<unsigned long long>(h.rejected_frames()));
-      out += line;
-    }
-    return out + "\n";
-  }
-
-  // Live: the blocks redrawn in place. Lines: one line per robot ("  " separated parts).
-  void show() {
-    if (o_.view == "none") return;
-    std::string text;
-    for (const auto& [name, r] : robots_) {
-      std::string b = block(r);
-      if (!live_) {
-        b.pop_back();
-        for (std::size_t p; (p = b.find("\n  ")) != std::string::npos;) b.replace(p, 3, " | ");
-        b += "\n";
-      }
-      text += b;
-    }
-    if (robots_.empty()) {
-      text = "hk-monitor: waiting for robots on domain " + std::to_string(o_.domain) + "\n";
-    }
-    if (live_) std::fputs("\033[H\033[2J", stdout);
-    std::fputs(text.c_str(), stdout);
-    std::fflush(stdout);
-  }
-
-  hk::monitor::FigureInputs figure_inputs(const RobotEntry& r) const {
-    const auto& c = r.analysis->counters();
-    hk::monitor::FigureInputs in;
-    in.dir = r.records->dir();
-    in.robot = r.name;
-    in.sensors = r.analysis->sensors();
-    in.motors = r.analysis->motors();
-    const auto window = [](const auto& stft) { return stft.front()->window_samples(); };
-    in.sensor_spectra = c.sensor_frames > window(r.analysis->spectra(SpectrumKind::kSensors));
-    in.motor_spectra = c.motor_frames > window(r.analysis->spectra(SpectrumKind::kMotors));
-    in.state = c.state_samples > 1;
-    in.motor_values = c.motor_frames > 1;
-    in.pose = pose_samples_ > 1;
-    return in;
-  }
-
-  void render(RobotEntry& r) {
-    r.records->flush();
-    r.figures->render(figure_inputs(r));
-  }
-
-  void finish() {
-    nlohmann::json summary = {
-        {"robots", nlohmann::json::object()},    {"cpu_s", hk::common::cpu_seconds()},
-        {"malformed_states", malformed_states_}, {"rejected_robot_names", rejected_names_},
-        {"refused_robots", refused_robots_},     {"wrong_wire_version", wrong_wire_version_},
-        {"outside_partition", wrong_partition_}};
-    for (auto& [name, r] : robots_) {
-      r.records->flush();
-      bool figures_ok = true;
-      if (!o_.no_figures) {
-        r.figures->finish();
-        figures_ok = r.figures->render(figure_inputs(r)) && r.figures->finish();
-      }
-      const auto& c = r.analysis->counters();
-      summary["robots"][name] = {{"dir", r.records->dir()},
-                                 {"sensor_frames", c.sensor_frames},
-                                 {"motor_frames", c.motor_frames},
-                                 {"state_samples", c.state_samples},
-                                 {"missed_sensor_frames", c.missed_sensor_frames},
-                                 {"missed_motor_frames", c.missed_motor_frames},
-                                 {"repeated_frames", c.repeated_frames},
-                                 {"plant_restarts", c.plant_restarts},
-                                 {"size_mismatches", c.size_mismatches},
-                                 {"non_finite_models", c.non_finite_models},
-                                 {"foreign_frames", r.foreign_frames},
-                                 {"invalid_frames", r.invalid_frames},
-                                 {"sample_rate_hz", r.analysis->sample_rate_hz()},
-                                 {"sim_time_s", r.analysis->sim_time_s()},
-                                 {"figures", !o_.no_figures && figures_ok}};
-      hk::common::write_file_atomically(r.records->dir() + "/monitor.json",
-                                        summary["robots"][name].dump(2) + "\n");
-      log("%s: %llu sensor frames (%llu missed), %llu motor frames (%llu missed), %llu states; "
-          "%s",
-          name.c_str(), static_cast<unsigned long long>(c.sensor_frames),
-          static_cast<unsigned long long>(c.missed_sensor_frames),
-          static_cast<unsigned long long>(c.motor_frames),
-          static_cast<unsigned long long>(c.missed_motor_frames),
-          static_cast<unsigned long long>(c.state_samples),
-          o_.no_figures ? "no figures (--no-figures)"
-          : figures_ok  ? ("figures in " + r.records->dir()).c_str()
-                        : "figures failed");
-    }
-    hk::common::write_file_atomically(o_.out + "/monitor.json", summary.dump(2) + "\n");
-  }
-
-  const Options& o_;
-  DdsParticipant& participant_;
-  const std::string partition_;
-  TopicReader<hk::SensorFrame, hk::SensorFramePubSubType> sensors_;
-  TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
-  TopicReader<hk::ControllerState, hk::ControllerStatePubSubType> state_;
-  TopicReader<hk::PlantPose, hk::PlantPosePubSubType> pose_;
-  TopicReader<hk::DaemonHealth, hk::DaemonHealthPubSubType> health_in_;
-  TopicWriter<hk::MonitorReport, hk::MonitorReportPubSubType> report_;
-  TopicWriter<hk::DaemonHealth, hk::DaemonHealthPubSubType> health_out_;
-  std::map<std::string, RobotEntry> robots_;
-  hk::SensorFrame sensor_;
-  hk::MotorFrame motor_;
-  hk::ControllerState state_sample_;
-  hk::PlantPose pose_sample_;
-  hk::DaemonHealth health_sample_, health_out_sample_;
-  hk::MonitorReport report_sample_;
-  std::int64_t last_sample_ns_ = 0;
-  const std::int64_t start_ns_ = hk::common::monotonic_ns();
-  std::uint64_t malformed_states_ = 0, pose_samples_ = 0;
-  std::uint64_t rejected_names_ = 0, refused_robots_ = 0, wrong_wire_version_ = 0;
-  std::uint64_t wrong_partition_ = 0;
-  hk::common::RateLimitedLog rejections_{"hk-monitor"};
-  bool live_ = false;
-};
-
-}  // namespace
+#include "hk/node/monitor_node.hpp"
 
 int main(int argc, char** argv) {
-  Options o;
+  hk::node::MonitorNodeConfig o;
+  hk::common::DaemonOptions daemon;
   bool all = false;
   CLI::App app{
       "hk-monitor: watches robots over DDS: det A and the singular values of the model A, "
@@ -600,16 +28,13 @@ int main(int argc, char** argv) {
       "on hk/monitor_report, shows a live view, writes CSV logs and PNG figures into OUT/ROBOT/.",
       "hk-monitor"};
   hk::common::add_version_flag(app, hk::WIRE_VERSION_CURRENT);
-  // A flag given twice: the last one counts (an environment file can override a unit's default).
-  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  hk::common::DaemonFlagHelp help;
+  help.stats_json = "also write the run's summary (what OUT/monitor.json holds) to this file";
+  hk::common::add_daemon_flags(app, daemon, 0, help);
   auto* robot =
       app.add_option("--robot", o.robot, "monitor only this robot")
           ->check([](const std::string& name) { return hk::common::robot_name_problem(name); });
   app.add_flag("--all", all, "monitor every robot on the domain (the default)")->excludes(robot);
-  app.add_option("--domain", o.domain, "DDS domain id")
-      ->check(CLI::Range(0, 232))
-      ->capture_default_str();
-  app.add_option("--profile", o.profile, hk::common::kProfileOptionHelp)->capture_default_str();
   app.add_option("--max-robots", o.max_robots,
                  "track at most this many robots; samples of further robots are refused and "
                  "counted")
@@ -657,11 +82,11 @@ int main(int argc, char** argv) {
   app.add_option("--idle-exit", o.idle_exit_s,
                  "stop this many seconds after the last sample, once a robot was seen (0: never)")
       ->check(CLI::NonNegativeNumber);
-  std::string config_path;
-  hk::common::add_config_option(app, config_path);
-  if (const int status = hk::common::parse_command_line(app, argc, argv); status >= 0) {
+  if (const int status = hk::common::parse_daemon_command_line(app, daemon, argc, argv);
+      status >= 0) {
     return status;
   }
+  o.domain = daemon.domain;
   for (const auto* s : {&o.analysis.sensors, &o.analysis.motors}) {
     if (s->hop_s > s->window_s) {
       std::fprintf(stderr, "hk-monitor: a hop (%g s) longer than its window (%g s)\n", s->hop_s,
@@ -677,14 +102,18 @@ int main(int argc, char** argv) {
   }
   hk::common::install_shutdown_handlers();
   try {
-    DdsParticipant participant(o.domain, o.profile, "hk-monitor", "monitor");
-    MonitorNode node(o, participant);
-    std::fprintf(stderr, "hk-monitor: %s, domain %d, profile %s, records in %s\n",
-                 o.robot.empty() ? "all robots" : ("robot " + o.robot).c_str(), o.domain,
-                 participant.profile_path().c_str(), o.out.c_str());
+    hk::common::DdsParticipant participant(daemon.domain, daemon.profile, "hk-monitor", "monitor");
+    hk::node::MonitorNode node(o, participant);
+    hk::common::log_printf(hk::common::LogLevel::kInfo,
+                           "hk-monitor: %s, domain %d, profile %s, records in %s",
+                           o.robot.empty() ? "all robots" : ("robot " + o.robot).c_str(),
+                           daemon.domain, participant.profile_path().c_str(), o.out.c_str());
     node.run();
+    if (!daemon.stats_json.empty()) {
+      hk::common::write_file_atomically(daemon.stats_json, node.summary().dump(2) + "\n");
+    }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hk-monitor: %s\n", e.what());
+    hk::common::log_printf(hk::common::LogLevel::kError, "hk-monitor: %s", e.what());
     return 1;
   }
   return 0;

@@ -22,6 +22,7 @@
 #include "controller/test_matrices.hpp"
 #include "hk/controller/forward_model.hpp"
 #include "hk/controller/homeokinetic_controller.hpp"
+#include "time_loop_error.hpp"
 
 namespace {
 

@@ -102,3 +102,14 @@ TEST_CASE("after a reset the next frame is a first frame", "[frame_session]") {
   CHECK(d.action == Action::kStep);
   CHECK(d.event == Event::kNone);
 }
+
+TEST_CASE("AWaitingLoopKnowsWhenTheDeadlineComes", "[frame_session]") {
+  hk::controller::FrameSession session(1000);
+  session.start(0);
+  CHECK(session.next_deadline_ns() == INT64_MAX);  // no frame yet: nothing to miss
+  session.on_frame(0, 500);
+  CHECK(session.next_deadline_ns() == 1501);
+  CHECK_FALSE(session.check_deadline(1500));
+  CHECK(session.check_deadline(session.next_deadline_ns()));
+  CHECK(session.next_deadline_ns() == INT64_MAX);  // frozen: nothing more to miss
+}

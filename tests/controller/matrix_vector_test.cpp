@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "controller/test_matrices.hpp"
-#include "hk/controller/matrix_vector.hpp"
+#include "kernels/matrix_vector.hpp"
 
 TEST_CASE("MultiplyAgreesWithEigenAtEveryRemainder", "[matrix_vector]") {
   const int rows = GENERATE(1, 2, 3, 4, 5, 7, 8, 9, 12, 13, 20, 23, 64);

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "hk/controller/motor_tanh.hpp"
+#include "kernels/motor_tanh.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include "controller/test_matrices.hpp"
-#include "hk/controller/padded_linear_algebra.hpp"
+#include "kernels/padded_linear_algebra.hpp"
 
 namespace padded = hk::controller::padded;
 using padded::PaddedMatrix;

@@ -44,7 +44,7 @@ TEST_CASE("RequestsApplyAtOnceOrAreRejectedWithTheReason", "[parameter_requests]
         ParameterOutcome::kNotANumber);
   CHECK(requests.submit(c, request("seed", 3)).result == ParameterOutcome::kNotAtRuntime);
   const auto rejected = requests.submit(c, request("eps_a", -1));
-  CHECK_THAT(rejected.reason, Catch::Contains("outside [0, 10]"));
+  CHECK_THAT(rejected.reason.str(), Catch::Contains("outside [0, 10]"));
   CHECK(c.params().eps_a == 0.1);  // unchanged
 }
 
@@ -59,7 +59,7 @@ TEST_CASE("ControllerMatrixAndBiasAreSetWithTheirShapes", "[parameter_requests]"
   r.values = {0.6, 0.6};
   const auto wrong = requests.submit(c, r);
   CHECK(wrong.result == ParameterOutcome::kWrongShape);
-  CHECK_THAT(wrong.reason, Catch::Contains("needs 6 values (2 x 3, row-major), got 2"));
+  CHECK_THAT(wrong.reason.str(), Catch::Contains("needs 6 values (2 x 3, row-major), got 2"));
   ParameterRequest h = request("h", 0);
   h.values = {0.3, -0.3};
   CHECK(requests.submit(c, h).result == ParameterOutcome::kApplied);
@@ -114,7 +114,7 @@ TEST_CASE("ScheduledAndHeldRequestsShareOneBoundedQueue", "[parameter_requests][
   }
   const auto full = requests.hold(request("eps_c", 0.2));
   CHECK(full.result == ParameterOutcome::kQueueFull);
-  CHECK_THAT(full.reason, Catch::Contains("64 requests wait already"));
+  CHECK_THAT(full.reason.str(), Catch::Contains("64 requests wait already"));
   HomeokineticController c(2, 2);
   std::vector<hk::controller::RequestStatus> released;
   requests.release_held(c, released);

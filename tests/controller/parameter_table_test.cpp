@@ -44,7 +44,7 @@ TEST_CASE("SettingAParameterValidatesIt", "[params]") {
 
   auto r = set_parameter(p, "eps_x", 1.0, runtime);
   CHECK(r.outcome == ParameterOutcome::kUnknownName);
-  CHECK_THAT(r.reason, Catch::Contains("eps_x"));
+  CHECK_THAT(r.reason.str(), Catch::Contains("eps_x"));
 
   r = set_parameter(p, "eps_c", std::numeric_limits<double>::quiet_NaN(), runtime);
   CHECK(r.outcome == ParameterOutcome::kNotANumber);
@@ -53,7 +53,7 @@ TEST_CASE("SettingAParameterValidatesIt", "[params]") {
 
   r = set_parameter(p, "eps_c", -0.1, runtime);
   CHECK(r.outcome == ParameterOutcome::kOutOfRange);
-  CHECK_THAT(r.reason, Catch::Contains("[0, 10]"));
+  CHECK_THAT(r.reason.str(), Catch::Contains("[0, 10]"));
 
   CHECK(set_parameter(p, "learn_model", 0.5, runtime).outcome == ParameterOutcome::kOutOfRange);
   CHECK(set_parameter(p, "learn_model", 0.0, runtime).applied());

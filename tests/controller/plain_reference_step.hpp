@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The reference step of docs/design.md written in the plainest dynamic-size Eigen, one expression per
-// line, with temporaries everywhere and noise-free. Two uses: the independent reference that
+// The reference step of docs/design.md written in the plainest dynamic-size Eigen, one expression
+// per line, with temporaries everywhere and noise-free. Two uses: the independent reference that
 // HomeokineticController is tested against, and the "straightforward implementation" baseline
 // of deploy/bench.sh.
 

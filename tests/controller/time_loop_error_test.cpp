@@ -4,7 +4,7 @@
 #include <Eigen/LU>
 
 #include "controller/test_matrices.hpp"
-#include "hk/controller/time_loop_error.hpp"
+#include "time_loop_error.hpp"
 
 using hk::controller::TimeLoopError;
 

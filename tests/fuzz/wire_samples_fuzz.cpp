@@ -16,9 +16,9 @@
 #include "hk/controller/parameter_requests.hpp"
 #include "hk/controller/sensor_frame_check.hpp"
 #include "hk/monitor/robot_analysis.hpp"
+#include "hk/node/parameter_wire.hpp"
 #include "hk/plant/plant.hpp"
 #include "loopPubSubTypes.h"
-#include "parameter_wire.hpp"
 #include "paramsPubSubTypes.h"
 #include "statePubSubTypes.h"
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "parameter_wire.hpp"
+#include "hk/node/parameter_wire.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// A daemon's command line: --config FILE read strictly first (config_file.hpp), then CLI11.
-// Header-only, for the daemons (which link CLI11); hk_common itself does not.
+// A program's command line: --config FILE read strictly first (config_file.hpp), then CLI11.
+// Header-only, for the programs (which link CLI11); hk_common itself does not. The flags the
+// daemons share are in daemon_options.hpp.
 
 #include <cstdio>
 #include <string>

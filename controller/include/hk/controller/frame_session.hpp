@@ -45,6 +45,14 @@ class FrameSession {
   void answered(std::uint64_t seq);
   // A pass of the loop at `now_ns`: true when learning has just frozen (the deadline passed).
   bool check_deadline(std::int64_t now_ns);
+  // When check_deadline() would next turn true if no frame came (INT64_MAX: it cannot now),
+  // so that a waiting loop wakes for it.
+  std::int64_t next_deadline_ns() const {
+    if (frozen_ || !seen_frame_) return INT64_MAX;
+    return last_frame_ns_ + deadline_ns_ + 1;
+  }
+  // The last frame (or the start) in CLOCK_MONOTONIC nanoseconds.
+  std::int64_t last_frame_ns() const { return last_frame_ns_; }
   // Nothing arrived for `seconds` (from the start, or the last frame).
   bool idle_for(double seconds, std::int64_t now_ns) const {
     return (now_ns - last_frame_ns_) * 1e-9 > seconds;

@@ -16,14 +16,13 @@
 // `seed`; a noise draw happens only on steps with noise > 0.
 
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 
 #include <Eigen/Core>
 
-#include "hk/controller/motor_tanh.hpp"
 #include "hk/controller/parameter_table.hpp"
-#include "hk/controller/time_loop_error.hpp"
 
 namespace hk::controller {
 
@@ -59,6 +58,12 @@ class HomeokineticController {
   // Preallocates everything for n sensors and m motors (1 <= n, m). Throws std::invalid_argument
   // for sizes < 1. The parameters are taken as given (they come from the table's set_parameter).
   HomeokineticController(int sensors, int motors, const ControllerParams& params = {});
+  ~HomeokineticController();
+  HomeokineticController(HomeokineticController&&) noexcept;
+  HomeokineticController& operator=(HomeokineticController&&) noexcept;
+  HomeokineticController(const HomeokineticController& other);
+  // Between controllers of the same n and m, copies without allocating (CheckpointWriter).
+  HomeokineticController& operator=(const HomeokineticController& other);
 
   // One reference step. Writes y_sent (m entries). Real-time safe: no allocation, no throw.
   StepStatus step(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y_sent);
@@ -81,6 +86,10 @@ class HomeokineticController {
   // std::invalid_argument on a wrong shape or a non-finite value.
   void set_controller_matrix(const Eigen::MatrixXd& C);
   void set_controller_bias(const Eigen::VectorXd& h);
+  // The same from `count` values as they come on the wire: C row-major (m * n values), h (m).
+  // Real-time safe. Throws std::invalid_argument for another count or a non-finite value.
+  void set_controller_matrix(const double* row_major, std::size_t count);
+  void set_controller_bias(const double* values, std::size_t count);
 
   // The next step acts without learning: its sensor vector does not follow from the previous
   // step's motors (the plant restarted, or sensors came back after a gap). C, h, A, b are kept.
@@ -98,10 +107,12 @@ class HomeokineticController {
   ControllerParams params_;
   LearningState state_;
   StepReport report_;
-  TimeLoopError time_loop_error_;
+  // The time-loop error (Eq. 8, 11) and g of Eq. 2 with their buffers, on the small-matrix
+  // kernels of controller/src/kernels/ (private to hk_controller).
+  struct StepWorkspace;
+  std::unique_ptr<StepWorkspace> workspace_;
   Eigen::VectorXd xi_;  // n
   Eigen::VectorXd z_;   // m
-  MotorTanh tanh_;      // g of Eq. 2
   bool forget_previous_step_ = false;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;

@@ -9,6 +9,8 @@
 #include <string>
 #include <string_view>
 
+#include "hk/common/fixed_text.hpp"
+
 namespace hk::controller {
 
 // Validated parameter values. A default-constructed ControllerParams holds the table's defaults.
@@ -70,15 +72,18 @@ enum class ParameterOutcome {
   kQueueFull,     // more pending requests than the queue holds
 };
 
+// A reason fits the wire's hk::Reason (127 characters).
+using ReasonText = hk::common::FixedText<128>;
+
 struct SetResult {
   ParameterOutcome outcome;
-  std::string reason;  // empty when applied
+  ReasonText reason;  // empty when applied
   bool applied() const { return outcome == ParameterOutcome::kApplied; }
 };
 
 // Checks `value` against the table and stores it in `params` only when it is valid.
 // `now` is kStartUp while the controller is being configured, kRuntime afterwards.
-// Not real-time safe (the reason string allocates on rejection).
+// Real-time safe: no allocation, also on rejection.
 SetResult set_parameter(ControllerParams& params, std::string_view name, double value,
                         ParameterPhase now);
 

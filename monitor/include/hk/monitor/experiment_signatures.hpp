@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The measured signatures of the paper's experiments (docs/design.md, "The experiments"), computed from
-// the monitor's records of one robot (robot_records.hpp). Each signature is a number compared
+// The measured signatures of the paper's experiments (docs/design.md, "The experiments"), computed
+// from the monitor's records of one robot (robot_records.hpp). Each signature is a number compared
 // with a threshold; the thresholds are ours, chosen from observed runs and stated in the README,
 // and each must fail when its effect is absent (e.g. with controller learning off).
 //

@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-#include "hk/controller/padded_linear_algebra.hpp"
+#include "kernels/padded_linear_algebra.hpp"
 
 namespace hk::controller {
 

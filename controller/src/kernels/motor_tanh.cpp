@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "hk/controller/motor_tanh.hpp"
+#include "kernels/motor_tanh.hpp"
 
 #include <cassert>
 #include <cmath>
 
-#include "hk/controller/padded_linear_algebra.hpp"
+#include "kernels/padded_linear_algebra.hpp"
 
 namespace hk::controller {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "hk/controller/padded_linear_algebra.hpp"
+#include "kernels/padded_linear_algebra.hpp"
 
-#include "row_packets.hpp"
+#include "kernels/row_packets.hpp"
 
 #include <algorithm>
 #include <cassert>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "hk/controller/matrix_vector.hpp"
+#include "kernels/matrix_vector.hpp"
 
 #include <cassert>
 
-#include "row_packets.hpp"
+#include "kernels/row_packets.hpp"
 
 namespace hk::controller {
 

@@ -82,6 +82,13 @@ class DdsParticipant {
   std::chrono::nanoseconds reader_settle_time() const {
     return secure_ ? std::chrono::seconds(2) : std::chrono::milliseconds(500);
   }
+  // How long a daemon stays after its loop ends, before the participant goes: a best-effort
+  // reader drops the samples it has not taken yet when the writer's participant leaves (across
+  // hosts a monitor lost the last frames of a lockstep run), and a lockstep plant that lost the
+  // last answer sends its frame again meanwhile. The one exit linger of every daemon.
+  static constexpr std::chrono::milliseconds exit_linger() {
+    return std::chrono::milliseconds(500);
+  }
   // The error of a writer or reader Fast DDS did not create: "cannot create a writer on hk/sensors
   // in partition 'b'", with the secure profile followed by the identity whose permissions may
   // have refused it.
@@ -190,6 +197,9 @@ class TopicReader {
     }
     return false;
   }
+
+  // Triggered while data is available: for a WaitSet of another thread (DaemonTelemetry).
+  fdds::Condition& data_condition() { return reader_->get_statuscondition(); }
 
   // Blocks until data may be available or `timeout` passes. Returns false on timeout.
   bool wait(std::chrono::nanoseconds timeout) {

@@ -83,6 +83,7 @@ class PinnedReader : private fdds::DataReaderListener {
                                                  << fdds::StatusMask::liveliness_changed());
     if (reader_ == nullptr) throw participant.refused("reader", topic, robot);
     wait_set_.attach_condition(guard_);
+    active_.reserve(4);
   }
   ~PinnedReader() override {
     reader_->set_listener(nullptr);
@@ -98,7 +99,7 @@ class PinnedReader : private fdds::DataReaderListener {
     if (count_ == 0) return false;
     out = ring_[head_];
     head_ = (head_ + 1) % kCapacity;
-    --count_;
+    if (--count_ == 0) guard_.set_trigger_value(false);
     return true;
   }
   // The newest admitted sample; older ones not taken are dropped.
@@ -107,18 +108,19 @@ class PinnedReader : private fdds::DataReaderListener {
     if (count_ == 0) return false;
     out = ring_[(head_ + count_ - 1) % kCapacity];
     head_ = count_ = 0;
+    guard_.set_trigger_value(false);
     return true;
   }
+  // Triggered while an admitted sample waits to be taken: for a DaemonWaitSet.
+  fdds::Condition& data_condition() { return guard_; }
   // Blocks until a sample is admitted or `timeout` passes. Returns false on timeout.
+  // Real-time safe: no allocation (one thread waits).
   bool wait(std::chrono::nanoseconds timeout) {
-    fdds::ConditionSeq active;
+    fdds::ConditionSeq& active = active_;
     const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
     const eprosima::fastrtps::Duration_t duration(static_cast<int32_t>(s.count()),
                                                   static_cast<uint32_t>((timeout - s).count()));
-    const bool woke =
-        wait_set_.wait(active, duration) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
-    guard_.set_trigger_value(false);
-    return woke;
+    return wait_set_.wait(active, duration) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
   // Forget the pinned writer: the next valid sample from any writer is followed.
   void release_pin() {
@@ -231,7 +233,8 @@ class PinnedReader : private fdds::DataReaderListener {
   WriterPin pin_;
   int matched_writers_ = 0;
   PinnedReaderCounters counters_;
-  T scratch_;  // the listener's (only its thread touches it)
+  T scratch_;                  // the listener's (only its thread touches it)
+  fdds::ConditionSeq active_;  // wait()'s, reserved
   std::array<T, kCapacity> ring_;
   int head_ = 0, count_ = 0;
   char rejected_kind_[64], foreign_kind_[64], pinned_kind_[64], other_robot_kind_[64];

@@ -11,16 +11,26 @@
 
 namespace hk::controller {
 
-inline ParameterRequest request_from_wire(const hk::ParameterUpdate& u) {
-  ParameterRequest r;
+// Fills `r` (reusing its buffers). A name longer than the wire's bound is cut to 31 characters,
+// which no parameter's name is, so it is refused as unknown. "reinitialize" is the one set
+// request that is not a parameter: it becomes kReinitialize.
+inline void request_from_wire(const hk::ParameterUpdate& u, ParameterRequest& r) {
   r.action = u.action() == hk::PARAM_LIST  ? ParameterAction::kList
              : u.action() == hk::PARAM_GET ? ParameterAction::kGet
                                            : ParameterAction::kSet;
   r.id = u.request_id();
   r.name = u.name();
+  if (r.action == ParameterAction::kSet && r.name == "reinitialize") {
+    r.action = ParameterAction::kReinitialize;
+  }
   r.value = u.value();
-  r.values = u.values();
+  r.values.assign(u.values().begin(), u.values().end());
   r.apply_at_step = u.apply_at_step();
+}
+
+inline ParameterRequest request_from_wire(const hk::ParameterUpdate& u) {
+  ParameterRequest r;
+  request_from_wire(u, r);
   return r;
 }
 

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The flags every daemon shares (DaemonOptions), added and documented in one place, and the
+// daemon's parse: --config first, then the command line, then the log set up from --log-level and
+// --log-format.
+
+#include <map>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "hk/common/command_line.hpp"
+#include "hk/common/daemon_log.hpp"
+#include "hk/common/dds_participant.hpp"
+#include "hk/common/robot_name.hpp"
+
+namespace hk::common {
+
+enum class LoopMode { kRealtime, kLockstep };
+
+inline const char* mode_name(LoopMode mode) {
+  return mode == LoopMode::kRealtime ? "realtime" : "lockstep";
+}
+
+// What every daemon's command line shares. Which of them a daemon has: DaemonFlags.
+struct DaemonOptions {
+  std::string name = "robot";  // the robot (kRobotName)
+  LoopMode mode = LoopMode::kRealtime;
+  bool realtime_priority = false;  // with kMode
+  int wait_readers = 0;            // kWaitReaders
+  int domain = 0;
+  std::string profile = "default";
+  std::string stats_json;
+  std::string config;
+  LogLevel log_level = LogLevel::kInfo;
+  LogFormat log_format = default_log_format();
+};
+
+enum DaemonFlags : unsigned { kRobotName = 1, kMode = 2, kWaitReaders = 4 };
+
+// The texts that differ between daemons.
+struct DaemonFlagHelp {
+  const char* mode = "realtime (fixed-rate loop) or lockstep";
+  const char* wait_readers = "wait until this many readers are matched";
+  const char* stats_json = "write the run's figures as JSON at exit";
+};
+
+// Adds --domain, --profile, --stats-json, --config, --log-level and --log-format, and those of
+// `flags`: --name, --mode with --realtime-priority, --wait-readers. A flag given twice: the last
+// one counts (an environment file can override a unit's default).
+inline void add_daemon_flags(CLI::App& app, DaemonOptions& o, unsigned flags,
+                             const DaemonFlagHelp& help = {}) {
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  if ((flags & kRobotName) != 0) {
+    app.add_option("--name", o.name,
+                   "robot name: the key of every sample ([A-Za-z0-9_-], 1 to 31 characters)")
+        ->check([](const std::string& s) { return robot_name_problem(s); })
+        ->capture_default_str();
+  }
+  if ((flags & kMode) != 0) {
+    const std::map<std::string, LoopMode> modes{{"realtime", LoopMode::kRealtime},
+                                                {"lockstep", LoopMode::kLockstep}};
+    app.add_option("--mode", o.mode, help.mode)
+        ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case))
+        ->default_str("realtime");
+    app.add_flag("--realtime-priority", o.realtime_priority,
+                 "realtime: ask for SCHED_FIFO and locked memory (says whether it got them)");
+  }
+  if ((flags & kWaitReaders) != 0) {
+    app.add_option("--wait-readers", o.wait_readers, help.wait_readers)->check(CLI::Range(0, 64));
+  }
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--profile", o.profile, kProfileOptionHelp)->capture_default_str();
+  app.add_option("--stats-json", o.stats_json, help.stats_json);
+  add_config_option(app, o.config);
+  const std::map<std::string, LogLevel> levels{{"debug", LogLevel::kDebug},
+                                               {"info", LogLevel::kInfo},
+                                               {"warning", LogLevel::kWarning},
+                                               {"error", LogLevel::kError}};
+  app.add_option("--log-level", o.log_level, "debug, info, warning or error: the least logged")
+      ->transform(CLI::CheckedTransformer(levels, CLI::ignore_case))
+      ->default_str("info");
+  const std::map<std::string, LogFormat> formats{
+      {"text", LogFormat::kText}, {"journal", LogFormat::kJournal}, {"json", LogFormat::kJson}};
+  app.add_option("--log-format", o.log_format,
+                 "text, journal (syslog priorities for journald; the default under systemd) or "
+                 "json (one object a line)")
+      ->transform(CLI::CheckedTransformer(formats, CLI::ignore_case));
+}
+
+// parse_command_line() for a daemon built with add_daemon_flags(): on success the log is set up
+// from --log-level and --log-format.
+inline int parse_daemon_command_line(CLI::App& app, const DaemonOptions& o, int argc, char** argv) {
+  const int status = parse_command_line(app, argc, argv);
+  if (status < 0) configure_log(o.log_level, o.log_format);
+  return status;
+}
+
+}  // namespace hk::common

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "hk/common/daemon_telemetry.hpp"
+
+#include <algorithm>
+#include <cstdarg>
+#include <cstdio>
+
+#include "hk/common/fixed_rate_loop.hpp"
+
+namespace hk::common {
+
+namespace fdds = eprosima::fastdds::dds;
+
+DaemonTelemetry::DaemonTelemetry(std::string prefix, HandoffWait wait)
+    : prefix_(std::move(prefix)), wait_(wait), lines_(kLogLines) {
+  active_.reserve(8);
+  wait_set_.attach_condition(guard_);
+}
+
+DaemonTelemetry::~DaemonTelemetry() {
+  stop();
+  wait_set_.detach_condition(guard_);
+}
+
+void DaemonTelemetry::attach(fdds::Condition& condition) { wait_set_.attach_condition(condition); }
+
+void DaemonTelemetry::detach(fdds::Condition& condition) { wait_set_.detach_condition(condition); }
+
+void DaemonTelemetry::start(Work work, Work each_second) {
+  work_ = std::move(work);
+  each_second_ = std::move(each_second);
+  thread_ = std::thread([this] { run(); });
+}
+
+void DaemonTelemetry::stop() {
+  if (!thread_.joinable()) {
+    write_lines();
+    return;
+  }
+  stop_ = true;
+  guard_.set_trigger_value(true);
+  thread_.join();
+  lines_.close();
+  write_lines();
+}
+
+void DaemonTelemetry::log(LogLevel level, const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  lines_.push(
+      [&](LogRecord& r) {
+        r.level = level;
+        char text[512];
+        std::vsnprintf(text, sizeof text, format, args);
+        r.text.format("%s%s", prefix_.c_str(), text);
+      },
+      wait_);
+  va_end(args);
+  wake();
+}
+
+void DaemonTelemetry::warning_sink(void* context, const char* line) {
+  auto* self = static_cast<DaemonTelemetry*>(context);
+  self->lines_.push(
+      [line](LogRecord& r) {
+        r.level = LogLevel::kWarning;
+        r.text = line;
+      },
+      self->wait_);
+  self->wake();
+}
+
+void DaemonTelemetry::wake() { guard_.set_trigger_value(true); }
+
+void DaemonTelemetry::write_lines() {
+  while (lines_.pop(line_)) log_line(line_.level, line_.text.c_str());
+  if (const std::uint64_t dropped = lines_.dropped(); dropped != reported_drops_) {
+    log_printf(LogLevel::kWarning, "%s%llu log line(s) dropped: the log could not keep up",
+               prefix_.c_str(), static_cast<unsigned long long>(dropped - reported_drops_));
+    reported_drops_ = dropped;
+  }
+}
+
+void DaemonTelemetry::run() {
+  std::int64_t next_second = monotonic_ns() + 1'000'000'000;
+  while (!stop_) {
+    const std::int64_t wait_ns = std::max<std::int64_t>(next_second - monotonic_ns(), 0);
+    const eprosima::fastrtps::Duration_t timeout(static_cast<int32_t>(wait_ns / 1'000'000'000),
+                                                 static_cast<uint32_t>(wait_ns % 1'000'000'000));
+    wait_set_.wait(active_, timeout);
+    guard_.set_trigger_value(false);
+    const std::int64_t now = monotonic_ns();
+    if (work_) work_(now);
+    if (now >= next_second) {
+      if (each_second_) each_second_(now);
+      next_second = now + 1'000'000'000;
+    }
+    write_lines();
+  }
+  if (work_) work_(monotonic_ns());
+}
+
+}  // namespace hk::common

@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Everything of hk-controller that is not real-time work, on the telemetry thread
+// (DaemonTelemetry): it publishes hk/state, hk/health and hk/param_status, writes the CSV records,
+// writes the log, and takes the parameter requests of hk/params, checks what can be checked
+// without the controller (robot, size), and hands them to the loop ready to apply.
+//
+// The loop's side (post_*, take_request, log) is real-time safe once shape() has sized the slots
+// for the controller's n and m: it copies into preallocated slots of bounded queues
+// (HandoffQueue). In realtime mode a full queue drops and counts (the loop never waits); in
+// lockstep it waits, so that nothing is lost and runs stay deterministic.
+
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "hk/common/daemon_telemetry.hpp"
+#include "hk/common/dds_participant.hpp"
+#include "hk/common/handoff_queue.hpp"
+#include "hk/common/health_publisher.hpp"
+#include "hk/common/pinned_reader.hpp"
+#include "hk/common/rate_limited_log.hpp"
+#include "hk/controller/homeokinetic_controller.hpp"
+#include "hk/controller/parameter_requests.hpp"
+#include "hk/node/controller_node_config.hpp"
+#include "loopPubSubTypes.h"
+#include "observationPubSubTypes.h"
+#include "paramsPubSubTypes.h"
+#include "statePubSubTypes.h"
+
+namespace hk::node {
+
+using SensorReader = hk::common::PinnedReader<hk::SensorFrame, hk::SensorFramePubSubType>;
+
+// What the loop says about itself once a second (the health note is made from it off the loop).
+struct ControllerHealth {
+  hk::common::HealthFigures figures;
+  bool started = false;     // a controller exists (n and m known)
+  bool seen_frame = false;  // a sensor frame has come
+  bool frozen = false;      // learning frozen: no frames for the sensor deadline
+};
+
+// One learnt-from step for the CSV records.
+struct StepRecord {
+  std::uint64_t step = 0;
+  std::vector<double> x, y;
+  double E = 0;
+};
+
+class ControllerTelemetry {
+ public:
+  static constexpr std::size_t kStates = 64, kStatuses = 256, kRecords = 256, kRequests = 16;
+
+  ControllerTelemetry(const ControllerNodeConfig& config, hk::common::DdsParticipant& participant);
+  ~ControllerTelemetry();
+
+  // Before start(): the sensor reader whose counters go into the health note (they are
+  // thread-safe). Its rejections are logged through rejections().
+  void watch(const SensorReader& sensors) { sensors_ = &sensors; }
+  void start();
+  // Runs the last work (the last samples and lines go out) and joins the thread.
+  void stop();
+
+  // --- the loop's side ---
+  // At a controller's start (not real-time: it sizes the slots for n and m).
+  void shape(int sensors, int motors);
+  void post_state(const hk::controller::HomeokineticController& c, std::uint64_t sensor_seq,
+                  bool frozen, std::uint64_t rejected_frames);
+  void post_record(std::uint64_t step, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                   double E);
+  // Statuses to publish; refusals of set requests are also logged (rate-limited).
+  void post_statuses(const std::vector<hk::controller::RequestStatus>& statuses,
+                     hk::controller::ParameterAction action);
+  void post_health(const ControllerHealth& health);
+  // The next checked request, ready for ParameterRequests::handle().
+  bool take_request(hk::controller::ParameterRequest& request);
+  hk::common::DaemonTelemetry& log() { return thread_; }
+  hk::common::RateLimitedLog& rejections() { return rejections_; }
+
+  // For the statistics (any thread).
+  std::uint64_t requests_seen() const { return requests_seen_.load(); }
+  std::uint64_t dropped() const;
+
+ private:
+  struct StatusRecord {
+    hk::controller::RequestStatus status;
+    bool log_refusal = false;
+  };
+  void work(std::int64_t now_ns);
+  void each_second(std::int64_t now_ns);
+  void take_parameter_requests();
+  void publish_status(const hk::controller::RequestStatus& s);
+  void publish_health(std::int64_t now_ns);
+  static std::FILE* open_record(const std::string& path);
+
+  const ControllerNodeConfig& config_;
+  const SensorReader* sensors_ = nullptr;
+  hk::common::HandoffWait wait_;
+  hk::common::DaemonTelemetry thread_;
+  hk::common::RateLimitedLog rejections_;
+  hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType> state_writer_;
+  hk::common::TopicWriter<hk::ParameterStatus, hk::ParameterStatusPubSubType> status_writer_;
+  hk::common::TopicReader<hk::ParameterUpdate, hk::ParameterUpdatePubSubType> params_reader_;
+  hk::common::HealthPublisher health_;
+
+  hk::common::HandoffQueue<hk::ControllerState> states_;
+  hk::common::HandoffQueue<StatusRecord> statuses_;
+  hk::common::HandoffQueue<StepRecord> records_;
+  hk::common::HandoffQueue<ControllerHealth> health_in_;
+  hk::common::HandoffQueue<hk::controller::ParameterRequest> requests_;
+
+  // The thread's own copies.
+  hk::ControllerState state_out_;
+  StatusRecord status_out_;
+  StepRecord record_out_;
+  ControllerHealth health_out_;
+  bool health_seen_ = false;
+  hk::ParameterUpdate update_;
+  hk::controller::ParameterRequest request_in_;
+  bool request_waiting_ = false;  // request_in_ is taken but the hand-over queue was full
+  bool params_paused_ = false;    // the reader's condition is detached meanwhile
+  std::FILE* sensor_log_ = nullptr;
+  std::FILE* motor_log_ = nullptr;
+  bool motor_header_written_ = false;
+  std::atomic<std::uint64_t> requests_seen_{0};
+};
+
+}  // namespace hk::node

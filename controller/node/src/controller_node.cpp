@@ -1,0 +1,360 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "hk/node/controller_node.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "bounds.h"
+#include "hk/common/atomic_file.hpp"
+#include "hk/common/daemon_log.hpp"
+#include "hk/common/process_stats.hpp"
+#include "hk/common/shutdown_signal.hpp"
+#include "hk/common/topic_names.hpp"
+#include "hk/common/topic_qos.hpp"
+#include "hk/controller/checkpoint.hpp"
+#include "hk/controller/sensor_frame_check.hpp"
+
+namespace hk::node {
+
+using hk::common::LogLevel;
+using hk::common::LoopMode;
+using hk::controller::FrameSession;
+using hk::controller::HomeokineticController;
+
+namespace {
+constexpr std::int64_t kSecondNs = 1'000'000'000;
+constexpr int kRequestsPerPass = 16;  // a flood of requests waits for the next passes
+}  // namespace
+
+ControllerNode::ControllerNode(const ControllerNodeConfig& config,
+                               hk::common::DdsParticipant& participant)
+    : config_(config),
+      sensor_deadline_s_(config.sensor_deadline()),
+      latched_sensors_(config.sensors),
+      latched_motors_(config.motors),
+      telemetry_(config, participant),
+      sensors_(
+          participant, hk::topics::kSensors, config.name, hk::common::pinned_reader_qos(),
+          [this](const hk::SensorFrame& f, char* reason, std::size_t size) {
+            if (f.wire_version() != hk::WIRE_VERSION_CURRENT) {
+              std::snprintf(reason, size, "wire_version %u, this controller speaks %u",
+                            static_cast<unsigned>(f.wire_version()),
+                            static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
+              return false;
+            }
+            hk::controller::SensorFrameLimits limits;
+            limits.sensors = latched_sensors_.load();
+            limits.motors = latched_motors_.load();
+            limits.max_abs = config_.max_abs_sensor;
+            limits.max_sensors = static_cast<int>(hk::SENSORS_MAX);
+            limits.max_motors = static_cast<int>(hk::MOTORS_MAX);
+            return hk::controller::check_sensor_frame(f.x().data(), f.x().size(), f.motor_count(),
+                                                      limits, reason, size);
+          },
+          telemetry_.rejections(), "sensor frame",
+          static_cast<std::int64_t>(std::max(sensor_deadline_s_, 1.0) * 1e9)),
+      motors_(participant, hk::topics::kMotors, config.name,
+              hk::common::loop_writer_qos(config.mode == LoopMode::kRealtime ? 1.0 / config.rate_hz
+                                                                             : 0.01)),
+      session_(static_cast<std::int64_t>(sensor_deadline_s_ * 1e9)),
+      reader_gate_(config.wait_readers,
+                   std::chrono::nanoseconds(participant.reader_settle_time()).count()) {
+  answer_.robot(config.name);
+  answer_.wire_version(hk::WIRE_VERSION_CURRENT);
+  frame_.x().reserve(hk::SENSORS_MAX);
+  answer_.y().reserve(hk::MOTORS_MAX);
+  statuses_.reserve(hk::controller::ParameterRequests::kMaxStatusesPerCall);
+  request_.values.reserve(hk::MATRIX_MAX);
+  if (!config.checkpoint.empty()) resume_from_checkpoint();
+  wait_set_.attach(sensors_.data_condition());
+  telemetry_.watch(sensors_);
+  telemetry_.start();
+}
+
+ControllerNode::~ControllerNode() { telemetry_.stop(); }
+
+void ControllerNode::resume_from_checkpoint() {
+  if (const int orphans = hk::common::remove_orphaned_temporaries(config_.checkpoint);
+      orphans > 0) {
+    hk::common::log_printf(LogLevel::kWarning,
+                           "hk-controller: %s: removed %d temporary file(s) of %s left by a "
+                           "writer that died mid-write",
+                           config_.name.c_str(), orphans, config_.checkpoint.c_str());
+  }
+  checkpoints_ = std::make_unique<hk::controller::CheckpointWriter>(config_.checkpoint);
+  if (config_.fresh || !std::filesystem::exists(config_.checkpoint)) return;
+  controller_ =
+      std::make_unique<HomeokineticController>(hk::controller::load_checkpoint(config_.checkpoint));
+  controller_->forget_previous_step();
+  latched_sensors_ = controller_->sensors();
+  latched_motors_ = controller_->motors();
+  // The learnt state comes from the checkpoint, the runtime parameters from this run.
+  for (const auto& spec : hk::controller::parameter_table()) {
+    if (spec.phase == hk::controller::ParameterPhase::kRuntime) {
+      controller_->set_parameter(spec.name, spec.get(config_.params));
+    }
+  }
+  prepare_for(controller_->sensors(), controller_->motors());
+  hk::common::log_printf(LogLevel::kInfo,
+                         "hk-controller: %s: resumed from checkpoint %s at step %llu (n = %d, "
+                         "m = %d)",
+                         config_.name.c_str(), config_.checkpoint.c_str(),
+                         static_cast<unsigned long long>(controller_->state().step),
+                         controller_->sensors(), controller_->motors());
+}
+
+void ControllerNode::run() {
+  std::unique_ptr<hk::common::FixedRateLoop> loop;
+  if (config_.mode == LoopMode::kRealtime) {
+    loop = std::make_unique<hk::common::FixedRateLoop>(config_.rate_hz);
+  }
+  run_start_ns_ = last_health_ns_ = hk::common::monotonic_ns();
+  session_.start(run_start_ns_);
+  while (!done()) {
+    read_and_update(loop.get());
+    take_parameter_requests();
+    const std::int64_t now = hk::common::monotonic_ns();
+    if (config_.idle_exit_s > 0 && session_.idle_for(config_.idle_exit_s, now)) {
+      telemetry_.log().log(LogLevel::kInfo, "no sensor frame for %.1f s: exiting (--idle-exit)",
+                           config_.idle_exit_s);
+      break;
+    }
+    periodic(loop.get(), now);
+  }
+  if (loop) {
+    wakeup_ = loop->stats().wakeup;
+    overruns_ = loop->stats().overruns;
+  }
+  run_s_ = (hk::common::monotonic_ns() - run_start_ns_) * 1e-9;
+  save_checkpoint_now();
+  linger();
+  telemetry_.stop();
+}
+
+// Read: the newest frame (realtime) or every frame (lockstep); each goes to update().
+void ControllerNode::read_and_update(hk::common::FixedRateLoop* loop) {
+  if (loop != nullptr) {
+    loop->wait_next();
+    if (sensors_.take_newest(frame_)) update(frame_);
+    return;
+  }
+  wait_set_.wait_until(next_duty_ns());
+  while (sensors_.take_next(frame_)) update(frame_);
+}
+
+// The next health sample, the sensor deadline, the "still waiting" line or the idle exit.
+std::int64_t ControllerNode::next_duty_ns() const {
+  std::int64_t due = std::min(last_health_ns_ + kSecondNs, session_.next_deadline_ns());
+  if (!session_.seen_frame()) due = std::min(due, last_waiting_log_ns_ + 10 * kSecondNs);
+  if (config_.idle_exit_s > 0) {
+    due = std::min(
+        due, session_.last_frame_ns() + static_cast<std::int64_t>(config_.idle_exit_s * 1e9) + 1);
+  }
+  return due;
+}
+
+void ControllerNode::update(const hk::SensorFrame& f) {
+  const std::int64_t now = hk::common::monotonic_ns();
+  if (!reader_gate_.open(motors_.matched_readers(), now)) {  // --wait-readers
+    if (!gate_logged_) {
+      telemetry_.log().log(LogLevel::kInfo,
+                           "waiting for %d hk/motors readers before answering (--wait-readers)",
+                           config_.wait_readers);
+      gate_logged_ = true;
+    }
+    return;
+  }
+  // Admitted frames are valid (the reader's check); one admitted before n and m were latched
+  // may still differ from them.
+  if (!controller_) start_controller(f);
+  if (static_cast<int>(f.x().size()) != controller_->sensors() ||
+      f.motor_count() != controller_->motors()) {
+    return;
+  }
+  const std::uint64_t last_seq = session_.last_seq();
+  const auto decision = session_.on_frame(f.seq(), now);
+  if (decision.action == FrameSession::Action::kRepeat) {  // re-sent: same answer, no learning
+    motors_.write(answer_);
+    return;
+  }
+  if (decision.event == FrameSession::Event::kPlantRestarted) {
+    telemetry_.log().log(LogLevel::kWarning,
+                         "sensor seq went back from %llu to %llu: plant restarted; not learning "
+                         "across it",
+                         static_cast<unsigned long long>(last_seq),
+                         static_cast<unsigned long long>(f.seq()));
+  } else if (decision.event == FrameSession::Event::kResumed) {
+    telemetry_.log().log(LogLevel::kInfo, "sensor frames are back: learning resumes");
+  }
+  if (decision.forget_previous_step) controller_->forget_previous_step();
+  statuses_.clear();
+  requests_.apply_due(*controller_, statuses_);
+  telemetry_.post_statuses(statuses_, hk::controller::ParameterAction::kSet);
+
+  x_ = Eigen::Map<const Eigen::VectorXd>(f.x().data(), static_cast<Eigen::Index>(f.x().size()));
+  controller_->step(x_, y_);
+  const std::uint64_t step = controller_->state().step - 1;
+  answer_.seq(f.seq());
+  answer_.stamp_ns(hk::common::wall_clock_ns());
+  answer_.y().assign(y_.data(), y_.data() + y_.size());
+  motors_.write(answer_);
+  ++answers_;
+  session_.answered(f.seq());
+  telemetry_.post_record(step, x_, y_, controller_->last_report().E);
+  if (config_.state_every > 0 && step % config_.state_every == 0) {
+    telemetry_.post_state(*controller_, f.seq(), session_.frozen(), sensors_.counters().invalid);
+  }
+  if (checkpoints_ && config_.checkpoint_every > 0 && (step + 1) % config_.checkpoint_every == 0) {
+    checkpoints_->submit(*controller_);
+  }
+  if (step_observer_) step_observer_(step);
+}
+
+// Warm-up: the controller, its vectors and every slot that depends on n and m are made here.
+void ControllerNode::start_controller(const hk::SensorFrame& f) {
+  const int n = config_.sensors > 0 ? config_.sensors : static_cast<int>(f.x().size());
+  const int m = config_.motors > 0 ? config_.motors : f.motor_count();
+  controller_ = std::make_unique<HomeokineticController>(n, m, config_.params);
+  latched_sensors_ = n;
+  latched_motors_ = m;
+  prepare_for(n, m);
+  telemetry_.log().log(LogLevel::kInfo,
+                       "started: n = %d sensors, m = %d motors (from the first sensor frame)", n,
+                       m);
+  statuses_.clear();
+  requests_.release_held(*controller_, statuses_);
+  telemetry_.post_statuses(statuses_, hk::controller::ParameterAction::kSet);
+}
+
+void ControllerNode::prepare_for(int n, int m) {
+  x_.resize(n);
+  y_.resize(m);
+  requests_.reserve_values(static_cast<std::size_t>(n * m));
+  telemetry_.shape(n, m);
+}
+
+void ControllerNode::take_parameter_requests() {
+  for (int taken = 0; taken < kRequestsPerPass && telemetry_.take_request(request_); ++taken) {
+    statuses_.clear();
+    const bool reinitialize = requests_.handle(controller_.get(), request_, statuses_);
+    telemetry_.post_statuses(statuses_, request_.action);
+    if (!reinitialize) continue;
+    // An operator's answer to a plant of other dimensions: the learnt state is dropped and the
+    // next valid frame sets n and m. The writer pin is kept: a replaced plant is a new writer,
+    // followed once the old one is gone, so a peer that sends this request cannot take the
+    // robot over with its own frames.
+    telemetry_.log().log(LogLevel::kWarning,
+                         "re-initialising on request %llu: the learnt state (n = %d, m = %d) is "
+                         "dropped; n and m come from the next sensor frame",
+                         static_cast<unsigned long long>(request_.id),
+                         controller_ ? controller_->sensors() : config_.sensors,
+                         controller_ ? controller_->motors() : config_.motors);
+    controller_.reset();
+    latched_sensors_ = config_.sensors;
+    latched_motors_ = config_.motors;
+    session_.reset();
+  }
+}
+
+void ControllerNode::periodic(const hk::common::FixedRateLoop* loop, std::int64_t now) {
+  if (!session_.seen_frame() && now - last_waiting_log_ns_ >= 10 * kSecondNs) {
+    if (last_waiting_log_ns_ != 0) {
+      telemetry_.log().log(LogLevel::kInfo,
+                           "still waiting for the plant of robot %s on domain %d: no sensor "
+                           "frame for %.0f s",
+                           config_.name.c_str(), config_.domain, (now - run_start_ns_) * 1e-9);
+    }
+    last_waiting_log_ns_ = now;
+  }
+  if (session_.check_deadline(now)) {
+    telemetry_.log().log(LogLevel::kWarning,
+                         "no sensor frame for %.3f s: learning frozen, state kept",
+                         sensor_deadline_s_);
+  }
+  if (now - last_health_ns_ < kSecondNs) return;
+  last_health_ns_ = now;
+  ControllerHealth h;
+  h.figures.steps = controller_ ? controller_->state().step : 0;
+  h.figures.deadline_misses = session_.deadline_misses();
+  if (loop != nullptr) h.figures.loop = hk::common::loop_figures(loop->stats());
+  h.started = controller_ != nullptr;
+  h.seen_frame = session_.seen_frame();
+  h.frozen = session_.frozen();
+  telemetry_.post_health(h);
+}
+
+// Before the participant goes (DdsParticipant::exit_linger()): a plant that lost the last
+// answer and sends its frame again still gets it.
+void ControllerNode::linger() {
+  const std::int64_t end =
+      hk::common::monotonic_ns() +
+      std::chrono::nanoseconds(hk::common::DdsParticipant::exit_linger()).count();
+  while (hk::common::monotonic_ns() < end && !hk::common::shutdown_requested()) {
+    wait_set_.wait_until(end);
+    while (sensors_.take_next(frame_)) {
+      if (session_.has_answer() && frame_.seq() == session_.last_seq()) {
+        session_.on_frame(frame_.seq(), hk::common::monotonic_ns());  // counted as a repeat
+        motors_.write(answer_);
+      }
+    }
+  }
+}
+
+// The final checkpoint, written before the participant is torn down (Fast DDS 2.9 may abort at
+// teardown under load; the checkpoint is safe by then).
+void ControllerNode::save_checkpoint_now() {
+  if (!checkpoints_ || !controller_) return;
+  const std::size_t failures = checkpoints_->failures();
+  checkpoints_->write_now(*controller_);
+  final_checkpoint_failed_ = checkpoints_->failures() != failures;
+  if (final_checkpoint_failed_) {
+    hk::common::log_printf(LogLevel::kError,
+                           "hk-controller: %s: the final checkpoint %s could not be written",
+                           config_.name.c_str(), config_.checkpoint.c_str());
+  }
+}
+
+bool ControllerNode::done() const {
+  return hk::common::shutdown_requested() || (config_.steps > 0 && answers_ >= config_.steps);
+}
+
+nlohmann::json ControllerNode::stats() const {
+  const auto c = sensors_.counters();
+  return {{"name", config_.name},
+          {"mode", hk::common::mode_name(config_.mode)},
+          {"rate_hz", config_.rate_hz},
+          {"steps", controller_ ? controller_->state().step : 0},
+          {"answers", answers_},
+          {"repeats", session_.repeats()},
+          {"rejected_frames", c.invalid},
+          {"foreign_frames", c.foreign},
+          {"plant_writers_followed", c.pin_releases + 1},
+          {"deadline_misses", session_.deadline_misses()},
+          {"parameter_requests", telemetry_.requests_seen()},
+          {"telemetry_dropped", telemetry_.dropped()},
+          {"wall_s", run_s_},
+          {"loop_ticks", wakeup_.count()},
+          {"overruns", overruns_},
+          {"wakeup_p50_us", wakeup_.quantile_us(0.5)},
+          {"wakeup_p99_us", wakeup_.quantile_us(0.99)},
+          {"wakeup_max_us", wakeup_.max_ns() / 1000.0},
+          {"cpu_s", hk::common::cpu_seconds()}};
+}
+
+void ControllerNode::log_summary() const {
+  hk::common::log_printf(
+      LogLevel::kInfo,
+      "hk-controller: %s: stopped%s: %llu steps, %llu answers, %llu repeats, %llu rejected "
+      "frames, %llu deadline misses, %llu parameter requests%s%s",
+      config_.name.c_str(), hk::common::shutdown_requested() ? " on signal" : "",
+      static_cast<unsigned long long>(controller_ ? controller_->state().step : 0),
+      static_cast<unsigned long long>(answers_),
+      static_cast<unsigned long long>(session_.repeats()),
+      static_cast<unsigned long long>(sensors_.counters().invalid),
+      static_cast<unsigned long long>(session_.deadline_misses()),
+      static_cast<unsigned long long>(telemetry_.requests_seen()),
+      config_.checkpoint.empty() ? "" : ", checkpoint ", config_.checkpoint.c_str());
+}
+
+}  // namespace hk::node

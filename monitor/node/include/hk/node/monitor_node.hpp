@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// hk-monitor's node: watches robots over DDS. It reads hk/sensors, hk/motors, hk/state, hk/pose
+// and hk/health (of one robot's partition, or of every robot's); admits per robot only samples
+// with a valid name, from a writer of that robot's partition, of the robot's size and wire
+// version, from the robot's pinned plant and controller; computes det A and the singular values
+// of A per ControllerState and a short-time Fourier transform of every sensor and motor channel
+// (robot_analysis.hpp); publishes the results on hk/monitor_report and its own health on
+// hk/health; shows a text view; writes CSV records (robot_records.hpp) and PNG figures
+// (figure_renderer.hpp) into OUT/ROBOT/ while running and at the end, and OUT/monitor.json.
+
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "hk/common/dds_participant.hpp"
+#include "hk/monitor/robot_analysis.hpp"
+
+namespace hk::node {
+
+struct MonitorNodeConfig {
+  std::string robot;  // empty: all
+  int domain = 0;     // for the view
+  std::string out = "out/monitor";
+  hk::monitor::AnalysisSettings analysis;
+  double max_hz = 10.0;
+  double figures_every_s = 30.0;
+  double view_every_s = 1.0;
+  std::string view = "auto";
+  double duration_s = 0.0;
+  double idle_exit_s = 0.0;
+  bool no_figures = false;
+  int max_robots = 32;
+};
+
+class MonitorLoop;
+
+class MonitorNode {
+ public:
+  MonitorNode(const MonitorNodeConfig& config, hk::common::DdsParticipant& participant);
+  ~MonitorNode();
+  // Until a signal, the duration or the idle exit; then the records, figures and monitor.json.
+  void run();
+  // After run(): what OUT/monitor.json holds.
+  const nlohmann::json& summary() const;
+
+ private:
+  std::unique_ptr<MonitorLoop> loop_;
+};
+
+}  // namespace hk::node

@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// hk-plant's node: a simulated robot (hk::plant::Plant) between its DDS topics. The loop reads
+// the motor frames of the pinned controller, steps the physics and writes the sensor frame and
+// the pose; its log lines and health go to a telemetry thread (DaemonTelemetry).
+//
+//   realtime  a fixed-rate loop at the control rate: newest motor frame in, physics steps,
+//             sensors out. No motor frame for longer than motor_deadline_s: motors go to zero
+//             (the safe state), logged once, until frames return.
+//   lockstep  publish frame k, wait for the motor frame answering k, step, repeat: as fast as
+//             the machine allows, deterministic for a given seed. A lost frame is re-published
+//             every resend_s seconds; the wait is reported every 5 s.
+// Bad motor frames (wrong length, NaN/Inf, another wire version) are rejected and counted by the
+// pinned reader, never applied.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hk/common/daemon_options.hpp"
+#include "hk/common/daemon_telemetry.hpp"
+#include "hk/common/daemon_wait_set.hpp"
+#include "hk/common/dds_participant.hpp"
+#include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/handoff_queue.hpp"
+#include "hk/common/health_publisher.hpp"
+#include "hk/common/latency_histogram.hpp"
+#include "hk/common/pinned_reader.hpp"
+#include "hk/common/rate_limited_log.hpp"
+#include "hk/plant/plant.hpp"
+#include "loopPubSubTypes.h"
+#include "observationPubSubTypes.h"
+
+namespace hk::node {
+
+struct PlantNodeConfig {
+  std::string name = "robot";
+  hk::common::LoopMode mode = hk::common::LoopMode::kRealtime;
+  int control_interval = 2;       // physics steps per sensor frame
+  double motor_deadline_s = 0.0;  // realtime; 0: five control periods
+  double resend_s = 0.2;          // lockstep: an unanswered frame goes again after this
+  std::uint64_t frames = 0;       // stop after this many frames (0: until a signal)
+  int wait_readers = 0;           // hk/sensors readers before the first frame
+  double wait_readers_timeout_s = 30.0;
+};
+
+class PlantNode {
+ public:
+  PlantNode(const PlantNodeConfig& config, hk::plant::Plant& plant,
+            hk::common::DdsParticipant& participant);
+  ~PlantNode();
+
+  double control_period_s() const { return control_period_s_; }
+  // --wait-readers: false when they did not come within the timeout (or on a signal).
+  bool wait_for_readers();
+  // The loop of the configured mode, then the exit linger (DdsParticipant::exit_linger()).
+  void run();
+  nlohmann::json stats() const;
+  void log_summary() const;
+
+ private:
+  struct PlantHealth {
+    hk::common::HealthFigures figures;
+    bool safe = false;
+  };
+  void run_realtime();
+  void run_lockstep();
+  bool take_motors(const std::uint64_t* answering);
+  void advance();
+  void publish();
+  void publish_pose();
+  void post_health(const hk::common::FixedRateLoop* loop, bool safe);
+  void publish_health(std::int64_t now_ns);
+  bool done() const;
+
+  const PlantNodeConfig& config_;
+  hk::plant::Plant& plant_;
+  hk::common::DdsParticipant& participant_;
+  double control_period_s_;
+  double motor_deadline_s_;
+  hk::common::DaemonTelemetry telemetry_;
+  hk::common::RateLimitedLog rejections_;
+  hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> sensors_;
+  hk::common::TopicWriter<hk::PlantPose, hk::PlantPosePubSubType> pose_;
+  hk::common::PinnedReader<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
+  hk::common::HealthPublisher health_;
+  hk::common::DaemonWaitSet wait_set_;  // lockstep: the motor frames, and the shutdown
+  hk::common::HandoffQueue<PlantHealth> health_in_;
+  PlantHealth health_out_;
+  bool health_seen_ = false;
+  std::int64_t last_health_ns_ = 0;
+  std::vector<double> x_;
+  hk::SensorFrame frame_;
+  hk::MotorFrame motor_;
+  hk::PlantPose pose_sample_;
+
+  double run_s_ = 0;                         // wall time of the loop
+  hk::common::LatencyHistogram round_trip_;  // lockstep: frame published -> its answer applied
+  std::uint64_t frames_ = 0, motor_frames_ = 0, deadline_misses_ = 0, resends_ = 0;
+};
+
+}  // namespace hk::node

@@ -1,0 +1,295 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "hk/node/plant_node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "bounds.h"
+#include "hk/common/fastdds_log.hpp"
+#include "hk/common/process_stats.hpp"
+#include "hk/common/shutdown_signal.hpp"
+#include "hk/common/topic_names.hpp"
+#include "hk/common/topic_qos.hpp"
+
+namespace hk::node {
+
+using hk::common::HandoffWait;
+using hk::common::LogLevel;
+using hk::common::LoopMode;
+
+namespace {
+constexpr std::int64_t kSecondNs = 1'000'000'000;
+}  // namespace
+
+PlantNode::PlantNode(const PlantNodeConfig& config, hk::plant::Plant& plant,
+                     hk::common::DdsParticipant& participant)
+    : config_(config),
+      plant_(plant),
+      participant_(participant),
+      control_period_s_(plant.config().step_s * config.control_interval),
+      motor_deadline_s_(config.motor_deadline_s > 0 ? config.motor_deadline_s
+                                                    : 5 * control_period_s_),
+      telemetry_("hk-plant: " + config.name + ": ",
+                 config.mode == LoopMode::kRealtime ? HandoffWait::kNever : HandoffWait::kForRoom),
+      rejections_("hk-plant: " + config.name, {}, &hk::common::DaemonTelemetry::warning_sink,
+                  &telemetry_),
+      sensors_(participant, hk::topics::kSensors, config.name,
+               hk::common::loop_writer_qos(control_period_s_)),
+      pose_(participant, hk::topics::kPose, config.name, hk::common::state_writer_qos()),
+      motors_(
+          participant, hk::topics::kMotors, config.name, hk::common::pinned_reader_qos(),
+          [this](const hk::MotorFrame& f, char* reason, std::size_t size) {
+            if (f.wire_version() != hk::WIRE_VERSION_CURRENT) {
+              std::snprintf(reason, size, "wire_version %u, this plant speaks %u",
+                            static_cast<unsigned>(f.wire_version()),
+                            static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
+              return false;
+            }
+            return hk::plant::check_motors(f.y().data(), f.y().size(), plant_.motors(), reason,
+                                           size);
+          },
+          rejections_, "motor frame",
+          static_cast<std::int64_t>(std::max(motor_deadline_s_, 1.0) * 1e9)),
+      health_(participant, config.name, "plant"),
+      health_in_(2),
+      x_(static_cast<std::size_t>(plant.sensors())) {
+  frame_.robot(config.name);
+  frame_.wire_version(hk::WIRE_VERSION_CURRENT);
+  frame_.motor_count(static_cast<uint16_t>(plant.motors()));
+  frame_.x().resize(x_.size());
+  motor_.y().reserve(hk::MOTORS_MAX);
+  pose_sample_.robot(config.name);
+  last_health_ns_ = hk::common::monotonic_ns();
+  wait_set_.attach(motors_.data_condition());
+  telemetry_.start(nullptr, [this](std::int64_t now) { publish_health(now); });
+}
+
+PlantNode::~PlantNode() { telemetry_.stop(); }
+
+bool PlantNode::done() const {
+  return hk::common::shutdown_requested() || (config_.frames > 0 && frames_ >= config_.frames);
+}
+
+bool PlantNode::wait_for_readers() {
+  if (config_.wait_readers <= 0) return true;
+  const std::int64_t end =
+      hk::common::monotonic_ns() + static_cast<std::int64_t>(config_.wait_readers_timeout_s * 1e9);
+  while (sensors_.matched_readers() < config_.wait_readers) {
+    if (hk::common::shutdown_requested() || hk::common::monotonic_ns() > end) {
+      hk::common::log_printf(LogLevel::kError,
+                             "hk-plant: %s: %d of %d hk/sensors readers matched after %.1f s: "
+                             "giving up",
+                             config_.name.c_str(), sensors_.matched_readers(), config_.wait_readers,
+                             config_.wait_readers_timeout_s);
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // start-up only
+  }
+  // Best-effort frames sent before the readers are ready for them are lost to them.
+  std::this_thread::sleep_for(participant_.reader_settle_time());
+  hk::common::log_printf(LogLevel::kInfo, "hk-plant: %s: %d hk/sensors readers matched",
+                         config_.name.c_str(), config_.wait_readers);
+  return true;
+}
+
+void PlantNode::run() {
+  if (config_.mode == LoopMode::kRealtime) {
+    run_realtime();
+  } else {
+    run_lockstep();
+  }
+  telemetry_.stop();
+  std::this_thread::sleep_for(hk::common::DdsParticipant::exit_linger());
+}
+
+void PlantNode::run_realtime() {
+  hk::common::FixedRateLoop loop(1.0 / control_period_s_);
+  const std::int64_t run_start = hk::common::monotonic_ns();
+  std::int64_t last_motor_ns = run_start;
+  // Until the first motor frame the motors rest at the safe value; there is no deadline to miss
+  // before a controller has answered at all (a plant started first is not a fault).
+  bool safe = true;
+  bool answered = false;
+  while (!done()) {
+    loop.wait_next();
+    if (take_motors(nullptr)) {
+      last_motor_ns = hk::common::monotonic_ns();
+      if (!answered) {
+        telemetry_.log(LogLevel::kInfo, "first motor frame at frame %llu",
+                       static_cast<unsigned long long>(frames_));
+        answered = true;
+        safe = false;
+      } else if (safe) {
+        telemetry_.log(LogLevel::kInfo, "motor frames are back at frame %llu; resuming",
+                       static_cast<unsigned long long>(frames_));
+        safe = false;
+      }
+    } else if (!safe && (hk::common::monotonic_ns() - last_motor_ns) * 1e-9 > motor_deadline_s_) {
+      plant_.set_safe_motors();
+      safe = true;
+      ++deadline_misses_;
+      telemetry_.log(LogLevel::kWarning,
+                     "no motor frame for %.3f s at frame %llu: motors to the safe state (0)",
+                     motor_deadline_s_, static_cast<unsigned long long>(frames_));
+    }
+    advance();
+    publish();
+    publish_pose();
+    post_health(&loop, safe);
+  }
+  run_s_ = (hk::common::monotonic_ns() - run_start) * 1e-9;
+  telemetry_.log(LogLevel::kInfo, "loop overruns %llu, wake-up latency p99 %.0f us",
+                 static_cast<unsigned long long>(loop.stats().overruns),
+                 loop.stats().wakeup.quantile_us(0.99));
+}
+
+void PlantNode::run_lockstep() {
+  const auto resend_ns = static_cast<std::int64_t>(config_.resend_s * 1e9);
+  const std::int64_t run_start = hk::common::monotonic_ns();
+  while (!done()) {
+    const std::int64_t start = hk::common::monotonic_ns();  // round trip: sense, send, answer
+    publish();
+    const std::uint64_t waiting_for = frame_.seq();
+    std::int64_t last_report = start, resend_at = start + resend_ns;
+    bool answered = false;
+    while (!answered && !hk::common::shutdown_requested()) {
+      wait_set_.wait_until(resend_at);
+      answered = take_motors(&waiting_for);
+      const std::int64_t now = hk::common::monotonic_ns();
+      if (answered || now < resend_at) continue;  // or woken by a stale answer
+      sensors_.write(frame_);  // the frame (or its answer) may have been lost: send it again
+      ++resends_;
+      resend_at = now + resend_ns;
+      if (now - last_report > 5 * kSecondNs) {
+        telemetry_.log(LogLevel::kInfo, "waiting %.0f s for the motor frame answering %llu",
+                       (now - start) * 1e-9, static_cast<unsigned long long>(waiting_for));
+        last_report = now;
+      }
+    }
+    if (!answered) break;
+    round_trip_.record(hk::common::monotonic_ns() - start);
+    publish_pose();
+    advance();
+    post_health(nullptr, false);
+  }
+  run_s_ = (hk::common::monotonic_ns() - run_start) * 1e-9;
+}
+
+// Applies the newest valid motor frame for this robot (in lockstep: the one answering
+// `*answering`). Returns whether one was applied.
+bool PlantNode::take_motors(const std::uint64_t* answering) {
+  // Admitted frames are valid and come from the pinned controller (PinnedReader).
+  bool applied = false;
+  while (motors_.take_next(motor_)) {
+    if (answering != nullptr && motor_.seq() != *answering) continue;  // a stale answer
+    ++motor_frames_;
+    applied = plant_.set_motors(motor_.y().data(), motor_.y().size()) ==
+                  hk::plant::MotorStatus::kApplied ||
+              applied;
+  }
+  return applied;
+}
+
+void PlantNode::advance() {
+  for (int i = 0; i < config_.control_interval; ++i) plant_.step();
+}
+
+// Frame k carries seq k.
+void PlantNode::publish() {
+  frame_.seq(frames_);
+  plant_.sense(x_.data());
+  frame_.x().assign(x_.begin(), x_.end());
+  frame_.sim_time_s(plant_.time_s());
+  frame_.stamp_ns(hk::common::wall_clock_ns());
+  sensors_.write(frame_);
+  ++frames_;
+}
+
+// Ground truth of the frame just published. In lockstep it goes out after the answer has come,
+// off the sensor-to-motor path.
+void PlantNode::publish_pose() {
+  const hk::plant::Pose p = plant_.pose();
+  pose_sample_.seq(frame_.seq());
+  pose_sample_.sim_time_s(plant_.time_s());
+  pose_sample_.stamp_ns(frame_.stamp_ns());
+  pose_sample_.position_m(p.position_m);
+  pose_sample_.orientation(p.orientation);
+  pose_sample_.linear_velocity_m_s(p.linear_velocity_m_s);
+  pose_sample_.angular_velocity_rad_s(p.angular_velocity_rad_s);
+  pose_.write(pose_sample_);
+}
+
+// Once a second the loop hands its figures to the telemetry thread.
+void PlantNode::post_health(const hk::common::FixedRateLoop* loop, bool safe) {
+  const std::int64_t now = hk::common::monotonic_ns();
+  if (now - last_health_ns_ < kSecondNs) return;
+  last_health_ns_ = now;
+  PlantHealth h;
+  h.figures.steps = frames_;
+  h.figures.deadline_misses = deadline_misses_;
+  if (loop != nullptr) h.figures.loop = hk::common::loop_figures(loop->stats());
+  h.safe = safe;
+  health_in_.push([&](PlantHealth& slot) { slot = h; }, HandoffWait::kNever);
+}
+
+// hk/health (the telemetry thread, once a second): frames, rate, loop figures, misses, rejected
+// frames, and what the plant is doing.
+void PlantNode::publish_health(std::int64_t now) {
+  rejections_.tick(now);
+  hk::common::tick_fastdds_log(now);
+  while (health_in_.pop(health_out_)) health_seen_ = true;
+  if (!health_seen_) return;
+  const auto c = motors_.counters();
+  // More than one matched (authorised) writer of this robot's motor frames: a second
+  // controller, whether it sends or not.
+  const int controllers = c.matched_writers - 1;
+  if (controllers > 0) {
+    rejections_.event(now, "another controller",
+                      "%d other writer(s) of motor frames for robot %s: a second controller (this "
+                      "plant follows one)",
+                      controllers, config_.name.c_str());
+  }
+  hk::common::FixedText<hk::REASON_MAX + 1> note;
+  if (c.invalid > 0 && now - c.last_invalid_ns < 10 * kSecondNs) {
+    note.format("rejecting motor frames: %.100s", c.last_invalid);
+  } else if (c.other_writers > 0 || controllers > 0) {
+    note.format("%d other writers send motor frames for this robot (duplicate controllers?)",
+                std::max(c.other_writers, controllers));
+  } else {
+    note = health_out_.safe ? "no motor frames: motors in the safe state" : "running";
+  }
+  hk::common::HealthFigures figures = health_out_.figures;
+  figures.rejected_frames = c.invalid;
+  health_.publish(figures, note.view(), now);
+}
+
+nlohmann::json PlantNode::stats() const {
+  return {{"name", config_.name},
+          {"mode", hk::common::mode_name(config_.mode)},
+          {"frames", frames_},
+          {"motor_frames", motor_frames_},
+          {"rejected", motors_.counters().invalid},
+          {"deadline_misses", deadline_misses_},
+          {"resends", resends_},
+          {"simulated_s", plant_.time_s()},
+          {"wall_s", run_s_},
+          {"frames_per_s", run_s_ > 0 ? frames_ / run_s_ : 0.0},
+          {"round_trip_p50_us", round_trip_.quantile_us(0.5)},
+          {"round_trip_p99_us", round_trip_.quantile_us(0.99)},
+          {"cpu_s", hk::common::cpu_seconds()}};
+}
+
+void PlantNode::log_summary() const {
+  hk::common::log_printf(
+      LogLevel::kInfo,
+      "hk-plant: %s: stopped%s: %llu frames, %llu motor frames, %llu rejected, %llu deadline "
+      "misses, %llu resends, %.2f s simulated",
+      config_.name.c_str(), hk::common::shutdown_requested() ? " on signal" : "",
+      static_cast<unsigned long long>(frames_), static_cast<unsigned long long>(motor_frames_),
+      static_cast<unsigned long long>(motors_.counters().invalid),
+      static_cast<unsigned long long>(deadline_misses_), static_cast<unsigned long long>(resends_),
+      plant_.time_s());
+}
+
+}  // namespace hk::node

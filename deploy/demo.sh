@@ -36,41 +36,34 @@ case "$robot-$sensors-$env" in
   *) echo "demo.sh: unknown scenario '$scenario' (see --help)" >&2; exit 2 ;;
 esac
 
-"$root/deploy/install-deps.sh"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
-cmake --build build -j "$(nproc)" --target hk-plant hk-controller hk-monitor
+source "$root/deploy/lib.sh"
+hk_build hk-plant hk-controller hk-monitor
 
 out=out/demo
 rm -rf "$out"
 mkdir -p "$out"
 frames=$(( minutes * 60 * 50 ))
-domain=$(( 150 + $$ % 50 ))
+domain=$(hk_pick_domain 150 199)
 echo "demo: $scenario for $minutes simulated minutes ($frames frames at 50 Hz), domain $domain, loopback only"
-
-pids=()
-stop_all() { for p in "${pids[@]}"; do kill -TERM "$p" 2> /dev/null || true; done; wait 2> /dev/null || true; }
-trap stop_all EXIT
 
 # The monitor's live view on this terminal (refreshed in place; plain lines when piped).
 window=2
 [ "$sensors" = ir ] && window=10
-build/monitor/hk-monitor --robot demo --domain $domain --out "$out" --idle-exit 3 \
-  --sensor-window $window --sensor-hop 1 --figures-every 30 2> "$out/monitor.log" &
-monitor_pid=$!
-pids+=($monitor_pid)
-build/controller/hk-controller --name demo --mode lockstep --domain $domain --steps $frames --wait-readers 2 \
+hk_start "$out/monitor.log" /dev/stdout build/monitor/hk-monitor --robot demo --domain $domain \
+  --out "$out" --idle-exit 3 --sensor-window $window --sensor-hop 1 --figures-every 30
+monitor_pid=$HK_STARTED
+hk_start "$out/controller.log" /dev/null build/controller/hk-controller --name demo --mode lockstep \
+  --domain $domain --steps $frames --wait-readers 2 \
   --c-init 0 --a-init 0.1 --init-random 0.05 --noise 0.05 --reg 0.001 --clip-c 0.01 \
   --clip-a 0.1 --damping 0.001 --eps-c 0.1 --eps-a 0.05 --state-every 5 \
-  --checkpoint "$out/controller.json" --fresh 2> "$out/controller.log" &
-pids+=($!)
-build/plant/hk-plant --robot "$robot" --sensors "$sensors" --env "$env" --name demo --mode lockstep \
-  --domain $domain --frames $frames --wait-readers 2 2> "$out/plant.log" &
-plant_pid=$!
-pids+=($plant_pid)
+  --checkpoint "$out/controller.json" --fresh
+hk_start "$out/plant.log" /dev/null build/plant/hk-plant --robot "$robot" --sensors "$sensors" \
+  --env "$env" --name demo --mode lockstep --domain $domain --frames $frames --wait-readers 2
+plant_pid=$HK_STARTED
 wait "$plant_pid" || true
 wait "$monitor_pid" || true
 wait
-pids=()
+HK_PIDS=()
 
 records="$out/demo"
 steps=$(( $(wc -l < "$records/motors.csv") - 1 ))

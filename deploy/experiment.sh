@@ -8,13 +8,21 @@
 #
 #   deploy/experiment.sh ID [--set NAME=VALUE ...] [--frames N] [--out DIR] [--no-build]
 #
-# ID is a file deploy/scenarios/ID.sh (see --list). --set overrides a controller parameter for the
-# whole run (after the scenario's own flags; a schedule entry that sets the same name still
-# applies at its step unless --set drops it: a --set name is removed from the schedule).
-# --frames shortens or lengthens the run (the short versions in ctest).
+# ID is a file deploy/scenarios/ID.toml (see --list): its [plant], [controller] and [monitor]
+# tables are the daemons' --config, its [[schedule]] goes to hk-param, its [experiment] table
+# holds the description, the frames and hk-signatures' flags. --set overrides a controller
+# parameter for the whole run (on the command line, after the file; a --set name is removed from
+# the schedule). --frames shortens or lengthens the run (the short versions in ctest).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-usage() { sed -n '3,15p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,16p' "$0" | sed 's/^# \{0,1\}//'; }
+source "$root/deploy/lib.sh"
+# [experiment]'s KEY of a scenario file (Python's tomllib: a TOML reader of the standard library).
+scenario_value() {
+  python3 -c 'import sys, tomllib
+v = tomllib.load(open(sys.argv[1], "rb")).get("experiment", {}).get(sys.argv[2], "")
+print(" ".join(map(str, v)) if isinstance(v, list) else v)' "$1" "$2"
+}
 
 id=""
 sets=()
@@ -28,8 +36,8 @@ while [ $# -gt 0 ]; do
     --frames) frames_override=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --no-build) build=0; shift ;;
-    --list) for f in "$root"/deploy/scenarios/*.sh; do
-              ( source "$f"; printf '%-20s %s\n' "$(basename "$f" .sh)" "$description" ); done
+    --list) for f in "$root"/deploy/scenarios/*.toml; do
+              printf '%-20s %s\n' "$(basename "$f" .toml)" "$(scenario_value "$f" description)"; done
             exit 0 ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "experiment.sh: unknown option $1" >&2; exit 2 ;;
@@ -37,74 +45,69 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -n "$id" ] || { usage >&2; exit 2; }
-scenario="$root/deploy/scenarios/$id.sh"
+scenario="$root/deploy/scenarios/$id.toml"
 [ -f "$scenario" ] || { echo "experiment.sh: no scenario '$id' (deploy/scenarios/; --list)" >&2; exit 2; }
-schedule=""
-signature_args=()
-monitor_args=()
-source "$scenario"
+description=$(scenario_value "$scenario" description)
+frames=$(scenario_value "$scenario" frames)
+read -r -a signature_args <<< "$(scenario_value "$scenario" signatures)"
 [ -n "$frames_override" ] && frames=$frames_override
 out=${out:-$root/out/experiments/$id}
 bin=${HK_BIN:-$root/build}
 
-if [ "$build" = 1 ]; then
-  "$root/deploy/install-deps.sh"
-  cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
-  cmake --build "$root/build" -j "$(nproc)" \
-    --target hk-plant hk-controller hk-monitor hk-param hk-signatures > /dev/null
-fi
+[ "$build" = 0 ] || hk_build hk-plant hk-controller hk-monitor hk-param hk-signatures
 
-# --set NAME=VALUE: replaces the scenario's flag of that name (or adds it) for the whole run, and
-# the schedule loses that name.
+# --set NAME=VALUE: the controller's flag on the command line (it overrides the file's), and the
+# schedule loses that name.
+controller_sets=()
 for s in "${sets[@]}"; do
   name=${s%%=*}
-  value=${s#*=}
-  flag="--${name//_/-}"
-  kept=()
-  for ((i = 0; i < ${#controller_args[@]}; i++)); do
-    if [ "${controller_args[$i]}" = "$flag" ]; then i=$((i + 1)); else kept+=("${controller_args[$i]}"); fi
-  done
-  controller_args=("${kept[@]}" "$flag" "$value")
-  schedule=$(printf '%s\n' "$schedule" | awk -v n="$name" '$1 != n && $2 != n')
+  controller_sets+=("--${name//_/-}" "${s#*=}")
 done
 
 rm -rf "$out"
 mkdir -p "$out"
-domain=$(( 100 + ($$ + RANDOM) % 100 ))
+domain=$(hk_pick_domain 100 199)
 robot=$id
 echo "experiment $id: $description; $frames frames in lockstep, domain $domain; records in $out"
 [ ${#sets[@]} -eq 0 ] || echo "experiment $id: overrides ${sets[*]}"
 
-pids=()
-stop_all() { for p in "${pids[@]}"; do kill -TERM "$p" 2> /dev/null || true; done; wait 2> /dev/null || true; }
-trap stop_all EXIT
-
-"$bin/monitor/hk-monitor" --robot "$robot" --domain $domain --out "$out" --view lines \
-  --view-every 2 --idle-exit 3 --figures-every 0 "${monitor_args[@]}" \
-  > "$out/monitor_view.log" 2> "$out/monitor.log" &
-monitor_pid=$!
-pids+=($monitor_pid)
-"$bin/controller/hk-controller" --name "$robot" --mode lockstep --domain $domain --fresh \
-  --steps "$frames" --wait-readers 2 --state-every 5 --checkpoint "$out/controller_checkpoint.json" \
-  --checkpoint-every 0 --stats-json "$out/controller_stats.json" \
-  "${controller_args[@]}" 2> "$out/controller.log" &
-controller_pid=$!
-pids+=($controller_pid)
+hk_start "$out/monitor.log" "$out/monitor_view.log" "$bin/monitor/hk-monitor" --config "$scenario" \
+  --robot "$robot" --domain $domain --out "$out" --view lines --view-every 2 --idle-exit 3 \
+  --figures-every 0
+monitor_pid=$HK_STARTED
+hk_start "$out/controller.log" /dev/null "$bin/controller/hk-controller" --config "$scenario" \
+  --name "$robot" --mode lockstep --domain $domain --fresh --steps "$frames" --wait-readers 2 \
+  --state-every 5 --checkpoint "$out/controller_checkpoint.json" --checkpoint-every 0 \
+  --stats-json "$out/controller_stats.json" "${controller_sets[@]}"
+controller_pid=$HK_STARTED
 param_pid=""
-if [ -n "$(printf '%s' "$schedule" | tr -d '[:space:]')" ]; then
-  printf '%s\n' "$schedule" > "$out/schedule.txt"
-  "$bin/controller/hk-param" "$robot" apply "$out/schedule.txt" --domain $domain --timeout 60 \
-    > "$out/schedule.log" 2>&1 &
-  param_pid=$!
+# The schedule without the names --set overrides (Python's tomllib reads the scenario).
+python3 - "$scenario" "$out/schedule.toml" "${sets[@]}" <<'PY'
+import sys, tomllib
+scenario, target, sets = sys.argv[1], sys.argv[2], sys.argv[3:]
+dropped = {s.split("=", 1)[0].replace("-", "_") for s in sets}
+entries = [e for e in tomllib.load(open(scenario, "rb")).get("schedule", [])
+           if e["name"].replace("-", "_") not in dropped]
+with open(target, "w") as f:
+    for e in entries:
+        value = e["value"]
+        value = "[" + ", ".join(repr(v) for v in value) + "]" if isinstance(value, list) else repr(value)
+        f.write(f'[[schedule]]\nstep = {e.get("step", -1)}\nname = "{e["name"]}"\nvalue = {value}\n\n'
+                if e.get("step", -1) >= 0 else
+                f'[[schedule]]\nname = "{e["name"]}"\nvalue = {value}\n\n')
+PY
+if [ -s "$out/schedule.toml" ]; then
+  hk_start "$out/schedule.log" "$out/schedule.log" "$bin/controller/hk-param" "$robot" \
+    --domain $domain --timeout 60 apply "$out/schedule.toml"
+  param_pid=$HK_STARTED
   sleep 1   # the schedule reaches the controller (transient-local) before the first frame
 fi
 # The plant starts once the controller and the monitor read its frames, and the controller answers
 # once the plant and the monitor read its answers: the monitor sees every frame from 0 on.
-"$bin/plant/hk-plant" --name "$robot" --mode lockstep --domain $domain --frames "$frames" \
-  --wait-readers 2 \
-  --stats-json "$out/plant_stats.json" "${plant_args[@]}" 2> "$out/plant.log" &
-plant_pid=$!
-pids+=($plant_pid)
+hk_start "$out/plant.log" /dev/null "$bin/plant/hk-plant" --config "$scenario" --name "$robot" \
+  --mode lockstep --domain $domain --frames "$frames" --wait-readers 2 \
+  --stats-json "$out/plant_stats.json"
+plant_pid=$HK_STARTED
 fail() { echo "experiment $id: $1; its log:" >&2; tail -n 5 "$2" >&2; exit 1; }
 while kill -0 "$plant_pid" 2> /dev/null; do
   sleep 2
@@ -121,7 +124,7 @@ if [ -n "$param_pid" ]; then
 fi
 wait "$monitor_pid" || true
 wait
-pids=()
+HK_PIDS=()
 tail -n 1 "$out/plant.log"
 tail -n 1 "$out/monitor.log"
 

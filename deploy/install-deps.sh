@@ -14,6 +14,7 @@ packages=(
   libcli11-dev                       # command lines
   nlohmann-json3-dev                 # checkpoints, JSON results
   libspdlog-dev                      # daemon logs: levels, journald priorities, JSON lines
+  libtomlplusplus-dev                # --config files and scenarios (TOML)
   python3 python3-numpy              # independent reference of the step (tests only)
   clang-format                       # formatting check
   clang libclang-rt-14-dev           # libFuzzer harnesses (tests/fuzz), run by deploy/test.sh

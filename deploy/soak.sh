@@ -45,11 +45,8 @@ done
 case "$rate" in 100) step=0.01 ;; 1000) step=0.001 ;; *) echo "soak.sh: --rate 100 or 1000" >&2; exit 2 ;; esac
 [ -n "$warmup" ] || warmup=$(( seconds / 5 < 60 ? seconds / 5 : 60 ))
 bin=${HK_BIN:-$root/build}
-if [ "$build" = 1 ]; then
-  "$root/deploy/install-deps.sh"
-  cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
-  cmake --build "$root/build" -j "$(nproc)" --target hk-plant hk-controller hk-monitor > /dev/null
-fi
+source "$root/deploy/lib.sh"
+[ "$build" = 0 ] || hk_build hk-plant hk-controller hk-monitor
 if [ "$load" = 1 ] && ! command -v stress-ng > /dev/null; then
   echo "soak.sh: --load needs stress-ng (deploy/install-deps.sh installs it)" >&2
   exit 2
@@ -58,42 +55,33 @@ fi
 rm -rf "$out"
 mkdir -p "$out"
 robot=soak
-domain=$(( 200 + ($$ + RANDOM) % 30 ))
+domain=$(hk_pick_domain 200 229)
 ls /dev/shm | grep -E '^fastrtps_|^sem.fastrtps_|^fast_datasharing' | sort > "$out/shm_before.txt" || true
 echo "soak: ${seconds} s at $rate Hz, load $load, churn ${churn:-0} s, warm-up $warmup s, domain $domain; $out"
 
 declare -A pid
-pids_all=()
 start_plant() {
-  taskset -c 0 "$bin/plant/hk-plant" --robot sphere --sensors axis --env flat --name $robot \
-    --mode realtime --step $step --control-interval 1 --domain $domain --noise 0.01 \
-    --realtime-priority >> "$out/plant.log" 2>&1 &
-  pid[plant]=$!
-  pids_all+=($!)
+  hk_start "$out/plant.log" "$out/plant.log" taskset -c 0 "$bin/plant/hk-plant" --robot sphere \
+    --sensors axis --env flat --name $robot --mode realtime --step $step --control-interval 1 \
+    --domain $domain --noise 0.01 --realtime-priority
+  pid[plant]=$HK_STARTED
 }
 start_controller() {
-  taskset -c 1 "$bin/controller/hk-controller" --name $robot --mode realtime --rate $rate \
+  hk_start "$out/controller.log" "$out/controller.log" taskset -c 1 \
+    "$bin/controller/hk-controller" --name $robot --mode realtime --rate $rate \
     --domain $domain --checkpoint "$out/checkpoint.json" --checkpoint-every $(( rate * 2 )) \
     --c-init 0 --a-init 0.1 --init-random 0.05 --noise 0.05 --reg 0.001 --clip-c 0.01 \
-    --sensor-deadline 0.5 --realtime-priority >> "$out/controller.log" 2>&1 &
-  pid[controller]=$!
-  pids_all+=($!)
+    --sensor-deadline 0.5 --realtime-priority
+  pid[controller]=$HK_STARTED
 }
-stop_all() {
-  for p in "${pids_all[@]}"; do kill -TERM "$p" 2> /dev/null || true; done
-  wait 2> /dev/null || true
-}
-trap stop_all EXIT
 
-taskset -c 0 "$bin/monitor/hk-monitor" --robot $robot --domain $domain --out "$out/monitor" \
-  --view none --figures-every 0 --no-figures > /dev/null 2> "$out/monitor.log" &
-pid[monitor]=$!
-pids_all+=($!)
+hk_start "$out/monitor.log" /dev/null taskset -c 0 "$bin/monitor/hk-monitor" --robot $robot \
+  --domain $domain --out "$out/monitor" --view none --figures-every 0 --no-figures
+pid[monitor]=$HK_STARTED
 start_controller
 start_plant
 if [ "$load" = 1 ]; then
-  stress-ng --cpu 2 --cpu-load 80 --timeout "${seconds}s" > "$out/stress.log" 2>&1 &
-  pids_all+=($!)
+  hk_start "$out/stress.log" "$out/stress.log" stress-ng --cpu 2 --cpu-load 80 --timeout "${seconds}s"
 fi
 
 sample() {  # t
@@ -131,8 +119,7 @@ while :; do
   sample $t
   [ "$t" -ge "$seconds" ] && break
 done
-stop_all
-pids_all=()
+hk_stop_all
 sleep 1
 ls /dev/shm | grep -E '^fastrtps_|^sem.fastrtps_|^fast_datasharing' | sort > "$out/shm_after.txt" || true
 comm -13 "$out/shm_before.txt" "$out/shm_after.txt" > "$out/shm_left_at_stop.txt"

@@ -1,7 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/common/config_file.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
+
+// toml++ header-only, without exceptions (parse results instead), in this file only.
+#define TOML_HEADER_ONLY 1
+#define TOML_EXCEPTIONS 0
+#include <toml++/toml.h>
 
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/robot_name.hpp"
@@ -9,77 +18,202 @@
 namespace hk::common {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
+// The tables a scenario file may hold (config_file.hpp).
+constexpr std::string_view kDaemonTables[] = {"plant", "controller", "monitor"};
+constexpr std::string_view kOtherTables[] = {"experiment", "schedule"};
+
+[[noreturn]] void refuse(const std::string& where, std::size_t line, const std::string& what) {
+  throw std::runtime_error(where + " line " + std::to_string(line) + ": " + what);
 }
 
-bool name_char(char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-'; }
+std::size_t line_of(const toml::node& n) { return n.source().begin.line; }
 
-bool word_char(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-         c == '.' || c == '+' || c == '-' || c == '/' || c == ':';
+toml::table parse(std::string_view text, const std::string& where) {
+  if (text.size() > kMaxConfigBytes) {
+    throw std::runtime_error(where + ": larger than " + std::to_string(kMaxConfigBytes) + " bytes");
+  }
+  toml::parse_result result = toml::parse(text, where);
+  if (!result) {
+    const toml::parse_error& e = result.error();
+    refuse(where, e.source().begin.line, log_excerpt(e.description(), 160));
+  }
+  return std::move(result).table();
+}
+
+// A number as the command line would spell it: the shortest of 15, 16 or 17 digits that reads
+// back as the same double.
+std::string number_text(double v) {
+  char text[40];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, v);
+    if (std::strtod(text, nullptr) == v) break;
+  }
+  return text;
+}
+
+// A scalar's text; refuses arrays, tables and dates.
+std::string scalar_text(const toml::node& n, const std::string& where, const std::string& key) {
+  if (const auto* s = n.as_string()) {
+    const std::string& v = s->get();
+    for (char c : v) {
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+        refuse(where, line_of(n), "'" + key + "': a string without control characters");
+      }
+    }
+    return v;
+  }
+  if (const auto* i = n.as_integer()) return std::to_string(i->get());
+  if (const auto* d = n.as_floating_point()) return number_text(d->get());
+  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+  refuse(where, line_of(n), "'" + key + "': a flag's value is a string, a number or a boolean");
+}
+
+std::string flag_name(std::string_view key, const std::string& where, std::size_t line) {
+  std::string name(key);
+  if (name.empty()) refuse(where, line, "an empty key");
+  for (char& c : name) {
+    if (c == '_') c = '-';
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-')) {
+      refuse(where, line,
+             "a flag name is lower-case letters, digits and - ('" + log_excerpt(key) + "')");
+    }
+  }
+  return name;
+}
+
+bool one_of(std::string_view name, const std::string_view* begin, const std::string_view* end) {
+  for (const auto* p = begin; p != end; ++p) {
+    if (*p == name) return true;
+  }
+  return false;
+}
+
+void add_flag(std::string_view key, const toml::node& node, const std::string& where,
+              std::vector<ConfigEntry>& out) {
+  const std::size_t line = line_of(node);
+  if (out.size() >= kMaxConfigEntries) {
+    refuse(where, line, "more than " + std::to_string(kMaxConfigEntries) + " flags");
+  }
+  ConfigEntry e;
+  e.name = flag_name(key, where, line);
+  e.value = scalar_text(node, where, e.name);
+  e.line = line;
+  out.push_back(std::move(e));
+}
+
+// A table's entries in the order of the file (toml++ keeps them sorted by key).
+std::vector<std::pair<std::string_view, const toml::node*>> in_file_order(const toml::table& t) {
+  std::vector<std::pair<std::string_view, const toml::node*>> entries;
+  for (const auto& [key, node] : t) entries.emplace_back(key.str(), &node);
+  std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+    const auto la = a.second->source().begin, lb = b.second->source().begin;
+    return la.line != lb.line ? la.line < lb.line : la.column < lb.column;
+  });
+  return entries;
 }
 
 }  // namespace
 
-std::vector<ConfigEntry> parse_config_text(std::string_view text, const std::string& where) {
-  if (text.size() > kMaxConfigBytes) {
-    throw std::runtime_error(where + ": larger than " + std::to_string(kMaxConfigBytes) + " bytes");
+std::vector<ConfigEntry> parse_config_text(std::string_view text, const std::string& where,
+                                           std::string_view section) {
+  const toml::table root = parse(text, where);
+  std::vector<ConfigEntry> out;
+  for (const auto& [name, node] : in_file_order(root)) {
+    const std::size_t line = line_of(*node);
+    if (node->is_table() || node->is_array_of_tables()) {
+      const bool daemon = one_of(name, std::begin(kDaemonTables), std::end(kDaemonTables));
+      if (!daemon && !one_of(name, std::begin(kOtherTables), std::end(kOtherTables))) {
+        refuse(where, line,
+               "unknown table [" + log_excerpt(name) +
+                   "] (plant, controller, monitor, experiment, schedule)");
+      }
+      if (daemon && node->is_array_of_tables()) {
+        refuse(where, line, "[[" + std::string(name) + "]]: one table, not an array of them");
+      }
+      continue;
+    }
+    add_flag(name, *node, where, out);
   }
-  std::vector<ConfigEntry> entries;
-  std::size_t line = 0;
-  while (!text.empty()) {
-    ++line;
-    const std::size_t end = text.find('\n');
-    const std::string_view raw = text.substr(0, end);
-    text.remove_prefix(end == std::string_view::npos ? text.size() : end + 1);
-    const std::string_view content = trim(raw);
-    const auto bad = [&](const std::string& why) {
-      return std::runtime_error(where + " line " + std::to_string(line) + ": " + why + " ('" +
-                                log_excerpt(content) + "')");
-    };
-    if (content.empty() || content.front() == '#' || content.front() == ';') continue;
-    const std::size_t eq = content.find('=');
-    if (eq == std::string_view::npos) throw bad("expected name = value");
-    std::string name(trim(content.substr(0, eq)));
-    const std::string_view value = trim(content.substr(eq + 1));
-    for (char& c : name) {
-      if (c == '_') c = '-';
+  if (!section.empty()) {
+    if (const toml::table* t = root[section].as_table()) {
+      for (const auto& [name, node] : in_file_order(*t)) add_flag(name, *node, where, out);
     }
-    if (name.empty() || name.size() > 40) throw bad("a flag name of 1 to 40 characters");
-    for (char c : name) {
-      if (!name_char(c)) throw bad("a flag name is lower-case letters, digits and -");
+  }
+  return out;
+}
+
+std::vector<ScheduleEntry> parse_schedule_text(std::string_view text, const std::string& where) {
+  const toml::table root = parse(text, where);
+  std::vector<ScheduleEntry> out;
+  const toml::node_view<const toml::node> schedule = root["schedule"];
+  if (!schedule) return out;
+  const toml::array* entries = schedule.as_array();
+  if (entries == nullptr || !entries->is_array_of_tables()) {
+    refuse(where, line_of(*schedule.node()), "schedule is an array of tables ([[schedule]])");
+  }
+  for (const toml::node& n : *entries) {
+    const toml::table& t = *n.as_table();
+    const std::size_t line = line_of(n);
+    if (out.size() >= kMaxScheduleEntries) {
+      refuse(where, line, "more than " + std::to_string(kMaxScheduleEntries) + " requests");
     }
-    std::string v;
-    if (!value.empty() && value.front() == '"') {
-      if (value.size() < 2 || value.back() != '"') throw bad("an unterminated quoted value");
-      const std::string_view inner = value.substr(1, value.size() - 2);
-      for (char c : inner) {
-        if (c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20) {
-          throw bad("a quoted value without quotes, backslashes or control characters");
+    ScheduleEntry e;
+    e.line = line;
+    for (const auto& [key, value] : t) {
+      const std::string_view k = key.str();
+      if (k == "step") {
+        const auto* i = value.as_integer();
+        if (i == nullptr || i->get() < 0)
+          refuse(where, line_of(value), "step is a whole number >= 0");
+        e.step = i->get();
+      } else if (k == "name") {
+        const auto* s = value.as_string();
+        if (s == nullptr || s->get().empty() || s->get().size() > 31) {
+          refuse(where, line_of(value), "name is a parameter's name (1 to 31 characters)");
         }
+        e.name = s->get();
+      } else if (k == "value") {
+        const auto number = [&](const toml::node& v) {
+          if (const auto* i = v.as_integer()) return static_cast<double>(i->get());
+          if (const auto* d = v.as_floating_point()) return d->get();
+          refuse(where, line_of(v), "value is a number or a list of numbers");
+        };
+        if (const auto* a = value.as_array()) {
+          if (a->size() > 16384) refuse(where, line_of(value), "more values than a matrix holds");
+          for (const toml::node& v : *a) e.values.push_back(number(v));
+        } else {
+          e.values.push_back(number(value));
+        }
+      } else {
+        refuse(where, line_of(value), "unknown key '" + log_excerpt(k) + "' (step, name, value)");
       }
-      v = std::string(inner);
-    } else {
-      if (value.empty()) throw bad("a value after '='");
-      for (char c : value) {
-        if (!word_char(c)) throw bad("a value is a word of A-Z a-z 0-9 _ . + - / : or \"quoted\"");
-      }
-      v = std::string(value);
     }
-    if (entries.size() == kMaxConfigEntries) {
-      throw bad("more than " + std::to_string(kMaxConfigEntries) + " flags");
-    }
-    entries.push_back(ConfigEntry{std::move(name), std::move(v), line});
+    if (e.name.empty() || e.values.empty())
+      refuse(where, line, "a request needs a name and a value");
+    out.push_back(std::move(e));
   }
-  return entries;
+  return out;
+}
+
+std::string experiment_value(std::string_view text, const std::string& where,
+                             std::string_view key) {
+  const toml::table root = parse(text, where);
+  const toml::node* n = root["experiment"][key].node();
+  if (n == nullptr) return "";
+  if (const auto* a = n->as_array()) {
+    std::string joined;
+    for (const toml::node& v : *a) {
+      if (!joined.empty()) joined += ' ';
+      joined += scalar_text(v, where, std::string(key));
+    }
+    return joined;
+  }
+  return scalar_text(*n, where, std::string(key));
 }
 
 std::vector<std::string> with_config_file(int argc, const char* const* argv,
-                                          const std::function<bool(const std::string&)>& known) {
+                                          const std::function<bool(const std::string&)>& known,
+                                          std::string_view section) {
   std::vector<std::string> args(argv, argv + argc);
   std::string path;
   for (int i = 1; i < argc; ++i) {
@@ -90,7 +224,7 @@ std::vector<std::string> with_config_file(int argc, const char* const* argv,
   }
   if (path.empty()) return args;
   std::vector<std::string> out = {args.front()};
-  for (const auto& e : parse_config_text(read_file(path, kMaxConfigBytes), path)) {
+  for (const auto& e : parse_config_text(read_file(path, kMaxConfigBytes), path, section)) {
     // The command line's --config would win, so such a line would silently do nothing.
     if (e.name == "config") {
       throw std::runtime_error(path + " line " + std::to_string(e.line) +

@@ -4,7 +4,8 @@
 //   hk-param ROBOT list
 //   hk-param ROBOT get NAME
 //   hk-param ROBOT set NAME VALUE [--at-step K]     (C and h: VALUE is comma-separated, row-major)
-//   hk-param ROBOT apply FILE                       (a schedule: one "[@STEP] NAME VALUE" a line)
+//   hk-param ROBOT apply FILE                       (a schedule: one "[@STEP] NAME VALUE" a line,
+//                                                    or a scenario's [[schedule]] in FILE.toml)
 //
 // A schedule sends every line as its own request and waits for all the answers (a controller
 // that has not started yet answers when its first sensor frame arrives); '#' starts a comment.
@@ -16,6 +17,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -127,8 +129,16 @@ int main(int argc, char** argv) {
   std::string error;
   if (action == "apply") {
     std::ifstream in(schedule);
-    error = in ? hk::node::read_schedule(in, schedule, robot, first_id, requests)
-               : "cannot read " + schedule;
+    const bool toml = schedule.size() > 5 && schedule.compare(schedule.size() - 5, 5, ".toml") == 0;
+    if (!in) {
+      error = "cannot read " + schedule;
+    } else if (toml) {
+      const std::string text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      error = hk::node::read_toml_schedule(text, schedule, robot, first_id, requests);
+    } else {
+      error = hk::node::read_schedule(in, schedule, robot, first_id, requests);
+    }
   } else {
     hk::ParameterUpdate u;
     if (action == "set") {

@@ -15,7 +15,7 @@ namespace {
 
 std::string refused(const std::string& text) {
   try {
-    parse_config_text(text, "c.toml");
+    parse_config_text(text, "c.toml", "controller");
   } catch (const std::runtime_error& e) {
     return e.what();
   }
@@ -24,38 +24,84 @@ std::string refused(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("config files are name = value lines", "[config_file]") {
-  const auto e = parse_config_text(
-      "# a comment\n; another\n\neps-c = 0.05\nreg=1e-3\r\nname = \"rob-1\"\nfresh = true\n"
-      "max_abs_sensor = 100\nprofile = /etc/hk/p.xml\n",
-      "c.toml");
-  REQUIRE(e.size() == 6);
+TEST_CASE("a config file is TOML: top-level keys and the daemon's own table", "[config_file]") {
+  const std::string text =
+      "# a comment\n"
+      "eps-c = 0.05\n"
+      "reg=1e-3\r\n"
+      "name = \"rob-1\"\n"
+      "fresh = true\n"
+      "max_abs_sensor = 100\n"
+      "profile = \"/etc/hk/p.xml\"\n"
+      "[plant]\n"
+      "robot = \"wheeled\"\n"
+      "[controller]\n"
+      "learn-controller = 0\n"
+      "eps-a = 0.1\n"
+      "[experiment]\n"
+      "frames = 8000\n"
+      "[[schedule]]\n"
+      "step = 4550\n"
+      "name = \"learn_controller\"\n"
+      "value = 1\n";
+  const auto e = parse_config_text(text, "c.toml", "controller");
+  REQUIRE(e.size() == 8);
   CHECK(e[0].name == "eps-c");
-  CHECK(e[0].value == "0.05");
-  CHECK(e[0].line == 4);
+  CHECK(e[0].value == "0.05");  // the shortest text that reads back as the same double
+  CHECK(e[0].line == 2);
   CHECK(e[2].value == "rob-1");
+  CHECK(e[3].value == "true");
   CHECK(e[4].name == "max-abs-sensor");
+  CHECK(e[4].value == "100");
   CHECK(e[5].value == "/etc/hk/p.xml");
+  CHECK(e[6].name == "learn-controller");
+  CHECK(e[7].line == 12);
+  const auto plant = parse_config_text(text, "c.toml", "plant");
+  REQUIRE(plant.size() == 7);
+  CHECK(plant[6].value == "wheeled");
+  CHECK(hk::common::experiment_value(text, "c.toml", "frames") == "8000");
+  CHECK(hk::common::experiment_value(text, "c.toml", "missing").empty());
+}
+
+TEST_CASE("a schedule is an array of tables of step, name and value", "[config_file]") {
+  const auto s = hk::common::parse_schedule_text(
+      "[[schedule]]\nstep = 0\nname = \"C\"\nvalue = [0.6, 0.5, 0.4, 0.3]\n"
+      "[[schedule]]\nname = \"noise\"\nvalue = 0.05\n",
+      "s.toml");
+  REQUIRE(s.size() == 2);
+  CHECK(s[0].step == 0);
+  CHECK(s[0].values.size() == 4);
+  CHECK(s[0].line == 1);
+  CHECK(s[1].step == -1);
+  CHECK(s[1].values == std::vector<double>{0.05});
 }
 
 // tests/fuzz/corpus/config/ keeps the input on which CLI11's own reader crashed (SEGV).
 TEST_CASE("anything else in a config file is refused with the line", "[config_file][hostile]") {
-  CHECK(refused("rate =[ 0\n") ==
-        "c.toml line 1: a value is a word of A-Z a-z 0-9 _ . + - / : or \"quoted\" ('rate =[ 0')");
-  CHECK(refused("a = 1\n[section]\n") == "c.toml line 2: expected name = value ('[section]')");
-  CHECK(refused("name = \"a\\\"b\"\n") ==
-        "c.toml line 1: a quoted value without quotes, backslashes or control characters "
-        "('name = \"a\\x5c\"b\"')");
-  CHECK(refused("name = \"open\n") ==
-        "c.toml line 1: an unterminated quoted value ('name = \"open')");
+  CHECK(refused("rate =[ 0\n").rfind("c.toml line 1: ", 0) == 0);
+  CHECK(refused("a = 1\n[section]\n") ==
+        "c.toml line 2: unknown table [section] (plant, controller, monitor, experiment, "
+        "schedule)");
+  CHECK(refused("[controller]\nrate = [1, 2]\n") ==
+        "c.toml line 2: 'rate': a flag's value is a string, a number or a boolean");
+  CHECK(refused("[controller]\n[controller.inner]\nx = 1\n").rfind("c.toml line 2: ", 0) == 0);
+  CHECK(refused("name = \"a\\u0007b\"\n") ==
+        "c.toml line 1: 'name': a string without control characters");
+  CHECK(refused("name = \"open\n").rfind("c.toml line 1: ", 0) == 0);
   CHECK(refused("Eps = 1\n") ==
-        "c.toml line 1: a flag name is lower-case letters, digits and - ('Eps = 1')");
-  CHECK(refused("x =\n") == "c.toml line 1: a value after '=' ('x =')");
-  CHECK(refused("x = $(id)\n").find("a value is a word") != std::string::npos);
+        "c.toml line 1: a flag name is lower-case letters, digits and - ('Eps')");
+  CHECK(refused("x =\n").rfind("c.toml line 1: ", 0) == 0);
+  CHECK(refused("x = $(id)\n").rfind("c.toml line 1: ", 0) == 0);
+  CHECK(refused("when = 1979-05-27\n") ==
+        "c.toml line 1: 'when': a flag's value is a string, a number or a boolean");
   CHECK(refused(std::string(70000, '#')).find("larger than 65536 bytes") != std::string::npos);
   std::string many;
-  for (int i = 0; i < 300; ++i) many += "a = 1\n";
-  CHECK(refused(many) == "c.toml line 257: more than 256 flags ('a = 1')");
+  for (int i = 0; i < 300; ++i) many += "a" + std::to_string(i) + " = 1\n";
+  CHECK(refused(many) == "c.toml line 257: more than 256 flags");
+  CHECK_THROWS_WITH(hk::common::parse_schedule_text("[[schedule]]\nstep = -2\nname = \"x\"\n"
+                                                    "value = 1\n",
+                                                    "s.toml"),
+                    "s.toml line 2: step is a whole number >= 0");
 }
 
 TEST_CASE("the file's flags come before the command line's", "[config_file]") {
@@ -83,7 +129,7 @@ struct ConfigFile {
 }  // namespace
 
 TEST_CASE("a config file cannot name another config file", "[config_file][hostile]") {
-  const ConfigFile file("eps-c = 0.1\nconfig = /etc/shadow\n");
+  const ConfigFile file("eps-c = 0.1\nconfig = \"/etc/shadow\"\n");
   const char* argv[] = {"hk-x", "--config", file.path};
   CHECK_THROWS_WITH(hk::common::with_config_file(3, argv),
                     Catch::Contains("line 2: a config file cannot name another"));

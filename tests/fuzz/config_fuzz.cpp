@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // libFuzzer: the daemons' --config file reader on arbitrary text, as hk-controller uses it: the
-// strict reader (hk/common/config_file.hpp) turns the file into flags, CLI11 parses them with
-// every parameter of the table, and the table validates them. Nothing may crash. (CLI11 2.1's own
-// config parser crashed here: corpus/config/crash-cli11-array-*.)
+// TOML reader (hk/common/config_file.hpp, on toml++) turns the file into flags, CLI11 parses them
+// with every parameter of the table, and the table validates them. Nothing may crash. (CLI11 2.1's
+// own config parser crashed here: corpus/config/crash-cli11-array-*.)
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -24,8 +24,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   app.add_option("--rate", rate)->check(CLI::Range(1.0, 1000.0));
   app.add_flag("--fresh", fresh);
   try {
-    const auto entries = hk::common::parse_config_text(
-        std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.toml");
+    const std::string_view text(reinterpret_cast<const char*>(data), size);
+    // The scenario parts of the file too: hk-param's schedule, experiment.sh's table.
+    try {
+      (void)hk::common::parse_schedule_text(text, "fuzz.toml");
+    } catch (const std::runtime_error&) {
+    }
+    try {
+      (void)hk::common::experiment_value(text, "fuzz.toml", "frames");
+    } catch (const std::runtime_error&) {
+    }
+    const auto entries = hk::common::parse_config_text(text, "fuzz.toml", "controller");
     std::vector<std::string> args = {"hk-fuzz"};
     for (const auto& e : entries) args.push_back("--" + e.name + "=" + e.value);
     std::vector<const char*> pointers;

@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/common/daemon_telemetry.hpp"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
@@ -82,6 +86,9 @@ void DaemonTelemetry::write_lines() {
 }
 
 void DaemonTelemetry::run() {
+  // Below the loop it serves: on a busy machine the real-time loop (and the other daemons' loops)
+  // get the processor first; this thread's records wait in their queues meanwhile.
+  ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), kNiceness);
   std::int64_t next_second = monotonic_ns() + 1'000'000'000;
   while (!stop_) {
     const std::int64_t wait_ns = std::max<std::int64_t>(next_second - monotonic_ns(), 0);

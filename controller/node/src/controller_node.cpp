@@ -121,6 +121,7 @@ void ControllerNode::run() {
       break;
     }
     periodic(loop.get(), now);
+    telemetry_.end_of_pass();
   }
   if (loop) {
     wakeup_ = loop->stats().wakeup;

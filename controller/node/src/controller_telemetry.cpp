@@ -120,7 +120,8 @@ void ControllerTelemetry::post_state(const hk::controller::HomeokineticControlle
         out.singular_steps(r.singular ? 1 : 0);
       },
       wait_);
-  thread_.wake();
+  posted_ = true;
+  wake_if_filling(states_);
 }
 
 void ControllerTelemetry::post_record(std::uint64_t step, const Eigen::VectorXd& x,
@@ -134,6 +135,8 @@ void ControllerTelemetry::post_record(std::uint64_t step, const Eigen::VectorXd&
         r.E = E;
       },
       wait_);
+  posted_ = true;
+  wake_if_filling(records_);
 }
 
 void ControllerTelemetry::post_statuses(const std::vector<hk::controller::RequestStatus>& statuses,
@@ -147,8 +150,9 @@ void ControllerTelemetry::post_statuses(const std::vector<hk::controller::Reques
                           s.result != ParameterOutcome::kScheduled && !s.reason.empty();
         },
         wait_);
+    wake_if_filling(statuses_);
   }
-  if (!statuses.empty()) thread_.wake();
+  if (!statuses.empty()) posted_ = true;
 }
 
 void ControllerTelemetry::post_health(const ControllerHealth& health) {
@@ -157,8 +161,14 @@ void ControllerTelemetry::post_health(const ControllerHealth& health) {
 
 bool ControllerTelemetry::take_request(hk::controller::ParameterRequest& request) {
   if (!requests_.pop(request)) return false;
-  thread_.wake();  // room again: requests waiting in the reader's history may come
+  posted_ = true;  // room again: requests waiting in the reader's history may come
   return true;
+}
+
+void ControllerTelemetry::end_of_pass() {
+  if (!posted_) return;
+  posted_ = false;
+  thread_.wake();
 }
 
 // --- the telemetry thread ---

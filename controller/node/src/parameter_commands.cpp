@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 
+#include "hk/common/config_file.hpp"
 #include "hk/controller/parameter_requests.hpp"
 
 namespace hk::node {
@@ -77,6 +79,36 @@ std::string read_schedule(std::istream& in, const std::string& source, const std
     out.push_back(u);
   }
   if (out.empty()) return source + ": no request in the file";
+  return "";
+}
+
+std::string read_toml_schedule(const std::string& text, const std::string& source,
+                               const std::string& robot, std::uint64_t first_id,
+                               std::vector<hk::ParameterUpdate>& out) {
+  std::vector<hk::common::ScheduleEntry> entries;
+  try {
+    entries = hk::common::parse_schedule_text(text, source);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  for (const auto& e : entries) {
+    const std::string where = source + " line " + std::to_string(e.line) + ": ";
+    hk::ParameterUpdate u;
+    u.robot(robot);
+    u.request_id(first_id + out.size());
+    u.name(wire_name(e.name));
+    u.apply_at_step(e.step);
+    u.action(hk::PARAM_SET);
+    if (hk::controller::is_matrix_parameter(wire_name(e.name))) {
+      u.values(e.values);
+    } else if (e.values.size() == 1) {
+      u.value(e.values[0]);
+    } else {
+      return where + "'" + e.name + "' takes one value";
+    }
+    out.push_back(u);
+  }
+  if (out.empty()) return source + ": no [[schedule]] request in the file";
   return "";
 }
 

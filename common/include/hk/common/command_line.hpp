@@ -24,8 +24,9 @@ inline void add_version_flag(CLI::App& app, unsigned wire_version) {
 // The --config option, documented the same way in every daemon.
 inline CLI::Option* add_config_option(CLI::App& app, std::string& path) {
   return app.add_option("--config", path,
-                        "read flags from FILE first: one 'name = value' a line (the flag's name "
-                        "without --, '#' comments); flags given here override it");
+                        "read flags from a TOML FILE first: 'name = value' (the flag's name "
+                        "without --) at the top level or in this daemon's table ([plant], "
+                        "[controller], [monitor]); flags given here override it");
 }
 
 // The exit status of a command line CLI11 did not take: 0 for --help and --version, else 2, the
@@ -49,9 +50,13 @@ inline int parse_flags(CLI::App& app, int argc, char** argv) {
 inline int parse_command_line(CLI::App& app, int argc, char** argv) {
   std::vector<std::string> args;
   try {
-    args = with_config_file(argc, argv, [&app](const std::string& name) {
-      return app.get_option_no_throw("--" + name) != nullptr;
-    });
+    // The daemon's own table of a scenario file: "hk-plant" reads [plant].
+    std::string section = app.get_name();
+    if (section.rfind("hk-", 0) == 0) section.erase(0, 3);
+    args = with_config_file(
+        argc, argv,
+        [&app](const std::string& name) { return app.get_option_no_throw("--" + name) != nullptr; },
+        section);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
     return 2;

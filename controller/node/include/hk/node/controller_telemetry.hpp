@@ -76,6 +76,9 @@ class ControllerTelemetry {
   void post_health(const ControllerHealth& health);
   // The next checked request, ready for ParameterRequests::handle().
   bool take_request(hk::controller::ParameterRequest& request);
+  // Once a pass of the loop: wakes the thread if anything was posted or taken (one wake-up a
+  // pass, not one a record).
+  void end_of_pass();
   hk::common::DaemonTelemetry& log() { return thread_; }
   hk::common::RateLimitedLog& rejections() { return rejections_; }
 
@@ -88,6 +91,11 @@ class ControllerTelemetry {
     hk::controller::RequestStatus status;
     bool log_refusal = false;
   };
+  // A queue half full wakes the thread at once (in lockstep the loop would wait for room).
+  template <typename T>
+  void wake_if_filling(const hk::common::HandoffQueue<T>& queue) {
+    if (queue.size() * 2 >= queue.capacity()) thread_.wake();
+  }
   void work(std::int64_t now_ns);
   void each_second(std::int64_t now_ns);
   void take_parameter_requests();
@@ -125,6 +133,7 @@ class ControllerTelemetry {
   std::FILE* motor_log_ = nullptr;
   bool motor_header_written_ = false;
   std::atomic<std::uint64_t> requests_seen_{0};
+  bool posted_ = false;  // the loop's: something for the thread since the last end_of_pass()
 };
 
 }  // namespace hk::node

@@ -3,7 +3,8 @@
 // What hk-param sends: requests on hk/params built from command-line words or a schedule file,
 // and the words it prints for an answer. Pure (no participant): tested in tests/idl.
 //
-// A schedule file holds one "[@STEP] NAME VALUE" a line; '#' starts a comment, blank lines are
+// A schedule file (FILE.toml: a scenario's [[schedule]] tables; else lines) holds one
+// "[@STEP] NAME VALUE" a line; '#' starts a comment, blank lines are
 // skipped. A name may be spelt with dashes (eps-c, as the flags are) or underscores (eps_c). A
 // VALUE is a number, or for C and h a comma-separated list (row-major).
 
@@ -30,6 +31,11 @@ std::string make_set(const std::string& robot, const std::string& name, const st
 // naming `source` and the line ("plan.txt:3: expected [@STEP] NAME VALUE").
 std::string read_schedule(std::istream& in, const std::string& source, const std::string& robot,
                           std::uint64_t first_id, std::vector<hk::ParameterUpdate>& out);
+
+// The same from a scenario's TOML text: its [[schedule]] tables (hk/common/config_file.hpp).
+std::string read_toml_schedule(const std::string& text, const std::string& source,
+                               const std::string& robot, std::uint64_t first_id,
+                               std::vector<hk::ParameterUpdate>& out);
 
 // "applied", "scheduled", "rejected (out of range)", ...
 const char* result_name(hk::ParameterResult result);

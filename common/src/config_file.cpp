@@ -32,6 +32,19 @@ toml::table parse(std::string_view text, const std::string& where) {
   if (text.size() > kMaxConfigBytes) {
     throw std::runtime_error(where + ": larger than " + std::to_string(kMaxConfigBytes) + " bytes");
   }
+  // ASCII only, before toml++ sees it: toml++ 3.3.0 reaches an "unreachable" point (undefined
+  // behaviour) on some non-ASCII characters, such as U+0140 (found by tests/fuzz/config_fuzz,
+  // kept as corpus/config/crash-toml-unicode-*). Keys and values here are ASCII anyway.
+  std::size_t line = 1;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte == '\n') ++line;
+    if ((byte < 0x20 && byte != '\t' && byte != '\n' && byte != '\r') || byte >= 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", byte);
+      refuse(where, line, std::string("a config file is ASCII text (a byte ") + hex + ")");
+    }
+  }
   toml::parse_result result = toml::parse(text, where);
   if (!result) {
     const toml::parse_error& e = result.error();

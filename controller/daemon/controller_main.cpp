@@ -62,32 +62,25 @@ void add_controller_flags(CLI::App& app, hk::node::ControllerNodeConfig& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  hk::common::DaemonCommandLine cli(
+      "hk-controller",
       "hk-controller: the homeokinetic controller (Der, Hesse, Martius 2006) as a DDS daemon for "
       "robot NAME: answers its hk/sensors frames on hk/motors, learning C, h (Eq. 11) and A, b "
       "(Eq. 12) from \"do nothing / know nothing\".",
-      "hk-controller"};
-  hk::common::add_version_flag(app, hk::WIRE_VERSION_CURRENT);
-  hk::common::DaemonOptions o;
-  hk::common::DaemonFlagHelp help;
-  help.mode = "realtime (fixed-rate loop) or lockstep (answer every frame)";
-  help.wait_readers =
-      "answer no frame until this many hk/motors readers are matched (e.g. 2: the plant and a "
-      "monitor that must see every answer; a lockstep plant re-sends meanwhile)";
-  help.stats_json =
-      "write the run's figures (steps, loop wake-up latency, CPU time) as JSON at exit";
-  hk::common::add_daemon_flags(
-      app, o, hk::common::kRobotName | hk::common::kMode | hk::common::kWaitReaders, help);
+      hk::common::kRobotName | hk::common::kMode | hk::common::kWaitReaders,
+      {"realtime (fixed-rate loop) or lockstep (answer every frame)",
+       "answer no frame until this many hk/motors readers are matched (e.g. 2: the plant and a "
+       "monitor that must see every answer; a lockstep plant re-sends meanwhile)",
+       "write the run's figures (steps, loop wake-up latency, CPU time) as JSON at exit"});
   hk::node::ControllerNodeConfig config;
-  add_controller_flags(app, config);
-  const hk::controller::ParameterFlags parameter_flags(app);
-  if (const int status = hk::common::parse_daemon_command_line(app, o, argc, argv); status >= 0) {
-    return status;
-  }
+  add_controller_flags(cli.app(), config);
+  const hk::controller::ParameterFlags parameter_flags(cli.app());
+  if (const int status = cli.parse(argc, argv); status >= 0) return status;
   if (const std::string error = parameter_flags.apply(config.params); !error.empty()) {
     std::fprintf(stderr, "hk-controller: %s\n", error.c_str());
     return 2;
   }
+  const hk::common::DaemonOptions& o = cli.options();
   config.name = o.name;
   config.mode = o.mode;
   config.domain = o.domain;
@@ -104,15 +97,10 @@ int main(int argc, char** argv) {
                                ? (" at " + std::to_string(config.rate_hz) + " Hz").c_str()
                                : "",
                            o.domain, participant.profile_path().c_str());
-    if (o.mode == hk::common::LoopMode::kRealtime && o.realtime_priority) {
-      hk::common::log_printf(LogLevel::kInfo, "hk-controller: %s: %s", o.name.c_str(),
-                             hk::common::request_realtime(80, true).message.c_str());
-    }
+    cli.request_realtime_if_asked();
     node.run();
     node.log_summary();
-    if (!o.stats_json.empty()) {
-      hk::common::write_file_atomically(o.stats_json, node.stats().dump(2) + "\n");
-    }
+    cli.write_stats(node.stats());
     if (node.final_checkpoint_failed()) return 1;  // the learnt state of this run is not saved
   } catch (const std::exception& e) {
     hk::common::log_printf(LogLevel::kError, "hk-controller: %s", e.what());

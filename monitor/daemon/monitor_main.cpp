@@ -20,17 +20,14 @@
 
 int main(int argc, char** argv) {
   hk::node::MonitorNodeConfig o;
-  hk::common::DaemonOptions daemon;
   bool all = false;
-  CLI::App app{
+  hk::common::DaemonCommandLine cli(
+      "hk-monitor",
       "hk-monitor: watches robots over DDS: det A and the singular values of the model A, "
       "short-time Fourier spectra of every sensor and motor channel, loop health. Publishes them "
       "on hk/monitor_report, shows a live view, writes CSV logs and PNG figures into OUT/ROBOT/.",
-      "hk-monitor"};
-  hk::common::add_version_flag(app, hk::WIRE_VERSION_CURRENT);
-  hk::common::DaemonFlagHelp help;
-  help.stats_json = "also write the run's summary (what OUT/monitor.json holds) to this file";
-  hk::common::add_daemon_flags(app, daemon, 0, help);
+      0, {"", "", "also write the run's summary (what OUT/monitor.json holds) to this file"});
+  CLI::App& app = cli.app();
   auto* robot =
       app.add_option("--robot", o.robot, "monitor only this robot")
           ->check([](const std::string& name) { return hk::common::robot_name_problem(name); });
@@ -82,10 +79,8 @@ int main(int argc, char** argv) {
   app.add_option("--idle-exit", o.idle_exit_s,
                  "stop this many seconds after the last sample, once a robot was seen (0: never)")
       ->check(CLI::NonNegativeNumber);
-  if (const int status = hk::common::parse_daemon_command_line(app, daemon, argc, argv);
-      status >= 0) {
-    return status;
-  }
+  if (const int status = cli.parse(argc, argv); status >= 0) return status;
+  const hk::common::DaemonOptions& daemon = cli.options();
   o.domain = daemon.domain;
   for (const auto* s : {&o.analysis.sensors, &o.analysis.motors}) {
     if (s->hop_s > s->window_s) {
@@ -109,9 +104,7 @@ int main(int argc, char** argv) {
                            o.robot.empty() ? "all robots" : ("robot " + o.robot).c_str(),
                            daemon.domain, participant.profile_path().c_str(), o.out.c_str());
     node.run();
-    if (!daemon.stats_json.empty()) {
-      hk::common::write_file_atomically(daemon.stats_json, node.summary().dump(2) + "\n");
-    }
+    cli.write_stats(node.summary());
   } catch (const std::exception& e) {
     hk::common::log_printf(hk::common::LogLevel::kError, "hk-monitor: %s", e.what());
     return 1;

@@ -85,30 +85,22 @@ void add_plant_flags(CLI::App& app, PlantWords& w, hk::node::PlantNodeConfig& c)
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  hk::common::DaemonCommandLine cli(
+      "hk-plant",
       "hk-plant: a simulated robot (ODE) as a DDS daemon. Publishes hk/sensors and hk/pose for "
       "robot NAME and applies the hk/motors frames addressed to it.",
-      "hk-plant"};
-  hk::common::add_version_flag(app, hk::WIRE_VERSION_CURRENT);
-  hk::common::DaemonOptions o;
-  hk::common::DaemonFlagHelp help;
-  help.mode =
-      "realtime (fixed-rate loop) or lockstep (wait for each answer; as fast as possible, "
-      "deterministic)";
-  help.wait_readers =
-      "before the first frame, wait until this many hk/sensors readers are matched (e.g. 2: the "
-      "controller and a monitor that must see every frame)";
-  help.stats_json =
-      "write the run's figures (frames, rates, round trips, CPU time) as JSON at exit";
-  hk::common::add_daemon_flags(
-      app, o, hk::common::kRobotName | hk::common::kMode | hk::common::kWaitReaders, help);
+      hk::common::kRobotName | hk::common::kMode | hk::common::kWaitReaders,
+      {"realtime (fixed-rate loop) or lockstep (wait for each answer; as fast as possible, "
+       "deterministic)",
+       "before the first frame, wait until this many hk/sensors readers are matched (e.g. 2: the "
+       "controller and a monitor that must see every frame)",
+       "write the run's figures (frames, rates, round trips, CPU time) as JSON at exit"});
   PlantWords words;
   hk::node::PlantNodeConfig config;
-  add_plant_flags(app, words, config);
-  if (const int status = hk::common::parse_daemon_command_line(app, o, argc, argv); status >= 0) {
-    return status;
-  }
+  add_plant_flags(cli.app(), words, config);
+  if (const int status = cli.parse(argc, argv); status >= 0) return status;
   if (words.sensors.empty()) words.sensors = words.robot == "wheeled" ? "wheel" : "axis";
+  const hk::common::DaemonOptions& o = cli.options();
   config.name = o.name;
   config.mode = o.mode;
   config.wait_readers = o.wait_readers;
@@ -134,19 +126,14 @@ int main(int argc, char** argv) {
         words.env.c_str(), hk::common::mode_name(o.mode), 1.0 / node.control_period_s(), o.domain,
         participant.profile_path().c_str());
     if (!node.wait_for_readers()) return 1;
-    if (o.mode == hk::common::LoopMode::kRealtime && o.realtime_priority) {
-      hk::common::log_printf(LogLevel::kInfo, "hk-plant: %s: %s", o.name.c_str(),
-                             hk::common::request_realtime(80, true).message.c_str());
-    }
+    cli.request_realtime_if_asked();
     node.run();
     node.log_summary();
-    if (!o.stats_json.empty()) {
-      nlohmann::json stats = node.stats();
-      stats["robot"] = words.robot;
-      stats["sensors"] = words.sensors;
-      stats["env"] = words.env;
-      hk::common::write_file_atomically(o.stats_json, stats.dump(2) + "\n");
-    }
+    nlohmann::json stats = node.stats();
+    stats["robot"] = words.robot;
+    stats["sensors"] = words.sensors;
+    stats["env"] = words.env;
+    cli.write_stats(stats);
   } catch (const std::exception& e) {
     hk::common::log_printf(LogLevel::kError, "hk-plant: %s", e.what());
     return 1;

@@ -95,6 +95,10 @@ TEST_CASE("anything else in a config file is refused with the line", "[config_fi
   CHECK(refused("when = 1979-05-27\n") ==
         "c.toml line 1: 'when': a flag's value is a string, a number or a boolean");
   CHECK(refused(std::string(70000, '#')).find("larger than 65536 bytes") != std::string::npos);
+  // toml++ 3.3.0 reached undefined behaviour on U+0140 (tests/fuzz/corpus/config/crash-toml-*).
+  CHECK(refused("a = 1\nnoise = +1.\x01\n") ==
+        "c.toml line 2: a config file is ASCII text (a byte 0x01)");
+  CHECK(refused("# \xc5\x80\n") == "c.toml line 1: a config file is ASCII text (a byte 0xc5)");
   std::string many;
   for (int i = 0; i < 300; ++i) many += "a" + std::to_string(i) + " = 1\n";
   CHECK(refused(many) == "c.toml line 257: more than 256 flags");

@@ -20,16 +20,18 @@ params=(--c-init 0.1 --a-init 0.1 --init-random 0.02 --noise 0.02 --reg 0.001 --
 #    the daemon computes exactly hk-replay's reference step.
 lockstep_run() {  # $1: run tag
   timeout 120 "$controller" --name L --mode lockstep --steps 2000 --domain $domain "${params[@]}" \
-    --record-sensors "$tmp/sensors-$1.csv" --record-motors "$tmp/motors-$1.csv" > "$tmp/c-$1.log" 2>&1 &
+    --record-sensors "$tmp/sensors-$1.csv" --record-motors "$tmp/motors-$1.csv" \
+    --stats-json "$tmp/c-$1.json" > "$tmp/c-$1.log" 2>&1 &
   local c=$!
   timeout 120 "$plant" --robot sphere --name L --mode lockstep --frames 2000 --noise 0.01 --seed 3 \
-    --domain $domain > "$tmp/p-$1.log" 2>&1
+    --domain $domain --stats-json "$tmp/p-$1.json" > "$tmp/p-$1.log" 2>&1
   wait $c
 }
 lockstep_run a
 lockstep_run b
-if grep -q "stopped: 2000 steps, 2000 answers" "$tmp/c-a.log" &&
-   grep -q "stopped: 2000 frames, 2000 motor frames, 0 rejected" "$tmp/p-a.log" &&
+if [ "$(json "$tmp/c-a.json" steps)" = 2000 ] && [ "$(json "$tmp/c-a.json" answers)" = 2000 ] &&
+   [ "$(json "$tmp/p-a.json" frames)" = 2000 ] && [ "$(json "$tmp/p-a.json" motor_frames)" = 2000 ] &&
+   [ "$(json "$tmp/p-a.json" rejected)" = 0 ] &&
    [ "$(wc -l < "$tmp/motors-a.csv")" -eq 2001 ]; then
   pass "lockstep: 2000 frames, each answered exactly once"
 else
@@ -52,14 +54,20 @@ rm -f "$tmp"/*.log
 # 2. Two robots side by side in one domain: no crosstalk; clean exits leave no /dev/shm files.
 shm_before=$(ls /dev/shm 2> /dev/null | sort)
 for r in one two; do
-  timeout 120 "$controller" --name $r --mode lockstep --steps 500 --domain $domain > "$tmp/c-$r.log" 2>&1 &
-  timeout 120 "$plant" --robot wheeled --name $r --mode lockstep --frames 500 --domain $domain > "$tmp/p-$r.log" 2>&1 &
+  timeout 120 "$controller" --name $r --mode lockstep --steps 500 --domain $domain \
+    --stats-json "$tmp/c-$r.json" > "$tmp/c-$r.log" 2>&1 &
+  timeout 120 "$plant" --robot wheeled --name $r --mode lockstep --frames 500 --domain $domain \
+    --stats-json "$tmp/p-$r.json" > "$tmp/p-$r.log" 2>&1 &
 done
 wait
-if grep -q "500 steps, 500 answers, 0 repeats, 0 rejected" "$tmp/c-one.log" &&
-   grep -q "500 steps, 500 answers, 0 repeats, 0 rejected" "$tmp/c-two.log" &&
-   grep -q "500 frames, 500 motor frames, 0 rejected" "$tmp/p-one.log" &&
-   grep -q "500 frames, 500 motor frames, 0 rejected" "$tmp/p-two.log"; then
+clean=1
+for r in one two; do
+  for key in steps answers; do [ "$(json "$tmp/c-$r.json" $key)" = 500 ] || clean=0; done
+  for key in repeats rejected_frames foreign_frames; do [ "$(json "$tmp/c-$r.json" $key)" = 0 ] || clean=0; done
+  for key in frames motor_frames; do [ "$(json "$tmp/p-$r.json" $key)" = 500 ] || clean=0; done
+  [ "$(json "$tmp/p-$r.json" rejected)" = 0 ] || clean=0
+done
+if [ $clean -eq 1 ]; then
   pass "two plant/controller pairs in one domain, no crosstalk"
 else
   fail "two robots"
@@ -74,20 +82,21 @@ rm -f "$tmp"/*.log
 
 # 3. kill -9 the plant: learning freezes; a new plant: learning resumes.
 timeout 60 "$controller" --name K --mode realtime --rate 50 --domain $domain --idle-exit 20 \
-  > "$tmp/c.log" 2>&1 &
+  --stats-json "$tmp/k.json" > "$tmp/c.log" 2>&1 &
 cpid=$!
 "$plant" --name K --mode realtime --domain $domain --frames 3000 > "$tmp/p1.log" 2>&1 &
 ppid=$!
 sleep 2
 kill -9 $ppid
 sleep 1.5
-froze=$(grep -c "learning frozen" "$tmp/c.log")
 "$plant" --name K --mode realtime --domain $domain --frames 100 > "$tmp/p2.log" 2>&1
 sleep 0.3
 kill -TERM $cpid
 wait $cpid
-if [ "$froze" -ge 1 ] && grep -q -e "learning resumes" -e "plant restarted" "$tmp/c.log" &&
-   grep -q "stopped on signal" "$tmp/c.log"; then
+kcode=$?
+froze=$(json "$tmp/k.json" deadline_misses)
+back=$(( $(json "$tmp/k.json" learning_resumes) + $(json "$tmp/k.json" plant_restarts) ))
+if [ $kcode -eq 0 ] && [ "${froze:-0}" -ge 1 ] && [ "$back" -ge 1 ]; then
   pass "kill -9 plant: learning freezes, resumes with a new plant"
 else
   fail "kill -9 plant"
@@ -96,7 +105,8 @@ rm -f "$tmp"/*.log
 
 # 4. kill -9 the controller: the plant goes safe; a restarted controller resumes from its
 #    checkpoint (same C) and the plant leaves the safe state.
-"$plant" --name R --mode realtime --domain $domain --frames 1000 > "$tmp/p.log" 2>&1 &
+"$plant" --name R --mode realtime --domain $domain --frames 1000 --stats-json "$tmp/p.json" \
+  > "$tmp/p.log" 2>&1 &
 ppid=$!
 "$controller" --name R --mode realtime --rate 50 --domain $domain --checkpoint "$tmp/ck.json" \
   --checkpoint-every 25 > "$tmp/c1.log" 2>&1 &
@@ -109,18 +119,18 @@ cp "$tmp/ck.json" "$tmp/ck-before.json"
 # What a kill -9 in the middle of a checkpoint write leaves (the killed controller's temporary).
 echo '{"C": [' > "$tmp/ck.json.tmp.$cpid"
 timeout 30 "$controller" --name R --mode realtime --rate 50 --domain $domain --checkpoint "$tmp/ck.json" \
-  --steps 50 --learn-controller 0 --learn-model 0 --idle-exit 10 --state-every 0 > "$tmp/c2.log" 2>&1
+  --steps 50 --learn-controller 0 --learn-model 0 --idle-exit 10 --state-every 0 \
+  --stats-json "$tmp/c2.json" > "$tmp/c2.log" 2>&1
 # The restarted controller runs 50 steps with learning off, so the C and A it saves at exit must
 # be those of the checkpoint it resumed from.
 same_c=$(/usr/bin/python3 -c "import json,sys; a=json.load(open('$tmp/ck-before.json')); b=json.load(open('$tmp/ck.json')); print(int(a['C']==b['C'] and a['A']==b['A'] and b['step']==a['step']+50))")
 kill -TERM $ppid
 wait $ppid
-# After the kill the plant goes safe, and the restarted controller brings it back (the plant may
-# or may not have gone safe before the first controller came up).
-safe_then_back=$(awk '/motors to the safe state/ { safe = 1 } /motor frames are back/ && safe { back = 1 }
-                      END { print back + 0 }' "$tmp/p.log")
-if [ "$safe_then_back" = "1" ] && grep -q "resumed from checkpoint" "$tmp/c2.log" && [ "$same_c" = "1" ] &&
-   [ ! -e "$tmp/ck.json.tmp.$cpid" ] && grep -q "removed 1 temporary file(s) of $tmp/ck.json" "$tmp/c2.log"; then
+# After the kill the plant goes safe, and the restarted controller brings it back (a resume counts
+# only a return from the safe state after a controller had answered).
+if [ "$(json "$tmp/p.json" deadline_misses)" -ge 1 ] && [ "$(json "$tmp/p.json" safe_state_resumes)" -ge 1 ] &&
+   [ "$(json "$tmp/c2.json" resumed_from_step)" -ge 25 ] && [ "$same_c" = "1" ] &&
+   [ ! -e "$tmp/ck.json.tmp.$cpid" ] && [ "$(json "$tmp/c2.json" orphaned_temporaries_removed)" = 1 ]; then
   pass "kill -9 controller: plant safe, restart removes the dead writer's temporary and resumes from the checkpoint (same C), plant resumes"
 else
   echo "same_c=$same_c"
@@ -179,14 +189,16 @@ fi
 #    role from its matched writers (in its log, rate-limited), and each still follows one.
 for k in 1 2; do
   timeout 30 "$controller" --name DUP --mode realtime --rate 50 --domain $domain --idle-exit 2 \
-    --state-every 0 > "$tmp/dup-c$k.log" 2>&1 &
-  timeout 30 "$plant" --name DUP --mode realtime --domain $domain --frames 200 > "$tmp/dup-p$k.log" 2>&1 &
+    --state-every 0 --stats-json "$tmp/dup-c$k.json" > "$tmp/dup-c$k.log" 2>&1 &
+  timeout 30 "$plant" --name DUP --mode realtime --domain $domain --frames 200 \
+    --stats-json "$tmp/dup-p$k.json" > "$tmp/dup-p$k.log" 2>&1 &
 done
 wait
 reported=0
 for k in 1 2; do
-  grep -q "1 other writer(s) of sensor frames for robot DUP: a second plant" "$tmp/dup-c$k.log" &&
-    grep -q "1 other writer(s) of motor frames for robot DUP: a second controller" "$tmp/dup-p$k.log" &&
+  [ "$(json "$tmp/dup-c$k.json" other_plants)" = 1 ] &&
+    [ "$(json "$tmp/dup-p$k.json" other_controllers)" = 1 ] &&
+    grep -q "a second plant" "$tmp/dup-c$k.log" && grep -q "a second controller" "$tmp/dup-p$k.log" &&
     reported=$((reported + 1))
 done
 if [ $reported -eq 2 ]; then

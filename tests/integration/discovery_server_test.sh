@@ -22,15 +22,15 @@ timeout 120 fastdds discovery -i 0 -l 127.0.0.1 -p $port > "$tmp/server.log" 2>&
 server=$!
 sleep 1
 timeout 60 "$controller" --name DS --mode lockstep --steps 1000 --profile "$tmp/discovery-server.xml" \
-  > "$tmp/controller.log" 2>&1 &
+  --stats-json "$tmp/controller.json" > "$tmp/controller.log" 2>&1 &
 c=$!
 timeout 60 "$plant" --robot wheeled --name DS --mode lockstep --frames 1000 --wait-readers 1 \
-  --profile "$tmp/discovery-server.xml" > "$tmp/plant.log" 2>&1
+  --profile "$tmp/discovery-server.xml" --stats-json "$tmp/plant.json" > "$tmp/plant.log" 2>&1
 p_status=$?
 wait $c
 c_status=$?
-[ $p_status -eq 0 ] && [ $c_status -eq 0 ] && grep -q "stopped: 1000 frames, 1000 motor frames" "$tmp/plant.log" &&
-  grep -q "1000 answers" "$tmp/controller.log" &&
+[ $p_status -eq 0 ] && [ $c_status -eq 0 ] && [ "$(json "$tmp/plant.json" frames)" = 1000 ] &&
+  [ "$(json "$tmp/plant.json" motor_frames)" = 1000 ] && [ "$(json "$tmp/controller.json" answers)" = 1000 ] &&
   pass "lockstep through the discovery server: 1000 frames, 1000 answers" || fail "lockstep via the server"
 
 kill $server

@@ -93,13 +93,14 @@ run_setup() {  # LABEL PROFILE
 
   # 1. Lockstep end to end: every frame answered across the hosts, and the monitor records them all.
   on controller timeout 90 "$controller" --name "$robot" --mode lockstep --steps $frames --profile "$profile" \
-    > >(stamp > "$tmp/$label-lockstep-controller.log") 2>&1 &
+    --stats-json "$tmp/$label-lockstep-controller.json" > >(stamp > "$tmp/$label-lockstep-controller.log") 2>&1 &
   local c=$!
   on monitor timeout 90 "$monitor" --robot "$robot" --out "$rec/lockstep" --view none --no-figures --idle-exit 4 \
     --profile "$profile" > >(stamp > "$tmp/$label-lockstep-monitor.log") 2>&1 &
   local m=$!
   on plant timeout 90 "$plant" --robot wheeled --name "$robot" --mode lockstep --frames $frames --wait-readers 2 \
-    --profile "$profile" > >(stamp > "$tmp/$label-lockstep-plant.log") 2>&1
+    --profile "$profile" --stats-json "$tmp/$label-lockstep-plant.json" \
+    > >(stamp > "$tmp/$label-lockstep-plant.log") 2>&1
   local p_status=$?
   wait $c
   local c_status=$?
@@ -109,8 +110,9 @@ run_setup() {  # LABEL PROFILE
   sensor_rows=$(($(wc -l < "$rec/lockstep/$robot/sensors.csv" 2> /dev/null || echo 1) - 1))
   motor_rows=$(($(wc -l < "$rec/lockstep/$robot/motors.csv" 2> /dev/null || echo 1) - 1))
   if [ $p_status -eq 0 ] && [ $c_status -eq 0 ] &&
-    grep -q "stopped: $frames frames, $frames motor frames" "$tmp/$label-lockstep-plant.log" &&
-    grep -q "$frames answers" "$tmp/$label-lockstep-controller.log" &&
+    [ "$(json "$tmp/$label-lockstep-plant.json" frames)" = $frames ] &&
+    [ "$(json "$tmp/$label-lockstep-plant.json" motor_frames)" = $frames ] &&
+    [ "$(json "$tmp/$label-lockstep-controller.json" answers)" = $frames ] &&
     [ "$sensor_rows" -eq $frames ] && [ "$motor_rows" -eq $frames ]; then
     pass "$label: lockstep across three hosts: $frames frames answered, the monitor recorded $sensor_rows sensor and $motor_rows motor frames"
   else

@@ -14,14 +14,14 @@ source "$(dirname "$0")/test_report.sh"
 
 # 1. Lockstep: every sensor frame gets exactly one answer, and the wheels follow the commands.
 timeout 60 "$plant" --robot wheeled --name lock --mode lockstep --frames 300 --domain $domain \
-  > "$tmp/plant.log" 2>&1 &
+  --stats-json "$tmp/lock.json" > "$tmp/plant.log" 2>&1 &
 plant_pid=$!
 timeout 60 "$responder" --name lock --value 0.5 --frames 300 --domain $domain > "$tmp/resp.log" 2>&1
 resp_code=$?
 wait $plant_pid
 plant_code=$?
 if [ $plant_code -eq 0 ] && [ $resp_code -eq 0 ] &&
-   grep -q "stopped: 300 frames" "$tmp/plant.log" &&
+   [ "$(json "$tmp/lock.json" frames)" = 300 ] &&
    grep -q "answered 300 first 0 last 299 duplicates [0-9]* gaps 0" "$tmp/resp.log" &&
    awk '/answered/ { for (i = 1; i <= NF; i++) if ($i == "x") { x0 = $(i + 1); x1 = $(i + 2) } }
         END { exit !(x0 > 0.45 && x0 < 0.55 && x1 > 0.45 && x1 < 0.55) }' "$tmp/resp.log"; then
@@ -33,15 +33,15 @@ rm -f "$tmp"/*.log
 
 # 1b. Two robots in one domain: each plant takes only the motor frames addressed to it.
 timeout 60 "$plant" --robot wheeled --name alpha --mode lockstep --frames 100 --domain $domain \
-  > "$tmp/alpha.log" 2>&1 &
+  --stats-json "$tmp/alpha.json" > "$tmp/alpha.log" 2>&1 &
 alpha_pid=$!
 timeout 60 "$plant" --robot wheeled --name beta --mode realtime --frames 150 --domain $domain \
-  > "$tmp/beta.log" 2>&1 &
+  --stats-json "$tmp/beta.json" > "$tmp/beta.log" 2>&1 &
 beta_pid=$!
 timeout 60 "$responder" --name alpha --frames 100 --domain $domain > "$tmp/resp.log" 2>&1
 wait $alpha_pid $beta_pid
-if grep -q "stopped: 100 frames, 100 motor frames" "$tmp/alpha.log" &&
-   grep -q "stopped: 150 frames, 0 motor frames" "$tmp/beta.log"; then
+if [ "$(json "$tmp/alpha.json" frames)" = 100 ] && [ "$(json "$tmp/alpha.json" motor_frames)" = 100 ] &&
+   [ "$(json "$tmp/beta.json" frames)" = 150 ] && [ "$(json "$tmp/beta.json" motor_frames)" = 0 ]; then
   pass "two robots in one domain: motor frames reach only the robot they name"
 else
   fail "two robots in one domain"
@@ -50,15 +50,14 @@ rm -f "$tmp"/*.log
 
 # 2. Realtime: commands stop -> safe state, logged once; commands return -> resumed.
 timeout 60 "$plant" --robot wheeled --name rt --mode realtime --frames 300 --domain $domain \
-  > "$tmp/plant.log" 2>&1 &
+  --stats-json "$tmp/rt.json" > "$tmp/plant.log" 2>&1 &
 plant_pid=$!
 timeout 30 "$responder" --name rt --frames 100 --domain $domain > "$tmp/resp1.log" 2>&1
 sleep 1
 timeout 30 "$responder" --name rt --frames 60 --domain $domain > "$tmp/resp2.log" 2>&1
 wait $plant_pid
-if grep -q "motors to the safe state" "$tmp/plant.log" &&
-   grep -q "motor frames are back at frame [0-9]*; resuming" "$tmp/plant.log" &&
-   [ "$(grep -c "motors to the safe state" "$tmp/plant.log")" -le 3 ]; then
+misses=$(json "$tmp/rt.json" deadline_misses)
+if [ "${misses:-0}" -ge 1 ] && [ "$misses" -le 3 ] && [ "$(json "$tmp/rt.json" safe_state_resumes)" -ge 1 ]; then
   pass "realtime: safe state when commands stop, resumed when they return"
 else
   fail "realtime deadline handling"
@@ -67,13 +66,13 @@ rm -f "$tmp"/*.log
 
 # 3. Bad motor frames are rejected and counted.
 timeout 60 "$plant" --robot sphere --name bad --mode lockstep --frames 20 --resend 0.05 \
-  --domain $domain > "$tmp/plant.log" 2>&1 &
+  --domain $domain --stats-json "$tmp/bad.json" > "$tmp/plant.log" 2>&1 &
 plant_pid=$!
 timeout 10 "$responder" --name bad --bad --frames 1 --timeout 5 --domain $domain > "$tmp/resp.log" 2>&1
 kill -TERM $plant_pid 2> /dev/null
 wait $plant_pid
-if grep -q "rejected motor frame: y\[0\] is not finite (writer " "$tmp/plant.log" &&
-   grep -Eq "[1-9][0-9]* rejected" "$tmp/plant.log"; then
+if [ "$(json "$tmp/bad.json" rejected)" -ge 1 ] && [ "$(json "$tmp/bad.json" motor_frames)" = 0 ] &&
+   grep -q "y\[0\] is not finite" "$tmp/plant.log"; then
   pass "NaN motor frames rejected and counted"
 else
   fail "bad motor frames"
@@ -83,7 +82,7 @@ rm -f "$tmp"/*.log
 # 4. SIGTERM: clean exit with the summary line, no shared-memory files of its own left behind.
 shm_before=$(ls /dev/shm 2> /dev/null | sort)
 "$plant" --robot sphere --sensors ir --env basin --name term --frames 1500 --domain $domain \
-  > "$tmp/plant.log" 2>&1 &
+  --stats-json "$tmp/term.json" > "$tmp/plant.log" 2>&1 &
 plant_pid=$!
 sleep 2
 kill -TERM $plant_pid
@@ -91,9 +90,9 @@ wait $plant_pid
 code=$?
 shm_after=$(ls /dev/shm 2> /dev/null | sort)
 new_shm=$(comm -13 <(echo "$shm_before") <(echo "$shm_after") | grep -c . || true)
-if [ $code -eq 0 ] && grep -q "stopped on signal: [0-9]* frames" "$tmp/plant.log" &&
-   [ "$new_shm" -eq 0 ]; then
-  pass "SIGTERM: exit 0, summary line, no stale /dev/shm files"
+if [ $code -eq 0 ] && [ "$(json "$tmp/term.json" frames)" -ge 1 ] &&
+   [ "$(json "$tmp/term.json" frames)" -lt 1500 ] && [ "$new_shm" -eq 0 ]; then
+  pass "SIGTERM: exit 0, its figures written, no stale /dev/shm files"
 else
   fail "SIGTERM (exit $code, $new_shm new /dev/shm files)"
 fi

@@ -48,10 +48,11 @@ timeout 60 "$monitor" --all "${secure[@]}" --out "$tmp/monitor" --view none --no
   --duration 40 > "$tmp/monitor.log" 2>&1 &
 m=$!
 timeout 60 "$controller" --name b --mode realtime --fresh \
-  --checkpoint "$tmp/b.json" "${secure[@]}" > "$tmp/controller.log" 2>&1 &
+  --checkpoint "$tmp/b.json" --stats-json "$tmp/controller-stats.json" "${secure[@]}" \
+  > "$tmp/controller.log" 2>&1 &
 c=$!
 timeout 60 "$plant" --robot sphere --name b --mode realtime --frames 1800 "${secure[@]}" \
-  > "$tmp/plant.log" 2>&1 &
+  --stats-json "$tmp/plant-stats.json" > "$tmp/plant.log" 2>&1 &
 p=$!
 sleep 5
 
@@ -103,16 +104,20 @@ kill -TERM $c
 wait $c
 c_status=$?
 wait $m
-steps=$(sed -n 's/.*stopped on signal: \([0-9]*\) steps, \1 answers, 0 repeats, 0 rejected frames.*/\1/p' "$tmp/controller.log")
+cs="$tmp/controller-stats.json"
+steps=$(json "$cs" steps)
 
 [ $p_status -eq 0 ] && [ $c_status -eq 0 ] && [ "${steps:-0}" -ge 1500 ] &&
-  grep -q ", 0 parameter requests" "$tmp/controller.log" &&
-  ! grep -q "ignored sensor frame of another writer" "$tmp/controller.log" &&
+  [ "$(json "$cs" answers)" = "$steps" ] && [ "$(json "$cs" repeats)" = 0 ] &&
+  [ "$(json "$cs" rejected_frames)" = 0 ] && [ "$(json "$cs" foreign_frames)" = 0 ] &&
+  [ "$(json "$cs" parameter_requests)" = 0 ] &&
   pass "robot b's controller: $steps steps, each answered, none rejected: no frame of plant-a reached it ($sent2 sent), no parameter request" ||
   fail "robot b's controller (plant $p_status, controller $c_status)" "$tmp/controller.log"
 
-[ "$sent4" -gt 0 ] && grep -q "stopped: 1800 frames, .* motor frames, 0 rejected" "$tmp/plant.log" &&
-  ! grep -q "ignored motor frame of another writer\|safe" "$tmp/plant.log" &&
+[ "$sent4" -gt 0 ] && [ "$(json "$tmp/plant-stats.json" frames)" = 1800 ] &&
+  [ "$(json "$tmp/plant-stats.json" rejected)" = 0 ] &&
+  [ "$(json "$tmp/plant-stats.json" deadline_misses)" = 0 ] &&
+  [ "$(json "$tmp/plant-stats.json" foreign_frames)" = 0 ] &&
   pass "robot b's plant: none of controller-a's $sent4 commands reached it, no safe state" ||
   fail "robot b's plant (controller-a sent $sent4)" "$tmp/plant.log"
 

@@ -41,7 +41,7 @@ stop_capture() { kill -INT "$capture" 2> /dev/null; wait "$capture" 2> /dev/null
 lockstep_scenario() {  # PROFILE LABEL: controller, monitor and plant; sets rows
   local profile=$1 label=$2
   timeout 60 "$controller" --name $robot --mode lockstep --steps $frames --wait-readers 2 --domain $domain \
-    --profile "$profile" > "$tmp/$label-controller.log" 2>&1 &
+    --profile "$profile" --stats-json "$tmp/$label-controller.json" > "$tmp/$label-controller.log" 2>&1 &
   local c=$!
   timeout 60 "$monitor" --robot $robot --domain $domain --out "$tmp/$label-monitor" --view none --no-figures \
     --idle-exit 3 --profile "$profile" > "$tmp/$label-monitor.log" 2>&1 &
@@ -50,7 +50,7 @@ lockstep_scenario() {  # PROFILE LABEL: controller, monitor and plant; sets rows
   timeout 30 "$param" $robot set eps_c 0.05 --domain $domain --profile "$profile" > "$tmp/$label-param.log" 2>&1
   param_status=$?
   timeout 60 "$plant" --robot wheeled --name $robot --mode lockstep --frames $frames --wait-readers 2 \
-    --domain $domain --profile "$profile" > "$tmp/$label-plant.log" 2>&1
+    --domain $domain --profile "$profile" --stats-json "$tmp/$label-plant.json" > "$tmp/$label-plant.log" 2>&1
   plant_status=$?
   wait $c
   controller_status=$?
@@ -96,8 +96,9 @@ fi
 start_capture "$tmp/secure.pcap" || { echo "FAIL tcpdump does not start"; cat "$tmp/tcpdump.log"; exit 1; }
 lockstep_scenario secure secure
 if [ $plant_status -eq 0 ] && [ $controller_status -eq 0 ] && [ $param_status -eq 0 ] &&
-  grep -q "stopped: $frames frames, $frames motor frames" "$tmp/secure-plant.log" &&
-  grep -q "$frames answers" "$tmp/secure-controller.log" && [ "$rows" -ge $monitor_rows_needed ]; then
+  [ "$(json "$tmp/secure-plant.json" frames)" = $frames ] &&
+  [ "$(json "$tmp/secure-plant.json" motor_frames)" = $frames ] &&
+  [ "$(json "$tmp/secure-controller.json" answers)" = $frames ] && [ "$rows" -ge $monitor_rows_needed ]; then
   pass "secure lockstep scenario: $frames frames answered, the monitor recorded $rows, the operator's request answered"
 else
   fail "secure lockstep scenario (plant $plant_status, controller $controller_status, param $param_status, rows $rows)"
@@ -105,7 +106,8 @@ fi
 stop_capture
 
 # 2. Realtime, with intruders.
-timeout 60 "$controller" --name $robot --mode realtime --domain $domain --profile secure > "$tmp/rt-controller.log" 2>&1 &
+timeout 60 "$controller" --name $robot --mode realtime --domain $domain --profile secure \
+  --stats-json "$tmp/rt-controller.json" > "$tmp/rt-controller.log" 2>&1 &
 c=$!
 timeout 60 "$monitor" --robot $robot --domain $domain --out "$tmp/rt-monitor" --view none --no-figures \
   --idle-exit 20 --profile secure > "$tmp/rt-monitor.log" 2>&1 &
@@ -170,7 +172,7 @@ kill -TERM $p $c 2> /dev/null
 wait $p $c
 kill -TERM $m 2> /dev/null
 wait $m
-grep -q " 0 rejected frames" "$tmp/rt-controller.log" &&
+[ "$(json "$tmp/rt-controller.json" rejected_frames)" = 0 ] &&
   pass "the controller saw no injected frame (0 rejected)" || fail "injected frames reached the controller"
 
 # 3. Plaintext: none in the secure capture; the same scenario on `udp` shows what the check finds.

@@ -9,14 +9,19 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include "hk/common/fastdds_log.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 
 namespace hk::common {
 
 namespace fdds = eprosima::fastdds::dds;
 
-DaemonTelemetry::DaemonTelemetry(std::string prefix, HandoffWait wait)
-    : prefix_(std::move(prefix)), wait_(wait), lines_(kLogLines) {
+DaemonTelemetry::DaemonTelemetry(const std::string& daemon, const std::string& robot,
+                                 HandoffWait wait)
+    : prefix_(daemon + ": " + robot + ": "),
+      wait_(wait),
+      lines_(kLogLines),
+      rejections_(daemon + ": " + robot, {}, &DaemonTelemetry::warning_sink, this) {
   active_.reserve(8);
   wait_set_.attach_condition(guard_);
 }
@@ -99,6 +104,8 @@ void DaemonTelemetry::run() {
     const std::int64_t now = monotonic_ns();
     if (work_) work_(now);
     if (now >= next_second) {
+      rejections_.tick(now);
+      tick_fastdds_log(now);
       if (each_second_) each_second_(now);
       next_second = now + 1'000'000'000;
     }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/common/health_publisher.hpp"
 
+#include <algorithm>
+
 #include "bounds.h"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
@@ -15,6 +17,31 @@ LoopFigures loop_figures(const LoopStats& stats) {
   f.wakeup_p99_us = stats.wakeup.quantile_us(0.99);
   f.wakeup_max_us = stats.wakeup.max_ns() / 1000.0;
   return f;
+}
+
+bool describe_loop_reader(const PinnedReaderCounters& c, std::int64_t now_ns, const char* peer,
+                          const char* frames, const std::string& robot, RateLimitedLog& log,
+                          FixedText<128>& note, int& others) {
+  // More than one matched (authorised) writer of this robot's frames: a second peer, whether it
+  // sends or not.
+  const int matched_others = c.matched_writers - 1;
+  others = std::max(matched_others, c.other_writers);
+  if (matched_others > 0) {
+    // The kind is the key of the rate limiter: one literal per peer.
+    log.event(now_ns, std::string_view(peer) == "plant" ? "another plant" : "another controller",
+              "%d other writer(s) of %s for robot %s: a second %s (this daemon follows one)",
+              matched_others, frames, robot.c_str(), peer);
+  }
+  if (c.invalid > 0 && now_ns - c.last_invalid_ns < 10'000'000'000LL) {
+    note.format("rejecting %s: %.100s", frames, c.last_invalid);
+    return true;
+  }
+  if (others > 0) {
+    note.format("%d other writers send %s for this robot (a second %s?); following %s", others,
+                frames, peer, guid_text(c.writer).c_str());
+    return true;
+  }
+  return false;
 }
 
 HealthPublisher::HealthPublisher(DdsParticipant& participant, const std::string& robot,

@@ -77,6 +77,7 @@ ControllerNode::~ControllerNode() { telemetry_.stop(); }
 void ControllerNode::resume_from_checkpoint() {
   if (const int orphans = hk::common::remove_orphaned_temporaries(config_.checkpoint);
       orphans > 0) {
+    orphans_removed_ = orphans;
     hk::common::log_printf(LogLevel::kWarning,
                            "hk-controller: %s: removed %d temporary file(s) of %s left by a "
                            "writer that died mid-write",
@@ -87,6 +88,7 @@ void ControllerNode::resume_from_checkpoint() {
   controller_ =
       std::make_unique<HomeokineticController>(hk::controller::load_checkpoint(config_.checkpoint));
   controller_->forget_previous_step();
+  resumed_from_step_ = static_cast<std::int64_t>(controller_->state().step);
   latched_sensors_ = controller_->sensors();
   latched_motors_ = controller_->motors();
   // The learnt state comes from the checkpoint, the runtime parameters from this run.
@@ -180,12 +182,14 @@ void ControllerNode::update(const hk::SensorFrame& f) {
     return;
   }
   if (decision.event == FrameSession::Event::kPlantRestarted) {
+    ++plant_restarts_;
     telemetry_.log().log(LogLevel::kWarning,
                          "sensor seq went back from %llu to %llu: plant restarted; not learning "
                          "across it",
                          static_cast<unsigned long long>(last_seq),
                          static_cast<unsigned long long>(f.seq()));
   } else if (decision.event == FrameSession::Event::kResumed) {
+    ++resumes_;
     telemetry_.log().log(LogLevel::kInfo, "sensor frames are back: learning resumes");
   }
   if (decision.forget_previous_step) controller_->forget_previous_step();
@@ -332,6 +336,11 @@ nlohmann::json ControllerNode::stats() const {
           {"foreign_frames", c.foreign},
           {"plant_writers_followed", c.pin_releases + 1},
           {"deadline_misses", session_.deadline_misses()},
+          {"learning_resumes", resumes_},
+          {"plant_restarts", plant_restarts_},
+          {"other_plants", telemetry_.most_other_plants()},
+          {"resumed_from_step", resumed_from_step_},
+          {"orphaned_temporaries_removed", orphans_removed_},
           {"parameter_requests", telemetry_.requests_seen()},
           {"telemetry_dropped", telemetry_.dropped()},
           {"wall_s", run_s_},

@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "bounds.h"
-#include "hk/common/fastdds_log.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
 #include "hk/controller/motor_log.hpp"
@@ -27,9 +26,7 @@ ControllerTelemetry::ControllerTelemetry(const ControllerNodeConfig& config,
                                          hk::common::DdsParticipant& participant)
     : config_(config),
       wait_(wait_for(config.mode)),
-      thread_("hk-controller: " + config.name + ": ", wait_),
-      rejections_("hk-controller: " + config.name, {}, &hk::common::DaemonTelemetry::warning_sink,
-                  &thread_),
+      thread_("hk-controller", config.name, wait_),
       state_writer_(participant, hk::topics::kState, config.name, hk::common::state_writer_qos()),
       status_writer_(participant, hk::topics::kParamStatus, config.name,
                      hk::common::params_writer_qos()),
@@ -39,7 +36,6 @@ ControllerTelemetry::ControllerTelemetry(const ControllerNodeConfig& config,
       states_(kStates),
       statuses_(kStatuses),
       records_(config.record_sensors.empty() && config.record_motors.empty() ? 1 : kRecords),
-      health_in_(2),
       requests_(kRequests) {
   if (!config.record_sensors.empty()) sensor_log_ = open_record(config.record_sensors);
   if (!config.record_motors.empty()) motor_log_ = open_record(config.record_motors);
@@ -155,9 +151,7 @@ void ControllerTelemetry::post_statuses(const std::vector<hk::controller::Reques
   if (!statuses.empty()) posted_ = true;
 }
 
-void ControllerTelemetry::post_health(const ControllerHealth& health) {
-  health_in_.push([&](ControllerHealth& h) { h = health; }, HandoffWait::kNever);
-}
+void ControllerTelemetry::post_health(const ControllerHealth& health) { health_in_.post(health); }
 
 bool ControllerTelemetry::take_request(hk::controller::ParameterRequest& request) {
   if (!requests_.pop(request)) return false;
@@ -180,10 +174,10 @@ void ControllerTelemetry::work(std::int64_t now_ns) {
     publish_status(status_out_.status);
     if (status_out_.log_refusal) {
       const auto& s = status_out_.status;
-      rejections_.event(now_ns, "refused parameter request", "%llu (%s): %s",
-                        static_cast<unsigned long long>(s.id),
-                        hk::common::log_excerpt(s.name.str()).c_str(),
-                        hk::common::log_excerpt(s.reason.str(), 200).c_str());
+      rejections().event(now_ns, "refused parameter request", "%llu (%s): %s",
+                         static_cast<unsigned long long>(s.id),
+                         hk::common::log_excerpt(s.name.str()).c_str(),
+                         hk::common::log_excerpt(s.reason.str(), 200).c_str());
     }
   }
   while (records_.pop(record_out_)) {
@@ -253,35 +247,20 @@ void ControllerTelemetry::publish_status(const hk::controller::RequestStatus& s)
 }
 
 void ControllerTelemetry::each_second(std::int64_t now_ns) {
-  rejections_.tick(now_ns);
-  hk::common::tick_fastdds_log(now_ns);
-  while (health_in_.pop(health_out_)) health_seen_ = true;
-  if (health_seen_) publish_health(now_ns);
+  if (const ControllerHealth* h = health_in_.latest()) publish_health(*h, now_ns);
 }
 
-void ControllerTelemetry::publish_health(std::int64_t now_ns) {
-  const ControllerHealth& h = health_out_;
+void ControllerTelemetry::publish_health(const ControllerHealth& h, std::int64_t now_ns) {
   const auto c = sensors_ != nullptr ? sensors_->counters() : hk::common::PinnedReaderCounters{};
-  // More than one matched (authorised) writer of this robot's sensor frames: a second plant,
-  // whether it sends or not (the plant reports a second controller the same way).
-  const int plants = c.matched_writers - 1;
-  if (plants > 0) {
-    rejections_.event(now_ns, "another plant",
-                      "%d other writer(s) of sensor frames for robot %s: a second plant (this "
-                      "controller follows one)",
-                      plants, config_.name.c_str());
-  }
   hk::common::FixedText<hk::REASON_MAX + 1> note;
-  if (c.invalid > 0 && now_ns - c.last_invalid_ns < 10'000'000'000LL) {
-    note.format("rejecting sensor frames: %.100s", c.last_invalid);
-  } else if (c.other_writers > 0 || plants > 0) {
-    note.format("%d other writers send frames for this robot (duplicate plants?); following %s",
-                std::max(c.other_writers, plants), hk::common::guid_text(c.writer).c_str());
-  } else {
+  int others = 0;
+  if (!hk::common::describe_loop_reader(c, now_ns, "plant", "sensor frames", config_.name,
+                                        rejections(), note, others)) {
     note = !h.started || !h.seen_frame ? "waiting for the first sensor frame"
            : h.frozen                  ? "no sensor frames: learning frozen"
                                        : "running";
   }
+  if (others > most_other_plants_.load()) most_other_plants_ = others;
   hk::common::HealthFigures figures = h.figures;
   figures.rejected_frames = c.invalid;
   figures.learning_frozen = h.frozen || !h.started || !h.seen_frame;

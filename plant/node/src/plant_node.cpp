@@ -6,7 +6,6 @@
 #include <thread>
 
 #include "bounds.h"
-#include "hk/common/fastdds_log.hpp"
 #include "hk/common/process_stats.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
@@ -30,10 +29,8 @@ PlantNode::PlantNode(const PlantNodeConfig& config, hk::plant::Plant& plant,
       control_period_s_(plant.config().step_s * config.control_interval),
       motor_deadline_s_(config.motor_deadline_s > 0 ? config.motor_deadline_s
                                                     : 5 * control_period_s_),
-      telemetry_("hk-plant: " + config.name + ": ",
+      telemetry_("hk-plant", config.name,
                  config.mode == LoopMode::kRealtime ? HandoffWait::kNever : HandoffWait::kForRoom),
-      rejections_("hk-plant: " + config.name, {}, &hk::common::DaemonTelemetry::warning_sink,
-                  &telemetry_),
       sensors_(participant, hk::topics::kSensors, config.name,
                hk::common::loop_writer_qos(control_period_s_)),
       pose_(participant, hk::topics::kPose, config.name, hk::common::state_writer_qos()),
@@ -49,10 +46,9 @@ PlantNode::PlantNode(const PlantNodeConfig& config, hk::plant::Plant& plant,
             return hk::plant::check_motors(f.y().data(), f.y().size(), plant_.motors(), reason,
                                            size);
           },
-          rejections_, "motor frame",
+          telemetry_.rejections(), "motor frame",
           static_cast<std::int64_t>(std::max(motor_deadline_s_, 1.0) * 1e9)),
       health_(participant, config.name, "plant"),
-      health_in_(2),
       x_(static_cast<std::size_t>(plant.sensors())) {
   frame_.robot(config.name);
   frame_.wire_version(hk::WIRE_VERSION_CURRENT);
@@ -116,11 +112,13 @@ void PlantNode::run_realtime() {
     if (take_motors(nullptr)) {
       last_motor_ns = hk::common::monotonic_ns();
       if (!answered) {
+        first_answer_frame_ = static_cast<std::int64_t>(frames_);
         telemetry_.log(LogLevel::kInfo, "first motor frame at frame %llu",
                        static_cast<unsigned long long>(frames_));
         answered = true;
         safe = false;
       } else if (safe) {
+        ++resumes_;
         telemetry_.log(LogLevel::kInfo, "motor frames are back at frame %llu; resuming",
                        static_cast<unsigned long long>(frames_));
         safe = false;
@@ -230,36 +228,23 @@ void PlantNode::post_health(const hk::common::FixedRateLoop* loop, bool safe) {
   h.figures.deadline_misses = deadline_misses_;
   if (loop != nullptr) h.figures.loop = hk::common::loop_figures(loop->stats());
   h.safe = safe;
-  health_in_.push([&](PlantHealth& slot) { slot = h; }, HandoffWait::kNever);
+  health_in_.post(h);
 }
 
 // hk/health (the telemetry thread, once a second): frames, rate, loop figures, misses, rejected
 // frames, and what the plant is doing.
 void PlantNode::publish_health(std::int64_t now) {
-  rejections_.tick(now);
-  hk::common::tick_fastdds_log(now);
-  while (health_in_.pop(health_out_)) health_seen_ = true;
-  if (!health_seen_) return;
+  const PlantHealth* h = health_in_.latest();
+  if (h == nullptr) return;
   const auto c = motors_.counters();
-  // More than one matched (authorised) writer of this robot's motor frames: a second
-  // controller, whether it sends or not.
-  const int controllers = c.matched_writers - 1;
-  if (controllers > 0) {
-    rejections_.event(now, "another controller",
-                      "%d other writer(s) of motor frames for robot %s: a second controller (this "
-                      "plant follows one)",
-                      controllers, config_.name.c_str());
-  }
   hk::common::FixedText<hk::REASON_MAX + 1> note;
-  if (c.invalid > 0 && now - c.last_invalid_ns < 10 * kSecondNs) {
-    note.format("rejecting motor frames: %.100s", c.last_invalid);
-  } else if (c.other_writers > 0 || controllers > 0) {
-    note.format("%d other writers send motor frames for this robot (duplicate controllers?)",
-                std::max(c.other_writers, controllers));
-  } else {
-    note = health_out_.safe ? "no motor frames: motors in the safe state" : "running";
+  int others = 0;
+  if (!hk::common::describe_loop_reader(c, now, "controller", "motor frames", config_.name,
+                                        telemetry_.rejections(), note, others)) {
+    note = h->safe ? "no motor frames: motors in the safe state" : "running";
   }
-  hk::common::HealthFigures figures = health_out_.figures;
+  if (others > most_other_controllers_.load()) most_other_controllers_ = others;
+  hk::common::HealthFigures figures = h->figures;
   figures.rejected_frames = c.invalid;
   health_.publish(figures, note.view(), now);
 }
@@ -270,7 +255,11 @@ nlohmann::json PlantNode::stats() const {
           {"frames", frames_},
           {"motor_frames", motor_frames_},
           {"rejected", motors_.counters().invalid},
+          {"foreign_frames", motors_.counters().foreign},
           {"deadline_misses", deadline_misses_},
+          {"safe_state_resumes", resumes_},
+          {"first_answer_frame", first_answer_frame_},
+          {"other_controllers", most_other_controllers_.load()},
           {"resends", resends_},
           {"simulated_s", plant_.time_s()},
           {"wall_s", run_s_},

@@ -8,10 +8,14 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include "bounds.h"
+#include "hk/common/atomic_file.hpp"
 #include "hk/common/command_line.hpp"
 #include "hk/common/daemon_log.hpp"
 #include "hk/common/dds_participant.hpp"
+#include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/robot_name.hpp"
 
 namespace hk::common {
@@ -97,5 +101,37 @@ inline int parse_daemon_command_line(CLI::App& app, const DaemonOptions& o, int 
   if (status < 0) configure_log(o.log_level, o.log_format);
   return status;
 }
+
+// A daemon's command line in one object: the CLI11 app with --version and the shared flags, the
+// options they fill, and what every main does with them around its node.
+class DaemonCommandLine {
+ public:
+  DaemonCommandLine(const std::string& program, const std::string& description, unsigned flags,
+                    const DaemonFlagHelp& help = {})
+      : app_(description, program) {
+    add_version_flag(app_, hk::WIRE_VERSION_CURRENT);
+    add_daemon_flags(app_, options_, flags, help);
+  }
+  CLI::App& app() { return app_; }
+  const DaemonOptions& options() const { return options_; }
+  // -1 when the daemon goes on, else its exit status (--help, --version, a usage error).
+  int parse(int argc, char** argv) { return parse_daemon_command_line(app_, options_, argc, argv); }
+  // --realtime-priority in realtime mode: SCHED_FIFO and locked memory, and what it got.
+  void request_realtime_if_asked() const {
+    if (options_.mode != LoopMode::kRealtime || !options_.realtime_priority) return;
+    log_printf(LogLevel::kInfo, "%s: %s: %s", app_.get_name().c_str(), options_.name.c_str(),
+               request_realtime(80, true).message.c_str());
+  }
+  // --stats-json: the run's figures, written atomically.
+  void write_stats(const nlohmann::json& stats) const {
+    if (!options_.stats_json.empty()) {
+      write_file_atomically(options_.stats_json, stats.dump(2) + "\n");
+    }
+  }
+
+ private:
+  CLI::App app_;
+  DaemonOptions options_;
+};
 
 }  // namespace hk::common

@@ -24,6 +24,7 @@
 #include "hk/common/daemon_log.hpp"
 #include "hk/common/fixed_text.hpp"
 #include "hk/common/handoff_queue.hpp"
+#include "hk/common/rate_limited_log.hpp"
 
 namespace hk::common {
 
@@ -38,9 +39,9 @@ class DaemonTelemetry {
   static constexpr std::size_t kLogLines = 256;
   static constexpr int kNiceness = 5;  // the thread's nice value (the loop's is the process's)
 
-  // `prefix` starts every line of log() ("hk-controller: rob: "). `wait`: what log() does with
+  // `daemon` and `robot` start every line ("hk-controller: rob: "). `wait`: what log() does with
   // a full queue (kNever in realtime mode, kForRoom in lockstep).
-  DaemonTelemetry(std::string prefix, HandoffWait wait);
+  DaemonTelemetry(const std::string& daemon, const std::string& robot, HandoffWait wait);
   ~DaemonTelemetry();
   DaemonTelemetry(const DaemonTelemetry&) = delete;
   DaemonTelemetry& operator=(const DaemonTelemetry&) = delete;
@@ -52,13 +53,15 @@ class DaemonTelemetry {
   // e.g. a reader's while there is no room for what it would bring (a triggered condition that
   // is not served would wake the thread without end).
   void detach(eprosima::fastdds::dds::Condition& condition);
+  // `each_second` runs after the rate-limited summaries (rejections(), Fast DDS's log) are due.
   void start(Work work, Work each_second);
   void stop();
 
   // Real-time safe: the prefix and the printf-formatted text as one line.
   void log(LogLevel level, const char* format, ...) __attribute__((format(printf, 3, 4)));
-  // A RateLimitedLog sink (context: the DaemonTelemetry) for lines from the real-time thread.
-  static void warning_sink(void* context, const char* line);
+  // The daemon's rate-limited log of rejections and peers: its lines go through this thread's
+  // queue, so the real-time thread may count events in it.
+  RateLimitedLog& rejections() { return rejections_; }
   // Real-time safe: the thread runs `work` soon.
   void wake();
   HandoffWait wait_policy() const { return wait_; }
@@ -66,6 +69,7 @@ class DaemonTelemetry {
   std::uint64_t dropped_lines() const { return lines_.dropped(); }
 
  private:
+  static void warning_sink(void* context, const char* line);
   void run();
   void write_lines();
 
@@ -78,6 +82,7 @@ class DaemonTelemetry {
   eprosima::fastdds::dds::WaitSet wait_set_;
   eprosima::fastdds::dds::ConditionSeq active_;
   Work work_, each_second_;
+  RateLimitedLog rejections_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -11,6 +11,10 @@
 
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/fixed_text.hpp"
+#include "hk/common/handoff_queue.hpp"
+#include "hk/common/pinned_reader.hpp"
+#include "hk/common/rate_limited_log.hpp"
 #include "observationPubSubTypes.h"
 
 namespace hk::common {
@@ -30,6 +34,35 @@ struct HealthFigures {
   bool learning_frozen = false;
   LoopFigures loop;
 };
+
+// The newest figures a loop handed over, for the telemetry thread: post() is real-time safe (a
+// full box drops: the next second brings newer ones), latest() gives the newest so far.
+template <typename T>
+class HealthMailbox {
+ public:
+  void post(const T& figures) {
+    box_.push([&](T& slot) { slot = figures; }, HandoffWait::kNever);
+  }
+  // nullptr until the loop has posted once.
+  const T* latest() {
+    while (box_.pop(newest_)) seen_ = true;
+    return seen_ ? &newest_ : nullptr;
+  }
+
+ private:
+  HandoffQueue<T> box_{2};
+  T newest_{};
+  bool seen_ = false;
+};
+
+// What the health note says of a daemon's loop-topic reader: the newest rejection (for 10 s), or
+// the other writers of this robot's frames (a second plant for the controller, a second
+// controller for the plant: `peer`), which are also logged through `log`, rate-limited. Returns
+// false when neither applies (the daemon's own state is the note), and sets `others` to the most
+// other writers seen now.
+bool describe_loop_reader(const PinnedReaderCounters& c, std::int64_t now_ns, const char* peer,
+                          const char* frames, const std::string& robot, RateLimitedLog& log,
+                          FixedText<128>& note, int& others);
 
 class HealthPublisher {
  public:

@@ -80,10 +80,12 @@ class ControllerTelemetry {
   // pass, not one a record).
   void end_of_pass();
   hk::common::DaemonTelemetry& log() { return thread_; }
-  hk::common::RateLimitedLog& rejections() { return rejections_; }
+  hk::common::RateLimitedLog& rejections() { return thread_.rejections(); }
 
   // For the statistics (any thread).
   std::uint64_t requests_seen() const { return requests_seen_.load(); }
+  // The most other plants (writers of this robot's sensor frames) seen at once in a health pass.
+  int most_other_plants() const { return most_other_plants_.load(); }
   std::uint64_t dropped() const;
 
  private:
@@ -100,14 +102,13 @@ class ControllerTelemetry {
   void each_second(std::int64_t now_ns);
   void take_parameter_requests();
   void publish_status(const hk::controller::RequestStatus& s);
-  void publish_health(std::int64_t now_ns);
+  void publish_health(const ControllerHealth& health, std::int64_t now_ns);
   static std::FILE* open_record(const std::string& path);
 
   const ControllerNodeConfig& config_;
   const SensorReader* sensors_ = nullptr;
   hk::common::HandoffWait wait_;
   hk::common::DaemonTelemetry thread_;
-  hk::common::RateLimitedLog rejections_;
   hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType> state_writer_;
   hk::common::TopicWriter<hk::ParameterStatus, hk::ParameterStatusPubSubType> status_writer_;
   hk::common::TopicReader<hk::ParameterUpdate, hk::ParameterUpdatePubSubType> params_reader_;
@@ -116,15 +117,13 @@ class ControllerTelemetry {
   hk::common::HandoffQueue<hk::ControllerState> states_;
   hk::common::HandoffQueue<StatusRecord> statuses_;
   hk::common::HandoffQueue<StepRecord> records_;
-  hk::common::HandoffQueue<ControllerHealth> health_in_;
+  hk::common::HealthMailbox<ControllerHealth> health_in_;
   hk::common::HandoffQueue<hk::controller::ParameterRequest> requests_;
 
   // The thread's own copies.
   hk::ControllerState state_out_;
   StatusRecord status_out_;
   StepRecord record_out_;
-  ControllerHealth health_out_;
-  bool health_seen_ = false;
   hk::ParameterUpdate update_;
   hk::controller::ParameterRequest request_in_;
   bool request_waiting_ = false;  // request_in_ is taken but the hand-over queue was full
@@ -133,6 +132,7 @@ class ControllerTelemetry {
   std::FILE* motor_log_ = nullptr;
   bool motor_header_written_ = false;
   std::atomic<std::uint64_t> requests_seen_{0};
+  std::atomic<int> most_other_plants_{0};
   bool posted_ = false;  // the loop's: something for the thread since the last end_of_pass()
 };
 

@@ -13,6 +13,7 @@
 // Bad motor frames (wrong length, NaN/Inf, another wire version) are rejected and counted by the
 // pinned reader, never applied.
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -81,15 +82,12 @@ class PlantNode {
   double control_period_s_;
   double motor_deadline_s_;
   hk::common::DaemonTelemetry telemetry_;
-  hk::common::RateLimitedLog rejections_;
   hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> sensors_;
   hk::common::TopicWriter<hk::PlantPose, hk::PlantPosePubSubType> pose_;
   hk::common::PinnedReader<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
   hk::common::HealthPublisher health_;
   hk::common::DaemonWaitSet wait_set_;  // lockstep: the motor frames, and the shutdown
-  hk::common::HandoffQueue<PlantHealth> health_in_;
-  PlantHealth health_out_;
-  bool health_seen_ = false;
+  hk::common::HealthMailbox<PlantHealth> health_in_;
   std::int64_t last_health_ns_ = 0;
   std::vector<double> x_;
   hk::SensorFrame frame_;
@@ -98,7 +96,10 @@ class PlantNode {
 
   double run_s_ = 0;                         // wall time of the loop
   hk::common::LatencyHistogram round_trip_;  // lockstep: frame published -> its answer applied
-  std::uint64_t frames_ = 0, motor_frames_ = 0, deadline_misses_ = 0, resends_ = 0;
+  std::uint64_t frames_ = 0, motor_frames_ = 0, deadline_misses_ = 0, resends_ = 0, resumes_ = 0;
+  std::int64_t first_answer_frame_ = -1;
+  std::atomic<int> most_other_controllers_{0};  // the telemetry thread's, read at the end  //
+                                                // realtime: the frame of the first motor frame
 };
 
 }  // namespace hk::node

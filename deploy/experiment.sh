@@ -31,7 +31,8 @@ out=""
 build=1
 while [ $# -gt 0 ]; do
   case "$1" in
-    --set) [[ "${2:-}" == *=* ]] || { echo "experiment.sh: --set needs NAME=VALUE" >&2; exit 2; }
+    --set) [[ "${2:-}" =~ ^[a-z][a-z_-]{0,30}=[-+.0-9eE]{1,40}$ ]] ||
+             { echo "experiment.sh: --set needs NAME=NUMBER (a controller parameter)" >&2; exit 2; }
            sets+=("$2"); shift 2 ;;
     --frames) frames_override=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
@@ -45,6 +46,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -n "$id" ] || { usage >&2; exit 2; }
+[[ "$id" =~ ^[A-Za-z0-9_-]{1,31}$ ]] || { echo "experiment.sh: '$id' is not a scenario ID" >&2; exit 2; }
 scenario="$root/deploy/scenarios/$id.toml"
 [ -f "$scenario" ] || { echo "experiment.sh: no scenario '$id' (deploy/scenarios/; --list)" >&2; exit 2; }
 description=$(scenario_value "$scenario" description)
@@ -57,11 +59,16 @@ bin=${HK_BIN:-$root/build}
 [ "$build" = 0 ] || hk_build hk-plant hk-controller hk-monitor hk-param hk-signatures
 
 # --set NAME=VALUE: the controller's flag on the command line (it overrides the file's), and the
-# schedule loses that name.
+# schedule loses that name. Only the controller's parameters (hk-param list's names); not its
+# other flags (--config, --profile, paths).
+parameters=$("$bin/controller/hk-controller" --help | sed -n 's/^  --\([a-z-]*\) [A-Z0-9|]*.*(default .*, range.*/\1/p')
 controller_sets=()
 for s in "${sets[@]}"; do
   name=${s%%=*}
-  controller_sets+=("--${name//_/-}" "${s#*=}")
+  flag=${name//_/-}
+  printf '%s\n' "$parameters" | grep -qx -- "$flag" ||
+    { echo "experiment.sh: --set $name: not a controller parameter" >&2; exit 2; }
+  controller_sets+=("--$flag" "${s#*=}")
 done
 
 rm -rf "$out"
@@ -81,20 +88,26 @@ hk_start "$out/controller.log" /dev/null "$bin/controller/hk-controller" --confi
   --stats-json "$out/controller_stats.json" "${controller_sets[@]}"
 controller_pid=$HK_STARTED
 param_pid=""
-# The schedule without the names --set overrides (Python's tomllib reads the scenario).
-python3 - "$scenario" "$out/schedule.toml" "${sets[@]}" <<'PY'
-import sys, tomllib
+# The schedule without the names --set overrides (Python's tomllib reads the scenario). Every
+# entry is checked and written back from checked values only: a name is an identifier, a step a
+# whole number, a value numbers (hk-param checks the file again).
+python3 - "$scenario" "$out/schedule.toml" "${sets[@]}" <<'PY' || exit 2
+import re, sys, tomllib
 scenario, target, sets = sys.argv[1], sys.argv[2], sys.argv[3:]
 dropped = {s.split("=", 1)[0].replace("-", "_") for s in sets}
-entries = [e for e in tomllib.load(open(scenario, "rb")).get("schedule", [])
-           if e["name"].replace("-", "_") not in dropped]
-with open(target, "w") as f:
-    for e in entries:
-        value = e["value"]
-        value = "[" + ", ".join(repr(v) for v in value) + "]" if isinstance(value, list) else repr(value)
-        f.write(f'[[schedule]]\nstep = {e.get("step", -1)}\nname = "{e["name"]}"\nvalue = {value}\n\n'
-                if e.get("step", -1) >= 0 else
-                f'[[schedule]]\nname = "{e["name"]}"\nvalue = {value}\n\n')
+lines = []
+for e in tomllib.load(open(scenario, "rb")).get("schedule", []):
+    name, step, value = e.get("name"), e.get("step", -1), e.get("value")
+    values = value if isinstance(value, list) else [value]
+    if (not isinstance(name, str) or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_-]{0,30}", name)
+            or not isinstance(step, int) or isinstance(step, bool) or step < -1
+            or not values or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in values)):
+        sys.exit(f"experiment.sh: {scenario}: a [[schedule]] entry that is not step, name, value: {e!r}")
+    if name.replace("-", "_") in dropped:
+        continue
+    text = "[" + ", ".join(repr(float(v)) for v in values) + "]" if isinstance(value, list) else repr(float(value))
+    lines += ["[[schedule]]"] + ([f"step = {step}"] if step >= 0 else []) + [f'name = "{name}"', f"value = {text}", ""]
+open(target, "w").write("\n".join(lines))
 PY
 if [ -s "$out/schedule.toml" ]; then
   hk_start "$out/schedule.log" "$out/schedule.log" "$bin/controller/hk-param" "$robot" \

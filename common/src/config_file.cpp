@@ -45,6 +45,27 @@ toml::table parse(std::string_view text, const std::string& where) {
       refuse(where, line, std::string("a config file is ASCII text (a byte ") + hex + ")");
     }
   }
+  // One level of tables and plain keys: a header or key with dots ([a.b.c], a.b = 1) nests, and
+  // toml++ recurses once per level (32,000 levels fit in 64 KiB and overflowed a small stack).
+  line = 1;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view l = text.substr(start, end - start);
+    while (!l.empty() && (l.front() == ' ' || l.front() == '\t')) l.remove_prefix(1);
+    const std::size_t eq = l.find('=');
+    const std::string_view head =
+        !l.empty() && l.front() == '['
+            ? l.substr(0, l.find(']'))
+            : (eq == std::string_view::npos ? std::string_view{} : l.substr(0, eq));
+    if (!l.empty() && l.front() != '#' && head.find('.') != std::string_view::npos) {
+      refuse(where, line,
+             "tables and keys are single names, not dotted paths ('" + log_excerpt(head) + "')");
+    }
+    start = end + 1;
+    ++line;
+  }
   toml::parse_result result = toml::parse(text, where);
   if (!result) {
     const toml::parse_error& e = result.error();
@@ -140,8 +161,11 @@ std::vector<ConfigEntry> parse_config_text(std::string_view text, const std::str
                "unknown table [" + log_excerpt(name) +
                    "] (plant, controller, monitor, experiment, schedule)");
       }
-      if (daemon && node->is_array_of_tables()) {
-        refuse(where, line, "[[" + std::string(name) + "]]: one table, not an array of them");
+      if (name == "schedule" ? !node->is_array_of_tables() : !node->is_table()) {
+        refuse(where, line,
+               name == "schedule"
+                   ? std::string("schedule is an array of tables ([[schedule]])")
+                   : "[" + std::string(name) + "] is one table, not an array of them");
       }
       continue;
     }
@@ -181,8 +205,10 @@ std::vector<ScheduleEntry> parse_schedule_text(std::string_view text, const std:
         e.step = i->get();
       } else if (k == "name") {
         const auto* s = value.as_string();
-        if (s == nullptr || s->get().empty() || s->get().size() > 31) {
-          refuse(where, line_of(value), "name is a parameter's name (1 to 31 characters)");
+        if (s == nullptr || s->get().empty() || s->get().size() > 31 ||
+            s->get().find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                       "0123456789_-") != std::string::npos) {
+          refuse(where, line_of(value), "name is a parameter's name (1 to 31 of A-Z a-z 0-9 _ -)");
         }
         e.name = s->get();
       } else if (k == "value") {
@@ -238,6 +264,10 @@ std::vector<std::string> with_config_file(int argc, const char* const* argv,
   if (path.empty()) return args;
   std::vector<std::string> out = {args.front()};
   for (const auto& e : parse_config_text(read_file(path, kMaxConfigBytes), path, section)) {
+    if (e.name == "help" || e.name == "version") {
+      throw std::runtime_error(path + " line " + std::to_string(e.line) + ": '" + e.name +
+                               "' is not a setting");
+    }
     // The command line's --config would win, so such a line would silently do nothing.
     if (e.name == "config") {
       throw std::runtime_error(path + " line " + std::to_string(e.line) +

@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
 #include <ctime>
 #include <map>
@@ -48,8 +49,10 @@ void on_signal(int signal) {
 
 void watch() {
   char byte = 0;
-  while (::read(g_pipe[0], &byte, 1) < 0) {
+  ssize_t n = 0;
+  while ((n = ::read(g_pipe[0], &byte, 1)) < 0 && errno == EINTR) {
   }
+  if (n != 1) return;  // the pipe failed: the waits still end at their deadlines
   std::lock_guard<std::mutex> lock(g_mutex);
   g_fired = true;
   for (auto& [id, callback] : g_callbacks) callback();

@@ -89,8 +89,15 @@ bool ParameterRequests::handle(HomeokineticController* controller, const Paramet
     if (r.value != 1.0) {
       s.result = ParameterOutcome::kOutOfRange;
       s.reason = "reinitialize takes the value 1";
+    } else if (r.apply_at_step >= 0) {
+      s.result = ParameterOutcome::kOutOfRange;
+      s.reason = "reinitialize applies at once, not at a step";
     } else {
-      s.reason = "the controller starts afresh from the next sensor frame";
+      s.reason.format(
+          "the controller starts afresh from the next sensor frame; %zu pending "
+          "request(s) dropped",
+          count_);
+      count_ = 0;  // requests for the old controller's steps do not carry over
     }
     out.push_back(s);
     return s.result == ParameterOutcome::kApplied;
@@ -157,6 +164,13 @@ RequestStatus ParameterRequests::apply(HomeokineticController& controller,
 
 RequestStatus ParameterRequests::queue(const ParameterRequest& r, bool held, std::uint64_t step) {
   RequestStatus s = status_for(r, step);
+  if (r.apply_at_step > static_cast<std::int64_t>(step) + kMaxStepsAhead) {
+    s.result = ParameterOutcome::kOutOfRange;
+    s.reason.format("step %lld is more than %lld steps ahead",
+                    static_cast<long long>(r.apply_at_step),
+                    static_cast<long long>(kMaxStepsAhead));
+    return s;
+  }
   if (count_ >= kMaxPending) {
     s.result = ParameterOutcome::kQueueFull;
     s.reason.format("%zu requests wait already (the most one controller holds); send it later",

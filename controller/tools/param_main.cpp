@@ -16,15 +16,16 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
-#include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "bounds.h"
+#include "hk/common/atomic_file.hpp"
 #include "hk/common/command_line.hpp"
+#include "hk/common/config_file.hpp"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/robot_name.hpp"
@@ -128,16 +129,15 @@ int main(int argc, char** argv) {
   std::vector<hk::ParameterUpdate> requests;
   std::string error;
   if (action == "apply") {
-    std::ifstream in(schedule);
     const bool toml = schedule.size() > 5 && schedule.compare(schedule.size() - 5, 5, ".toml") == 0;
-    if (!in) {
-      error = "cannot read " + schedule;
-    } else if (toml) {
-      const std::string text((std::istreambuf_iterator<char>(in)),
-                             std::istreambuf_iterator<char>());
-      error = hk::node::read_toml_schedule(text, schedule, robot, first_id, requests);
-    } else {
-      error = hk::node::read_schedule(in, schedule, robot, first_id, requests);
+    try {
+      // Bounded: a FIFO or /dev/zero named as the file cannot grow the memory.
+      const std::string text = hk::common::read_file(schedule, hk::common::kMaxConfigBytes);
+      std::istringstream in(text);
+      error = toml ? hk::node::read_toml_schedule(text, schedule, robot, first_id, requests)
+                   : hk::node::read_schedule(in, schedule, robot, first_id, requests);
+    } catch (const std::exception& e) {
+      error = e.what();
     }
   } else {
     hk::ParameterUpdate u;

@@ -92,6 +92,14 @@ TEST_CASE("anything else in a config file is refused with the line", "[config_fi
         "c.toml line 1: a flag name is lower-case letters, digits and - ('Eps')");
   CHECK(refused("x =\n").rfind("c.toml line 1: ", 0) == 0);
   CHECK(refused("x = $(id)\n").rfind("c.toml line 1: ", 0) == 0);
+  CHECK(refused("[experiment.a.a.a]\nx = 1\n") ==
+        "c.toml line 1: tables and keys are single names, not dotted paths ('[experiment.a.a.a')");
+  CHECK(refused("[controller]\na.b = 1\n") ==
+        "c.toml line 2: tables and keys are single names, not dotted paths ('a.b ')");
+  CHECK(refused("[schedule]\nx = 1\n") ==
+        "c.toml line 1: schedule is an array of tables ([[schedule]])");
+  CHECK(refused("[[experiment]]\nx = 1\n") ==
+        "c.toml line 1: [experiment] is one table, not an array of them");
   CHECK(refused("when = 1979-05-27\n") ==
         "c.toml line 1: 'when': a flag's value is a string, a number or a boolean");
   CHECK(refused(std::string(70000, '#')).find("larger than 65536 bytes") != std::string::npos);

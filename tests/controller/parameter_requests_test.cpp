@@ -216,3 +216,26 @@ TEST_CASE("ListAndGetAnswerFromTheTable", "[parameter_requests]") {
   CHECK(out[0].result == ParameterOutcome::kNotAtRuntime);
   CHECK(requests.pending() == 0);  // queries never take room in the queue
 }
+
+// Issue 13 review: a request far ahead would hold its slot for good; a re-initialisation is at
+// once and drops what was pending for the old controller.
+TEST_CASE("ARequestTooFarAheadIsRefusedAndReinitialisingEmptiesTheQueue",
+          "[parameter_requests][hostile]") {
+  HomeokineticController c(2, 2);
+  ParameterRequests requests;
+  const auto far = requests.submit(c, request("eps_c", 0.2, ParameterRequests::kMaxStepsAhead + 1));
+  CHECK(far.result == ParameterOutcome::kOutOfRange);
+  CHECK_THAT(far.reason.str(), Catch::Contains("steps ahead"));
+  CHECK(requests.hold(request("eps_c", 0.2, INT64_MAX)).result == ParameterOutcome::kOutOfRange);
+  CHECK(requests.submit(c, request("eps_c", 0.2, 100)).result == ParameterOutcome::kScheduled);
+  std::vector<hk::controller::RequestStatus> out;
+  ParameterRequest reinit = request("reinitialize", 1, 50);
+  reinit.action = hk::controller::ParameterAction::kReinitialize;
+  CHECK_FALSE(requests.handle(&c, reinit, out));  // not at a step
+  CHECK(out.back().result == ParameterOutcome::kOutOfRange);
+  CHECK(requests.pending() == 1);
+  reinit.apply_at_step = -1;
+  CHECK(requests.handle(&c, reinit, out));
+  CHECK(out.back().result == ParameterOutcome::kApplied);
+  CHECK(requests.pending() == 0);
+}

@@ -56,6 +56,13 @@ void DaemonTelemetry::stop() {
 void DaemonTelemetry::log(LogLevel level, const char* format, ...) {
   va_list args;
   va_start(args, format);
+  if (on_own_thread()) {  // this thread empties the queue: it never waits for room in it
+    char text[512];
+    std::vsnprintf(text, sizeof text, format, args);
+    va_end(args);
+    log_printf(level, "%s%s", prefix_.c_str(), text);
+    return;
+  }
   lines_.push(
       [&](LogRecord& r) {
         r.level = level;
@@ -68,15 +75,27 @@ void DaemonTelemetry::log(LogLevel level, const char* format, ...) {
   wake();
 }
 
+// The rate-limited log's lines come from the real-time thread, from Fast DDS's listener threads
+// (while they hold a reader's lock) and from this thread. None of them may wait for room: the
+// listener would stall the reader, and this thread is the one that makes room. A full queue drops
+// the line and counts it (the rate limiter's summaries say how many events there were anyway).
 void DaemonTelemetry::warning_sink(void* context, const char* line) {
   auto* self = static_cast<DaemonTelemetry*>(context);
+  if (self->on_own_thread()) {
+    log_line(LogLevel::kWarning, line);
+    return;
+  }
   self->lines_.push(
       [line](LogRecord& r) {
         r.level = LogLevel::kWarning;
         r.text = line;
       },
-      self->wait_);
+      HandoffWait::kNever);
   self->wake();
+}
+
+bool DaemonTelemetry::on_own_thread() const {
+  return thread_id_.load() == std::this_thread::get_id();
 }
 
 void DaemonTelemetry::wake() { guard_.set_trigger_value(true); }
@@ -94,6 +113,7 @@ void DaemonTelemetry::run() {
   // Below the loop it serves: on a busy machine the real-time loop (and the other daemons' loops)
   // get the processor first; this thread's records wait in their queues meanwhile.
   ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), kNiceness);
+  thread_id_ = std::this_thread::get_id();
   std::int64_t next_second = monotonic_ns() + 1'000'000'000;
   while (!stop_) {
     const std::int64_t wait_ns = std::max<std::int64_t>(next_second - monotonic_ns(), 0);

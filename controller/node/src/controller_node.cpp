@@ -183,11 +183,9 @@ void ControllerNode::update(const hk::SensorFrame& f) {
   }
   if (decision.event == FrameSession::Event::kPlantRestarted) {
     ++plant_restarts_;
-    telemetry_.log().log(LogLevel::kWarning,
-                         "sensor seq went back from %llu to %llu: plant restarted; not learning "
-                         "across it",
-                         static_cast<unsigned long long>(last_seq),
-                         static_cast<unsigned long long>(f.seq()));
+    telemetry_.rejections().event(
+        now, "plant restarted", "sensor seq went back from %llu to %llu; not learning across it",
+        static_cast<unsigned long long>(last_seq), static_cast<unsigned long long>(f.seq()));
   } else if (decision.event == FrameSession::Event::kResumed) {
     ++resumes_;
     telemetry_.log().log(LogLevel::kInfo, "sensor frames are back: learning resumes");
@@ -249,12 +247,13 @@ void ControllerNode::take_parameter_requests() {
     // next valid frame sets n and m. The writer pin is kept: a replaced plant is a new writer,
     // followed once the old one is gone, so a peer that sends this request cannot take the
     // robot over with its own frames.
-    telemetry_.log().log(LogLevel::kWarning,
-                         "re-initialising on request %llu: the learnt state (n = %d, m = %d) is "
-                         "dropped; n and m come from the next sensor frame",
-                         static_cast<unsigned long long>(request_.id),
-                         controller_ ? controller_->sensors() : config_.sensors,
-                         controller_ ? controller_->motors() : config_.motors);
+    telemetry_.rejections().event(
+        hk::common::monotonic_ns(), "re-initialised on request",
+        "request %llu: the learnt state (n = %d, m = %d) and the pending requests are dropped; n "
+        "and m come from the next sensor frame",
+        static_cast<unsigned long long>(request_.id),
+        controller_ ? controller_->sensors() : config_.sensors,
+        controller_ ? controller_->motors() : config_.motors);
     controller_.reset();
     latched_sensors_ = config_.sensors;
     latched_motors_ = config_.motors;

@@ -198,13 +198,20 @@ void ControllerTelemetry::work(std::int64_t now_ns) {
   if (motor_log_ != nullptr) std::fflush(motor_log_);
 }
 
-// At most kRequests requests wait for the loop; the rest stay in the reader's history (bounded by
-// its QoS) until there is room, so a flood of requests neither grows the memory nor holds the loop.
+// At most kRequests requests wait for the loop; the rest wait in the reader's history (bounded by
+// its QoS: keep-last 32 per robot, so a flood overwrites the oldest requests, which then get no
+// answer), so a flood of requests neither grows the memory nor holds the loop.
 void ControllerTelemetry::take_parameter_requests() {
   while (true) {
     if (!request_waiting_) {
       if (!params_reader_.take(update_)) return;
-      if (update_.robot() != config_.name) continue;
+      if (update_.robot() != config_.name) {  // in this robot's partition, keyed for another
+        rejections().event(hk::common::monotonic_ns(), "parameter request for another robot",
+                           "request %llu keyed '%s'",
+                           static_cast<unsigned long long>(update_.request_id()),
+                           hk::common::log_excerpt(update_.robot().to_string()).c_str());
+        continue;
+      }
       requests_seen_.fetch_add(1);
       hk::controller::request_from_wire(update_, request_in_);
       if (request_in_.values.size() > hk::MATRIX_MAX) {  // the wire bound, not enforced by Fast DDS
@@ -214,6 +221,9 @@ void ControllerTelemetry::take_parameter_requests() {
         s.result = ParameterOutcome::kWrongShape;
         s.reason.format("%zu values: more than an m x n matrix holds", request_in_.values.size());
         publish_status(s);
+        rejections().event(hk::common::monotonic_ns(), "refused parameter request", "%llu (%s): %s",
+                           static_cast<unsigned long long>(s.id),
+                           hk::common::log_excerpt(s.name.str()).c_str(), s.reason.c_str());
         continue;
       }
       request_waiting_ = true;

@@ -49,6 +49,7 @@ PlantNode::PlantNode(const PlantNodeConfig& config, hk::plant::Plant& plant,
           telemetry_.rejections(), "motor frame",
           static_cast<std::int64_t>(std::max(motor_deadline_s_, 1.0) * 1e9)),
       health_(participant, config.name, "plant"),
+      watchdog_(static_cast<std::int64_t>(motor_deadline_s_ * 1e9)),
       x_(static_cast<std::size_t>(plant.sensors())) {
   frame_.robot(config.name);
   frame_.wire_version(hk::WIRE_VERSION_CURRENT);
@@ -102,39 +103,32 @@ void PlantNode::run() {
 void PlantNode::run_realtime() {
   hk::common::FixedRateLoop loop(1.0 / control_period_s_);
   const std::int64_t run_start = hk::common::monotonic_ns();
-  std::int64_t last_motor_ns = run_start;
-  // Until the first motor frame the motors rest at the safe value; there is no deadline to miss
-  // before a controller has answered at all (a plant started first is not a fault).
-  bool safe = true;
-  bool answered = false;
   while (!done()) {
     loop.wait_next();
-    if (take_motors(nullptr)) {
-      last_motor_ns = hk::common::monotonic_ns();
-      if (!answered) {
+    const bool got_frame = take_motors(nullptr);
+    switch (watchdog_.on_tick(got_frame, hk::common::monotonic_ns())) {
+      case hk::plant::MotorWatchdog::Event::kFirstFrame:
         first_answer_frame_ = static_cast<std::int64_t>(frames_);
         telemetry_.log(LogLevel::kInfo, "first motor frame at frame %llu",
                        static_cast<unsigned long long>(frames_));
-        answered = true;
-        safe = false;
-      } else if (safe) {
-        ++resumes_;
+        break;
+      case hk::plant::MotorWatchdog::Event::kResumed:
         telemetry_.log(LogLevel::kInfo, "motor frames are back at frame %llu; resuming",
                        static_cast<unsigned long long>(frames_));
-        safe = false;
-      }
-    } else if (!safe && (hk::common::monotonic_ns() - last_motor_ns) * 1e-9 > motor_deadline_s_) {
-      plant_.set_safe_motors();
-      safe = true;
-      ++deadline_misses_;
-      telemetry_.log(LogLevel::kWarning,
-                     "no motor frame for %.3f s at frame %llu: motors to the safe state (0)",
-                     motor_deadline_s_, static_cast<unsigned long long>(frames_));
+        break;
+      case hk::plant::MotorWatchdog::Event::kWentSafe:
+        plant_.set_safe_motors();
+        telemetry_.log(LogLevel::kWarning,
+                       "no motor frame for %.3f s at frame %llu: motors to the safe state (0)",
+                       motor_deadline_s_, static_cast<unsigned long long>(frames_));
+        break;
+      case hk::plant::MotorWatchdog::Event::kNone:
+        break;
     }
     advance();
     publish();
     publish_pose();
-    post_health(&loop, safe);
+    post_health(&loop, watchdog_.safe());
   }
   run_s_ = (hk::common::monotonic_ns() - run_start) * 1e-9;
   telemetry_.log(LogLevel::kInfo, "loop overruns %llu, wake-up latency p99 %.0f us",
@@ -225,7 +219,7 @@ void PlantNode::post_health(const hk::common::FixedRateLoop* loop, bool safe) {
   last_health_ns_ = now;
   PlantHealth h;
   h.figures.steps = frames_;
-  h.figures.deadline_misses = deadline_misses_;
+  h.figures.deadline_misses = watchdog_.deadline_misses();
   if (loop != nullptr) h.figures.loop = hk::common::loop_figures(loop->stats());
   h.safe = safe;
   health_in_.post(h);
@@ -256,8 +250,8 @@ nlohmann::json PlantNode::stats() const {
           {"motor_frames", motor_frames_},
           {"rejected", motors_.counters().invalid},
           {"foreign_frames", motors_.counters().foreign},
-          {"deadline_misses", deadline_misses_},
-          {"safe_state_resumes", resumes_},
+          {"deadline_misses", watchdog_.deadline_misses()},
+          {"safe_state_resumes", watchdog_.resumes()},
           {"first_answer_frame", first_answer_frame_},
           {"other_controllers", most_other_controllers_.load()},
           {"resends", resends_},
@@ -277,8 +271,8 @@ void PlantNode::log_summary() const {
       config_.name.c_str(), hk::common::shutdown_requested() ? " on signal" : "",
       static_cast<unsigned long long>(frames_), static_cast<unsigned long long>(motor_frames_),
       static_cast<unsigned long long>(motors_.counters().invalid),
-      static_cast<unsigned long long>(deadline_misses_), static_cast<unsigned long long>(resends_),
-      plant_.time_s());
+      static_cast<unsigned long long>(watchdog_.deadline_misses()),
+      static_cast<unsigned long long>(resends_), plant_.time_s());
 }
 
 }  // namespace hk::node

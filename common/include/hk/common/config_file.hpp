@@ -32,7 +32,7 @@ namespace hk::common {
 
 inline constexpr std::size_t kMaxConfigBytes = 65536;
 inline constexpr std::size_t kMaxConfigEntries = 256;
-inline constexpr std::size_t kMaxScheduleEntries = 1024;
+inline constexpr std::size_t kMaxScheduleEntries = 32;  // hk/params' history holds 32
 
 struct ConfigEntry {
   std::string name;   // "eps-c"

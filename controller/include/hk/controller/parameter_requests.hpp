@@ -61,6 +61,9 @@ class ParameterRequests {
   static constexpr std::size_t kMaxPending = 64;
   static constexpr double kMatrixValueMax = 100.0;  // bound on each entry of C and h
   static constexpr std::size_t kMaxStatusesPerCall = kMaxPending + kParameterCount;
+  // How far ahead a request may be scheduled (about 23 days at 50 Hz): a request for a step beyond
+  // would hold a queue slot for good.
+  static constexpr std::int64_t kMaxStepsAhead = 100'000'000;
 
   ParameterRequests();
 
@@ -71,8 +74,8 @@ class ParameterRequests {
   // Any request, with its statuses appended to `out`: a set is held while there is no controller
   // (nullptr: no sensor frame yet), else applied or scheduled; get and list are answered from the
   // table (one status per parameter; before the controller exists, one refusal). Returns true
-  // for an accepted re-initialisation (value 1): the caller then drops the controller, and the
-  // next sensor frame starts a new one.
+  // for an accepted re-initialisation (value 1, at once): the queue is emptied, the caller drops
+  // the controller, and the next sensor frame starts a new one.
   bool handle(HomeokineticController* controller, const ParameterRequest& request,
               std::vector<RequestStatus>& out);
   // Applies or schedules `request` at the controller's current step.

@@ -70,6 +70,7 @@ class DaemonTelemetry {
 
  private:
   static void warning_sink(void* context, const char* line);
+  bool on_own_thread() const;
   void run();
   void write_lines();
 
@@ -83,6 +84,7 @@ class DaemonTelemetry {
   eprosima::fastdds::dds::ConditionSeq active_;
   Work work_, each_second_;
   RateLimitedLog rejections_;
+  std::atomic<std::thread::id> thread_id_{};
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -30,6 +30,7 @@
 #include "hk/common/latency_histogram.hpp"
 #include "hk/common/pinned_reader.hpp"
 #include "hk/common/rate_limited_log.hpp"
+#include "hk/plant/motor_watchdog.hpp"
 #include "hk/plant/plant.hpp"
 #include "loopPubSubTypes.h"
 #include "observationPubSubTypes.h"
@@ -86,6 +87,7 @@ class PlantNode {
   hk::common::TopicWriter<hk::PlantPose, hk::PlantPosePubSubType> pose_;
   hk::common::PinnedReader<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
   hk::common::HealthPublisher health_;
+  hk::plant::MotorWatchdog watchdog_;   // realtime: the motor deadline and the safe state
   hk::common::DaemonWaitSet wait_set_;  // lockstep: the motor frames, and the shutdown
   hk::common::HealthMailbox<PlantHealth> health_in_;
   std::int64_t last_health_ns_ = 0;
@@ -96,7 +98,7 @@ class PlantNode {
 
   double run_s_ = 0;                         // wall time of the loop
   hk::common::LatencyHistogram round_trip_;  // lockstep: frame published -> its answer applied
-  std::uint64_t frames_ = 0, motor_frames_ = 0, deadline_misses_ = 0, resends_ = 0, resumes_ = 0;
+  std::uint64_t frames_ = 0, motor_frames_ = 0, resends_ = 0;
   std::int64_t first_answer_frame_ = -1;
   std::atomic<int> most_other_controllers_{0};  // the telemetry thread's, read at the end  //
                                                 // realtime: the frame of the first motor frame

@@ -1,4 +1,5 @@
 <?xml version="1.0" encoding="UTF-8" ?>
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- homeokinesis-dds participant profile "default": shared memory plus UDPv4 on the loopback
      interface only (whitelist 127.0.0.1); no built-in transports, so nothing leaves this machine.
      Short lease: a dead peer is noticed within 3 s (Fast DDS's default is 20 s). -->

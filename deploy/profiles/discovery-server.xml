@@ -1,4 +1,5 @@
 <?xml version="1.0" encoding="UTF-8" ?>
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- homeokinesis-dds participant profile "discovery-server": for networks without multicast. Every
      participant is a discovery CLIENT of one Fast DDS discovery server and finds its peers only
      through it; user data still flows directly between the participants (UDPv4). Start the server

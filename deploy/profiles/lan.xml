@@ -1,4 +1,5 @@
 <?xml version="1.0" encoding="UTF-8" ?>
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- homeokinesis-dds participant profile "lan": for daemons on different hosts of one network with
      multicast. UDPv4 on every interface of the host, discovery by multicast (239.255.0.1, the DDS
      standard ports of the domain), no shared memory, no built-in transports. OPT-IN ONLY: this profile

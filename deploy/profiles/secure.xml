@@ -1,4 +1,5 @@
 <?xml version="1.0" encoding="UTF-8" ?>
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- homeokinesis-dds participant profile "secure": DDS Security on UDPv4 whitelisted to 127.0.0.1
      (no shared memory: data-sharing cannot be combined with security, and on UDP every byte can be
      checked with a capture). Plugins: PKI-DH authentication, Access-Permissions access control,

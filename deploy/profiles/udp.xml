@@ -1,4 +1,5 @@
 <?xml version="1.0" encoding="UTF-8" ?>
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- homeokinesis-dds participant profile "udp": UDPv4 on the loopback interface only, discovery by
      unicast to 127.0.0.1 (Fast DDS probes participant ids 0-4 there), no shared memory, no built-in transports.
      Short lease: a dead peer is noticed within 3 s. -->

@@ -1,4 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- homeokinesis-dds domain governance (DDS Security 1.1, builtin Access-Permissions plugin).
      make-security.sh signs it with the permissions CA into governance.p7s; edit this file, not the
      signed copy, and sign again. Every domain a daemon may use (0-232):

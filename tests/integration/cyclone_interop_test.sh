@@ -33,7 +33,7 @@ timeout 60 "$build/monitor/hk-monitor" --robot $robot --out "$out/monitor" --vie
   --idle-exit 3 --domain $domain > "$tmp/monitor.log" 2>&1 &
 m=$!
 timeout 60 "$build/plant/hk-plant" --robot sphere --name $robot --mode lockstep --frames $frames \
-  --wait-readers 3 --domain $domain > "$tmp/plant.log" 2>&1
+  --wait-readers 3 --domain $domain --stats-json "$tmp/plant.json" > "$tmp/plant.log" 2>&1
 p_status=$?
 wait $c
 c_status=$?
@@ -43,7 +43,8 @@ wait $tap
 t_status=$?
 
 [ $p_status -eq 0 ] && [ $c_status -eq 0 ] && [ $t_status -eq 0 ] &&
-  grep -q "stopped: $frames frames, $frames motor frames" "$tmp/plant.log" &&
+  [ "$(json "$tmp/plant.json" frames)" = $frames ] &&
+  [ "$(json "$tmp/plant.json" motor_frames)" = $frames ] &&
   pass "lockstep with a Cyclone DDS participant on the domain: $frames frames answered ($(cat "$tmp/tap.log"))" ||
   fail "the run (plant $p_status, controller $c_status, tap $t_status)"
 

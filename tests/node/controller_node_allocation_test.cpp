@@ -52,9 +52,10 @@ hk::ParameterUpdate request(std::uint64_t id, const char* name, double value,
   return u;
 }
 
-// The plant's side, in lockstep: frame k out, wait for the answer to k (sending k again after
-// 50 ms), and the parameter requests once the loop is past its warm-up.
-void run_plant(DdsParticipant& p, const std::atomic<bool>& stop) {
+// The plant's side: in lockstep frame k out, wait for the answer to k (sending k again after
+// 50 ms); in realtime a frame every 2.5 ms, whatever the answers. The parameter requests go out
+// once the loop is past its warm-up.
+void run_plant(DdsParticipant& p, const std::atomic<bool>& stop, bool lockstep) {
   TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> sensors(
       p, hk::topics::kSensors, "alloc", hk::common::loop_writer_qos(0.01));
   TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> motors(p, hk::topics::kMotors, "alloc",
@@ -83,6 +84,12 @@ void run_plant(DdsParticipant& p, const std::atomic<bool>& stop) {
     f.seq(k);
     f.x({std::sin(0.05 * k), std::cos(0.03 * k), 0.2 * std::sin(0.11 * k)});
     sensors.write(f);
+    if (!lockstep) {
+      std::this_thread::sleep_for(std::chrono::microseconds(2500));
+      while (motors.take(answer)) {
+      }
+      continue;
+    }
     bool answered = false;
     while (!answered && !stop) {
       if (!motors.wait(std::chrono::milliseconds(50))) {
@@ -94,9 +101,7 @@ void run_plant(DdsParticipant& p, const std::atomic<bool>& stop) {
   }
 }
 
-}  // namespace
-
-TEST_CASE("TheControllerLoopDoesNotAllocateAfterWarmUp", "[allocation][node]") {
+void check_loop_does_not_allocate(hk::common::LoopMode mode) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("hk-node-alloc-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -118,7 +123,8 @@ TEST_CASE("TheControllerLoopDoesNotAllocateAfterWarmUp", "[allocation][node]") {
 
   hk::node::ControllerNodeConfig config;
   config.name = "alloc";
-  config.mode = hk::common::LoopMode::kLockstep;
+  config.mode = mode;
+  config.rate_hz = 400;
   config.steps = 2500;
   config.state_every = 10;
   config.checkpoint = (dir / "controller.json").string();
@@ -134,7 +140,7 @@ TEST_CASE("TheControllerLoopDoesNotAllocateAfterWarmUp", "[allocation][node]") {
     at_end = hk::test::heap_allocations();
   });
   std::atomic<bool> stop{false};
-  std::thread plant([&] { run_plant(plant_side, stop); });
+  std::thread plant([&] { run_plant(plant_side, stop, mode == hk::common::LoopMode::kLockstep); });
   node.run();
   stop = true;
   plant.join();
@@ -169,4 +175,14 @@ TEST_CASE("TheControllerLoopDoesNotAllocateAfterWarmUp", "[allocation][node]") {
   REQUIRE(at_warm_up >= 0);
   CHECK(at_end - at_warm_up == 0);
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+TEST_CASE("TheLockstepControllerLoopDoesNotAllocateAfterWarmUp", "[allocation][node]") {
+  check_loop_does_not_allocate(hk::common::LoopMode::kLockstep);
+}
+
+TEST_CASE("TheRealtimeControllerLoopDoesNotAllocateAfterWarmUp", "[allocation][node]") {
+  check_loop_does_not_allocate(hk::common::LoopMode::kRealtime);
 }

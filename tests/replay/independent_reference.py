@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Checks hk-replay against an independent NumPy implementation of the reference step.
 
-The reference step of DESIGN.md ("The homeokinetic step") is written out here a second time,
+The reference step of docs/design.md ("The reference step") is written out here a second time,
 in NumPy with an explicit matrix inverse, and compared with hk-replay's output on random sensor
 logs for several shapes and parameter sets (noise-free: hk-replay's noise comes from C++'s
 mt19937_64, which NumPy does not reproduce). Usage: independent_reference.py HK_REPLAY

@@ -154,7 +154,7 @@ void ControllerTelemetry::post_statuses(const std::vector<hk::controller::Reques
 void ControllerTelemetry::post_health(const ControllerHealth& health) { health_in_.post(health); }
 
 bool ControllerTelemetry::take_request(hk::controller::ParameterRequest& request) {
-  if (!requests_.pop(request)) return false;
+  if (!requests_.try_pop(request)) return false;
   posted_ = true;  // room again: requests waiting in the reader's history may come
   return true;
 }

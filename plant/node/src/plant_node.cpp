@@ -7,6 +7,7 @@
 
 #include "bounds.h"
 #include "hk/common/process_stats.hpp"
+#include "hk/common/reader_gate.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
@@ -72,7 +73,11 @@ bool PlantNode::wait_for_readers() {
   if (config_.wait_readers <= 0) return true;
   const std::int64_t end =
       hk::common::monotonic_ns() + static_cast<std::int64_t>(config_.wait_readers_timeout_s * 1e9);
-  while (sensors_.matched_readers() < config_.wait_readers) {
+  // Best-effort frames sent before the readers are ready for them are lost to them: the gate
+  // opens once they have been matched for the settle time. Start-up only: it looks every 10 ms.
+  hk::common::ReaderGate gate(config_.wait_readers,
+                              std::chrono::nanoseconds(participant_.reader_settle_time()).count());
+  while (!gate.open(sensors_.matched_readers(), hk::common::monotonic_ns())) {
     if (hk::common::shutdown_requested() || hk::common::monotonic_ns() > end) {
       hk::common::log_printf(LogLevel::kError,
                              "hk-plant: %s: %d of %d hk/sensors readers matched after %.1f s: "
@@ -81,10 +86,8 @@ bool PlantNode::wait_for_readers() {
                              config_.wait_readers_timeout_s);
       return false;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // start-up only
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  // Best-effort frames sent before the readers are ready for them are lost to them.
-  std::this_thread::sleep_for(participant_.reader_settle_time());
   hk::common::log_printf(LogLevel::kInfo, "hk-plant: %s: %d hk/sensors readers matched",
                          config_.name.c_str(), config_.wait_readers);
   return true;
@@ -174,7 +177,9 @@ bool PlantNode::take_motors(const std::uint64_t* answering) {
   // Admitted frames are valid and come from the pinned controller (PinnedReader).
   bool applied = false;
   while (motors_.take_next(motor_)) {
-    if (answering != nullptr && motor_.seq() != *answering) continue;  // a stale answer
+    // Lockstep: a stale answer, or the answer again (the controller repeats it for a frame sent
+    // twice), is not a new motor frame.
+    if (answering != nullptr && (motor_.seq() != *answering || applied)) continue;
     ++motor_frames_;
     applied = plant_.set_motors(motor_.y().data(), motor_.y().size()) ==
                   hk::plant::MotorStatus::kApplied ||

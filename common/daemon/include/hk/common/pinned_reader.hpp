@@ -15,7 +15,8 @@
 //   - invalid and foreign samples are counted and logged through a RateLimitedLog, foreign ones
 //     with the writer's GUID; the pin is released when its writer unmatches or loses liveliness.
 // The daemon's loop takes admitted samples with take_next() (lockstep: each in order) or
-// take_newest() (realtime), and waits on a guard condition the listener triggers (no polling).
+// take_newest() (realtime); data_condition() is triggered while an admitted sample waits, for
+// the loop's DaemonWaitSet (no polling).
 // take_next(), take_newest() and counters() lock one mutex briefly and do not allocate once the
 // ring's samples have grown to their size.
 
@@ -82,12 +83,9 @@ class PinnedReader : private fdds::DataReaderListener {
                                                  << fdds::StatusMask::subscription_matched()
                                                  << fdds::StatusMask::liveliness_changed());
     if (reader_ == nullptr) throw participant.refused("reader", topic, robot);
-    wait_set_.attach_condition(guard_);
-    active_.reserve(4);
   }
   ~PinnedReader() override {
     reader_->set_listener(nullptr);
-    wait_set_.detach_condition(guard_);
     subscriber_->delete_datareader(reader_);
   }
   PinnedReader(const PinnedReader&) = delete;
@@ -113,15 +111,6 @@ class PinnedReader : private fdds::DataReaderListener {
   }
   // Triggered while an admitted sample waits to be taken: for a DaemonWaitSet.
   fdds::Condition& data_condition() { return guard_; }
-  // Blocks until a sample is admitted or `timeout` passes. Returns false on timeout.
-  // Real-time safe: no allocation (one thread waits).
-  bool wait(std::chrono::nanoseconds timeout) {
-    fdds::ConditionSeq& active = active_;
-    const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
-    const eprosima::fastrtps::Duration_t duration(static_cast<int32_t>(s.count()),
-                                                  static_cast<uint32_t>((timeout - s).count()));
-    return wait_set_.wait(active, duration) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
-  }
   // Forget the pinned writer: the next valid sample from any writer is followed.
   void release_pin() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -228,13 +217,11 @@ class PinnedReader : private fdds::DataReaderListener {
   std::atomic<std::uint64_t> other_robots_{0};
   fdds::DataReader* reader_ = nullptr;
   fdds::GuardCondition guard_;
-  fdds::WaitSet wait_set_;
   mutable std::mutex mutex_;
   WriterPin pin_;
   int matched_writers_ = 0;
   PinnedReaderCounters counters_;
-  T scratch_;                  // the listener's (only its thread touches it)
-  fdds::ConditionSeq active_;  // wait()'s, reserved
+  T scratch_;  // the listener's (only its thread touches it)
   std::array<T, kCapacity> ring_;
   int head_ = 0, count_ = 0;
   char rejected_kind_[64], foreign_kind_[64], pinned_kind_[64], other_robot_kind_[64];

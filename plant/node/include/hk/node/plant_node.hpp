@@ -99,9 +99,8 @@ class PlantNode {
   double run_s_ = 0;                         // wall time of the loop
   hk::common::LatencyHistogram round_trip_;  // lockstep: frame published -> its answer applied
   std::uint64_t frames_ = 0, motor_frames_ = 0, resends_ = 0;
-  std::int64_t first_answer_frame_ = -1;
-  std::atomic<int> most_other_controllers_{0};  // the telemetry thread's, read at the end  //
-                                                // realtime: the frame of the first motor frame
+  std::int64_t first_answer_frame_ = -1;        // realtime: the frame of the first motor frame
+  std::atomic<int> most_other_controllers_{0};  // the telemetry thread's, read at the end
 };
 
 }  // namespace hk::node

@@ -1,10 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/common/daemon_telemetry.hpp"
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
@@ -110,9 +106,8 @@ void DaemonTelemetry::write_lines() {
 }
 
 void DaemonTelemetry::run() {
-  // Below the loop it serves: on a busy machine the real-time loop (and the other daemons' loops)
-  // get the processor first; this thread's records wait in their queues meanwhile.
-  ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), kNiceness);
+  // At the loop's own niceness: a lower priority (nice 5, tried) let this thread be preempted
+  // while it held Fast DDS's locks that the loop's writes need, and the loop lost more.
   thread_id_ = std::this_thread::get_id();
   std::int64_t next_second = monotonic_ns() + 1'000'000'000;
   while (!stop_) {

@@ -24,7 +24,9 @@ using hk::controller::HomeokineticController;
 
 namespace {
 constexpr std::int64_t kSecondNs = 1'000'000'000;
-constexpr int kRequestsPerPass = 16;  // a flood of requests waits for the next passes
+// A flood of requests waits for the next passes: 4 a pass held the secure victim at 49.3 Hz of
+// 50.3 under the hostile suite's 4000 requests, 16 a pass at 46.3 to 48.3.
+constexpr int kRequestsPerPass = 4;
 }  // namespace
 
 ControllerNode::ControllerNode(const ControllerNodeConfig& config,

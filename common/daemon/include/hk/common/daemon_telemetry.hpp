@@ -37,7 +37,6 @@ class DaemonTelemetry {
  public:
   using Work = std::function<void(std::int64_t now_ns)>;
   static constexpr std::size_t kLogLines = 256;
-  static constexpr int kNiceness = 5;  // the thread's nice value (the loop's is the process's)
 
   // `daemon` and `robot` start every line ("hk-controller: rob: "). `wait`: what log() does with
   // a full queue (kNever in realtime mode, kForRoom in lockstep).

@@ -140,7 +140,7 @@ rm -f "$tmp"/*.log
 
 # 5. Bad sensor frames and bad parameter requests: rejected, counted, never in the state.
 timeout 60 "$controller" --name B --mode realtime --rate 50 --domain $domain --state-every 5 \
-  --idle-exit 5 > "$tmp/c.log" 2>&1 &
+  --idle-exit 5 --stats-json "$tmp/b.json" > "$tmp/c.log" 2>&1 &
 cpid=$!
 timeout 60 "$plant" --name B --mode realtime --domain $domain --frames 400 > "$tmp/p.log" 2>&1 &
 sleep 1
@@ -153,14 +153,13 @@ inj=$?
 "$param" B set eps-c 0.05 --domain $domain > "$tmp/r5.log" 2>&1; r5=$?
 wait
 if [ $inj -eq 0 ] && grep -q "non-finite 0" "$tmp/i.log" &&
-   grep -q "rejected sensor frame" "$tmp/c.log" &&
-   grep -q "wire_version 1, this controller speaks 2" "$tmp/c.log" &&
+   [ "$(json "$tmp/b.json" rejected_other_wire_version)" -ge 1 ] &&
    [ $r1 -eq 1 ] && grep -q "not a number" "$tmp/r1.log" &&
    [ $r2 -eq 1 ] && grep -q "out of range" "$tmp/r2.log" &&
    [ $r3 -eq 1 ] && grep -q "unknown name" "$tmp/r3.log" &&
    [ $r4 -eq 1 ] && grep -q "wrong shape" "$tmp/r4.log" &&
    [ $r5 -eq 0 ] && grep -q "applied" "$tmp/r5.log" &&
-   grep -Eq "[1-9][0-9]* rejected frames" "$tmp/c.log"; then
+   [ "$(json "$tmp/b.json" rejected_frames)" -gt "$(json "$tmp/b.json" rejected_other_wire_version)" ]; then
   pass "bad frames (another wire version among them) and bad requests rejected with the right status; state stays finite; eps-c as eps_c"
 else
   fail "bad frames and requests (injector $inj, param $r1 $r2 $r3 $r4 $r5)"

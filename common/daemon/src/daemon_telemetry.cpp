@@ -5,6 +5,7 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include "hk/common/dds_duration.hpp"
 #include "hk/common/fastdds_log.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 
@@ -112,9 +113,7 @@ void DaemonTelemetry::run() {
   std::int64_t next_second = monotonic_ns() + 1'000'000'000;
   while (!stop_) {
     const std::int64_t wait_ns = std::max<std::int64_t>(next_second - monotonic_ns(), 0);
-    const eprosima::fastrtps::Duration_t timeout(static_cast<int32_t>(wait_ns / 1'000'000'000),
-                                                 static_cast<uint32_t>(wait_ns % 1'000'000'000));
-    wait_set_.wait(active_, timeout);
+    wait_set_.wait(active_, dds_duration_ns(wait_ns));
     guard_.set_trigger_value(false);
     const std::int64_t now = monotonic_ns();
     if (work_) work_(now);

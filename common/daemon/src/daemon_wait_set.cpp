@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "hk/common/dds_duration.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/shutdown_signal.hpp"
 
@@ -26,9 +27,7 @@ void DaemonWaitSet::attach(eprosima::fastdds::dds::Condition& condition) {
 void DaemonWaitSet::wait_until(std::int64_t deadline_ns) {
   if (shutdown_requested()) return;
   const std::int64_t wait_ns = std::max<std::int64_t>(deadline_ns - monotonic_ns(), 0);
-  const eprosima::fastrtps::Duration_t timeout(static_cast<int32_t>(wait_ns / 1'000'000'000),
-                                               static_cast<uint32_t>(wait_ns % 1'000'000'000));
-  wait_set_.wait(active_, timeout);
+  wait_set_.wait(active_, dds_duration_ns(wait_ns));
 }
 
 }  // namespace hk::common

@@ -2,16 +2,11 @@
 #include "hk/common/topic_qos.hpp"
 
 #include <algorithm>
-#include <cmath>
+
+#include "hk/common/dds_duration.hpp"
 
 namespace hk::common {
 namespace {
-
-eprosima::fastrtps::Duration_t duration(double seconds) {
-  const double whole = std::floor(seconds);
-  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(whole),
-                                        static_cast<uint32_t>((seconds - whole) * 1e9));
-}
 
 template <typename Qos>
 void common_settings(Qos& qos, fdds::ReliabilityQosPolicyKind reliability,
@@ -32,7 +27,7 @@ void common_settings(Qos& qos, fdds::ReliabilityQosPolicyKind reliability,
 fdds::DataWriterQos loop_writer_qos(double period_s) {
   fdds::DataWriterQos qos;
   common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1);
-  qos.deadline().period = duration(std::min(period_s, kLoopReaderDeadline_s));
+  qos.deadline().period = dds_duration_s(std::min(period_s, kLoopReaderDeadline_s));
   qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   return qos;
 }
@@ -40,7 +35,7 @@ fdds::DataWriterQos loop_writer_qos(double period_s) {
 fdds::DataReaderQos loop_reader_qos(int depth) {
   fdds::DataReaderQos qos;
   common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth);
-  qos.deadline().period = duration(kLoopReaderDeadline_s);
+  qos.deadline().period = dds_duration_s(kLoopReaderDeadline_s);
   return qos;
 }
 

@@ -39,12 +39,6 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config,
       sensors_(
           participant, hk::topics::kSensors, config.name, hk::common::pinned_reader_qos(),
           [this](const hk::SensorFrame& f, char* reason, std::size_t size) {
-            if (f.wire_version() != hk::WIRE_VERSION_CURRENT) {
-              std::snprintf(reason, size, "wire_version %u, this controller speaks %u",
-                            static_cast<unsigned>(f.wire_version()),
-                            static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
-              return false;
-            }
             hk::controller::SensorFrameLimits limits;
             limits.sensors = latched_sensors_.load();
             limits.motors = latched_motors_.load();
@@ -334,6 +328,7 @@ nlohmann::json ControllerNode::stats() const {
           {"answers", answers_},
           {"repeats", session_.repeats()},
           {"rejected_frames", c.invalid},
+          {"rejected_other_wire_version", c.other_wire_version},
           {"foreign_frames", c.foreign},
           {"plant_writers_followed", c.pin_releases + 1},
           {"deadline_misses", session_.deadline_misses()},

@@ -28,17 +28,17 @@ bool parse_values(const std::string& text, std::vector<double>& out) {
   return !out.empty();
 }
 
-std::string make_set(const std::string& robot, const std::string& name, const std::string& text,
-                     long long at_step, std::uint64_t id, hk::ParameterUpdate& update) {
+namespace {
+
+// A set request of NAME (on-wire spelling) to `values`. Returns "" or the error.
+std::string fill_set(const std::string& robot, const std::string& name,
+                     const std::vector<double>& values, long long at_step, std::uint64_t id,
+                     hk::ParameterUpdate& update) {
   update.robot(robot);
   update.request_id(id);
   update.name(name);
   update.apply_at_step(at_step);
   update.action(hk::PARAM_SET);
-  std::vector<double> values;
-  if (!parse_values(text, values)) {
-    return "'" + text + "' is not a number (or a comma-separated list)";
-  }
   if (hk::controller::is_matrix_parameter(name)) {
     update.values(values);
   } else if (values.size() == 1) {
@@ -47,6 +47,17 @@ std::string make_set(const std::string& robot, const std::string& name, const st
     return "'" + name + "' takes one value";
   }
   return "";
+}
+
+}  // namespace
+
+std::string make_set(const std::string& robot, const std::string& name, const std::string& text,
+                     long long at_step, std::uint64_t id, hk::ParameterUpdate& update) {
+  std::vector<double> values;
+  if (!parse_values(text, values)) {
+    return "'" + text + "' is not a number (or a comma-separated list)";
+  }
+  return fill_set(robot, name, values, at_step, id, update);
 }
 
 std::string read_schedule(std::istream& in, const std::string& source, const std::string& robot,
@@ -94,18 +105,9 @@ std::string read_toml_schedule(const std::string& text, const std::string& sourc
   for (const auto& e : entries) {
     const std::string where = source + " line " + std::to_string(e.line) + ": ";
     hk::ParameterUpdate u;
-    u.robot(robot);
-    u.request_id(first_id + out.size());
-    u.name(wire_name(e.name));
-    u.apply_at_step(e.step);
-    u.action(hk::PARAM_SET);
-    if (hk::controller::is_matrix_parameter(wire_name(e.name))) {
-      u.values(e.values);
-    } else if (e.values.size() == 1) {
-      u.value(e.values[0]);
-    } else {
-      return where + "'" + e.name + "' takes one value";
-    }
+    const std::string error =
+        fill_set(robot, wire_name(e.name), e.values, e.step, first_id + out.size(), u);
+    if (!error.empty()) return where + error;
     out.push_back(u);
   }
   if (out.empty()) return source + ": no [[schedule]] request in the file";

@@ -38,12 +38,6 @@ PlantNode::PlantNode(const PlantNodeConfig& config, hk::plant::Plant& plant,
       motors_(
           participant, hk::topics::kMotors, config.name, hk::common::pinned_reader_qos(),
           [this](const hk::MotorFrame& f, char* reason, std::size_t size) {
-            if (f.wire_version() != hk::WIRE_VERSION_CURRENT) {
-              std::snprintf(reason, size, "wire_version %u, this plant speaks %u",
-                            static_cast<unsigned>(f.wire_version()),
-                            static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
-              return false;
-            }
             return hk::plant::check_motors(f.y().data(), f.y().size(), plant_.motors(), reason,
                                            size);
           },
@@ -254,6 +248,7 @@ nlohmann::json PlantNode::stats() const {
           {"frames", frames_},
           {"motor_frames", motor_frames_},
           {"rejected", motors_.counters().invalid},
+          {"rejected_other_wire_version", motors_.counters().other_wire_version},
           {"foreign_frames", motors_.counters().foreign},
           {"deadline_misses", watchdog_.deadline_misses()},
           {"safe_state_resumes", watchdog_.resumes()},

@@ -38,6 +38,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "hk/common/dds_duration.hpp"
 #include "hk/common/writer_partitions.hpp"
 
 namespace hk::common {
@@ -204,10 +205,8 @@ class TopicReader {
   // Blocks until data may be available or `timeout` passes. Returns false on timeout.
   bool wait(std::chrono::nanoseconds timeout) {
     fdds::ConditionSeq active;
-    const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
-    const eprosima::fastrtps::Duration_t duration(static_cast<int32_t>(s.count()),
-                                                  static_cast<uint32_t>((timeout - s).count()));
-    return wait_set_.wait(active, duration) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    return wait_set_.wait(active, dds_duration_ns(timeout.count())) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
 
  private:

@@ -9,9 +9,10 @@
 //     robot's partition they come from a misconfigured or hostile writer. (A DDS content
 //     filter on the key would drop them before the history, but Fast DDS 2.9's SQL filter needs
 //     the types' TypeObject, which fastddsgen -typeobject makes and Cyclone DDS rejects.)
-//   - each sample of this robot is checked by `check` (the daemon's
-//     validity rule), then offered to a WriterPin (writer_pin.hpp): only valid samples from the
-//     pinned writer are admitted, into a ring of kCapacity (the oldest is overwritten, counted);
+//   - each sample of this robot must carry WIRE_VERSION_CURRENT (bounds.idl) and pass `check`
+//     (the daemon's validity rule); then it is offered to a WriterPin (writer_pin.hpp): only valid
+//     samples from the pinned writer are admitted, into a ring of kCapacity (the oldest is
+//     overwritten, counted);
 //   - invalid and foreign samples are counted and logged through a RateLimitedLog, foreign ones
 //     with the writer's GUID; the pin is released when its writer unmatches or loses liveliness.
 // The daemon's loop takes admitted samples with take_next() (lockstep: each in order) or
@@ -32,6 +33,7 @@
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 
+#include "bounds.h"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/rate_limited_log.hpp"
@@ -41,11 +43,12 @@
 namespace hk::common {
 
 struct PinnedReaderCounters {
-  std::uint64_t admitted = 0;      // valid samples of the pinned writer
-  std::uint64_t invalid = 0;       // refused by the check
-  std::uint64_t foreign = 0;       // valid, from another writer while the pin held
-  std::uint64_t overwritten = 0;   // admitted but never taken (the ring was full)
-  std::uint64_t other_robots = 0;  // samples of other robots (dropped)
+  std::uint64_t admitted = 0;            // valid samples of the pinned writer
+  std::uint64_t invalid = 0;             // refused: another wire version or by the check
+  std::uint64_t other_wire_version = 0;  // of those, refused for their wire_version
+  std::uint64_t foreign = 0;             // valid, from another writer while the pin held
+  std::uint64_t overwritten = 0;         // admitted but never taken (the ring was full)
+  std::uint64_t other_robots = 0;        // samples of other robots (dropped)
   std::uint64_t pin_releases = 0;
   int other_writers = 0;  // other writers of this robot seen while pinned (duplicates)
   // Writers matched now (authorised: with the secure profile Fast DDS has checked their
@@ -157,10 +160,17 @@ class PinnedReader : private fdds::DataReaderListener {
     const std::int64_t now = monotonic_ns();
     char reason[sizeof(PinnedReaderCounters::last_invalid)];
     char who[kGuidTextSize], whom[kGuidTextSize];
-    if (!check_(scratch_, reason, sizeof reason)) {
+    const bool other_version = scratch_.wire_version() != hk::WIRE_VERSION_CURRENT;
+    if (other_version) {
+      std::snprintf(reason, sizeof reason, "wire_version %u, this daemon speaks %u",
+                    static_cast<unsigned>(scratch_.wire_version()),
+                    static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
+    }
+    if (other_version || !check_(scratch_, reason, sizeof reason)) {
       format_guid(writer, who);
       std::lock_guard<std::mutex> lock(mutex_);
       ++counters_.invalid;
+      if (other_version) ++counters_.other_wire_version;
       std::snprintf(counters_.last_invalid, sizeof counters_.last_invalid, "%s", reason);
       counters_.last_invalid_ns = now;
       log_.event(now, rejected_kind_, "%s (writer %s)", reason, who);

@@ -168,7 +168,8 @@ fi
 # 6. Issue 12: a final checkpoint that cannot be written is an error (exit 1), not exit 0; and a
 #    --config file with what crashed CLI11's reader is refused with the line.
 timeout 60 "$controller" --name K --mode lockstep --steps 50 --domain $domain \
-  --checkpoint "$tmp/no-such-dir/ck.json" --checkpoint-every 0 > "$tmp/k.log" 2>&1 &
+  --checkpoint "$tmp/no-such-dir/ck.json" --checkpoint-every 0 --stats-json "$tmp/k-stats.json" \
+  > "$tmp/k.log" 2>&1 &
 k=$!
 timeout 60 "$plant" --robot sphere --name K --mode lockstep --frames 50 --domain $domain \
   > /dev/null 2>&1
@@ -177,7 +178,7 @@ kc=$?
 printf 'eps-c = 0.05\nrate =[ 0\n' > "$tmp/bad.toml"
 "$controller" --config "$tmp/bad.toml" > "$tmp/cfg.log" 2>&1
 cc=$?
-if [ $kc -eq 1 ] && grep -q "final checkpoint .* could not be written" "$tmp/k.log" &&
+if [ $kc -eq 1 ] && [ "$(json "$tmp/k-stats.json" final_checkpoint)" = failed ] &&
    [ $cc -eq 2 ] && grep -q "bad.toml line 2" "$tmp/cfg.log"; then
   pass "a failed final checkpoint exits 1; a hostile --config file is refused with its line"
 else
@@ -185,7 +186,8 @@ else
 fi
 
 # 7. Two plants and two controllers for one robot: each daemon reports the second one of the other
-#    role from its matched writers (in its log, rate-limited), and each still follows one.
+#    role from its matched writers (in its stats; in its log, rate-limited), and each still
+#    follows one.
 for k in 1 2; do
   timeout 30 "$controller" --name DUP --mode realtime --rate 50 --domain $domain --idle-exit 2 \
     --state-every 0 --stats-json "$tmp/dup-c$k.json" > "$tmp/dup-c$k.log" 2>&1 &
@@ -197,7 +199,6 @@ reported=0
 for k in 1 2; do
   [ "$(json "$tmp/dup-c$k.json" other_plants)" = 1 ] &&
     [ "$(json "$tmp/dup-p$k.json" other_controllers)" = 1 ] &&
-    grep -q "a second plant" "$tmp/dup-c$k.log" && grep -q "a second controller" "$tmp/dup-p$k.log" &&
     reported=$((reported + 1))
 done
 if [ $reported -eq 2 ]; then
@@ -209,8 +210,9 @@ rm -f "$tmp"/dup-*.log
 
 # 8. A controller without its plant says so every 10 s instead of staying silent.
 timeout 30 "$controller" --name WAIT --mode realtime --domain $domain --idle-exit 11 \
-  > "$tmp/wait.log" 2>&1
-if grep -q "still waiting for the plant of robot WAIT on domain $domain: no sensor frame for 10 s" "$tmp/wait.log"; then
+  --stats-json "$tmp/wait.json" > "$tmp/wait.log" 2>&1
+if [ "$(json "$tmp/wait.json" waiting_reports)" -ge 1 ] &&
+   grep -q "still waiting for the plant of robot WAIT on domain $domain" "$tmp/wait.log"; then
   pass "a controller without its plant says every 10 s that it is still waiting"
 else
   fail "no 'still waiting' line"

@@ -37,7 +37,7 @@ wait $monitor_pid
 monitor_status=$?
 sleep 0.5
 
-[ $monitor_status -eq 0 ] && grep -q "no sample for 3.0 s: exiting" "$tmp/monitor.log" &&
+[ $monitor_status -eq 0 ] && [ "$(json "$tmp/out/monitor.json" exit)" = idle ] &&
   pass "the monitor exits by itself after --idle-exit" || fail "monitor exit ($monitor_status)"
 grep -q "^S: step [0-9]* .*det A" "$tmp/view.txt" && grep -q "^W: step" "$tmp/view.txt" &&
   pass "the live view has a block per robot" || fail "live view"

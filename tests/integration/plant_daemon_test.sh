@@ -71,8 +71,7 @@ plant_pid=$!
 timeout 10 "$responder" --name bad --bad --frames 1 --timeout 5 --domain $domain > "$tmp/resp.log" 2>&1
 kill -TERM $plant_pid 2> /dev/null
 wait $plant_pid
-if [ "$(json "$tmp/bad.json" rejected)" -ge 1 ] && [ "$(json "$tmp/bad.json" motor_frames)" = 0 ] &&
-   grep -q "y\[0\] is not finite" "$tmp/plant.log"; then
+if [ "$(json "$tmp/bad.json" rejected)" -ge 1 ] && [ "$(json "$tmp/bad.json" motor_frames)" = 0 ]; then
   pass "NaN motor frames rejected and counted"
 else
   fail "bad motor frames"

@@ -45,13 +45,14 @@ timeout 60 $(command_line monitor "--domain $domain --idle-exit 2 --view-every 1
 m=$!
 timeout 60 $(command_line controller "--domain $domain --mode lockstep --steps 300") > "$tmp/controller.log" 2>&1 &
 c=$!
-timeout 60 $(command_line plant "--domain $domain --mode lockstep --frames 300 --wait-readers 2") > "$tmp/plant.log" 2>&1
+timeout 60 $(command_line plant "--domain $domain --mode lockstep --frames 300 --wait-readers 2 --stats-json $tmp/plant.json") \
+  > "$tmp/plant.log" 2>&1
 p_status=$?
 wait $c
 c_status=$?
 wait $m
 m_status=$?
-[ $p_status = 0 ] && [ $c_status = 0 ] && [ $m_status = 0 ] && grep -q "300 motor frames" "$tmp/plant.log" &&
+[ $p_status = 0 ] && [ $c_status = 0 ] && [ $m_status = 0 ] && [ "$(json "$tmp/plant.json" motor_frames)" = 300 ] &&
   pass "the units' command lines run a scenario together" ||
   fail "command lines: plant $p_status controller $c_status monitor $m_status"
 [ -s "$tmp/state/checkpoint.json" ] && [ -s "$tmp/state/monitor/unit-test/state.csv" ] &&

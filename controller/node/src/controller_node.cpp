@@ -260,6 +260,7 @@ void ControllerNode::take_parameter_requests() {
 void ControllerNode::periodic(const hk::common::FixedRateLoop* loop, std::int64_t now) {
   if (!session_.seen_frame() && now - last_waiting_log_ns_ >= 10 * kSecondNs) {
     if (last_waiting_log_ns_ != 0) {
+      ++waiting_reports_;
       telemetry_.log().log(LogLevel::kInfo,
                            "still waiting for the plant of robot %s on domain %d: no sensor "
                            "frame for %.0f s",
@@ -337,6 +338,10 @@ nlohmann::json ControllerNode::stats() const {
           {"other_plants", telemetry_.most_other_plants()},
           {"resumed_from_step", resumed_from_step_},
           {"orphaned_temporaries_removed", orphans_removed_},
+          {"waiting_reports", waiting_reports_},
+          {"final_checkpoint", !checkpoints_ || !controller_ ? "none"
+                               : final_checkpoint_failed_    ? "failed"
+                                                             : "written"},
           {"parameter_requests", telemetry_.requests_seen()},
           {"telemetry_dropped", telemetry_.dropped()},
           {"wall_s", run_s_},

@@ -107,11 +107,13 @@ class MonitorLoop {
       }
       if (o_.duration_s > 0 && (now - start) * 1e-9 >= o_.duration_s) {
         log("--duration %.1f s reached", o_.duration_s);
+        exit_reason_ = "duration";
         break;
       }
       if (o_.idle_exit_s > 0 && !robots_.empty() &&
           (now - last_sample_ns_) * 1e-9 >= o_.idle_exit_s) {
         log("no sample for %.1f s: exiting (--idle-exit)", o_.idle_exit_s);
+        exit_reason_ = "idle";
         break;
       }
     }
@@ -452,7 +454,7 @@ class MonitorLoop {
     summary = {{"robots", nlohmann::json::object()},    {"cpu_s", hk::common::cpu_seconds()},
                {"malformed_states", malformed_states_}, {"rejected_robot_names", rejected_names_},
                {"refused_robots", refused_robots_},     {"wrong_wire_version", wrong_wire_version_},
-               {"outside_partition", wrong_partition_}};
+               {"outside_partition", wrong_partition_}, {"exit", exit_reason_}};
     for (auto& [name, r] : robots_) {
       r.records->flush();
       bool figures_ok = true;
@@ -515,6 +517,7 @@ class MonitorLoop {
   std::uint64_t malformed_states_ = 0, pose_samples_ = 0;
   std::uint64_t rejected_names_ = 0, refused_robots_ = 0, wrong_wire_version_ = 0;
   std::uint64_t wrong_partition_ = 0;
+  const char* exit_reason_ = "signal";  // or "duration", "idle"
   hk::common::DaemonWaitSet wait_set_;  // every reader, and the shutdown
   hk::common::RateLimitedLog rejections_{"hk-monitor", {}, &hk::common::warning_sink};
   bool live_ = false;

@@ -95,7 +95,7 @@ class ControllerNode {
 
   std::int64_t run_start_ns_ = 0, last_health_ns_ = 0, last_waiting_log_ns_ = 0;
   bool gate_logged_ = false, final_checkpoint_failed_ = false;
-  std::uint64_t answers_ = 0, resumes_ = 0, plant_restarts_ = 0;
+  std::uint64_t answers_ = 0, resumes_ = 0, plant_restarts_ = 0, waiting_reports_ = 0;
   std::int64_t resumed_from_step_ = -1;  // the checkpoint's step, -1: started afresh
   int orphans_removed_ = 0;
   hk::common::LatencyHistogram wakeup_;

@@ -3,7 +3,7 @@
 // Dense kernels of the time-loop error (TimeLoopError) for the sizes of a robot (n, m from 1 to
 // the IDL bounds), written for small matrices, where a general GEMM spends its time packing and
 // dispatching and a Cholesky factorisation waits on its square roots. Every matrix here is
-// column-major with its columns padded to a multiple of kLanes rows (8 with AVX-512, else 4),
+// column-major with its columns padded to a multiple of kLanes rows (row_packets.hpp),
 // and the padding rows are kept zero, so each column is whole packets: no scalar tails and one
 // code path for every n. The packets are Eigen fixed-size vectors, so they compile to SSE2 by
 // default and to AVX or AVX-512 with -march=native; the products keep register blocks sized to
@@ -15,15 +15,11 @@
 
 #include <Eigen/Core>
 
+#include "kernels/row_packets.hpp"
+
 namespace hk::controller::padded {
 
-// Doubles per packet: one AVX-512 register when the build has it (-march=native on such a
-// machine), else four (one AVX register, or two SSE2 registers).
-#ifdef EIGEN_VECTORIZE_AVX512
-constexpr int kLanes = 8;
-#else
-constexpr int kLanes = 4;
-#endif
+using hk::controller::kLanes;  // row_packets.hpp: the one packet width of the kernels
 
 // Rows rounded up to whole packets.
 inline int padded_rows(int rows) { return (rows + kLanes - 1) / kLanes * kLanes; }

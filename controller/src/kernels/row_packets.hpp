@@ -1,13 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Fixed-width packets of doubles over a column (internal to hk_controller): Eigen fixed-size
-// vectors, so they compile to SIMD registers of whatever width the build has.
+// The kernels' one packet width (internal to hk_controller): kLanes doubles, an Eigen
+// fixed-size vector that compiles to SIMD registers of whatever width the build has. Padded
+// matrices (padded_linear_algebra.hpp) are whole packets per column; plain Eigen matrices are
+// walked in packets with single-row tails (for_row_packets).
 
 #include <type_traits>
 
 #include <Eigen/Core>
 
 namespace hk::controller {
+
+// Doubles per packet: one AVX-512 register when the build has it (-march=native on such a
+// machine), else four (one AVX register, or two SSE2 registers).
+#ifdef EIGEN_VECTORIZE_AVX512
+constexpr int kLanes = 8;
+#else
+constexpr int kLanes = 4;
+#endif
 
 template <int Width>
 using Packet = Eigen::Matrix<double, Width, 1>;
@@ -23,18 +33,17 @@ void store(double* p, const Packet<Width>& v) {
   target = v;
 }
 
-// Calls op(width, i) over rows [0, rows) in packets of 8, then one of 4, then single rows
-// (8 doubles are one AVX-512 register, two AVX or four SSE2 ones); width is an
-// std::integral_constant.
-template <typename Op>
-void for_row_packets(Eigen::Index rows, const Op& op) {
-  Eigen::Index i = 0;
-  for (; i + 8 <= rows; i += 8) op(std::integral_constant<int, 8>{}, i);
-  if (i + 4 <= rows) {
-    op(std::integral_constant<int, 4>{}, i);
-    i += 4;
+// Calls op(width, i) over rows [0, rows): packets of kLanes, then at most one each of
+// kLanes / 2, kLanes / 4, ..., 1 rows for the tail; width is an std::integral_constant.
+template <int Width = kLanes, typename Op>
+void for_row_packets(Eigen::Index rows, const Op& op, Eigen::Index i = 0) {
+  if constexpr (Width == kLanes) {
+    for (; i + kLanes <= rows; i += kLanes) op(std::integral_constant<int, kLanes>{}, i);
+  } else if (i + Width <= rows) {
+    op(std::integral_constant<int, Width>{}, i);
+    i += Width;
   }
-  for (; i < rows; ++i) op(std::integral_constant<int, 1>{}, i);
+  if constexpr (Width > 1) for_row_packets<Width / 2>(rows, op, i);
 }
 
 }  // namespace hk::controller

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/common/security_files.hpp"
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <climits>
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 
 namespace hk::common {
@@ -21,8 +21,8 @@ std::string env_or(const char* name, const std::string& fallback) {
 }
 
 bool is_readable_file(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(path.c_str(), R_OK) == 0;
+  std::error_code error;
+  return std::filesystem::is_regular_file(path, error) && ::access(path.c_str(), R_OK) == 0;
 }
 
 }  // namespace

@@ -36,6 +36,10 @@
 
 namespace {
 
+enum class Action { kList, kGet, kSet, kApply };  // the subcommand
+
+bool is_setting(Action action) { return action == Action::kSet || action == Action::kApply; }
+
 struct Answers {
   int answers = 0;
   std::size_t answered = 0;
@@ -45,8 +49,8 @@ struct Answers {
 // Prints the answers to `requests` until each set has one (a list: until they stop coming).
 Answers collect(hk::common::TopicReader<hk::ParameterStatus, hk::ParameterStatusPubSubType>& reader,
                 const std::string& robot, const std::vector<hk::ParameterUpdate>& requests,
-                const std::string& action, double timeout_s) {
-  const bool setting = action == "set" || action == "apply";
+                Action action, double timeout_s) {
+  const bool setting = is_setting(action);
   std::vector<bool> answered(requests.size(), false);
   const std::int64_t deadline =
       hk::common::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
@@ -77,7 +81,7 @@ Answers collect(hk::common::TopicReader<hk::ParameterStatus, hk::ParameterStatus
         a.all_accepted = false;
       }
       // A set or get has one answer each; a list ends when the answers stop coming.
-      if (action == "list") {
+      if (action == Action::kList) {
         quiet_until = hk::common::monotonic_ns() + 300000000LL;
       } else if (!setting || a.answered == requests.size()) {
         quiet_until = hk::common::monotonic_ns();
@@ -107,28 +111,31 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "seconds to wait for the answer")->capture_default_str();
   app.require_subcommand(1);
   app.fallthrough();  // --domain and the others also after the subcommand
-  app.add_subcommand("list", "every parameter with its value, range and meaning");
-  app.add_subcommand("get", "one parameter")
-      ->add_option("name", name, "parameter name (see list)")
-      ->required();
-  auto* set = app.add_subcommand("set", "change one parameter, at once or at a step");
+  Action action = Action::kList;
+  const auto chosen = [&action](Action a) { return [&action, a]() { action = a; }; };
+  app.add_subcommand("list", "every parameter with its value, range and meaning")
+      ->callback(chosen(Action::kList));
+  auto* get = app.add_subcommand("get", "one parameter")->callback(chosen(Action::kGet));
+  get->add_option("name", name, "parameter name (see list)")->required();
+  auto* set = app.add_subcommand("set", "change one parameter, at once or at a step")
+                  ->callback(chosen(Action::kSet));
   set->add_option("name", name, "parameter name (see list), or C / h")->required();
   set->add_option("value", value_text, "new value (C and h: comma-separated, row-major)")
       ->required();
   set->add_option("--at-step", at_step, "apply at this controller step instead of at once")
       ->check(CLI::NonNegativeNumber);
   app.add_subcommand("apply", "send a schedule file: one \"[@STEP] NAME VALUE\" a line")
+      ->callback(chosen(Action::kApply))
       ->add_option("file", schedule, "the schedule")
       ->required();
   if (const int status = hk::common::parse_flags(app, argc, argv); status >= 0) return status;
-  const std::string action = app.get_subcommands().front()->get_name();
   name = hk::node::wire_name(name);
 
   const std::uint64_t first_id = (static_cast<std::uint64_t>(::getpid()) << 32) ^
                                  static_cast<std::uint64_t>(hk::common::monotonic_ns());
   std::vector<hk::ParameterUpdate> requests;
   std::string error;
-  if (action == "apply") {
+  if (action == Action::kApply) {
     const bool toml = schedule.size() > 5 && schedule.compare(schedule.size() - 5, 5, ".toml") == 0;
     try {
       // Bounded: a FIFO or /dev/zero named as the file cannot grow the memory.
@@ -141,13 +148,13 @@ int main(int argc, char** argv) {
     }
   } else {
     hk::ParameterUpdate u;
-    if (action == "set") {
+    if (action == Action::kSet) {
       error = hk::node::make_set(robot, name, value_text, at_step, first_id, u);
     } else {
       u.robot(robot);
       u.request_id(first_id);
       u.name(name);
-      u.action(action == "list" ? hk::PARAM_LIST : hk::PARAM_GET);
+      u.action(action == Action::kList ? hk::PARAM_LIST : hk::PARAM_GET);
     }
     requests.push_back(u);
   }
@@ -168,8 +175,7 @@ int main(int argc, char** argv) {
         participant, hk::topics::kParamStatus, robot, hk::common::params_reader_qos());
     for (auto& r : requests) writer.write(r);
     const Answers a = collect(reader, robot, requests, action, timeout_s);
-    const bool setting = action == "set" || action == "apply";
-    if (a.answers == 0 || (setting && a.answered < requests.size())) {
+    if (a.answers == 0 || (is_setting(action) && a.answered < requests.size())) {
       std::fprintf(stderr,
                    "hk-param: %s from robot '%s' within %.1f s (is hk-controller running, "
                    "domain %d?)\n",

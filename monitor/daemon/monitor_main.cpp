@@ -66,11 +66,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--no-figures", o.no_figures, "write no PNG figures (CSV logs only)");
-  app.add_option("--view", o.view,
-                 "live view: auto (refreshed in place on a terminal, plain lines otherwise), "
-                 "live, lines, none")
-      ->check(CLI::IsMember({"auto", "live", "lines", "none"}))
-      ->capture_default_str();
+  hk::common::add_word_option(app, "--view", o.view, hk::node::view_mode_words(),
+                              "live view: auto (refreshed in place on a terminal, plain lines "
+                              "otherwise), live, lines, none");
   app.add_option("--view-every", o.view_every_s, "seconds between view updates and reports")
       ->check(CLI::Range(0.05, 3600.0))
       ->capture_default_str();

@@ -11,9 +11,8 @@ ModelMatrixAnalysis::ModelMatrixAnalysis(int rows, int cols)
 }
 
 const ModelMatrixSummary& ModelMatrixAnalysis::analyse(const double* row_major) {
-  for (Eigen::Index i = 0; i < a_.rows(); ++i) {
-    for (Eigen::Index j = 0; j < a_.cols(); ++j) a_(i, j) = row_major[i * a_.cols() + j];
-  }
+  a_ = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      row_major, a_.rows(), a_.cols());
   svd_.compute(a_);
   const Eigen::VectorXd& s = svd_.singularValues();
   for (Eigen::Index i = 0; i < s.size(); ++i)

@@ -1,13 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/monitor/robot_records.hpp"
 
-#include <dirent.h>
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "hk/common/robot_name.hpp"
@@ -15,15 +13,12 @@
 namespace hk::monitor {
 namespace {
 
+namespace fs = std::filesystem;
+
 void make_dirs(const std::string& dir) {
-  for (std::size_t i = 1; i <= dir.size(); ++i) {
-    if (i == dir.size() || dir[i] == '/') {
-      const std::string part = dir.substr(0, i);
-      if (::mkdir(part.c_str(), 0755) != 0 && errno != EEXIST) {
-        throw std::runtime_error("cannot create directory " + part + ": " + std::strerror(errno));
-      }
-    }
-  }
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error) throw std::runtime_error("cannot create directory " + dir + ": " + error.message());
 }
 
 void values(FILE* f, const double* v, int count) {
@@ -31,22 +26,8 @@ void values(FILE* f, const double* v, int count) {
 }
 
 bool has_entries(const std::string& dir) {
-  DIR* d = ::opendir(dir.c_str());
-  if (d == nullptr) return false;
-  bool any = false;
-  while (const dirent* e = ::readdir(d)) {
-    if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0) {
-      any = true;
-      break;
-    }
-  }
-  ::closedir(d);
-  return any;
-}
-
-bool exists(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
+  std::error_code error;
+  return fs::is_directory(dir, error) && !fs::is_empty(dir, error) && !error;
 }
 
 // Renames an earlier run's folder to DIR.K, the first free K.
@@ -54,10 +35,12 @@ void keep_earlier_run(const std::string& dir) {
   if (!has_entries(dir)) return;
   for (int k = 1; k <= RobotRecords::kMaxEarlierRuns; ++k) {
     const std::string kept = dir + "." + std::to_string(k);
-    if (exists(kept)) continue;
-    if (::rename(dir.c_str(), kept.c_str()) != 0) {
+    std::error_code error;
+    if (fs::exists(kept, error) || error) continue;
+    fs::rename(dir, kept, error);
+    if (error) {
       throw std::runtime_error("cannot keep the earlier records " + dir + " as " + kept + ": " +
-                               std::strerror(errno));
+                               error.message());
     }
     return;
   }

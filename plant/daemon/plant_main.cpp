@@ -22,49 +22,35 @@ namespace {
 
 using hk::common::LogLevel;
 
-// A CLI11 check from one of plant_config.hpp's parsers: the words are listed there only.
-template <typename Parse>
-std::function<std::string(const std::string&)> word_of(Parse parse) {
-  return [parse](const std::string& word) {
-    try {
-      parse(word);
-      return std::string();
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-  };
-}
-
-struct PlantWords {
-  std::string robot = "sphere", sensors, env = "flat";
-  double step_s = 0.01, noise = 0.0;
-  std::uint64_t seed = 1;
+struct PlantFlags {
+  hk::plant::PlantConfig plant;
+  bool sensors_given = false;
 };
 
-void add_plant_flags(CLI::App& app, PlantWords& w, hk::node::PlantNodeConfig& c) {
-  app.add_option("--robot", w.robot, "wheeled (two-wheeled robot) or sphere (spherical robot)")
-      ->check(word_of(hk::plant::parse_robot))
-      ->capture_default_str();
-  app.add_option("--sensors", w.sensors,
-                 "sensor set: wheel (wheeled robot; the default there), axis (sphere, the body "
-                 "z axis in world coordinates; the default there), vertical (sphere, the body "
-                 "axes projected on the world z axis: Exp. IV) or ir (sphere, six infra-red "
-                 "sensors)")
-      ->check(word_of(hk::plant::parse_sensor_set));
-  app.add_option("--env", w.env, "flat ground or the paraboloid basin")
-      ->check(word_of(hk::plant::parse_environment))
-      ->capture_default_str();
-  app.add_option("--step", w.step_s, "physics step in seconds")
+void add_plant_flags(CLI::App& app, PlantFlags& w, hk::node::PlantNodeConfig& c) {
+  hk::common::add_word_option(app, "--robot", w.plant.robot, hk::plant::robot_words(),
+                              "wheeled (two-wheeled robot) or sphere (spherical robot)");
+  hk::common::add_word_option(
+      app, "--sensors", w.plant.sensors, hk::plant::sensor_set_words(),
+      "sensor set: wheel (wheeled robot; the default there), axis (sphere, the body "
+      "z axis in world coordinates; the default there), vertical (sphere, the body "
+      "axes projected on the world z axis: Exp. IV) or ir (sphere, six infra-red "
+      "sensors)")
+      ->each([&w](const std::string&) { w.sensors_given = true; })
+      ->default_str("");
+  hk::common::add_word_option(app, "--env", w.plant.environment, hk::plant::environment_words(),
+                              "flat ground or the paraboloid basin");
+  app.add_option("--step", w.plant.step_s, "physics step in seconds")
       ->check(CLI::Range(1e-4, 0.05))
       ->capture_default_str();
   app.add_option("--control-interval", c.control_interval,
                  "physics steps per sensor frame (2 with a 0.01 s step: 50 Hz, the paper's rate)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  app.add_option("--noise", w.noise, "amplitude of uniform sensor noise U(-a, a)")
+  app.add_option("--noise", w.plant.sensor_noise, "amplitude of uniform sensor noise U(-a, a)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  app.add_option("--seed", w.seed, "seed of the sensor noise")->capture_default_str();
+  app.add_option("--seed", w.plant.seed, "seed of the sensor noise")->capture_default_str();
   app.add_option("--motor-deadline", c.motor_deadline_s,
                  "realtime: seconds without a motor frame before the safe state (0: five "
                  "control periods)")
@@ -95,11 +81,16 @@ int main(int argc, char** argv) {
        "before the first frame, wait until this many hk/sensors readers are matched (e.g. 2: the "
        "controller and a monitor that must see every frame)",
        "write the run's figures (frames, rates, round trips, CPU time) as JSON at exit"});
-  PlantWords words;
+  PlantFlags words;
   hk::node::PlantNodeConfig config;
   add_plant_flags(cli.app(), words, config);
   if (const int status = cli.parse(argc, argv); status >= 0) return status;
-  if (words.sensors.empty()) words.sensors = words.robot == "wheeled" ? "wheel" : "axis";
+  hk::plant::PlantConfig& plant_config = words.plant;
+  if (!words.sensors_given) {
+    plant_config.sensors = plant_config.robot == hk::plant::Robot::kWheeled
+                               ? hk::plant::SensorSet::kWheelVelocity
+                               : hk::plant::SensorSet::kAxis;
+  }
   const hk::common::DaemonOptions& o = cli.options();
   config.name = o.name;
   config.mode = o.mode;
@@ -107,13 +98,6 @@ int main(int argc, char** argv) {
 
   hk::common::install_shutdown_handlers();
   try {
-    hk::plant::PlantConfig plant_config;
-    plant_config.robot = hk::plant::parse_robot(words.robot);
-    plant_config.sensors = hk::plant::parse_sensor_set(words.sensors);
-    plant_config.environment = hk::plant::parse_environment(words.env);
-    plant_config.step_s = words.step_s;
-    plant_config.sensor_noise = words.noise;
-    plant_config.seed = words.seed;
     hk::plant::Plant plant(plant_config);
     hk::common::DdsParticipant participant(o.domain, o.profile, "hk-plant/" + o.name, "plant",
                                            o.name);
@@ -122,17 +106,18 @@ int main(int argc, char** argv) {
         LogLevel::kInfo,
         "hk-plant: %s: %s robot, %s sensors (%d), %s, %s mode, %.0f Hz control, domain %d, "
         "profile %s",
-        o.name.c_str(), words.robot.c_str(), words.sensors.c_str(), plant.sensors(),
-        words.env.c_str(), hk::common::mode_name(o.mode), 1.0 / node.control_period_s(), o.domain,
-        participant.profile_path().c_str());
+        o.name.c_str(), to_string(plant_config.robot).c_str(),
+        to_string(plant_config.sensors).c_str(), plant.sensors(),
+        to_string(plant_config.environment).c_str(), hk::common::mode_name(o.mode),
+        1.0 / node.control_period_s(), o.domain, participant.profile_path().c_str());
     if (!node.wait_for_readers()) return 1;
     cli.request_realtime_if_asked();
     node.run();
     node.log_summary();
     nlohmann::json stats = node.stats();
-    stats["robot"] = words.robot;
-    stats["sensors"] = words.sensors;
-    stats["env"] = words.env;
+    stats["robot"] = to_string(plant_config.robot);
+    stats["sensors"] = to_string(plant_config.sensors);
+    stats["env"] = to_string(plant_config.environment);
     cli.write_stats(stats);
   } catch (const std::exception& e) {
     hk::common::log_printf(LogLevel::kError, "hk-plant: %s", e.what());

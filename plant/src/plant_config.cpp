@@ -7,52 +7,59 @@
 namespace hk::plant {
 namespace {
 
-[[noreturn]] void unknown(const std::string& what, const std::string& word,
-                          const std::string& choices) {
-  throw std::invalid_argument("unknown " + what + " '" + word + "' (choose " + choices + ")");
+template <typename Choice>
+Choice parse(const std::map<std::string, Choice>& words, const char* what,
+             const std::string& word) {
+  if (const auto it = words.find(word); it != words.end()) return it->second;
+  std::string choices;
+  for (const auto& [w, choice] : words) choices += (choices.empty() ? "" : ", ") + w;
+  throw std::invalid_argument(std::string("unknown ") + what + " '" + word + "' (choose " +
+                              choices + ")");
+}
+
+template <typename Choice>
+std::string word_of(const std::map<std::string, Choice>& words, Choice choice) {
+  for (const auto& [w, c] : words) {
+    if (c == choice) return w;
+  }
+  return "?";
 }
 
 }  // namespace
 
-Robot parse_robot(const std::string& word) {
-  if (word == "wheeled") return Robot::kWheeled;
-  if (word == "sphere") return Robot::kSphere;
-  unknown("robot", word, "wheeled or sphere");
+const std::map<std::string, Robot>& robot_words() {
+  static const std::map<std::string, Robot> words{{"wheeled", Robot::kWheeled},
+                                                  {"sphere", Robot::kSphere}};
+  return words;
 }
 
+const std::map<std::string, SensorSet>& sensor_set_words() {
+  static const std::map<std::string, SensorSet> words{{"wheel", SensorSet::kWheelVelocity},
+                                                      {"axis", SensorSet::kAxis},
+                                                      {"vertical", SensorSet::kVertical},
+                                                      {"ir", SensorSet::kInfrared}};
+  return words;
+}
+
+const std::map<std::string, Environment>& environment_words() {
+  static const std::map<std::string, Environment> words{{"flat", Environment::kFlat},
+                                                        {"basin", Environment::kBasin}};
+  return words;
+}
+
+Robot parse_robot(const std::string& word) { return parse(robot_words(), "robot", word); }
+
 SensorSet parse_sensor_set(const std::string& word) {
-  if (word == "wheel") return SensorSet::kWheelVelocity;
-  if (word == "axis") return SensorSet::kAxis;
-  if (word == "vertical") return SensorSet::kVertical;
-  if (word == "ir") return SensorSet::kInfrared;
-  unknown("sensor set", word, "wheel, axis, vertical or ir");
+  return parse(sensor_set_words(), "sensor set", word);
 }
 
 Environment parse_environment(const std::string& word) {
-  if (word == "flat") return Environment::kFlat;
-  if (word == "basin") return Environment::kBasin;
-  unknown("environment", word, "flat or basin");
+  return parse(environment_words(), "environment", word);
 }
 
-std::string to_string(Robot robot) { return robot == Robot::kWheeled ? "wheeled" : "sphere"; }
-
-std::string to_string(SensorSet sensors) {
-  switch (sensors) {
-    case SensorSet::kWheelVelocity:
-      return "wheel";
-    case SensorSet::kAxis:
-      return "axis";
-    case SensorSet::kVertical:
-      return "vertical";
-    case SensorSet::kInfrared:
-      break;
-  }
-  return "ir";
-}
-
-std::string to_string(Environment environment) {
-  return environment == Environment::kFlat ? "flat" : "basin";
-}
+std::string to_string(Robot robot) { return word_of(robot_words(), robot); }
+std::string to_string(SensorSet sensors) { return word_of(sensor_set_words(), sensors); }
+std::string to_string(Environment environment) { return word_of(environment_words(), environment); }
 
 void validate(const PlantConfig& config) {
   if (config.robot == Robot::kWheeled && config.sensors != SensorSet::kWheelVelocity) {

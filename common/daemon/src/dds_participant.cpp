@@ -5,10 +5,9 @@
 
 #include "hk/common/security_files.hpp"
 
-#include <sys/stat.h>
-
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
@@ -16,8 +15,8 @@ namespace hk::common {
 namespace {
 
 bool is_file(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+  std::error_code error;
+  return std::filesystem::is_regular_file(path, error);
 }
 
 std::string profiles_dir() {

@@ -81,7 +81,7 @@ class MonitorLoop {
         report_(participant, hk::topics::kMonitorReport, partition_,
                 hk::common::state_writer_qos()),
         health_out_(participant, hk::topics::kHealth, partition_, hk::common::state_writer_qos()) {
-    live_ = o.view == "live" || (o.view == "auto" && isatty(STDOUT_FILENO) == 1);
+    live_ = o.view == ViewMode::kLive || (o.view == ViewMode::kAuto && isatty(STDOUT_FILENO) == 1);
     for (auto* c : {&sensors_.data_condition(), &motors_.data_condition(), &state_.data_condition(),
                     &pose_.data_condition(), &health_in_.data_condition()}) {
       wait_set_.attach(*c);
@@ -424,7 +424,7 @@ class MonitorLoop {
 
   // Live: the blocks redrawn in place. Lines: one line per robot ("  " separated parts).
   void show() {
-    if (o_.view == "none") return;
+    if (o_.view == ViewMode::kNone) return;
     show_robots(robots_, live_, o_.domain);
   }
 

@@ -5,6 +5,7 @@
 // daemons share are in daemon_options.hpp.
 
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,32 @@ inline CLI::Option* add_config_option(CLI::App& app, std::string& path) {
                         "read flags from a TOML FILE first: 'name = value' (the flag's name "
                         "without --) at the top level or in this daemon's table ([plant], "
                         "[controller], [monitor]); flags given here override it");
+}
+
+// A flag that takes one of `words` (each choice's one word) into an enum `target`; the help shows
+// the words and the default ("--mode realtime|lockstep (realtime)"), and any other word is refused
+// with the words listed. Matching ignores case.
+template <typename Choice>
+CLI::Option* add_word_option(CLI::App& app, const std::string& flag, Choice& target,
+                             const std::map<std::string, Choice>& words, const std::string& help) {
+  std::vector<std::string> names;
+  std::string default_word;
+  for (const auto& [word, choice] : words) {
+    names.push_back(word);
+    if (choice == target) default_word = word;
+  }
+  std::string type;
+  for (const auto& n : names) type += (type.empty() ? "" : "|") + n;
+  return app
+      .add_option_function<std::string>(
+          flag,
+          [&target, words](const std::string& word) {
+            target = words.at(CLI::detail::to_lower(word));
+          },
+          help)
+      ->transform(CLI::IsMember(names, CLI::ignore_case).description(""))
+      ->type_name(type)
+      ->default_str(default_word);
 }
 
 // The exit status of a command line CLI11 did not take: 0 for --help and --version, else 2, the

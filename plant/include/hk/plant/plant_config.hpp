@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What a plant is: which robot, which sensors, which environment, and the simulation settings.
-// Parsed from the command-line words of hk-plant ("wheeled", "sphere", "wheel", "axis",
-// "vertical", "ir", "flat", "basin").
+// Each choice has one word ("wheeled", "sphere"; "wheel", "axis", "vertical", "ir"; "flat",
+// "basin"), listed once, in robot_words(), sensor_set_words() and environment_words(): hk-plant's
+// flags take them through CLI11 transformers, records and benchmarks print them with to_string.
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 namespace hk::plant {
@@ -23,6 +25,11 @@ struct PlantConfig {
   double sensor_noise = 0.0;  // amplitude a of uniform noise U(-a, a) added to every sensor value
   std::uint64_t seed = 1;     // seed of the sensor noise
 };
+
+// Word -> choice.
+const std::map<std::string, Robot>& robot_words();
+const std::map<std::string, SensorSet>& sensor_set_words();
+const std::map<std::string, Environment>& environment_words();
 
 // Throws std::invalid_argument naming the word and the choices.
 Robot parse_robot(const std::string& word);

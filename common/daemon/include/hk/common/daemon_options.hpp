@@ -64,9 +64,7 @@ inline void add_daemon_flags(CLI::App& app, DaemonOptions& o, unsigned flags,
   if ((flags & kMode) != 0) {
     const std::map<std::string, LoopMode> modes{{"realtime", LoopMode::kRealtime},
                                                 {"lockstep", LoopMode::kLockstep}};
-    app.add_option("--mode", o.mode, help.mode)
-        ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case))
-        ->default_str("realtime");
+    add_word_option(app, "--mode", o.mode, modes, help.mode);
     app.add_flag("--realtime-priority", o.realtime_priority,
                  "realtime: ask for SCHED_FIFO and locked memory (says whether it got them)");
   }
@@ -83,15 +81,12 @@ inline void add_daemon_flags(CLI::App& app, DaemonOptions& o, unsigned flags,
                                                {"info", LogLevel::kInfo},
                                                {"warning", LogLevel::kWarning},
                                                {"error", LogLevel::kError}};
-  app.add_option("--log-level", o.log_level, "debug, info, warning or error: the least logged")
-      ->transform(CLI::CheckedTransformer(levels, CLI::ignore_case))
-      ->default_str("info");
+  add_word_option(app, "--log-level", o.log_level, levels, "the least logged");
   const std::map<std::string, LogFormat> formats{
       {"text", LogFormat::kText}, {"journal", LogFormat::kJournal}, {"json", LogFormat::kJson}};
-  app.add_option("--log-format", o.log_format,
-                 "text, journal (syslog priorities for journald; the default under systemd) or "
-                 "json (one object a line)")
-      ->transform(CLI::CheckedTransformer(formats, CLI::ignore_case));
+  add_word_option(app, "--log-format", o.log_format, formats,
+                  "text, journal (syslog priorities for journald; the default under systemd) or "
+                  "json (one object a line)");
 }
 
 // parse_command_line() for a daemon built with add_daemon_flags(): on success the log is set up

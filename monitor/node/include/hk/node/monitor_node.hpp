@@ -9,6 +9,7 @@
 // hk/health; shows a text view; writes CSV records (robot_records.hpp) and PNG figures
 // (figure_renderer.hpp) into OUT/ROBOT/ while running and at the end, and OUT/monitor.json.
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -19,6 +20,17 @@
 
 namespace hk::node {
 
+// The live view: kAuto refreshes in place on a terminal and prints plain lines otherwise.
+enum class ViewMode { kAuto, kLive, kLines, kNone };
+
+// "auto", "live", "lines", "none": the words of --view, listed once.
+inline std::map<std::string, ViewMode> view_mode_words() {
+  return {{"auto", ViewMode::kAuto},
+          {"live", ViewMode::kLive},
+          {"lines", ViewMode::kLines},
+          {"none", ViewMode::kNone}};
+}
+
 struct MonitorNodeConfig {
   std::string robot;  // empty: all
   int domain = 0;     // for the view
@@ -27,7 +39,7 @@ struct MonitorNodeConfig {
   double max_hz = 10.0;
   double figures_every_s = 30.0;
   double view_every_s = 1.0;
-  std::string view = "auto";
+  ViewMode view = ViewMode::kAuto;
   double duration_s = 0.0;
   double idle_exit_s = 0.0;
   bool no_figures = false;

@@ -10,6 +10,7 @@ add_library(hk_common STATIC
   src/security_files.cpp
   src/robot_name.cpp
   src/rate_limited_log.cpp
+  src/library_log.cpp
   src/writer_pin.cpp
   src/writer_partitions.cpp
   src/config_file.cpp)

@@ -5,9 +5,13 @@
 #include <cstdio>
 #include <cstring>
 
+#include "hk/common/library_log.hpp"
+
 namespace hk::common {
 
-void RateLimitedLog::stderr_sink(void*, const char* line) { std::fprintf(stderr, "%s\n", line); }
+void RateLimitedLog::library_sink(void*, const char* line) {
+  library_log(LogLevel::kWarning, "%s", line);
+}
 
 RateLimitedLog::RateLimitedLog(std::string prefix, Settings settings, Sink sink, void* context)
     : prefix_(std::move(prefix)), settings_(settings), sink_(sink), context_(context) {}

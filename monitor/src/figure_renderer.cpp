@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hk/common/atomic_file.hpp"
+#include "hk/common/library_log.hpp"
 
 extern char** environ;
 
@@ -35,8 +36,9 @@ bool FigureRenderer::render(const FigureInputs& in) {
   if (rc != 0) {
     child_ = 0;
     if (!warned_) {
-      std::fprintf(stderr, "%s: cannot start gnuplot (%s): no figures\n", log_prefix_.c_str(),
-                   std::strerror(rc));
+      hk::common::library_log(hk::common::LogLevel::kWarning,
+                              "%s: cannot start gnuplot (%s): no figures", log_prefix_.c_str(),
+                              std::strerror(rc));
       warned_ = true;
     }
     return false;
@@ -67,7 +69,8 @@ bool FigureRenderer::busy() {
 void FigureRenderer::note(int status) {
   ok_ = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   if (!ok_ && !warned_) {
-    std::fprintf(stderr, "%s: gnuplot failed, see %s\n", log_prefix_.c_str(), log_path_.c_str());
+    hk::common::library_log(hk::common::LogLevel::kWarning, "%s: gnuplot failed, see %s",
+                            log_prefix_.c_str(), log_path_.c_str());
     warned_ = true;
   }
 }

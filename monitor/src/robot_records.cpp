@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "hk/common/library_log.hpp"
 #include "hk/common/robot_name.hpp"
 
 namespace hk::monitor {
@@ -114,7 +115,7 @@ RobotRecords::~RobotRecords() {
     try {
       append(spectrogram_paths_[c], spectrogram_buffers_[c]);
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "hk-monitor: %s\n", e.what());
+      hk::common::library_log(hk::common::LogLevel::kError, "hk-monitor: %s", e.what());
     }
   }
   for (FILE* f : files_) std::fclose(f);

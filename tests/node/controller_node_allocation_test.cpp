@@ -171,7 +171,10 @@ void check_loop_does_not_allocate(hk::common::LoopMode mode) {
 
   const nlohmann::json stats = node.stats();
   CHECK(stats["answers"] == 2500);
-  CHECK(stats["telemetry_dropped"] == 0);
+  // Lockstep waits for room, so it loses nothing; realtime drops and counts when the telemetry
+  // thread falls behind (a loaded machine), which is allowed here: this test is about allocation.
+  INFO("telemetry_dropped " << stats["telemetry_dropped"]);
+  if (mode == hk::common::LoopMode::kLockstep) CHECK(stats["telemetry_dropped"] == 0);
   REQUIRE(at_warm_up >= 0);
   CHECK(at_end - at_warm_up == 0);
   std::filesystem::remove_all(dir);

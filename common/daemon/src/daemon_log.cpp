@@ -126,6 +126,7 @@ void configure_log(LogLevel level, LogFormat format) {
   spdlog::logger& l = logger();
   l.set_formatter(std::make_unique<LineFormatter>(format));
   l.set_level(to_spdlog(level));
+  set_library_log_sink(&log_line);
 }
 
 bool log_enabled(LogLevel level) { return logger().should_log(to_spdlog(level)); }

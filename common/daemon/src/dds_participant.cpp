@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/common/dds_participant.hpp"
 
-#include "hk/common/fastdds_log.hpp"
-
-#include "hk/common/security_files.hpp"
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include "hk/common/daemon_log.hpp"
+#include "hk/common/fastdds_log.hpp"
+#include "hk/common/security_files.hpp"
 
 namespace hk::common {
 namespace {
@@ -82,8 +82,8 @@ DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const 
                  : ""));
   }
   if (secure_) {
-    std::fprintf(stderr, "%s: DDS Security identity '%s' from %s\n", name.c_str(), who.c_str(),
-                 security_dir().c_str());
+    log_printf(LogLevel::kInfo, "%s: DDS Security identity '%s' from %s", name.c_str(), who.c_str(),
+               security_dir().c_str());
   }
 }
 

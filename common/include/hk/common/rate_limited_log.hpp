@@ -25,14 +25,15 @@ class RateLimitedLog {
  public:
   // Receives each finished line, without a newline.
   using Sink = void (*)(void* context, const char* line);
-  static void stderr_sink(void* context, const char* line);
+  // The default: warnings through library_log.hpp (stderr, or the daemon's log).
+  static void library_sink(void* context, const char* line);
 
   using Settings = RateLimitedLogSettings;
   static constexpr int kMaxKinds = 16;
   static constexpr int kLineMax = 512;
 
   explicit RateLimitedLog(std::string prefix, Settings settings = Settings{},
-                          Sink sink = &stderr_sink, void* context = nullptr);
+                          Sink sink = &library_sink, void* context = nullptr);
 
   // Counts one event of `kind` (the pointer's text is the key: pass literals) and logs its
   // printf-formatted detail if it is within the burst. Emits due summaries first.

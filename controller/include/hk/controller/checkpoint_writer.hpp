@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "hk/common/atomic_file.hpp"
+#include "hk/common/library_log.hpp"
 #include "hk/controller/checkpoint.hpp"
 #include "hk/controller/homeokinetic_controller.hpp"
 
@@ -77,7 +78,8 @@ class CheckpointWriter {
         common::write_file_atomically(path_, checkpoint_json(*snapshot_).dump(1) + "\n");
       } catch (const std::exception& e) {
         ++failures_;
-        std::fprintf(stderr, "hk-controller: checkpoint not written: %s\n", e.what());
+        common::library_log(common::LogLevel::kError, "hk-controller: checkpoint not written: %s",
+                            e.what());
       }
       lock.lock();
       writing_ = false;

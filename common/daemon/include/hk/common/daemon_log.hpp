@@ -13,15 +13,17 @@
 #include <cstdarg>
 #include <string>
 
+#include "hk/common/library_log.hpp"
+
 namespace hk::common {
 
-enum class LogLevel { kDebug, kInfo, kWarning, kError };
 enum class LogFormat { kText, kJournal, kJson };
 
 // journal when stderr is the journal (JOURNAL_STREAM set), else text.
 LogFormat default_log_format();
 
-// Call once in main, before anything logs (else: info level, the default format).
+// Call once in main, before anything logs (else: info level, the default format). The libraries'
+// lines (library_log.hpp) go to this log from then on.
 void configure_log(LogLevel level, LogFormat format);
 
 // Whether a message of `level` is written at all.

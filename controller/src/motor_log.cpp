@@ -16,9 +16,4 @@ void write_motor_log_row(std::FILE* out, std::uint64_t step, const double* y, in
   std::fprintf(out, ",%.17g\n", E);
 }
 
-void write_sensor_log_row(std::FILE* out, const double* x, int sensors) {
-  for (int i = 0; i < sensors; ++i) std::fprintf(out, i == 0 ? "%.17g" : ",%.17g", x[i]);
-  std::fputc('\n', out);
-}
-
 }  // namespace hk::controller

@@ -3,6 +3,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string_view>
 #include <vector>
@@ -134,6 +135,11 @@ bool SensorLogReader::next(Eigen::VectorXd& row) {
   }
   if (in_.bad()) throw SensorLogError(line_, "the input could not be read");
   return false;
+}
+
+void write_sensor_log_row(std::FILE* out, const double* x, int sensors) {
+  for (int i = 0; i < sensors; ++i) std::fprintf(out, i == 0 ? "%.17g" : ",%.17g", x[i]);
+  std::fputc('\n', out);
 }
 
 }  // namespace hk::controller

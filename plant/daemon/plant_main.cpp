@@ -95,6 +95,7 @@ int main(int argc, char** argv) {
   config.name = o.name;
   config.mode = o.mode;
   config.wait_readers = o.wait_readers;
+  config.domain = o.domain;
 
   hk::common::install_shutdown_handlers();
   try {

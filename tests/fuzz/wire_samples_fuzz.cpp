@@ -66,7 +66,7 @@ void motor_frame(const std::uint8_t* data, std::size_t size) {
 void parameter_update(const std::uint8_t* data, std::size_t size) {
   hk::ParameterUpdate u;
   if (!decode<hk::ParameterUpdatePubSubType>(data, size, u)) return;
-  const hk::controller::ParameterRequest r = hk::controller::request_from_wire(u);
+  const hk::controller::ParameterRequest r = hk::node::request_from_wire(u);
   static hk::controller::HomeokineticController controller(3, 2);
   static hk::controller::ParameterRequests requests;
   std::vector<hk::controller::RequestStatus> statuses;

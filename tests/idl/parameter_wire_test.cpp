@@ -6,7 +6,7 @@
 using hk::controller::ParameterOutcome;
 
 TEST_CASE("EveryParameterOutcomeHasItsWireResult", "[wire]") {
-  using hk::controller::wire_result;
+  using hk::node::wire_result;
   CHECK(wire_result(ParameterOutcome::kApplied) == hk::PARAM_APPLIED);
   CHECK(wire_result(ParameterOutcome::kScheduled) == hk::PARAM_SCHEDULED);
   CHECK(wire_result(ParameterOutcome::kUnknownName) == hk::PARAM_REJECTED_UNKNOWN_NAME);
@@ -26,14 +26,14 @@ TEST_CASE("AParameterUpdateBecomesTheRequestItSays", "[wire]") {
   u.name("C");
   u.values({1, 2, 3, 4});
   u.apply_at_step(500);
-  auto r = hk::controller::request_from_wire(u);
+  auto r = hk::node::request_from_wire(u);
   CHECK(r.action == hk::controller::ParameterAction::kSet);
   CHECK(r.id == 42);
   CHECK(r.name == "C");
   CHECK(r.values == std::vector<double>{1, 2, 3, 4});
   CHECK(r.apply_at_step == 500);
   u.action(hk::PARAM_LIST);
-  CHECK(hk::controller::request_from_wire(u).action == hk::controller::ParameterAction::kList);
+  CHECK(hk::node::request_from_wire(u).action == hk::controller::ParameterAction::kList);
   u.action(hk::PARAM_GET);
-  CHECK(hk::controller::request_from_wire(u).action == hk::controller::ParameterAction::kGet);
+  CHECK(hk::node::request_from_wire(u).action == hk::controller::ParameterAction::kGet);
 }

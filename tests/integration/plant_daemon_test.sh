@@ -96,7 +96,18 @@ else
   fail "SIGTERM (exit $code, $new_shm new /dev/shm files)"
 fi
 
-# 5. Bad command lines.
+# 5. A realtime plant without its controller says so every 10 s instead of staying silent; its
+#    poses all reach the telemetry thread's writer (none dropped).
+timeout 30 "$plant" --name alone --mode realtime --frames 560 --domain $domain \
+  --stats-json "$tmp/alone.json" > "$tmp/alone.log" 2>&1
+if [ "$(json "$tmp/alone.json" waiting_reports)" -ge 1 ] && [ "$(json "$tmp/alone.json" poses_dropped)" = 0 ] &&
+   grep -q "still waiting for the controller of robot alone on domain $domain" "$tmp/alone.log"; then
+  pass "a plant without its controller says every 10 s that it is still waiting"
+else
+  fail "plant waiting reports ($(json "$tmp/alone.json" waiting_reports))"
+fi
+
+# 6. Bad command lines.
 if ! "$plant" --robot tank > /dev/null 2>&1 && ! "$plant" --robot wheeled --sensors ir > "$tmp/x.log" 2>&1 &&
    grep -q "wheel velocities only" "$tmp/x.log" && ! "$plant" --profile nosuch > "$tmp/y.log" 2>&1 &&
    grep -q "no file" "$tmp/y.log"; then

@@ -9,6 +9,7 @@
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
 #include "hk/controller/motor_log.hpp"
+#include "hk/controller/sensor_log.hpp"
 #include "hk/node/parameter_wire.hpp"
 
 namespace hk::node {
@@ -213,7 +214,7 @@ void ControllerTelemetry::take_parameter_requests() {
         continue;
       }
       requests_seen_.fetch_add(1);
-      hk::controller::request_from_wire(update_, request_in_);
+      request_from_wire(update_, request_in_);
       if (request_in_.values.size() > hk::MATRIX_MAX) {  // the wire bound, not enforced by Fast DDS
         hk::controller::RequestStatus s;
         s.id = request_in_.id;
@@ -247,7 +248,7 @@ void ControllerTelemetry::publish_status(const hk::controller::RequestStatus& s)
   out.robot(config_.name);
   out.request_id(s.id);
   out.name(s.name.str());
-  out.result(hk::controller::wire_result(s.result));
+  out.result(wire_result(s.result));
   out.value(s.value);
   out.min_value(s.min_value);
   out.max_value(s.max_value);

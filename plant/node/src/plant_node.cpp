@@ -45,16 +45,22 @@ PlantNode::PlantNode(const PlantNodeConfig& config, hk::plant::Plant& plant,
           static_cast<std::int64_t>(std::max(motor_deadline_s_, 1.0) * 1e9)),
       health_(participant, config.name, "plant"),
       watchdog_(static_cast<std::int64_t>(motor_deadline_s_ * 1e9)),
+      poses_(kPoses,
+             [&config] {
+               hk::PlantPose p;
+               p.robot(config.name);
+               return p;
+             }()),
       x_(static_cast<std::size_t>(plant.sensors())) {
   frame_.robot(config.name);
   frame_.wire_version(hk::WIRE_VERSION_CURRENT);
   frame_.motor_count(static_cast<uint16_t>(plant.motors()));
   frame_.x().resize(x_.size());
   motor_.y().reserve(hk::MOTORS_MAX);
-  pose_sample_.robot(config.name);
   last_health_ns_ = hk::common::monotonic_ns();
   wait_set_.attach(motors_.data_condition());
-  telemetry_.start(nullptr, [this](std::int64_t now) { publish_health(now); });
+  telemetry_.start([this](std::int64_t) { write_poses(); },
+                   [this](std::int64_t now) { publish_health(now); });
 }
 
 PlantNode::~PlantNode() { telemetry_.stop(); }
@@ -100,10 +106,20 @@ void PlantNode::run() {
 void PlantNode::run_realtime() {
   hk::common::FixedRateLoop loop(1.0 / control_period_s_);
   const std::int64_t run_start = hk::common::monotonic_ns();
+  std::int64_t last_waiting_log = run_start;
   while (!done()) {
     loop.wait_next();
     const bool got_frame = take_motors(nullptr);
-    switch (watchdog_.on_tick(got_frame, hk::common::monotonic_ns())) {
+    const std::int64_t now = hk::common::monotonic_ns();
+    if (first_answer_frame_ < 0 && !got_frame && now - last_waiting_log >= 10 * kSecondNs) {
+      ++waiting_reports_;
+      telemetry_.log(LogLevel::kInfo,
+                     "still waiting for the controller of robot %s on domain %d: no motor frame "
+                     "for %.0f s",
+                     config_.name.c_str(), config_.domain, (now - run_start) * 1e-9);
+      last_waiting_log = now;
+    }
+    switch (watchdog_.on_tick(got_frame, now)) {
       case hk::plant::MotorWatchdog::Event::kFirstFrame:
         first_answer_frame_ = static_cast<std::int64_t>(frames_);
         telemetry_.log(LogLevel::kInfo, "first motor frame at frame %llu",
@@ -124,7 +140,7 @@ void PlantNode::run_realtime() {
     }
     advance();
     publish();
-    publish_pose();
+    post_pose();
     post_health(&loop, watchdog_.safe());
   }
   run_s_ = (hk::common::monotonic_ns() - run_start) * 1e-9;
@@ -158,7 +174,7 @@ void PlantNode::run_lockstep() {
     }
     if (!answered) break;
     round_trip_.record(hk::common::monotonic_ns() - start);
-    publish_pose();
+    post_pose();
     advance();
     post_health(nullptr, false);
   }
@@ -197,18 +213,30 @@ void PlantNode::publish() {
   ++frames_;
 }
 
-// Ground truth of the frame just published. In lockstep it goes out after the answer has come,
-// off the sensor-to-motor path.
-void PlantNode::publish_pose() {
+// Ground truth of the frame just published, handed to the telemetry thread (in lockstep after the
+// answer has come, off the sensor-to-motor path). The thread is woken when the queue is half
+// full, and in realtime every frame (at the control rate).
+void PlantNode::post_pose() {
   const hk::plant::Pose p = plant_.pose();
-  pose_sample_.seq(frame_.seq());
-  pose_sample_.sim_time_s(plant_.time_s());
-  pose_sample_.stamp_ns(frame_.stamp_ns());
-  pose_sample_.position_m(p.position_m);
-  pose_sample_.orientation(p.orientation);
-  pose_sample_.linear_velocity_m_s(p.linear_velocity_m_s);
-  pose_sample_.angular_velocity_rad_s(p.angular_velocity_rad_s);
-  pose_.write(pose_sample_);
+  poses_.push(
+      [&](hk::PlantPose& s) {
+        s.seq(frame_.seq());
+        s.sim_time_s(plant_.time_s());
+        s.stamp_ns(frame_.stamp_ns());
+        s.position_m(p.position_m);
+        s.orientation(p.orientation);
+        s.linear_velocity_m_s(p.linear_velocity_m_s);
+        s.angular_velocity_rad_s(p.angular_velocity_rad_s);
+      },
+      telemetry_.wait_policy());
+  if (config_.mode == LoopMode::kRealtime || poses_.size() * 2 >= poses_.capacity()) {
+    telemetry_.wake();
+  }
+}
+
+// The telemetry thread: every pose handed over, in order.
+void PlantNode::write_poses() {
+  while (poses_.pop(pose_out_)) pose_.write(pose_out_);
 }
 
 // Once a second the loop hands its figures to the telemetry thread.
@@ -253,6 +281,8 @@ nlohmann::json PlantNode::stats() const {
           {"deadline_misses", watchdog_.deadline_misses()},
           {"safe_state_resumes", watchdog_.resumes()},
           {"first_answer_frame", first_answer_frame_},
+          {"waiting_reports", waiting_reports_},
+          {"poses_dropped", poses_.dropped()},
           {"other_controllers", most_other_controllers_.load()},
           {"resends", resends_},
           {"simulated_s", plant_.time_s()},

@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Reader of recorded sensor logs (hk-replay's input): one row per step of n comma-separated
-// numbers. Lines whose first non-blank character is '#' and blank lines are skipped; spaces,
-// tabs and a trailing '\r' around fields are ignored. Every row must have the first row's length;
+// Recorded sensor logs (hk-replay's input, hk-controller's --record-sensors): one row per step of
+// n comma-separated numbers, written with 17 significant digits (write_sensor_log_row). The
+// reader skips lines whose first non-blank character is '#' and blank lines, and ignores spaces,
+// tabs and a trailing '\r' around fields. Every row must have the first row's length;
 // every value must be a decimal number (digits, an optional point and fraction, an optional
 // exponent: no hex, no inf or nan) that a double holds (1e-400 and 1e400 are refused). A line may
 // be at most kMaxLineBytes long; nothing longer is read into memory. Error messages quote at most
 // a short, escaped excerpt of a bad field.
 
 #include <cstddef>
+#include <cstdio>
 #include <istream>
 #include <stdexcept>
 #include <string>
@@ -56,5 +58,8 @@ class SensorLogReader {
   std::string text_;
   std::vector<char> buffer_;
 };
+
+// One row: x[0..sensors) with 17 significant digits, comma-separated, then a newline.
+void write_sensor_log_row(std::FILE* out, const double* x, int sensors);
 
 }  // namespace hk::controller

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // hk-plant's node: a simulated robot (hk::plant::Plant) between its DDS topics. The loop reads
-// the motor frames of the pinned controller, steps the physics and writes the sensor frame and
-// the pose; its log lines and health go to a telemetry thread (DaemonTelemetry).
+// the motor frames of the pinned controller, steps the physics and writes the sensor frame; the
+// pose, log lines and health go to a telemetry thread (DaemonTelemetry), which writes them.
 //
 //   realtime  a fixed-rate loop at the control rate: newest motor frame in, physics steps,
 //             sensors out. No motor frame for longer than motor_deadline_s: motors go to zero
-//             (the safe state), logged once, until frames return.
+//             (the safe state), logged once, until frames return. Before the first motor frame
+//             it says every 10 s that it is still waiting for the controller.
 //   lockstep  publish frame k, wait for the motor frame answering k, step, repeat: as fast as
 //             the machine allows, deterministic for a given seed. A lost frame is re-published
 //             every resend_s seconds; the wait is reported every 5 s.
@@ -39,6 +40,7 @@ namespace hk::node {
 
 struct PlantNodeConfig {
   std::string name = "robot";
+  int domain = 0;  // for the log
   hk::common::LoopMode mode = hk::common::LoopMode::kRealtime;
   int control_interval = 2;       // physics steps per sensor frame
   double motor_deadline_s = 0.0;  // realtime; 0: five control periods
@@ -72,7 +74,8 @@ class PlantNode {
   bool take_motors(const std::uint64_t* answering);
   void advance();
   void publish();
-  void publish_pose();
+  void post_pose();
+  void write_poses();
   void post_health(const hk::common::FixedRateLoop* loop, bool safe);
   void publish_health(std::int64_t now_ns);
   bool done() const;
@@ -90,15 +93,17 @@ class PlantNode {
   hk::plant::MotorWatchdog watchdog_;   // realtime: the motor deadline and the safe state
   hk::common::DaemonWaitSet wait_set_;  // lockstep: the motor frames, and the shutdown
   hk::common::HealthMailbox<PlantHealth> health_in_;
+  static constexpr std::size_t kPoses = 64;
+  hk::common::HandoffQueue<hk::PlantPose> poses_;  // filled in place by the loop
+  hk::PlantPose pose_out_;                         // the telemetry thread's copy
   std::int64_t last_health_ns_ = 0;
   std::vector<double> x_;
   hk::SensorFrame frame_;
   hk::MotorFrame motor_;
-  hk::PlantPose pose_sample_;
 
   double run_s_ = 0;                         // wall time of the loop
   hk::common::LatencyHistogram round_trip_;  // lockstep: frame published -> its answer applied
-  std::uint64_t frames_ = 0, motor_frames_ = 0, resends_ = 0;
+  std::uint64_t frames_ = 0, motor_frames_ = 0, resends_ = 0, waiting_reports_ = 0;
   std::int64_t first_answer_frame_ = -1;        // realtime: the frame of the first motor frame
   std::atomic<int> most_other_controllers_{0};  // the telemetry thread's, read at the end
 };

@@ -9,7 +9,8 @@ add_library(hk_monitor STATIC
   src/figure_script.cpp
   src/figure_renderer.cpp
   src/record_table.cpp
-  src/experiment_signatures.cpp)
+  src/experiment_signatures.cpp
+  src/sample_admission.cpp)
 target_include_directories(hk_monitor PUBLIC include)
 target_link_libraries(hk_monitor PUBLIC hk_common Eigen3::Eigen PkgConfig::FFTW3)
 

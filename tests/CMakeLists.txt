@@ -49,6 +49,7 @@ add_executable(hk_monitor_tests
   monitor/short_time_fourier_test.cpp
   monitor/model_matrix_analysis_test.cpp
   monitor/robot_analysis_test.cpp
+  monitor/sample_admission_test.cpp
   monitor/robot_records_test.cpp
   monitor/experiment_signatures_test.cpp)
 target_link_libraries(hk_monitor_tests PRIVATE hk_monitor Catch2::Catch2WithMain)

@@ -33,6 +33,7 @@
 #include "hk/monitor/figure_renderer.hpp"
 #include "hk/monitor/robot_analysis.hpp"
 #include "hk/monitor/robot_records.hpp"
+#include "hk/monitor/sample_admission.hpp"
 #include "loopPubSubTypes.h"
 #include "observationPubSubTypes.h"
 #include "statePubSubTypes.h"
@@ -45,17 +46,19 @@ namespace {
 using hk::common::DdsParticipant;
 using hk::common::TopicReader;
 using hk::common::TopicWriter;
+using hk::monitor::Admission;
 using hk::monitor::SpectrumKind;
 
 // Frames the monitor can fall behind by before best-effort samples are lost (per robot).
 constexpr int kLoopDepth = 2000;
 constexpr int kStateDepth = 256;
 
-bool finite(const std::vector<double>& v) {
-  for (double x : v) {
-    if (!std::isfinite(x)) return false;
-  }
-  return true;
+hk::monitor::SampleAdmission::Limits admission_limits() {
+  hk::monitor::SampleAdmission::Limits l;
+  l.max_sensors = static_cast<int>(hk::SENSORS_MAX);
+  l.max_motors = static_cast<int>(hk::MOTORS_MAX);
+  l.wire_version = hk::WIRE_VERSION_CURRENT;
+  return l;
 }
 
 }  // namespace
@@ -80,7 +83,8 @@ class MonitorLoop {
         health_in_(participant, hk::topics::kHealth, partition_, hk::common::state_reader_qos(64)),
         report_(participant, hk::topics::kMonitorReport, partition_,
                 hk::common::state_writer_qos()),
-        health_out_(participant, hk::topics::kHealth, partition_, hk::common::state_writer_qos()) {
+        health_out_(participant, hk::topics::kHealth, partition_, hk::common::state_writer_qos()),
+        admission_(o.robot, o.max_robots, admission_limits()) {
     live_ = o.view == ViewMode::kLive || (o.view == ViewMode::kAuto && isatty(STDOUT_FILENO) == 1);
     for (auto* c : {&sensors_.data_condition(), &motors_.data_condition(), &state_.data_condition(),
                     &pose_.data_condition(), &health_in_.data_condition()}) {
@@ -146,52 +150,45 @@ class MonitorLoop {
     hk::common::log_printf(hk::common::LogLevel::kInfo, "hk-monitor: %s", line);
   }
 
-  bool wanted(const std::string& robot) const { return o_.robot.empty() || robot == o_.robot; }
-
-  // A robot name from the wire: only identifiers go further (names reach paths and figures).
-  bool admissible(const std::string& robot) {
-    const std::string problem = hk::common::robot_name_problem(robot);
-    if (problem.empty()) return true;
-    ++rejected_names_;
-    rejections_.event(hk::common::monotonic_ns(), "sample with a bad robot name", "'%s': %s",
-                      hk::common::log_excerpt(robot).c_str(), problem.c_str());
-    return false;
+  // A sample keyed `robot` from `writer` (SampleAdmission::sample), logged when refused.
+  bool accepted(const std::string& robot, const hk::common::WriterGuid& writer) {
+    const std::int64_t now = hk::common::monotonic_ns();
+    switch (admission_.sample(robot, writer, participant_.writer_partitions())) {
+      case Admission::kAdmitted:
+        return true;
+      case Admission::kBadName:
+        rejections_.event(now, "sample with a bad robot name", "'%s': %s",
+                          hk::common::log_excerpt(robot).c_str(),
+                          hk::common::robot_name_problem(robot).c_str());
+        return false;
+      case Admission::kOutsidePartition:
+        rejections_.event(now, "sample outside its robot's partition",
+                          "a sample of robot %s from writer %s, which does not publish in that "
+                          "robot's partition",
+                          hk::common::log_excerpt(robot).c_str(),
+                          hk::common::guid_text(writer).c_str());
+        return false;
+      default:
+        return false;
+    }
   }
 
-  // A sample keyed `robot` from a writer that may publish in that robot's partition (with the
-  // secure profile: whose identity the permissions grant that robot). A reader of every robot
-  // gets samples from writers of every partition, so the key alone proves nothing.
-  bool speaks_for(const hk::common::WriterGuid& writer, const std::string& robot) {
-    if (participant_.writer_partitions().admits(writer, robot)) return true;
-    ++wrong_partition_;
-    rejections_.event(hk::common::monotonic_ns(), "sample outside its robot's partition",
-                      "a sample of robot %s from writer %s, which does not publish in that "
-                      "robot's partition",
-                      hk::common::log_excerpt(robot).c_str(),
-                      hk::common::guid_text(writer).c_str());
-    return false;
-  }
-
+  // The robot's entry, made on its first admitted sample (SampleAdmission::new_robot).
   MonitoredRobot* entry(const std::string& robot, int n, int m) {
     auto found = robots_.find(robot);
     if (found != robots_.end()) return &found->second;
-    if (!admissible(robot)) return nullptr;
-    if (n < 1 || m < 1 || n > static_cast<int>(hk::SENSORS_MAX) ||
-        m > static_cast<int>(hk::MOTORS_MAX)) {
-      return nullptr;
-    }
-    if (static_cast<int>(robots_.size()) >= o_.max_robots) {
-      ++refused_robots_;
+    const Admission verdict = admission_.new_robot(n, m, robots_.size());
+    if (verdict == Admission::kTooManyRobots) {
       rejections_.event(hk::common::monotonic_ns(), "robot not tracked",
                         "%s: already tracking %d robots (--max-robots)", robot.c_str(),
                         o_.max_robots);
-      return nullptr;
     }
+    if (verdict != Admission::kAdmitted) return nullptr;
     MonitoredRobot r;
     try {
       r.records = std::make_unique<hk::monitor::RobotRecords>(o_.out, robot, n, m, o_.max_hz);
     } catch (const std::exception& e) {
-      ++refused_robots_;
+      admission_.refuse();
       rejections_.event(hk::common::monotonic_ns(), "robot not tracked", "%s: %s", robot.c_str(),
                         e.what());
       return nullptr;
@@ -204,34 +201,39 @@ class MonitorLoop {
     return &(robots_[robot] = std::move(r));
   }
 
-  // A frame of this wire version, of the robot's size, with finite values, from the robot's
-  // pinned writer.
+  void log_other_version(const std::string& robot, const char* what, unsigned version) {
+    rejections_.event(hk::common::monotonic_ns(), "sample of another wire version",
+                      "%s: a %s with wire_version %u, this monitor reads %u",
+                      hk::common::log_excerpt(robot).c_str(), what, version,
+                      static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
+  }
+
+  // A loop frame of a tracked robot (SampleAdmission::frame), counted and logged when refused.
   bool admit(MonitoredRobot& r, hk::common::WriterPin& pin, unsigned version,
              const std::vector<double>& values, int size, const hk::common::WriterGuid& writer,
              const char* what) {
     const std::int64_t now = hk::common::monotonic_ns();
-    if (version != hk::WIRE_VERSION_CURRENT) {
-      ++wrong_wire_version_;
-      rejections_.event(now, "frame of another wire version",
-                        "%s: a %s with wire_version %u, this monitor reads %u", r.name.c_str(),
-                        what, version, static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
-      return false;
+    switch (admission_.frame(pin, version, values.data(), values.size(), size, writer, now)) {
+      case Admission::kAdmitted:
+        return true;
+      case Admission::kOtherWireVersion:
+        log_other_version(r.name, what, version);
+        return false;
+      case Admission::kInvalid:
+        ++r.invalid_frames;
+        rejections_.event(now, "invalid frame", "%s: a %s with %zu values (expected %d) or NaN",
+                          r.name.c_str(), what, values.size(), size);
+        return false;
+      case Admission::kForeignWriter:
+        ++r.foreign_frames;
+        rejections_.event(now, "frame of another writer",
+                          "%s: a %s from writer %s while following %s", r.name.c_str(), what,
+                          hk::common::guid_text(writer).c_str(),
+                          hk::common::guid_text(pin.writer()).c_str());
+        return false;
+      default:
+        return false;
     }
-    if (static_cast<int>(values.size()) != size || !finite(values)) {
-      ++r.invalid_frames;
-      rejections_.event(now, "invalid frame", "%s: a %s with %zu values (expected %d) or NaN",
-                        r.name.c_str(), what, values.size(), size);
-      return false;
-    }
-    if (pin.offer(writer, now) == hk::common::WriterPin::Verdict::kForeign) {
-      ++r.foreign_frames;
-      rejections_.event(now, "frame of another writer",
-                        "%s: a %s from writer %s while following %s", r.name.c_str(), what,
-                        hk::common::guid_text(writer).c_str(),
-                        hk::common::guid_text(pin.writer()).c_str());
-      return false;
-    }
-    return true;
   }
 
   MonitoredRobot* existing(const std::string& robot) {
@@ -243,7 +245,7 @@ class MonitorLoop {
     hk::common::WriterGuid writer{};
     while (sensors_.take(sensor_, writer)) {
       const std::string robot = sensor_.robot().to_string();
-      if (!wanted(robot) || !admissible(robot) || !speaks_for(writer, robot)) continue;
+      if (!accepted(robot, writer)) continue;
       MonitoredRobot* r = entry(robot, static_cast<int>(sensor_.x().size()), sensor_.motor_count());
       if (r == nullptr || !admit(*r, r->sensor_writer, sensor_.wire_version(), sensor_.x(),
                                  r->analysis->sensors(), writer, "sensor frame")) {
@@ -261,7 +263,7 @@ class MonitorLoop {
     }
     while (motors_.take(motor_, writer)) {
       MonitoredRobot* r = existing(motor_.robot().to_string());
-      if (r == nullptr || !speaks_for(writer, r->name) ||
+      if (r == nullptr || !accepted(r->name, writer) ||
           !admit(*r, r->motor_writer, motor_.wire_version(), motor_.y(), r->analysis->motors(),
                  writer, "motor frame")) {
         continue;
@@ -276,17 +278,13 @@ class MonitorLoop {
     }
     while (state_.take(state_sample_, writer)) {
       const std::string robot = state_sample_.robot().to_string();
-      if (!wanted(robot) || !admissible(robot) || !speaks_for(writer, robot)) continue;
-      MonitoredRobot* r = entry(robot, state_sample_.sensors(), state_sample_.motors());
-      const int n = state_sample_.sensors(), m = state_sample_.motors();
-      if (state_sample_.wire_version() != hk::WIRE_VERSION_CURRENT) {
-        ++wrong_wire_version_;
-        rejections_.event(hk::common::monotonic_ns(), "state of another wire version",
-                          "%s: wire_version %u, this monitor reads %u",
-                          hk::common::log_excerpt(robot).c_str(), state_sample_.wire_version(),
-                          static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
+      if (!accepted(robot, writer)) continue;
+      if (admission_.wire_version(state_sample_.wire_version()) != Admission::kAdmitted) {
+        log_other_version(robot, "state", state_sample_.wire_version());
         continue;
       }
+      MonitoredRobot* r = entry(robot, state_sample_.sensors(), state_sample_.motors());
+      const int n = state_sample_.sensors(), m = state_sample_.motors();
       if (r == nullptr || state_sample_.A().size() != static_cast<std::size_t>(n) * m ||
           state_sample_.C().size() != static_cast<std::size_t>(n) * m ||
           state_sample_.h().size() != static_cast<std::size_t>(m) ||
@@ -322,7 +320,7 @@ class MonitorLoop {
     }
     while (pose_.take(pose_sample_, writer)) {
       MonitoredRobot* r = existing(pose_sample_.robot().to_string());
-      if (r == nullptr || !speaks_for(writer, r->name)) continue;
+      if (r == nullptr || !accepted(r->name, writer)) continue;
       r->records->pose(pose_sample_.seq(), pose_sample_.sim_time_s(),
                        pose_sample_.position_m().data(), pose_sample_.linear_velocity_m_s().data());
       ++pose_samples_;
@@ -332,7 +330,7 @@ class MonitorLoop {
       const std::string daemon = health_sample_.daemon().to_string();
       // Only a robot's plant and controller are kept (a map keyed by any name would grow).
       if (r == nullptr || (daemon != "plant" && daemon != "controller") ||
-          !speaks_for(writer, r->name)) {
+          !accepted(r->name, writer)) {
         continue;
       }
       r->health[daemon] = health_sample_;
@@ -415,9 +413,9 @@ class MonitorLoop {
                   "%llu samples outside their robot's partition",
                   static_cast<unsigned long long>(c.missed_sensor_frames),
                   static_cast<unsigned long long>(c.missed_motor_frames),
-                  static_cast<unsigned long long>(rejected_names_),
-                  static_cast<unsigned long long>(refused_robots_),
-                  static_cast<unsigned long long>(wrong_partition_));
+                  static_cast<unsigned long long>(admission_.counters().bad_names),
+                  static_cast<unsigned long long>(admission_.counters().refused_robots),
+                  static_cast<unsigned long long>(admission_.counters().outside_partition));
     health_out_sample_.note(note);
     health_out_.write(health_out_sample_);
   }
@@ -451,10 +449,14 @@ class MonitorLoop {
 
   void finish() {
     nlohmann::json& summary = summary_;
-    summary = {{"robots", nlohmann::json::object()},    {"cpu_s", hk::common::cpu_seconds()},
-               {"malformed_states", malformed_states_}, {"rejected_robot_names", rejected_names_},
-               {"refused_robots", refused_robots_},     {"wrong_wire_version", wrong_wire_version_},
-               {"outside_partition", wrong_partition_}, {"exit", exit_reason_}};
+    summary = {{"robots", nlohmann::json::object()},
+               {"cpu_s", hk::common::cpu_seconds()},
+               {"malformed_states", malformed_states_},
+               {"rejected_robot_names", admission_.counters().bad_names},
+               {"refused_robots", admission_.counters().refused_robots},
+               {"wrong_wire_version", admission_.counters().other_wire_version},
+               {"outside_partition", admission_.counters().outside_partition},
+               {"exit", exit_reason_}};
     for (auto& [name, r] : robots_) {
       r.records->flush();
       bool figures_ok = true;
@@ -505,6 +507,7 @@ class MonitorLoop {
   TopicReader<hk::DaemonHealth, hk::DaemonHealthPubSubType> health_in_;
   TopicWriter<hk::MonitorReport, hk::MonitorReportPubSubType> report_;
   TopicWriter<hk::DaemonHealth, hk::DaemonHealthPubSubType> health_out_;
+  hk::monitor::SampleAdmission admission_;
   std::map<std::string, MonitoredRobot> robots_;
   hk::SensorFrame sensor_;
   hk::MotorFrame motor_;
@@ -515,8 +518,6 @@ class MonitorLoop {
   std::int64_t last_sample_ns_ = 0;
   const std::int64_t start_ns_ = hk::common::monotonic_ns();
   std::uint64_t malformed_states_ = 0, pose_samples_ = 0;
-  std::uint64_t rejected_names_ = 0, refused_robots_ = 0, wrong_wire_version_ = 0;
-  std::uint64_t wrong_partition_ = 0;
   const char* exit_reason_ = "signal";  // or "duration", "idle"
   hk::common::DaemonWaitSet wait_set_;  // every reader, and the shutdown
   hk::common::RateLimitedLog rejections_{"hk-monitor", {}, &hk::common::warning_sink};

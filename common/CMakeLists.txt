@@ -13,6 +13,7 @@ add_library(hk_common STATIC
   src/library_log.cpp
   src/writer_pin.cpp
   src/writer_partitions.cpp
+  src/writer_quota.cpp
   src/config_file.cpp)
 target_include_directories(hk_common PUBLIC include)
 

@@ -11,6 +11,7 @@ add_executable(hk_unit_tests
   common/robot_name_test.cpp
   common/rate_limited_log_test.cpp
   common/library_log_test.cpp
+  common/writer_quota_test.cpp
   common/writer_pin_test.cpp
   common/writer_partitions_test.cpp
   common/config_file_test.cpp

@@ -343,6 +343,7 @@ nlohmann::json ControllerNode::stats() const {
                                : final_checkpoint_failed_    ? "failed"
                                                              : "written"},
           {"parameter_requests", telemetry_.requests_seen()},
+          {"parameter_requests_over_quota", telemetry_.requests_over_quota()},
           {"telemetry_dropped", telemetry_.dropped()},
           {"wall_s", run_s_},
           {"loop_ticks", wakeup_.count()},

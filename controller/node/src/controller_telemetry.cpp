@@ -201,16 +201,27 @@ void ControllerTelemetry::work(std::int64_t now_ns) {
 
 // At most kRequests requests wait for the loop; the rest wait in the reader's history (bounded by
 // its QoS: keep-last 32 per robot, so a flood overwrites the oldest requests, which then get no
-// answer), so a flood of requests neither grows the memory nor holds the loop.
+// answer), so a flood of requests neither grows the memory nor holds the loop. A writer over its
+// rate (WriterQuota) has its requests dropped unanswered.
 void ControllerTelemetry::take_parameter_requests() {
   while (true) {
     if (!request_waiting_) {
-      if (!params_reader_.take(update_)) return;
+      if (!params_reader_.take(update_, request_writer_)) return;
+      const std::int64_t now = hk::common::monotonic_ns();
       if (update_.robot() != config_.name) {  // in this robot's partition, keyed for another
-        rejections().event(hk::common::monotonic_ns(), "parameter request for another robot",
-                           "request %llu keyed '%s'",
+        rejections().event(now, "parameter request for another robot", "request %llu keyed '%s'",
                            static_cast<unsigned long long>(update_.request_id()),
                            hk::common::log_excerpt(update_.robot().to_string()).c_str());
+        continue;
+      }
+      if (!quota_.take(request_writer_, now)) {  // no answer: a flood costs no status writes
+        over_quota_.fetch_add(1);
+        rejections().event(now, "parameter requests over their writer's rate",
+                           "request %llu from writer %s dropped unanswered (%.0f at once, then "
+                           "%.0f a second)",
+                           static_cast<unsigned long long>(update_.request_id()),
+                           hk::common::guid_text(request_writer_).c_str(), kRequestBurst,
+                           kRequestsPerSecond);
         continue;
       }
       requests_seen_.fetch_add(1);

@@ -22,6 +22,7 @@
 #include "hk/common/health_publisher.hpp"
 #include "hk/common/pinned_reader.hpp"
 #include "hk/common/rate_limited_log.hpp"
+#include "hk/common/writer_quota.hpp"
 #include "hk/controller/homeokinetic_controller.hpp"
 #include "hk/controller/parameter_requests.hpp"
 #include "hk/node/controller_node_config.hpp"
@@ -84,6 +85,8 @@ class ControllerTelemetry {
 
   // For the statistics (any thread).
   std::uint64_t requests_seen() const { return requests_seen_.load(); }
+  // Requests dropped unanswered: over their writer's rate (kRequestBurst, kRequestsPerSecond).
+  std::uint64_t requests_over_quota() const { return over_quota_.load(); }
   // The most other plants (writers of this robot's sensor frames) seen at once in a health pass.
   int most_other_plants() const { return most_other_plants_.load(); }
   std::uint64_t dropped() const;
@@ -131,7 +134,11 @@ class ControllerTelemetry {
   std::FILE* sensor_log_ = nullptr;
   std::FILE* motor_log_ = nullptr;
   bool motor_header_written_ = false;
-  std::atomic<std::uint64_t> requests_seen_{0};
+  std::atomic<std::uint64_t> requests_seen_{0}, over_quota_{0};
+  // A writer of hk/params may send 64 requests at once (two full schedules), then 16 a second.
+  static constexpr double kRequestBurst = 64, kRequestsPerSecond = 16;
+  hk::common::WriterQuota quota_{kRequestBurst, kRequestsPerSecond};
+  hk::common::WriterGuid request_writer_{};
   std::atomic<int> most_other_plants_{0};
   bool posted_ = false;  // the loop's: something for the thread since the last end_of_pass()
 };

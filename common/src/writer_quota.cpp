@@ -5,23 +5,31 @@
 
 namespace hk::common {
 
+void WriterQuota::refill(Bucket& b, std::int64_t now_ns) const {
+  const double elapsed = static_cast<double>(std::max<std::int64_t>(now_ns - b.last_ns, 0));
+  b.tokens = std::min(burst_, b.tokens + elapsed * per_ns_);
+  b.last_ns = std::max(b.last_ns, now_ns);
+}
+
 bool WriterQuota::take(const WriterGuid& writer, std::int64_t now_ns) {
   Bucket* bucket = nullptr;
-  Bucket* oldest = &buckets_[0];
+  Bucket* free_slot = nullptr;
   for (Bucket& b : buckets_) {
     if (b.used && b.writer == writer) {
       bucket = &b;
       break;
     }
-    if (!b.used || (oldest->used && b.last_ns < oldest->last_ns)) oldest = &b;
+    if (free_slot != nullptr) continue;
+    if (b.used) refill(b, now_ns);
+    // A bucket that has refilled to its burst is as good as untracked: its slot may be reused.
+    if (!b.used || b.tokens >= burst_) free_slot = &b;
   }
-  if (bucket == nullptr) {
-    bucket = oldest;
+  if (bucket == nullptr && free_slot != nullptr) {
+    bucket = free_slot;
     *bucket = Bucket{writer, burst_, now_ns, true};
   }
-  const double elapsed = static_cast<double>(std::max<std::int64_t>(now_ns - bucket->last_ns, 0));
-  bucket->tokens = std::min(burst_, bucket->tokens + elapsed * per_ns_);
-  bucket->last_ns = now_ns;
+  if (bucket == nullptr) bucket = &overflow_;  // every slot busy: one shared bucket
+  refill(*bucket, now_ns);
   if (bucket->tokens < 1.0) {
     ++refused_;
     return false;

@@ -40,6 +40,13 @@ enum class Action { kList, kGet, kSet, kApply };  // the subcommand
 
 bool is_setting(Action action) { return action == Action::kSet || action == Action::kApply; }
 
+// Text from the wire, as the terminal may show it: control characters escaped (a peer that writes
+// hk/param_status could otherwise send terminal escape sequences).
+template <typename Text>
+std::string printable(const Text& text) {
+  return hk::common::log_excerpt(std::string_view(text.c_str()), 1024);
+}
+
 struct Answers {
   int answers = 0;
   std::size_t answered = 0;
@@ -68,16 +75,17 @@ Answers collect(hk::common::TopicReader<hk::ParameterStatus, hk::ParameterStatus
       if (setting) {
         answered[k] = true;
         ++a.answered;
-        std::printf("%s %s: %s at step %llu%s%s\n", robot.c_str(), status.name().c_str(),
+        std::printf("%s %s: %s at step %llu%s%s\n", robot.c_str(), printable(status.name()).c_str(),
                     hk::node::result_name(status.result()),
                     static_cast<unsigned long long>(status.step()),
-                    status.reason().size() > 0 ? ": " : "", status.reason().c_str());
+                    status.reason().size() > 0 ? ": " : "", printable(status.reason()).c_str());
         a.all_accepted = a.all_accepted && hk::node::accepted(status.result());
       } else if (status.result() == hk::PARAM_APPLIED) {
-        std::printf("%-18s %-12g [%g, %g]  %s\n", status.name().c_str(), status.value(),
-                    status.min_value(), status.max_value(), status.reason().c_str());
+        std::printf("%-18s %-12g [%g, %g]  %s\n", printable(status.name()).c_str(), status.value(),
+                    status.min_value(), status.max_value(), printable(status.reason()).c_str());
       } else {
-        std::printf("%s: %s\n", status.name().c_str(), status.reason().c_str());
+        std::printf("%s: %s\n", printable(status.name()).c_str(),
+                    printable(status.reason()).c_str());
         a.all_accepted = false;
       }
       // A set or get has one answer each; a list ends when the answers stop coming.

@@ -27,6 +27,7 @@ Admission SampleAdmission::sample(const std::string& robot, const hk::common::Wr
 
 Admission SampleAdmission::new_robot(int n, int m, std::size_t tracked) {
   if (n < 1 || m < 1 || n > limits_.max_sensors || m > limits_.max_motors) {
+    ++counters_.bad_shape;
     return Admission::kBadShape;
   }
   if (tracked >= static_cast<std::size_t>(max_robots_)) {
@@ -42,14 +43,27 @@ Admission SampleAdmission::wire_version(unsigned version) {
   return Admission::kOtherWireVersion;
 }
 
+namespace {
+
+bool finite(const double* values, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!std::isfinite(values[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Admission SampleAdmission::first_frame(unsigned version, const double* values, std::size_t count) {
+  if (wire_version(version) != Admission::kAdmitted) return Admission::kOtherWireVersion;
+  return finite(values, count) ? Admission::kAdmitted : Admission::kInvalid;
+}
+
 Admission SampleAdmission::frame(hk::common::WriterPin& pin, unsigned version, const double* values,
                                  std::size_t count, int expected,
                                  const hk::common::WriterGuid& writer, std::int64_t now_ns) {
   if (wire_version(version) != Admission::kAdmitted) return Admission::kOtherWireVersion;
-  if (static_cast<int>(count) != expected) return Admission::kInvalid;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (!std::isfinite(values[i])) return Admission::kInvalid;
-  }
+  if (static_cast<int>(count) != expected || !finite(values, count)) return Admission::kInvalid;
   if (pin.offer(writer, now_ns) == hk::common::WriterPin::Verdict::kForeign) {
     return Admission::kForeignWriter;
   }

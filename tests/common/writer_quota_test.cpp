@@ -38,12 +38,22 @@ TEST_CASE("OneWritersFloodLeavesAnotherWritersRequestsThrough", "[writer_quota]"
   for (int k = 0; k < 32; ++k) CHECK(quota.take(guid(2), 2'000'000));
 }
 
-TEST_CASE("ThousandsOfWritersKeepTheTableBounded", "[writer_quota]") {
+TEST_CASE("WritersThatRotateTheirGuidsShareOneRateOnceTheTableIsBusy", "[writer_quota]") {
+  hk::common::WriterQuota quota(64, 16);
+  // 17 writers (or one taking new GUIDs) round-robin, 4000 requests within a second: the 16
+  // tracked get their bursts, the rest share the overflow bucket, which starts empty.
+  int passed = 0;
+  for (int k = 0; k < 4000; ++k) passed += quota.take(guid(k % 17), k * 250'000) ? 1 : 0;
+  CHECK(passed <= 16 * (64 + 16) + 16 + 1);  // not 4000
+  passed = 0;
+  for (int k = 0; k < 4000; ++k) passed += quota.take(guid(100 + k), kSecond + k * 250'000) ? 1 : 0;
+  CHECK(passed <= 16 + 16);  // new GUIDs: no slot has refilled, so only the shared rate
+}
+
+TEST_CASE("ARefilledSlotIsReusedSoQuietWritersDoNotFillTheTable", "[writer_quota]") {
   hk::common::WriterQuota quota(4, 1);
-  // Each new writer takes the slot of the one seen longest ago, with a full bucket: a writer
-  // that changes its GUID gets a burst each time, but the table never grows.
-  for (int k = 0; k < 5000; ++k) CHECK(quota.take(guid(k), k));
-  // A writer that stays keeps its own bucket among the others.
-  for (int k = 0; k < 4; ++k) CHECK(quota.take(guid(7000), 10'000));
-  CHECK_FALSE(quota.take(guid(7000), 10'000));
+  // One request each from 5000 writers, 10 s apart: every bucket is full again by the next one,
+  // so each new writer gets a slot and its burst.
+  for (int k = 0; k < 5000; ++k) CHECK(quota.take(guid(k), k * 10 * kSecond));
+  CHECK(quota.refused() == 0);
 }

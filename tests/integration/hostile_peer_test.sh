@@ -98,11 +98,11 @@ else
   fail "controller RSS $rss kB after the request flood"
 fi
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {'d': d}))" "$@" 2> /dev/null || echo -1; }
-taken=$(json "$tmp/controller.json" "d['parameter_requests']")
+taken=$(json "$tmp/controller.json" "d['parameter_requests'] - d['parameter_requests_over_quota']")
 over=$(json "$tmp/controller.json" "d['parameter_requests_over_quota']")
 # Served: at most the writer's burst (64) and rate (16 a second) over the run, whatever of the 4000
 # the reader's keep-last history kept; the rest are dropped unanswered or overwritten unread.
-if [ "$over" -ge 0 ] && [ "$taken" -ge 32 ] && [ "$taken" -le 200 ]; then
+if [ "$taken" -ge 32 ] && [ "$taken" -le 200 ]; then
   pass "the request flood: $taken of 4000 requests served, $over dropped over the writer's rate"
 else
   fail "request quota: $taken served, $over over the writer's rate"

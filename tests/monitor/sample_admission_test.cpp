@@ -88,3 +88,16 @@ TEST_CASE("AFrameMustBeOfThisWireVersionAndSizeFiniteAndFromThePinnedWriter",
   CHECK(admission.frame(pin, 2, good.data(), 3, 3, guid(1), 30) == Admission::kAdmitted);
   CHECK(admission.counters().other_wire_version == 1);
 }
+
+TEST_CASE("ARobotsEntryIsMadeOnlyFromAFrameOfThisWireVersionWithFiniteValues",
+          "[sample_admission]") {
+  SampleAdmission admission("", 4, limits());
+  const std::vector<double> good{0.1, 0.2};
+  const std::vector<double> bad{0.1, std::numeric_limits<double>::infinity()};
+  CHECK(admission.first_frame(1, good.data(), 2) == Admission::kOtherWireVersion);
+  CHECK(admission.first_frame(2, bad.data(), 2) == Admission::kInvalid);
+  CHECK(admission.first_frame(2, good.data(), 2) == Admission::kAdmitted);
+  CHECK(admission.counters().other_wire_version == 1);
+  CHECK(admission.new_robot(2, 200, 0) == Admission::kBadShape);
+  CHECK(admission.counters().bad_shape == 1);
+}

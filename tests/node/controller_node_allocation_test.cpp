@@ -133,7 +133,9 @@ void check_loop_does_not_allocate(hk::common::LoopMode mode) {
   config.record_sensors = (dir / "sensors.csv").string();
   hk::node::ControllerNode node(config, controller_side);
 
-  constexpr std::uint64_t kWarmUp = 800;  // past the first checkpoint and the first state laps
+  // Counted from just after the start: the first checkpoint (step 399), the state samples and
+  // every parameter change fall inside the counted stretch.
+  constexpr std::uint64_t kWarmUp = 100;
   long at_warm_up = -1, at_end = -1;
   node.set_step_observer([&](std::uint64_t step) {
     if (step == kWarmUp) at_warm_up = hk::test::heap_allocations();

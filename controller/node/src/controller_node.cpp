@@ -218,6 +218,7 @@ void ControllerNode::start_controller(const hk::SensorFrame& f) {
   latched_sensors_ = n;
   latched_motors_ = m;
   prepare_for(n, m);
+  if (checkpoints_) checkpoints_->reserve(*controller_);
   telemetry_.log().log(LogLevel::kInfo,
                        "started: n = %d sensors, m = %d motors (from the first sensor frame)", n,
                        m);

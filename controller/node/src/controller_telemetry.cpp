@@ -214,6 +214,7 @@ void ControllerTelemetry::take_parameter_requests() {
                            hk::common::log_excerpt(update_.robot().to_string()).c_str());
         continue;
       }
+      requests_seen_.fetch_add(1);
       if (!quota_.take(request_writer_, now)) {  // no answer: a flood costs no status writes
         over_quota_.fetch_add(1);
         rejections().event(now, "parameter requests over their writer's rate",
@@ -224,7 +225,6 @@ void ControllerTelemetry::take_parameter_requests() {
                            kRequestsPerSecond);
         continue;
       }
-      requests_seen_.fetch_add(1);
       request_from_wire(update_, request_in_);
       if (request_in_.values.size() > hk::MATRIX_MAX) {  // the wire bound, not enforced by Fast DDS
         hk::controller::RequestStatus s;

@@ -178,6 +178,12 @@ class MonitorLoop {
     auto found = robots_.find(robot);
     if (found != robots_.end()) return &found->second;
     const Admission verdict = admission_.new_robot(n, m, robots_.size());
+    if (verdict == Admission::kBadShape) {
+      rejections_.event(hk::common::monotonic_ns(), "robot of an impossible size",
+                        "%s: n = %d sensors, m = %d motors (1 to %u and 1 to %u): not tracked",
+                        robot.c_str(), n, m, static_cast<unsigned>(hk::SENSORS_MAX),
+                        static_cast<unsigned>(hk::MOTORS_MAX));
+    }
     if (verdict == Admission::kTooManyRobots) {
       rejections_.event(hk::common::monotonic_ns(), "robot not tracked",
                         "%s: already tracking %d robots (--max-robots)", robot.c_str(),
@@ -246,6 +252,20 @@ class MonitorLoop {
     while (sensors_.take(sensor_, writer)) {
       const std::string robot = sensor_.robot().to_string();
       if (!accepted(robot, writer)) continue;
+      if (existing(robot) == nullptr) {
+        const Admission first =
+            admission_.first_frame(sensor_.wire_version(), sensor_.x().data(), sensor_.x().size());
+        if (first == Admission::kOtherWireVersion) {
+          log_other_version(robot, "sensor frame", sensor_.wire_version());
+          continue;
+        }
+        if (first != Admission::kAdmitted) {
+          rejections_.event(hk::common::monotonic_ns(), "invalid frame",
+                            "%s: a first sensor frame with NaN or Inf: no entry made",
+                            robot.c_str());
+          continue;
+        }
+      }
       MonitoredRobot* r = entry(robot, static_cast<int>(sensor_.x().size()), sensor_.motor_count());
       if (r == nullptr || !admit(*r, r->sensor_writer, sensor_.wire_version(), sensor_.x(),
                                  r->analysis->sensors(), writer, "sensor frame")) {
@@ -456,6 +476,7 @@ class MonitorLoop {
                {"refused_robots", admission_.counters().refused_robots},
                {"wrong_wire_version", admission_.counters().other_wire_version},
                {"outside_partition", admission_.counters().outside_partition},
+               {"bad_shape", admission_.counters().bad_shape},
                {"exit", exit_reason_}};
     for (auto& [name, r] : robots_) {
       r.records->flush();

@@ -36,7 +36,13 @@ class CheckpointWriter {
   CheckpointWriter(const CheckpointWriter&) = delete;
   CheckpointWriter& operator=(const CheckpointWriter&) = delete;
 
-  // Real-time safe once the snapshot exists (the first call allocates it).
+  // Sizes the snapshot for `controller` (at start-up, so that submit() allocates nothing).
+  void reserve(const HomeokineticController& controller) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!snapshot_) snapshot_.emplace(controller);
+  }
+
+  // Real-time safe once the snapshot exists (reserve(); else the first call allocates it).
   bool submit(const HomeokineticController& controller) {
     std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
     if (!lock.owns_lock() || pending_ || writing_) return false;

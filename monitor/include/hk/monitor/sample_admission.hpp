@@ -7,6 +7,8 @@
 //                name is an identifier (names reach folders and figure titles) and its writer
 //                publishes in that robot's partition (with the secure profile: the permissions
 //                grant the writer's identity that robot);
+//   first_frame() a robot's entry is made only from a frame of this wire version with finite
+//                values;
 //   new_robot()  a robot is tracked only with 1 <= n <= SENSORS_MAX, 1 <= m <= MOTORS_MAX and
 //                while fewer than max_robots are (a bound on memory and files);
 //   frame()      a loop frame of a tracked robot must carry this wire version, the robot's size
@@ -37,6 +39,7 @@ enum class Admission {
 
 struct AdmissionCounters {
   std::uint64_t bad_names = 0, outside_partition = 0, refused_robots = 0, other_wire_version = 0;
+  std::uint64_t bad_shape = 0;  // a new robot's n or m out of bounds
 };
 
 class SampleAdmission {
@@ -56,6 +59,9 @@ class SampleAdmission {
   Admission new_robot(int n, int m, std::size_t tracked);
   void refuse() { ++counters_.refused_robots; }
   Admission wire_version(unsigned version);
+  // The first frame of a robot not tracked yet, before it may make the robot's entry: this wire
+  // version and finite values (its size is what the entry will expect).
+  Admission first_frame(unsigned version, const double* values, std::size_t count);
   // wire_version(), then the size and values, then the pin.
   Admission frame(hk::common::WriterPin& pin, unsigned version, const double* values,
                   std::size_t count, int expected, const hk::common::WriterGuid& writer,

@@ -85,7 +85,7 @@ class ControllerTelemetry {
 
   // For the statistics (any thread).
   std::uint64_t requests_seen() const { return requests_seen_.load(); }
-  // Requests dropped unanswered: over their writer's rate (kRequestBurst, kRequestsPerSecond).
+  // Of those, dropped unanswered: over their writer's rate (kRequestBurst, kRequestsPerSecond).
   std::uint64_t requests_over_quota() const { return over_quota_.load(); }
   // The most other plants (writers of this robot's sensor frames) seen at once in a health pass.
   int most_other_plants() const { return most_other_plants_.load(); }

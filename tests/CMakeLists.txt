@@ -63,13 +63,16 @@ catch_discover_tests(hk_wire_tests PROPERTIES LABELS unit)
 
 # Hot paths must not allocate: these binaries count every allocation (operator new replaced,
 # malloc & co. wrapped at link time for their statically linked objects).
-function(hk_add_allocation_test name source library)
+function(hk_add_counted_executable name source library)
   add_executable(${name} ${source} common/counting_allocator.cpp)
   target_include_directories(${name} PRIVATE .)
   target_link_libraries(${name} PRIVATE ${library} Catch2::Catch2WithMain)
   target_link_options(${name} PRIVATE
     -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=aligned_alloc
     -Wl,--wrap=posix_memalign)
+endfunction()
+function(hk_add_allocation_test name source library)
+  hk_add_counted_executable(${name} ${source} ${library})
   catch_discover_tests(${name} PROPERTIES LABELS unit)
 endfunction()
 hk_add_allocation_test(hk_step_allocation_test controller/step_allocation_test.cpp hk_controller)
@@ -218,13 +221,8 @@ endif()
 
 # The controller node's real-time thread, over real DDS in one process, under the counting
 # allocator (issue 13). Not a unit test: it starts two participants on loopback.
-add_executable(hk_node_allocation_test node/controller_node_allocation_test.cpp
-  common/counting_allocator.cpp)
-target_include_directories(hk_node_allocation_test PRIVATE .)
-target_link_libraries(hk_node_allocation_test PRIVATE hk_controller_node Catch2::Catch2WithMain)
-target_link_options(hk_node_allocation_test PRIVATE
-  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=aligned_alloc
-  -Wl,--wrap=posix_memalign)
+hk_add_counted_executable(hk_node_allocation_test node/controller_node_allocation_test.cpp
+  hk_controller_node)
 add_test(NAME integration.controller_node_allocation COMMAND hk_node_allocation_test)
 set_tests_properties(integration.controller_node_allocation PROPERTIES LABELS integration
   TIMEOUT 120 RESOURCE_LOCK dds_shared_memory)

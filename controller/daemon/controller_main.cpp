@@ -81,10 +81,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const hk::common::DaemonOptions& o = cli.options();
-  config.name = o.name;
-  config.mode = o.mode;
-  config.domain = o.domain;
-  config.wait_readers = o.wait_readers;
+  static_cast<hk::common::NodeBasics&>(config) = o.basics();
 
   hk::common::install_shutdown_handlers();
   try {

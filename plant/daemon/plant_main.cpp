@@ -92,10 +92,7 @@ int main(int argc, char** argv) {
                                : hk::plant::SensorSet::kAxis;
   }
   const hk::common::DaemonOptions& o = cli.options();
-  config.name = o.name;
-  config.mode = o.mode;
-  config.wait_readers = o.wait_readers;
-  config.domain = o.domain;
+  static_cast<hk::common::NodeBasics&>(config) = o.basics();
 
   hk::common::install_shutdown_handlers();
   try {

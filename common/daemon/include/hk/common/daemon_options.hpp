@@ -26,6 +26,14 @@ inline const char* mode_name(LoopMode mode) {
   return mode == LoopMode::kRealtime ? "realtime" : "lockstep";
 }
 
+// What every node takes from the shared flags (the base of its config struct).
+struct NodeBasics {
+  std::string name = "robot";
+  LoopMode mode = LoopMode::kRealtime;
+  int domain = 0;        // for the messages
+  int wait_readers = 0;  // readers of the loop topic before the first frame or answer
+};
+
 // What every daemon's command line shares. Which of them a daemon has: DaemonFlags.
 struct DaemonOptions {
   std::string name = "robot";  // the robot (kRobotName)
@@ -38,6 +46,8 @@ struct DaemonOptions {
   std::string config;
   LogLevel log_level = LogLevel::kInfo;
   LogFormat log_format = default_log_format();
+
+  NodeBasics basics() const { return NodeBasics{name, mode, domain, wait_readers}; }
 };
 
 enum DaemonFlags : unsigned { kRobotName = 1, kMode = 2, kWaitReaders = 4 };

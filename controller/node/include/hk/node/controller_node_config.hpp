@@ -10,13 +10,11 @@
 
 namespace hk::node {
 
-struct ControllerNodeConfig {
-  std::string name = "robot";
-  hk::common::LoopMode mode = hk::common::LoopMode::kRealtime;
+// name, mode, domain and wait_readers (hk/motors readers before the first answer): NodeBasics.
+struct ControllerNodeConfig : hk::common::NodeBasics {
   double rate_hz = 50.0;   // realtime: control rate
   int sensors = 0;         // n (0: from the first sensor frame)
   int motors = 0;          // m (0: the plant's motor count in the first frame)
-  int domain = 0;          // for the messages
   std::string checkpoint;  // "" : none
   std::uint64_t checkpoint_every = 1000;
   bool fresh = false;
@@ -27,7 +25,6 @@ struct ControllerNodeConfig {
   double idle_exit_s = 0.0;    // exit after this long without a frame (0: never)
   std::string record_sensors;  // CSV files ("": none)
   std::string record_motors;
-  int wait_readers = 0;  // hk/motors readers before the first answer
   hk::controller::ControllerParams params;
 
   // The sensor deadline in force: the flag, or its default for the mode.

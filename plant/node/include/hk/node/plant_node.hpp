@@ -38,15 +38,12 @@
 
 namespace hk::node {
 
-struct PlantNodeConfig {
-  std::string name = "robot";
-  int domain = 0;  // for the log
-  hk::common::LoopMode mode = hk::common::LoopMode::kRealtime;
+// name, mode, domain and wait_readers (hk/sensors readers before the first frame): NodeBasics.
+struct PlantNodeConfig : hk::common::NodeBasics {
   int control_interval = 2;       // physics steps per sensor frame
   double motor_deadline_s = 0.0;  // realtime; 0: five control periods
   double resend_s = 0.2;          // lockstep: an unanswered frame goes again after this
   std::uint64_t frames = 0;       // stop after this many frames (0: until a signal)
-  int wait_readers = 0;           // hk/sensors readers before the first frame
   double wait_readers_timeout_s = 30.0;
 };
 

@@ -41,6 +41,16 @@ stamp() { while IFS= read -r line; do printf '%s %s\n' "$EPOCHREALTIME" "$line";
 on() { local h=$1; shift; ip netns exec "hk$h$tag" "$@"; }
 # FILE PATTERN AFTER: the time of the first line of FILE containing PATTERN stamped after AFTER.
 first_time() { awk -v pat="$2" -v after="$3" '$1 > after && index($0, pat) { print $1; exit }' "$1" 2> /dev/null; }
+# JSON KEY AFTER: the first of the event times KEY (wall-clock seconds) of a --stats-json after AFTER.
+first_event() {
+  python3 -c "import json,sys; t=[x for x in json.load(open(sys.argv[1]))[sys.argv[2]] if x > float(sys.argv[3])]; print(f'{t[0]:.6f}' if t else '')" \
+    "$1" "$2" "$3" 2> /dev/null
+}
+# PATTERN: SIGTERM to the processes whose command line holds PATTERN; waits up to 10 s for them.
+stop_matching() {
+  pkill -TERM -f -- "$1" 2> /dev/null
+  for _ in $(seq 100); do pgrep -f -- "$1" > /dev/null || return 0; sleep 0.1; done
+}
 wait_for() {  # FILE PATTERN AFTER SECONDS: wait until first_time finds the line
   local deadline=$((SECONDS + $4))
   while [ $SECONDS -lt $deadline ]; do
@@ -121,15 +131,17 @@ run_setup() {  # LABEL PROFILE
 
   # 2. Realtime at 50 Hz with the plant's link cut at the switch for cut_s seconds.
   local pl="$tmp/$label-realtime-plant.log" cl="$tmp/$label-realtime-controller.log"
+  local pj="$tmp/$label-realtime-plant.json" cj="$tmp/$label-realtime-controller.json"
   on controller timeout 90 "$controller" --name "$robot" --mode realtime --rate 50 --profile "$profile" \
-    > >(stamp > "$cl") 2>&1 &
+    --stats-json "$cj" > >(stamp > "$cl") 2>&1 &
   c=$!
   on monitor timeout 90 "$monitor" --robot "$robot" --out "$rec/realtime" --view none --no-figures --idle-exit 20 \
     --profile "$profile" > >(stamp > "$tmp/$label-realtime-monitor.log") 2>&1 &
   m=$!
   on plant timeout 90 "$plant" --robot wheeled --name "$robot" --mode realtime --wait-readers 2 \
-    --profile "$profile" > >(stamp > "$pl") 2>&1 &
+    --profile "$profile" --stats-json "$pj" > >(stamp > "$pl") 2>&1 &
   local p=$!
+  # The logs pace the run (start, recovery); what is asserted comes from the daemons' stats.
   local ok=1
   wait_for "$cl" "started: n = 2" 0 30 || ok=0
   sleep 3
@@ -139,21 +151,19 @@ run_setup() {  # LABEL PROFILE
   sleep $cut_s
   t_up=$EPOCHREALTIME
   ip -n "$switch" link set pplant up
-  wait_for "$pl" "motor frames are back" "$t_up" 30 || ok=0
-  wait_for "$cl" "sensor frames are back" "$t_up" 30 || ok=0
-  sleep 2
-  kill -TERM $p $c 2> /dev/null
+  wait_for "$pl" "motor frames are back" "$t_up" 30
+  wait_for "$cl" "sensor frames are back" "$t_up" 30
+  sleep 3
+  # By name: with the output through a process substitution, $! is not the daemon's pid.
+  stop_matching "--name $robot --mode realtime"
   sleep 1
-  kill -TERM $m 2> /dev/null
-  wait $p
-  wait $c
-  wait $m
-  sleep 0.2
+  stop_matching "--robot $robot --out $rec/realtime"
+  wait $p $c $m
   local t_safe t_frozen t_back_plant t_back_controller
-  t_safe=$(first_time "$pl" "motors to the safe state" "$t_cut")
-  t_frozen=$(first_time "$cl" "learning frozen" "$t_cut")
-  t_back_plant=$(first_time "$pl" "motor frames are back" "$t_up")
-  t_back_controller=$(first_time "$cl" "sensor frames are back" "$t_up")
+  t_safe=$(first_event "$pj" safe_state_wall_s "$t_cut")
+  t_frozen=$(first_event "$cj" frozen_wall_s "$t_cut")
+  t_back_plant=$(first_event "$pj" resumed_wall_s "$t_up")
+  t_back_controller=$(first_event "$cj" resumed_wall_s "$t_up")
   # The controller's health samples, as the monitor on the third host recorded them: frozen during
   # the cut (column 11), learning again after it.
   local health="$rec/realtime/$robot/health.csv" frozen_seen resumed_seen

@@ -184,6 +184,7 @@ void ControllerNode::update(const hk::SensorFrame& f) {
         static_cast<unsigned long long>(last_seq), static_cast<unsigned long long>(f.seq()));
   } else if (decision.event == FrameSession::Event::kResumed) {
     ++resumes_;
+    resumed_at_.record(hk::common::wall_clock_ns());
     telemetry_.log().log(LogLevel::kInfo, "sensor frames are back: learning resumes");
   }
   if (decision.forget_previous_step) controller_->forget_previous_step();
@@ -270,6 +271,7 @@ void ControllerNode::periodic(const hk::common::FixedRateLoop* loop, std::int64_
     last_waiting_log_ns_ = now;
   }
   if (session_.check_deadline(now)) {
+    frozen_at_.record(hk::common::wall_clock_ns());
     telemetry_.log().log(LogLevel::kWarning,
                          "no sensor frame for %.3f s: learning frozen, state kept",
                          sensor_deadline_s_);
@@ -335,6 +337,8 @@ nlohmann::json ControllerNode::stats() const {
           {"plant_writers_followed", c.pin_releases + 1},
           {"deadline_misses", session_.deadline_misses()},
           {"learning_resumes", resumes_},
+          {"frozen_wall_s", frozen_at_.seconds()},
+          {"resumed_wall_s", resumed_at_.seconds()},
           {"plant_restarts", plant_restarts_},
           {"other_plants", telemetry_.most_other_plants()},
           {"resumed_from_step", resumed_from_step_},

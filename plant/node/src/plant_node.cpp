@@ -126,11 +126,13 @@ void PlantNode::run_realtime() {
                        static_cast<unsigned long long>(frames_));
         break;
       case hk::plant::MotorWatchdog::Event::kResumed:
+        resumed_at_.record(hk::common::wall_clock_ns());
         telemetry_.log(LogLevel::kInfo, "motor frames are back at frame %llu; resuming",
                        static_cast<unsigned long long>(frames_));
         break;
       case hk::plant::MotorWatchdog::Event::kWentSafe:
         plant_.set_safe_motors();
+        safe_at_.record(hk::common::wall_clock_ns());
         telemetry_.log(LogLevel::kWarning,
                        "no motor frame for %.3f s at frame %llu: motors to the safe state (0)",
                        motor_deadline_s_, static_cast<unsigned long long>(frames_));
@@ -280,6 +282,8 @@ nlohmann::json PlantNode::stats() const {
           {"foreign_frames", motors_.counters().foreign},
           {"deadline_misses", watchdog_.deadline_misses()},
           {"safe_state_resumes", watchdog_.resumes()},
+          {"safe_state_wall_s", safe_at_.seconds()},
+          {"resumed_wall_s", resumed_at_.seconds()},
           {"first_answer_frame", first_answer_frame_},
           {"waiting_reports", waiting_reports_},
           {"poses_dropped", poses_.dropped()},

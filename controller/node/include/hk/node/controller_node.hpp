@@ -28,6 +28,7 @@
 
 #include "hk/common/daemon_wait_set.hpp"
 #include "hk/common/dds_participant.hpp"
+#include "hk/common/event_times.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/reader_gate.hpp"
 #include "hk/controller/checkpoint_writer.hpp"
@@ -96,7 +97,8 @@ class ControllerNode {
   std::int64_t run_start_ns_ = 0, last_health_ns_ = 0, last_waiting_log_ns_ = 0;
   bool gate_logged_ = false, final_checkpoint_failed_ = false;
   std::uint64_t answers_ = 0, resumes_ = 0, plant_restarts_ = 0, waiting_reports_ = 0;
-  std::int64_t resumed_from_step_ = -1;  // the checkpoint's step, -1: started afresh
+  hk::common::EventTimes frozen_at_, resumed_at_;  // learning frozen on a sensor gap, resumed
+  std::int64_t resumed_from_step_ = -1;            // the checkpoint's step, -1: started afresh
   int orphans_removed_ = 0;
   hk::common::LatencyHistogram wakeup_;
   std::uint64_t overruns_ = 0;

@@ -25,6 +25,7 @@
 #include "hk/common/daemon_telemetry.hpp"
 #include "hk/common/daemon_wait_set.hpp"
 #include "hk/common/dds_participant.hpp"
+#include "hk/common/event_times.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/handoff_queue.hpp"
 #include "hk/common/health_publisher.hpp"
@@ -101,8 +102,9 @@ class PlantNode {
   double run_s_ = 0;                         // wall time of the loop
   hk::common::LatencyHistogram round_trip_;  // lockstep: frame published -> its answer applied
   std::uint64_t frames_ = 0, motor_frames_ = 0, resends_ = 0, waiting_reports_ = 0;
-  std::int64_t first_answer_frame_ = -1;        // realtime: the frame of the first motor frame
-  std::atomic<int> most_other_controllers_{0};  // the telemetry thread's, read at the end
+  hk::common::EventTimes safe_at_, resumed_at_;  // realtime: safe state entered, left
+  std::int64_t first_answer_frame_ = -1;         // realtime: the frame of the first motor frame
+  std::atomic<int> most_other_controllers_{0};   // the telemetry thread's, read at the end
 };
 
 }  // namespace hk::node

@@ -5,6 +5,7 @@
 # axis sensors, state every 5 steps), with the records written and the figures rendered at exit
 # (gnuplot runs in a child process: its CPU is reported apart). Writes OUT/monitor.json.
 # Usage: monitor_bench.sh OUT_DIR BUILD_DIR [--quick]
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -euo pipefail
 out=$1
 build=$2
@@ -15,7 +16,7 @@ frames=3000
 [ "$quick" = "--quick" ] && frames=1000
 results=()
 for robots in 1 10; do
-  domain=$(( 200 + ($$ + robots) % 30 ))
+  domain=$(hk_pick_domain 200 229)
   /usr/bin/time -f "%U %S" -o "$tmp/time-$robots" "$build/monitor/hk-monitor" --all \
     --domain $domain --out "$tmp/m$robots" --view none --idle-exit 3 --figures-every 0 \
     2> "$tmp/monitor-$robots.log" &

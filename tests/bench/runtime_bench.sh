@@ -8,6 +8,7 @@
 #   throughput  lockstep frames per second, wheeled robot and sphere, against the ping-pong rate
 #   cpu         CPU seconds per simulated minute of each daemon at 50 Hz realtime
 # Writes OUT/runtime.json. Usage: runtime_bench.sh OUT_DIR BUILD_DIR [--quick]
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -euo pipefail
 out=$1
 build=$2
@@ -17,7 +18,7 @@ controller=$build/controller/hk-controller
 pingpong=$build/tests/bench/hk_dds_ping_pong
 tmp=$(mktemp -d)
 trap 'kill $(jobs -p) 2> /dev/null || true; rm -rf "$tmp"' EXIT
-domain=$(( 200 + $$ % 30 ))
+domain=$(hk_pick_domain 200 229)
 frames=3000
 rounds=5
 wake_s=10

@@ -5,9 +5,10 @@
 # --log-level warning leaves the info lines out, and a bad level is a usage error (exit 2).
 # Each daemon runs with no peer and exits by itself (--idle-exit, --duration).
 # Usage: log_format_test.sh BUILD_DIR
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
 build=$1
-domain=$(( 150 + $$ % 60 ))
+domain=$(hk_pick_domain 150 209)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failed=0

@@ -3,6 +3,7 @@
 # hk-controller with hk-plant as real processes over real DDS (loopback only). Every process is
 # bounded (--steps / --frames / --idle-exit and timeout).
 # Usage: controller_daemon_test.sh HK_PLANT HK_CONTROLLER HK_REPLAY HK_PARAM FRAME_INJECTOR
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
 plant=$1
 controller=$2
@@ -10,7 +11,7 @@ replay=$3
 param=$4
 injector=$5
 tmp=$(mktemp -d)
-domain=$(( 20 + $$ % 80 ))
+domain=$(hk_pick_domain 20 99)
 cleanup() { kill -9 $(jobs -p) 2> /dev/null; [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
 trap cleanup EXIT
 source "$(dirname "$0")/test_report.sh"

@@ -7,10 +7,11 @@
 # with the det A the monitor recorded, and publish a ParameterUpdate (eps_c at step 500) that the
 # controller schedules, applies at that step and keeps (its checkpoint).
 # Usage: cyclone_interop_test.sh BUILD_DIR OUT_DIR
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
 build=$1
 out=$2
-domain=$(( 200 + ($$ + 7) % 30 ))
+domain=$(hk_pick_domain 200 229)
 robot=CYCLONE
 frames=1500
 tmp=$(mktemp -d)

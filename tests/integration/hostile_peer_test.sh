@@ -7,6 +7,7 @@
 # the answer rate under every flood at least 95 % of the rate without one, the plant never in its
 # safe state, every kind of attack counted, and logs that do not flood.
 # Usage: hostile_peer_test.sh HK_PLANT HK_CONTROLLER HK_MONITOR ADVERSARY [PROFILE]
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
 plant=$1
 controller=$2
@@ -14,7 +15,7 @@ monitor=$3
 adversary=$4
 profile=${5:-default}
 tmp=$(mktemp -d)
-domain=$(( 100 + $$ % 100 ))
+domain=$(hk_pick_domain 100 199)
 cleanup() { kill -9 $(jobs -p) 2> /dev/null; [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
 trap cleanup EXIT
 source "$(dirname "$0")/test_report.sh"

@@ -3,13 +3,14 @@
 # hk-monitor with two plant/controller pairs as real processes over real DDS (loopback only):
 # the live view, the records, the figures, and the report topic tapped by another process.
 # Usage: monitor_daemon_test.sh HK_PLANT HK_CONTROLLER HK_MONITOR REPORT_TAP
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
 plant=$1
 controller=$2
 monitor=$3
 tap=$4
 tmp=$(mktemp -d)
-domain=$(( 20 + ($$ + 37) % 80 ))
+domain=$(hk_pick_domain 20 99)
 cleanup() { kill -9 $(jobs -p) 2> /dev/null; [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
 trap cleanup EXIT
 source "$(dirname "$0")/test_report.sh"

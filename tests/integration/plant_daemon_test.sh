@@ -3,11 +3,12 @@
 # hk-plant as a real process over real DDS (loopback only), against a test peer that answers its
 # sensor frames. Every process is bounded by --frames / --timeout and by `timeout`.
 # Usage: plant_daemon_test.sh HK_PLANT RESPONDER
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
 plant=$1
 responder=$2
 tmp=$(mktemp -d)
-domain=$(( 100 + $$ % 100 ))  # a domain of its own, apart from other tests running at once
+domain=$(hk_pick_domain 100 199)  # a domain of its own, apart from other tests running at once
 cleanup() { kill $(jobs -p) 2> /dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
 source "$(dirname "$0")/test_report.sh"

@@ -16,11 +16,12 @@
 #   6. the operator limited to robot a (--operator-robots a) cannot set a parameter of b; b's
 #      controller receives no request.
 # Usage: robot_permissions_test.sh BUILD_DIR SOURCE_DIR
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
 build=$1
 source=$2
 source "$(dirname "$0")/binaries.sh"
-domain=$(( 140 + ($$ + 3) % 40 ))
+domain=$(hk_pick_domain 140 179)
 tmp=$(mktemp -d)
 export HK_PROFILES_DIR=$source/deploy/profiles HK_SECURITY_DIR=$tmp/security
 unset HK_IDENTITY

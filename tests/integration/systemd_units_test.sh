@@ -5,6 +5,7 @@
 # would (%i, $STATE_DIRECTORY, the example environment files plus lockstep flags), run a short
 # scenario together: the controller's checkpoint lands in the state directory.
 # Usage: systemd_units_test.sh UNITS_DIR BUILD_DIR
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
 units=$(cd "$1" && pwd)
 build=$(cd "$2" && pwd)
@@ -39,7 +40,7 @@ command_line() {  # daemon extra-args
   echo "$line"
 }
 mkdir -p "$tmp/state"
-domain=$(( 20 + ($$ + 11) % 80 ))
+domain=$(hk_pick_domain 20 99)
 export HK_PROFILES_DIR=$units/../profiles
 timeout 60 $(command_line monitor "--domain $domain --idle-exit 2 --view-every 1") > "$tmp/monitor.log" 2>&1 &
 m=$!

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -144,7 +145,7 @@ int main(int argc, char** argv) {
   std::vector<hk::ParameterUpdate> requests;
   std::string error;
   if (action == Action::kApply) {
-    const bool toml = schedule.size() > 5 && schedule.compare(schedule.size() - 5, 5, ".toml") == 0;
+    const bool toml = std::filesystem::path(schedule).extension() == ".toml";
     try {
       // Bounded: a FIFO or /dev/zero named as the file cannot grow the memory.
       const std::string text = hk::common::read_file(schedule, hk::common::kMaxConfigBytes);

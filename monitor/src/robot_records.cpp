@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/monitor/robot_records.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -22,6 +25,26 @@ void make_dirs(const std::string& dir) {
   if (error) throw std::runtime_error("cannot create directory " + dir + ": " + error.message());
 }
 
+// The robot's own folder must be a folder, not a symbolic link planted in --out (the records
+// would land wherever it points).
+void refuse_symlink(const std::string& dir) {
+  std::error_code error;
+  if (fs::is_symlink(fs::symlink_status(dir, error))) {
+    throw std::runtime_error(dir + " is a symbolic link: refused (records go only into --out)");
+  }
+}
+
+// fopen without following a symbolic link at `path` (O_NOFOLLOW): a link planted in the robot's
+// folder cannot redirect a record. `append`: "a", else "w" (truncated).
+FILE* open_record(const std::string& path, bool append) {
+  const int flags = O_WRONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC | (append ? O_APPEND : O_TRUNC);
+  const int fd = ::open(path.c_str(), flags, 0644);
+  if (fd < 0) return nullptr;
+  FILE* f = ::fdopen(fd, append ? "a" : "w");
+  if (f == nullptr) ::close(fd);
+  return f;
+}
+
 void values(FILE* f, const double* v, int count) {
   for (int i = 0; i < count; ++i) std::fprintf(f, ",%.10g", v[i]);
 }
@@ -33,6 +56,7 @@ bool has_entries(const std::string& dir) {
 
 // Renames an earlier run's folder to DIR.K, the first free K.
 void keep_earlier_run(const std::string& dir) {
+  refuse_symlink(dir);
   if (!has_entries(dir)) return;
   for (int k = 1; k <= RobotRecords::kMaxEarlierRuns; ++k) {
     const std::string kept = dir + "." + std::to_string(k);
@@ -62,6 +86,7 @@ RobotRecords::RobotRecords(const std::string& root, const std::string& robot, in
   make_dirs(root);
   keep_earlier_run(dir_);
   make_dirs(dir_);
+  refuse_symlink(dir_);
   std::string xs, ys, dx, dy;
   for (int i = 0; i < n_; ++i) {
     xs += ",x" + std::to_string(i);
@@ -101,7 +126,7 @@ RobotRecords::RobotRecords(const std::string& root, const std::string& robot, in
 
 void RobotRecords::append(const std::string& path, std::string& buffer) {
   if (buffer.empty()) return;
-  FILE* f = std::fopen(path.c_str(), "a");
+  FILE* f = open_record(path, true);
   if (f == nullptr) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   const bool ok = std::fwrite(buffer.data(), 1, buffer.size(), f) == buffer.size();
   if (std::fclose(f) != 0 || !ok) {
@@ -123,7 +148,7 @@ RobotRecords::~RobotRecords() {
 
 FILE* RobotRecords::open(const std::string& name, const std::string& header) {
   const std::string path = dir_ + "/" + name;
-  FILE* f = std::fopen(path.c_str(), "w");
+  FILE* f = open_record(path, false);
   if (f == nullptr) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   files_.push_back(f);
   std::fprintf(f, "%s\n", header.c_str());

@@ -141,3 +141,35 @@ TEST_CASE("A robot with 128 + 128 channels holds seven descriptors",
   CHECK(std::filesystem::exists("records_fd_test/big/spectrogram_y127.csv"));
   std::filesystem::remove_all("records_fd_test");
 }
+
+TEST_CASE("ASymbolicLinkPlantedInOutRedirectsNoRecord", "[monitor][records][hostile]") {
+  namespace fs = std::filesystem;
+  fs::remove_all("records_symlink_test");
+  fs::create_directories("records_symlink_test/elsewhere");
+  fs::create_directories("records_symlink_test/out");
+  // OUT/r1 is a link to a folder outside OUT: refused, nothing written there.
+  fs::create_directory_symlink(fs::absolute("records_symlink_test/elsewhere"),
+                               "records_symlink_test/out/r1");
+  CHECK_THROWS_WITH(RobotRecords("records_symlink_test/out", "r1", 2, 1, 10.0),
+                    Catch::Contains("symbolic link"));
+  CHECK(fs::is_empty("records_symlink_test/elsewhere"));
+  // OUT/r2/sensors.csv is a link to a file outside: not followed (the records cannot be opened).
+  fs::create_directories("records_symlink_test/out/r2");
+  {
+    std::FILE* victim = std::fopen("records_symlink_test/victim.txt", "w");
+    std::fputs("keep me\n", victim);
+    std::fclose(victim);
+  }
+  fs::create_symlink(fs::absolute("records_symlink_test/victim.txt"),
+                     "records_symlink_test/out/r2/sensors.csv");
+  // The earlier run's folder (with the link in it) is kept as r2.1, and the new records go to a
+  // fresh r2; the victim is untouched either way.
+  { RobotRecords records("records_symlink_test/out", "r2", 2, 1, 10.0); }
+  std::FILE* victim = std::fopen("records_symlink_test/victim.txt", "r");
+  char line[32] = {};
+  REQUIRE(victim != nullptr);
+  CHECK(std::fgets(line, sizeof line, victim) != nullptr);
+  std::fclose(victim);
+  CHECK(std::string(line) == "keep me\n");
+  fs::remove_all("records_symlink_test");
+}

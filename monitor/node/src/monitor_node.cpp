@@ -353,6 +353,10 @@ class MonitorLoop {
           !accepted(r->name, writer)) {
         continue;
       }
+      if (admission_.wire_version(health_sample_.wire_version()) != Admission::kAdmitted) {
+        log_other_version(r->name, "health sample", health_sample_.wire_version());
+        continue;
+      }
       r->health[daemon] = health_sample_;
       hk::monitor::RobotRecords::HealthRecord h;
       h.wall_s = (hk::common::monotonic_ns() - start_ns_) * 1e-9;

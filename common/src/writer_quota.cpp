@@ -28,7 +28,10 @@ bool WriterQuota::take(const WriterGuid& writer, std::int64_t now_ns) {
     bucket = free_slot;
     *bucket = Bucket{writer, burst_, now_ns, true};
   }
-  if (bucket == nullptr) bucket = &overflow_;  // every slot busy: one shared bucket
+  if (bucket == nullptr) {  // every slot busy: one shared bucket, empty at first
+    if (!overflow_.used) overflow_ = Bucket{WriterGuid{}, 0, now_ns, true};
+    bucket = &overflow_;
+  }
   refill(*bucket, now_ns);
   if (bucket->tokens < 1.0) {
     ++refused_;

@@ -43,27 +43,25 @@ Admission SampleAdmission::wire_version(unsigned version) {
   return Admission::kOtherWireVersion;
 }
 
-namespace {
-
-bool finite(const double* values, std::size_t count) {
+bool all_finite(const double* values, std::size_t count) {
   for (std::size_t i = 0; i < count; ++i) {
     if (!std::isfinite(values[i])) return false;
   }
   return true;
 }
 
-}  // namespace
-
 Admission SampleAdmission::first_frame(unsigned version, const double* values, std::size_t count) {
   if (wire_version(version) != Admission::kAdmitted) return Admission::kOtherWireVersion;
-  return finite(values, count) ? Admission::kAdmitted : Admission::kInvalid;
+  return all_finite(values, count) ? Admission::kAdmitted : Admission::kInvalid;
 }
 
 Admission SampleAdmission::frame(hk::common::WriterPin& pin, unsigned version, const double* values,
                                  std::size_t count, int expected,
                                  const hk::common::WriterGuid& writer, std::int64_t now_ns) {
   if (wire_version(version) != Admission::kAdmitted) return Admission::kOtherWireVersion;
-  if (static_cast<int>(count) != expected || !finite(values, count)) return Admission::kInvalid;
+  if (static_cast<int>(count) != expected || !all_finite(values, count)) {
+    return Admission::kInvalid;
+  }
   if (pin.offer(writer, now_ns) == hk::common::WriterPin::Verdict::kForeign) {
     return Admission::kForeignWriter;
   }

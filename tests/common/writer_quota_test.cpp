@@ -42,11 +42,15 @@ TEST_CASE("WritersThatRotateTheirGuidsShareOneRateOnceTheTableIsBusy", "[writer_
   hk::common::WriterQuota quota(64, 16);
   // 17 writers (or one taking new GUIDs) round-robin, 4000 requests within a second: the 16
   // tracked get their bursts, the rest share the overflow bucket, which starts empty.
+  // The clock is CLOCK_MONOTONIC: far from 0 (the overflow bucket must not start full).
+  const std::int64_t t0 = 1000 * kSecond;
   int passed = 0;
-  for (int k = 0; k < 4000; ++k) passed += quota.take(guid(k % 17), k * 250'000) ? 1 : 0;
+  for (int k = 0; k < 4000; ++k) passed += quota.take(guid(k % 17), t0 + k * 250'000) ? 1 : 0;
   CHECK(passed <= 16 * (64 + 16) + 16 + 1);  // not 4000
   passed = 0;
-  for (int k = 0; k < 4000; ++k) passed += quota.take(guid(100 + k), kSecond + k * 250'000) ? 1 : 0;
+  for (int k = 0; k < 4000; ++k) {
+    passed += quota.take(guid(100 + k), t0 + kSecond + k * 250'000) ? 1 : 0;
+  }
   CHECK(passed <= 16 + 16);  // new GUIDs: no slot has refilled, so only the shared rate
 }
 

@@ -303,20 +303,27 @@ class MonitorLoop {
         log_other_version(robot, "state", state_sample_.wire_version());
         continue;
       }
-      MonitoredRobot* r = entry(robot, state_sample_.sensors(), state_sample_.motors());
       const int n = state_sample_.sensors(), m = state_sample_.motors();
-      if (r == nullptr || state_sample_.A().size() != static_cast<std::size_t>(n) * m ||
-          state_sample_.C().size() != static_cast<std::size_t>(n) * m ||
-          state_sample_.h().size() != static_cast<std::size_t>(m) ||
-          state_sample_.b().size() != static_cast<std::size_t>(n) ||
-          !r->analysis->add_model(state_sample_.A().data(), n, m)) {
+      const std::size_t nm = static_cast<std::size_t>(n) * static_cast<std::size_t>(m);
+      const auto& A = state_sample_.A();
+      const auto& C = state_sample_.C();
+      const auto& h = state_sample_.h();
+      const auto& b = state_sample_.b();
+      // Whole and finite before it may make the robot's entry (and so its shape).
+      const bool whole =
+          A.size() == nm && C.size() == nm && h.size() == static_cast<std::size_t>(m) &&
+          b.size() == static_cast<std::size_t>(n) && hk::monitor::all_finite(A.data(), A.size()) &&
+          hk::monitor::all_finite(C.data(), C.size()) &&
+          hk::monitor::all_finite(h.data(), h.size()) &&
+          hk::monitor::all_finite(b.data(), b.size());
+      MonitoredRobot* r = whole ? entry(robot, n, m) : nullptr;
+      if (whole && r == nullptr) continue;  // not tracked: counted by the admission
+      if (!whole || !r->analysis->add_model(A.data(), n, m)) {
         ++malformed_states_;
-        if (r != nullptr) {
-          rejections_.event(hk::common::monotonic_ns(), "malformed state",
-                            "%s: step %llu (n = %d, m = %d, %zu entries of A; NaN or Inf counts)",
-                            robot.c_str(), static_cast<unsigned long long>(state_sample_.step()), n,
-                            m, state_sample_.A().size());
-        }
+        rejections_.event(hk::common::monotonic_ns(), "malformed state",
+                          "%s: step %llu (n = %d, m = %d, %zu entries of A; NaN or Inf counts)",
+                          robot.c_str(), static_cast<unsigned long long>(state_sample_.step()), n,
+                          m, A.size());
         continue;
       }
       r->state_step = state_sample_.step();

@@ -39,7 +39,7 @@ class WriterQuota {
 
   double burst_, per_ns_;
   std::array<Bucket, kWriters> buckets_{};
-  Bucket overflow_{WriterGuid{}, 0, 0, true};  // starts empty: it fills at the rate
+  Bucket overflow_{};  // made empty at its first use: it fills at the rate
   std::uint64_t refused_ = 0;
 };
 

@@ -37,6 +37,9 @@ enum class Admission {
   kForeignWriter,  // valid, from another writer than the pinned one
 };
 
+// Whether every value is finite (no NaN, no Inf).
+bool all_finite(const double* values, std::size_t count);
+
 struct AdmissionCounters {
   std::uint64_t bad_names = 0, outside_partition = 0, refused_robots = 0, other_wire_version = 0;
   std::uint64_t bad_shape = 0;  // a new robot's n or m out of bounds

@@ -48,7 +48,9 @@ ControllerTelemetry::ControllerTelemetry(const ControllerNodeConfig& config,
 ControllerTelemetry::~ControllerTelemetry() {
   stop();
   // The reader goes before the thread's wait set (members in reverse order): detach it first.
-  if (!params_paused_) thread_.detach(params_reader_.data_condition());
+  if (!params_paused_ && quota_pause_until_ns_ == 0) {
+    thread_.detach(params_reader_.data_condition());
+  }
   if (sensor_log_ != nullptr) std::fclose(sensor_log_);
   if (motor_log_ != nullptr) std::fclose(motor_log_);
 }
@@ -202,8 +204,15 @@ void ControllerTelemetry::work(std::int64_t now_ns) {
 // At most kRequests requests wait for the loop; the rest wait in the reader's history (bounded by
 // its QoS: keep-last 32 per robot, so a flood overwrites the oldest requests, which then get no
 // answer), so a flood of requests neither grows the memory nor holds the loop. A writer over its
-// rate (WriterQuota) has its requests dropped unanswered.
+// rate (WriterQuota) has its request dropped unanswered, and the thread stops taking requests
+// until a token is due again (1/16 s): meanwhile a flood stays in the history, where Fast DDS
+// overwrites it, and costs this thread nothing.
 void ControllerTelemetry::take_parameter_requests() {
+  if (quota_pause_until_ns_ != 0) {
+    if (hk::common::monotonic_ns() < quota_pause_until_ns_) return;
+    quota_pause_until_ns_ = 0;
+    if (!params_paused_) thread_.attach(params_reader_.data_condition());
+  }
   while (true) {
     if (!request_waiting_) {
       if (!params_reader_.take(update_, request_writer_)) return;
@@ -223,7 +232,9 @@ void ControllerTelemetry::take_parameter_requests() {
                            static_cast<unsigned long long>(update_.request_id()),
                            hk::common::guid_text(request_writer_).c_str(), kRequestBurst,
                            kRequestsPerSecond);
-        continue;
+        quota_pause_until_ns_ = now + static_cast<std::int64_t>(1e9 / kRequestsPerSecond);
+        if (!params_paused_) thread_.detach(params_reader_.data_condition());
+        return;
       }
       request_from_wire(update_, request_in_);
       if (request_in_.values.size() > hk::MATRIX_MAX) {  // the wire bound, not enforced by Fast DDS

@@ -309,16 +309,20 @@ class MonitorLoop {
       const auto& C = state_sample_.C();
       const auto& h = state_sample_.h();
       const auto& b = state_sample_.b();
-      // Whole and finite before it may make the robot's entry (and so its shape).
-      const bool whole =
-          A.size() == nm && C.size() == nm && h.size() == static_cast<std::size_t>(m) &&
-          b.size() == static_cast<std::size_t>(n) && hk::monitor::all_finite(A.data(), A.size()) &&
+      const bool sized = A.size() == nm && C.size() == nm &&
+                         h.size() == static_cast<std::size_t>(m) &&
+                         b.size() == static_cast<std::size_t>(n);
+      MonitoredRobot* r = existing(robot);
+      // Whole and finite before it may make the robot's entry (and so its shape); for a robot
+      // tracked already, the analysis refuses and counts a model that is not finite.
+      if (r == nullptr && sized && hk::monitor::all_finite(A.data(), A.size()) &&
           hk::monitor::all_finite(C.data(), C.size()) &&
           hk::monitor::all_finite(h.data(), h.size()) &&
-          hk::monitor::all_finite(b.data(), b.size());
-      MonitoredRobot* r = whole ? entry(robot, n, m) : nullptr;
-      if (whole && r == nullptr) continue;  // not tracked: counted by the admission
-      if (!whole || !r->analysis->add_model(A.data(), n, m)) {
+          hk::monitor::all_finite(b.data(), b.size())) {
+        r = entry(robot, n, m);
+        if (r == nullptr) continue;  // not tracked: counted by the admission
+      }
+      if (r == nullptr || !sized || !r->analysis->add_model(A.data(), n, m)) {
         ++malformed_states_;
         rejections_.event(hk::common::monotonic_ns(), "malformed state",
                           "%s: step %llu (n = %d, m = %d, %zu entries of A; NaN or Inf counts)",

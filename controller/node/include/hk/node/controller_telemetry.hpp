@@ -139,6 +139,7 @@ class ControllerTelemetry {
   static constexpr double kRequestBurst = 64, kRequestsPerSecond = 16;
   hk::common::WriterQuota quota_{kRequestBurst, kRequestsPerSecond};
   hk::common::WriterGuid request_writer_{};
+  std::int64_t quota_pause_until_ns_ = 0;  // not taking requests until then (a writer over quota)
   std::atomic<int> most_other_plants_{0};
   bool posted_ = false;  // the loop's: something for the thread since the last end_of_pass()
 };

@@ -52,7 +52,9 @@ bool all_finite(const double* values, std::size_t count) {
 
 Admission SampleAdmission::first_frame(unsigned version, const double* values, std::size_t count) {
   if (wire_version(version) != Admission::kAdmitted) return Admission::kOtherWireVersion;
-  return all_finite(values, count) ? Admission::kAdmitted : Admission::kInvalid;
+  if (all_finite(values, count)) return Admission::kAdmitted;
+  ++counters_.bad_first_frames;
+  return Admission::kInvalid;
 }
 
 Admission SampleAdmission::frame(hk::common::WriterPin& pin, unsigned version, const double* values,

@@ -98,6 +98,7 @@ TEST_CASE("ARobotsEntryIsMadeOnlyFromAFrameOfThisWireVersionWithFiniteValues",
   CHECK(admission.first_frame(2, bad.data(), 2) == Admission::kInvalid);
   CHECK(admission.first_frame(2, good.data(), 2) == Admission::kAdmitted);
   CHECK(admission.counters().other_wire_version == 1);
+  CHECK(admission.counters().bad_first_frames == 1);
   CHECK(admission.new_robot(2, 200, 0) == Admission::kBadShape);
   CHECK(admission.counters().bad_shape == 1);
 }

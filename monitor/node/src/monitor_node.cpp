@@ -492,6 +492,7 @@ class MonitorLoop {
                {"wrong_wire_version", admission_.counters().other_wire_version},
                {"outside_partition", admission_.counters().outside_partition},
                {"bad_shape", admission_.counters().bad_shape},
+               {"bad_first_frames", admission_.counters().bad_first_frames},
                {"exit", exit_reason_}};
     for (auto& [name, r] : robots_) {
       r.records->flush();

@@ -42,7 +42,8 @@ bool all_finite(const double* values, std::size_t count);
 
 struct AdmissionCounters {
   std::uint64_t bad_names = 0, outside_partition = 0, refused_robots = 0, other_wire_version = 0;
-  std::uint64_t bad_shape = 0;  // a new robot's n or m out of bounds
+  std::uint64_t bad_shape = 0;         // a new robot's n or m out of bounds
+  std::uint64_t bad_first_frames = 0;  // a new robot's first frame with NaN or Inf
 };
 
 class SampleAdmission {

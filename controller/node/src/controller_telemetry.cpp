@@ -68,6 +68,8 @@ void ControllerTelemetry::start() {
 
 void ControllerTelemetry::stop() {
   thread_.stop();
+  // The last parameter answers reach the operators matched now before the participant goes.
+  status_writer_.wait_for_acknowledgments(std::chrono::seconds(1));
   states_.close();
   statuses_.close();
   records_.close();

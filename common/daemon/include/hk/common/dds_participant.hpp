@@ -145,6 +145,12 @@ class TopicWriter {
   TopicWriter& operator=(const TopicWriter&) = delete;
 
   bool write(T& sample) { return writer_->write(&sample); }
+  // Reliable writers: blocks until every matched reader has acknowledged what was written, or
+  // `timeout` passes (false). For an exit that must not lose its last samples.
+  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) {
+    return writer_->wait_for_acknowledgments(dds_duration_ns(timeout.count())) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
   // Readers currently matched.
   int matched_readers() const {
     fdds::PublicationMatchedStatus status;

@@ -49,6 +49,7 @@ add_subdirectory(common)
 add_subdirectory(controller)
 add_subdirectory(plant)
 add_subdirectory(monitor)
+add_subdirectory(experiment)
 add_subdirectory(tests)
 
 # `cmake --install`: the daemons in bin/, the profiles and the README where the systemd units of

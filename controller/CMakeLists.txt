@@ -31,7 +31,8 @@ install(TARGETS hk-replay RUNTIME DESTINATION bin)
 add_library(hk_controller_node STATIC
   node/src/controller_telemetry.cpp
   node/src/controller_node.cpp
-  node/src/parameter_commands.cpp)
+  node/src/parameter_commands.cpp
+  node/src/controller_flags.cpp)
 target_include_directories(hk_controller_node PUBLIC node/include)
 target_link_libraries(hk_controller_node PUBLIC hk_controller hk_common_daemon)
 

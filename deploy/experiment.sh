@@ -1,42 +1,66 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# One of the paper's experiments, end to end: hk-plant, hk-controller and hk-monitor as separate
-# processes over DDS on loopback, in lockstep (deterministic for the scenario's seed). Writes the
-# monitor's records and figures and summary.json (the measured signatures against their
-# thresholds) into out/experiments/ID/, prints them, and exits 0 when every signature holds, 1 when
-# one does not, 2 on a usage error.
+# The paper's experiments. One run: the scenario made concrete (deploy/experiments/
+# resolve_scenario.py: seeds, control, overrides), then hk-plant, hk-controller and hk-monitor as
+# separate processes over DDS on loopback in lockstep, or with --offline hk-experiment (the same
+# libraries in one process, no DDS: the same records, hundreds of times faster); then
+# hk-signatures. Writes the resolved scenario.toml, the records, figures and summary.json (the
+# measured signatures against their thresholds) into out/experiments/ID/.
 #
-#   deploy/experiment.sh ID [--set NAME=VALUE ...] [--frames N] [--out DIR] [--no-build]
+#   deploy/experiment.sh ID [--seed S] [--control on|off] [--set NAME=VALUE ...] [--frames N]
+#                           [--offline] [--out DIR] [--no-figures] [--no-build]
+#   deploy/experiment.sh ID --seeds N [--seed-base S] [--frames N] [--out DIR] [--no-build]
+#   deploy/experiment.sh --all [--seeds N] [--seed-base S] [--no-build]
+#   deploy/experiment.sh --list
 #
-# ID is a file deploy/scenarios/ID.toml (see --list): its [plant], [controller] and [monitor]
-# tables are the daemons' --config, its [[schedule]] goes to hk-param, its [experiment] table
-# holds the description, the frames and hk-signatures' flags. --set overrides a controller
-# parameter for the whole run (on the command line, after the file; a --set name is removed from
-# the schedule). --frames shortens or lengthens the run (the short versions in ctest).
+# ID is a file deploy/scenarios/ID.toml. --seed sets every seed of the run from one number;
+# --control off runs it with controller learning off from the start (the negative control);
+# --set overrides a controller parameter for the whole run (its schedule entries are dropped);
+# --frames shortens or lengthens it. --seeds N runs seeds S .. S+N-1 (--seed-base, default 1),
+# each with learning on and off, in process on both cores, and writes seeds.json (see
+# deploy/experiments/seed_report.py); --all does so for every scenario and writes
+# out/experiments/report.md. Exit 0 when every signature holds (a sweep: in at least 80 % of
+# the seeds, and the control fails in every seed), 1 when not, 2 on a usage error.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-usage() { sed -n '3,16p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,24p' "$0" | sed 's/^# \{0,1\}//'; }
 source "$root/deploy/lib.sh"
+here=$root/deploy/experiments
+python=${HK_PYTHON:-python3}
 # [experiment]'s KEY of a scenario file (Python's tomllib: a TOML reader of the standard library).
 scenario_value() {
-  python3 -c 'import sys, tomllib
+  "$python" -c 'import sys, tomllib
 v = tomllib.load(open(sys.argv[1], "rb")).get("experiment", {}).get(sys.argv[2], "")
 print(" ".join(map(str, v)) if isinstance(v, list) else v)' "$1" "$2"
 }
+whole() { [[ "$2" =~ ^[0-9]{1,9}$ ]] || { echo "experiment.sh: $1 needs a whole number" >&2; exit 2; }; }
 
 id=""
-sets=()
+resolve_args=()
 frames_override=""
 out=""
 build=1
+offline=0
+figures=1
+seeds=""
+seed_base=1
+all=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --set) [[ "${2:-}" =~ ^[a-z][a-z_-]{0,30}=[-+.0-9eE]{1,40}$ ]] ||
              { echo "experiment.sh: --set needs NAME=NUMBER (a controller parameter)" >&2; exit 2; }
-           sets+=("$2"); shift 2 ;;
-    --frames) frames_override=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
+           resolve_args+=(--set "$2"); shift 2 ;;
+    --seed) whole --seed "${2:-}"; resolve_args+=(--seed "$2"); shift 2 ;;
+    --control) [[ "${2:-}" =~ ^(on|off)$ ]] || { echo "experiment.sh: --control on or off" >&2; exit 2; }
+               resolve_args+=(--control "$2"); shift 2 ;;
+    --seeds) whole --seeds "${2:-}"; seeds=$2; shift 2 ;;
+    --seed-base) whole --seed-base "${2:-}"; seed_base=$2; shift 2 ;;
+    --frames) whole --frames "${2:-}"; frames_override=$2; shift 2 ;;
+    --out) out=${2:?--out needs a directory}; shift 2 ;;
+    --offline) offline=1; shift ;;
+    --no-figures) figures=0; shift ;;
     --no-build) build=0; shift ;;
+    --all) all=1; shift ;;
     --list) for f in "$root"/deploy/scenarios/*.toml; do
               printf '%-20s %s\n' "$(basename "$f" .toml)" "$(scenario_value "$f" description)"; done
             exit 0 ;;
@@ -45,104 +69,119 @@ while [ $# -gt 0 ]; do
     *) [ -z "$id" ] || { echo "experiment.sh: one ID only" >&2; exit 2; }; id=$1; shift ;;
   esac
 done
+bin=${HK_BIN:-$root/build}
+binaries=(hk-experiment hk-signatures)
+[ "$offline" = 1 ] || [ -n "$seeds" ] || [ "$all" = 1 ] || binaries+=(hk-plant hk-controller hk-monitor hk-param)
+[ "$build" = 0 ] || hk_build "${binaries[@]}"
+
+# --- a sweep over seeds (in process), or every scenario's ---
+sweep() {  # ID OUT: seeds seed_base .. with learning on and off; writes OUT/seeds.json
+  local sid=$1 sout=$2 s control
+  rm -rf "$sout"
+  mkdir -p "$sout/seeds"
+  echo "experiment $sid: $seeds seeds from $seed_base, learning on and off, in process"
+  for ((s = seed_base; s < seed_base + seeds; s++)); do
+    for control in on off; do
+      bash "$0" "$sid" --offline --no-build --no-figures --seed "$s" --control "$control" \
+        ${frames_override:+--frames "$frames_override"} --out "$sout/seeds/$s-$control" \
+        > "$sout/seeds/$s-$control.log" 2>&1 &
+      while [ "$(jobs -rp | wc -l)" -ge 2 ]; do wait -n || true; done
+    done
+  done
+  wait || true
+  "$python" "$here/seed_report.py" seeds "$sid" "$sout/seeds" "$sout/seeds.json"
+}
+if [ "$all" = 1 ]; then
+  [ -z "$id" ] || { echo "experiment.sh: --all takes no ID" >&2; exit 2; }
+  seeds=${seeds:-5}
+  status=0
+  for f in "$root"/deploy/scenarios/*.toml; do
+    sweep "$(basename "$f" .toml)" "$root/out/experiments/$(basename "$f" .toml)" || status=1
+  done
+  "$python" "$here/seed_report.py" report "$root/out/experiments" "$root/out/experiments/report.md"
+  exit $status
+fi
+
 [ -n "$id" ] || { usage >&2; exit 2; }
 [[ "$id" =~ ^[A-Za-z0-9_-]{1,31}$ ]] || { echo "experiment.sh: '$id' is not a scenario ID" >&2; exit 2; }
 scenario="$root/deploy/scenarios/$id.toml"
 [ -f "$scenario" ] || { echo "experiment.sh: no scenario '$id' (deploy/scenarios/; --list)" >&2; exit 2; }
-description=$(scenario_value "$scenario" description)
-frames=$(scenario_value "$scenario" frames)
-read -r -a signature_args <<< "$(scenario_value "$scenario" signatures)"
-[ -n "$frames_override" ] && frames=$frames_override
 out=${out:-$root/out/experiments/$id}
-bin=${HK_BIN:-$root/build}
+if [ -n "$seeds" ]; then
+  sweep "$id" "$out"
+  exit $?
+fi
 
-[ "$build" = 0 ] || hk_build hk-plant hk-controller hk-monitor hk-param hk-signatures
-
-# --set NAME=VALUE: the controller's flag on the command line (it overrides the file's), and the
-# schedule loses that name. Only the controller's parameters (hk-param list's names); not its
-# other flags (--config, --profile, paths).
-parameters=$("$bin/controller/hk-controller" --help | sed -n 's/^  --\([a-z-]*\) [A-Z0-9|]*.*(default .*, range.*/\1/p')
-controller_sets=()
-for s in "${sets[@]}"; do
-  name=${s%%=*}
-  flag=${name//_/-}
-  printf '%s\n' "$parameters" | grep -qx -- "$flag" ||
-    { echo "experiment.sh: --set $name: not a controller parameter" >&2; exit 2; }
-  controller_sets+=("--$flag" "${s#*=}")
-done
-
+# --- one run ---
 rm -rf "$out"
 mkdir -p "$out"
-domain=$(hk_pick_domain 100 199)
+resolved=$out/scenario.toml
+schedule_entries=$("$python" "$here/resolve_scenario.py" "$scenario" "$resolved" "${resolve_args[@]}") || exit 2
+description=$(scenario_value "$resolved" description)
+frames=$(scenario_value "$resolved" frames)
+read -r -a signature_args <<< "$(scenario_value "$resolved" signatures)"
+[ -n "$frames_override" ] && frames=$frames_override
 robot=$id
-echo "experiment $id: $description; $frames frames in lockstep, domain $domain; records in $out"
-[ ${#sets[@]} -eq 0 ] || echo "experiment $id: overrides ${sets[*]}"
+[ ${#resolve_args[@]} -eq 0 ] || echo "experiment $id: ${resolve_args[*]}"
 
-hk_start "$out/monitor.log" "$out/monitor_view.log" "$bin/monitor/hk-monitor" --config "$scenario" \
-  --robot "$robot" --domain $domain --out "$out" --view lines --view-every 2 --idle-exit 3 \
-  --figures-every 0
-monitor_pid=$HK_STARTED
-hk_start "$out/controller.log" /dev/null "$bin/controller/hk-controller" --config "$scenario" \
-  --name "$robot" --mode lockstep --domain $domain --fresh --steps "$frames" --wait-readers 2 \
-  --state-every 5 --checkpoint "$out/controller_checkpoint.json" --checkpoint-every 0 \
-  --stats-json "$out/controller_stats.json" "${controller_sets[@]}"
-controller_pid=$HK_STARTED
-param_pid=""
-# The schedule without the names --set overrides (Python's tomllib reads the scenario). Every
-# entry is checked and written back from checked values only: a name is an identifier, a step a
-# whole number, a value numbers (hk-param checks the file again).
-python3 - "$scenario" "$out/schedule.toml" "${sets[@]}" <<'PY' || exit 2
-import re, sys, tomllib
-scenario, target, sets = sys.argv[1], sys.argv[2], sys.argv[3:]
-dropped = {s.split("=", 1)[0].replace("-", "_") for s in sets}
-lines = []
-for e in tomllib.load(open(scenario, "rb")).get("schedule", []):
-    name, step, value = e.get("name"), e.get("step", -1), e.get("value")
-    values = value if isinstance(value, list) else [value]
-    if (not isinstance(name, str) or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_-]{0,30}", name)
-            or not isinstance(step, int) or isinstance(step, bool) or step < -1
-            or not values or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in values)):
-        sys.exit(f"experiment.sh: {scenario}: a [[schedule]] entry that is not step, name, value: {e!r}")
-    if name.replace("-", "_") in dropped:
-        continue
-    text = "[" + ", ".join(repr(float(v)) for v in values) + "]" if isinstance(value, list) else repr(float(value))
-    lines += ["[[schedule]]"] + ([f"step = {step}"] if step >= 0 else []) + [f'name = "{name}"', f"value = {text}", ""]
-open(target, "w").write("\n".join(lines))
-PY
-if [ -s "$out/schedule.toml" ]; then
-  hk_start "$out/schedule.log" "$out/schedule.log" "$bin/controller/hk-param" "$robot" \
-    --domain $domain --timeout 60 apply "$out/schedule.toml"
-  param_pid=$HK_STARTED
-  sleep 1   # the schedule reaches the controller (transient-local) before the first frame
-fi
-# The plant starts once the controller and the monitor read its frames, and the controller answers
-# once the plant and the monitor read its answers: the monitor sees every frame from 0 on.
-hk_start "$out/plant.log" /dev/null "$bin/plant/hk-plant" --config "$scenario" --name "$robot" \
-  --mode lockstep --domain $domain --frames "$frames" --wait-readers 2 \
-  --stats-json "$out/plant_stats.json"
-plant_pid=$HK_STARTED
-fail() { echo "experiment $id: $1; its log:" >&2; tail -n 5 "$2" >&2; exit 1; }
-while kill -0 "$plant_pid" 2> /dev/null; do
-  sleep 2
-  # The controller may end first (after its last answer); only a failed exit is an error.
-  if [ -n "$controller_pid" ] && ! kill -0 "$controller_pid" 2> /dev/null; then
-    wait "$controller_pid" || fail "hk-controller stopped before the plant finished" "$out/controller.log"
-    controller_pid=""
+if [ "$offline" = 1 ]; then
+  echo "experiment $id: $description; $frames frames in lockstep, in process; records in $out"
+  "$bin/experiment/hk-experiment" --scenario "$resolved" --robot "$robot" --out "$out" \
+    --frames "$frames" --stats-json "$out/experiment_stats.json" \
+    $([ "$figures" = 1 ] || echo --no-figures) > "$out/experiment.log" 2>&1 ||
+    { echo "experiment $id: hk-experiment failed:" >&2; cat "$out/experiment.log" >&2; exit 1; }
+  cat "$out/experiment.log"
+else
+  domain=$(hk_pick_domain 100 199)
+  echo "experiment $id: $description; $frames frames in lockstep, domain $domain; records in $out"
+  hk_start "$out/monitor.log" "$out/monitor_view.log" "$bin/monitor/hk-monitor" --config "$resolved" \
+    --robot "$robot" --domain $domain --out "$out" --view lines --view-every 2 --idle-exit 3 \
+    --figures-every 0 $([ "$figures" = 1 ] || echo --no-figures)
+  monitor_pid=$HK_STARTED
+  hk_start "$out/controller.log" /dev/null "$bin/controller/hk-controller" --config "$resolved" \
+    --name "$robot" --mode lockstep --domain $domain --fresh --steps "$frames" --wait-readers 2 \
+    --checkpoint "$out/controller_checkpoint.json" --checkpoint-every 0 \
+    --stats-json "$out/controller_stats.json"
+  controller_pid=$HK_STARTED
+  param_pid=""
+  if [ "$schedule_entries" -gt 0 ]; then
+    hk_start "$out/schedule.log" "$out/schedule.log" "$bin/controller/hk-param" "$robot" \
+      --domain $domain --timeout 60 apply "$resolved"
+    param_pid=$HK_STARTED
+    sleep 1   # the schedule reaches the controller (transient-local) before the first frame
   fi
-  [ -s "$out/monitor_view.log" ] && tail -n 1 "$out/monitor_view.log" | cut -c1-160
-done
-wait "$plant_pid"
-if [ -n "$param_pid" ]; then
-  wait "$param_pid" || { echo "experiment $id: the schedule was not applied:" >&2; cat "$out/schedule.log" >&2; exit 1; }
+  # The plant starts once the controller and the monitor read its frames, and the controller
+  # answers once the plant and the monitor read its answers: the monitor sees every frame from 0.
+  hk_start "$out/plant.log" /dev/null "$bin/plant/hk-plant" --config "$resolved" --name "$robot" \
+    --mode lockstep --domain $domain --frames "$frames" --wait-readers 2 \
+    --stats-json "$out/plant_stats.json"
+  plant_pid=$HK_STARTED
+  fail() { echo "experiment $id: $1; its log:" >&2; tail -n 5 "$2" >&2; exit 1; }
+  while kill -0 "$plant_pid" 2> /dev/null; do
+    sleep 2
+    # The controller may end first (after its last answer); only a failed exit is an error.
+    if [ -n "$controller_pid" ] && ! kill -0 "$controller_pid" 2> /dev/null; then
+      wait "$controller_pid" || fail "hk-controller stopped before the plant finished" "$out/controller.log"
+      controller_pid=""
+    fi
+    [ -s "$out/monitor_view.log" ] && tail -n 1 "$out/monitor_view.log" | cut -c1-160
+  done
+  wait "$plant_pid"
+  if [ -n "$param_pid" ]; then
+    wait "$param_pid" || { echo "experiment $id: the schedule was not applied:" >&2; cat "$out/schedule.log" >&2; exit 1; }
+  fi
+  wait "$monitor_pid" || true
+  wait
+  HK_PIDS=()
+  tail -n 1 "$out/plant.log"
+  tail -n 1 "$out/monitor.log"
 fi
-wait "$monitor_pid" || true
-wait
-HK_PIDS=()
-tail -n 1 "$out/plant.log"
-tail -n 1 "$out/monitor.log"
 
 status=0
 "$bin/monitor/hk-signatures" --id "$id" --records "$out/$robot" --summary "$out/summary.json" \
   "${signature_args[@]}" || status=$?
-echo "experiment $id: figures in $out/$robot/, summary $out/summary.json"
+[ "$status" -le 1 ] || exit "$status"
+"$python" "$here/seed_report.py" annotate "$out/summary.json" "$resolved" \
+  "$([ "$offline" = 1 ] && echo in-process || echo distributed)"
+echo "experiment $id: records and figures in $out/$robot/, summary $out/summary.json"
 exit $status

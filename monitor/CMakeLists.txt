@@ -10,14 +10,16 @@ add_library(hk_monitor STATIC
   src/figure_renderer.cpp
   src/record_table.cpp
   src/experiment_signatures.cpp
-  src/sample_admission.cpp)
+  src/sample_admission.cpp
+  src/robot_monitor.cpp)
 target_include_directories(hk_monitor PUBLIC include)
 target_link_libraries(hk_monitor PUBLIC hk_common Eigen3::Eigen PkgConfig::FFTW3)
 
 # hk_monitor_node: the monitor between the DDS topics (monitor/node).
 add_library(hk_monitor_node STATIC
   node/src/monitor_node.cpp
-  node/src/monitor_view.cpp)
+  node/src/monitor_view.cpp
+  node/src/monitor_flags.cpp)
 target_include_directories(hk_monitor_node PUBLIC node/include)
 target_link_libraries(hk_monitor_node PUBLIC hk_monitor hk_common_daemon)
 

@@ -15,7 +15,7 @@ target_include_directories(hk_plant PUBLIC include)
 target_link_libraries(hk_plant PUBLIC PkgConfig::ODE)
 
 # hk_plant_node: a plant between its DDS topics (plant/node): the loop and its telemetry thread.
-add_library(hk_plant_node STATIC node/src/plant_node.cpp)
+add_library(hk_plant_node STATIC node/src/plant_node.cpp node/src/plant_flags.cpp)
 target_include_directories(hk_plant_node PUBLIC node/include)
 target_link_libraries(hk_plant_node PUBLIC hk_plant hk_common_daemon)
 

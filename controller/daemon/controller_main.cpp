@@ -15,49 +15,13 @@
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/shutdown_signal.hpp"
+#include "hk/node/controller_flags.hpp"
 #include "hk/node/controller_node.hpp"
 #include "parameter_flags.hpp"
 
 namespace {
 
 using hk::common::LogLevel;
-
-void add_controller_flags(CLI::App& app, hk::node::ControllerNodeConfig& c) {
-  app.add_option("--rate", c.rate_hz, "realtime: control rate in Hz")
-      ->check(CLI::Range(0.1, 1000.0))
-      ->capture_default_str();
-  app.add_option("--sensors", c.sensors, "n (0: from the first sensor frame)")
-      ->check(CLI::Range(0, static_cast<int>(hk::SENSORS_MAX)));
-  app.add_option("--motors", c.motors, "m (0: the plant's motor count in the first frame)")
-      ->check(CLI::Range(0, static_cast<int>(hk::MOTORS_MAX)));
-  app.add_option("--checkpoint", c.checkpoint,
-                 "checkpoint file (JSON): resumed from at start unless --fresh, written every "
-                 "--checkpoint-every steps and at exit");
-  app.add_option("--checkpoint-every", c.checkpoint_every,
-                 "steps between checkpoints (0: only at exit)")
-      ->capture_default_str();
-  app.add_flag("--fresh", c.fresh, "ignore an existing checkpoint and start from the parameters");
-  app.add_option("--state-every", c.state_every,
-                 "publish hk/state every this many steps (0: never)")
-      ->capture_default_str();
-  app.add_option("--sensor-deadline", c.sensor_deadline_s,
-                 "seconds without a sensor frame before learning freezes (0: five periods in "
-                 "realtime, 1 s in lockstep)")
-      ->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--max-abs-sensor", c.max_abs_sensor, "frames with a larger |x| are rejected")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--steps", c.steps,
-                 "stop after answering this many new frames (0: run until a signal)")
-      ->capture_default_str();
-  app.add_option("--idle-exit", c.idle_exit_s,
-                 "exit after this many seconds without a sensor frame (0: never)")
-      ->check(CLI::Range(0.0, 86400.0));
-  app.add_option("--record-sensors", c.record_sensors,
-                 "write every learnt-from sensor vector as CSV (hk-replay's input format)");
-  app.add_option("--record-motors", c.record_motors,
-                 "write step,y0..,E per step as CSV (hk-replay's output format)");
-}
 
 }  // namespace
 
@@ -73,7 +37,7 @@ int main(int argc, char** argv) {
        "monitor that must see every answer; a lockstep plant re-sends meanwhile)",
        "write the run's figures (steps, loop wake-up latency, CPU time) as JSON at exit"});
   hk::node::ControllerNodeConfig config;
-  add_controller_flags(cli.app(), config);
+  hk::node::add_controller_flags(cli.app(), config);
   const hk::controller::ParameterFlags parameter_flags(cli.app());
   if (const int status = cli.parse(argc, argv); status >= 0) return status;
   if (const std::string error = parameter_flags.apply(config.params); !error.empty()) {

@@ -16,6 +16,7 @@
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/robot_name.hpp"
 #include "hk/common/shutdown_signal.hpp"
+#include "hk/node/monitor_flags.hpp"
 #include "hk/node/monitor_node.hpp"
 
 int main(int argc, char** argv) {
@@ -39,28 +40,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--out", o.out, "directory of the records and figures (one folder per robot)")
       ->capture_default_str();
-  app.add_option("--sensor-window", o.analysis.sensors.window_s,
-                 "STFT window of the sensor channels, seconds (the paper: 10 for IR sensors)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--sensor-hop", o.analysis.sensors.hop_s, "STFT hop of the sensor channels, s")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--motor-window", o.analysis.motors.window_s,
-                 "STFT window of the motor channels, seconds (the paper: 2)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--motor-hop", o.analysis.motors.hop_s,
-                 "STFT hop of the motor channels, s (the paper: 0.5)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--rate", o.analysis.fallback_sample_rate_hz,
-                 "sample rate until two sensor frames give it from their simulated time, Hz")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--max-hz", o.max_hz, "highest frequency written to the spectrogram files")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  hk::node::add_analysis_flags(app, o.analysis, o.max_hz);
   app.add_option("--figures-every", o.figures_every_s,
                  "render the figures every this many seconds while running (0: only at exit)")
       ->check(CLI::NonNegativeNumber)
@@ -80,12 +60,9 @@ int main(int argc, char** argv) {
   if (const int status = cli.parse(argc, argv); status >= 0) return status;
   const hk::common::DaemonOptions& daemon = cli.options();
   o.domain = daemon.domain;
-  for (const auto* s : {&o.analysis.sensors, &o.analysis.motors}) {
-    if (s->hop_s > s->window_s) {
-      std::fprintf(stderr, "hk-monitor: a hop (%g s) longer than its window (%g s)\n", s->hop_s,
-                   s->window_s);
-      return 2;
-    }
+  if (const std::string problem = hk::node::analysis_problem(o.analysis); !problem.empty()) {
+    std::fprintf(stderr, "hk-monitor: %s\n", problem.c_str());
+    return 2;
   }
   // Records need seven descriptors per robot and gnuplot a few: take what the hard limit allows.
   rlimit files{};

@@ -14,6 +14,8 @@ RobotAnalysis::RobotAnalysis(int sensors, int motors, const AnalysisSettings& se
       rate_hz_(settings.fallback_sample_rate_hz),
       last_x_(static_cast<std::size_t>(std::max(sensors, 0)), 0.0),
       last_y_(static_cast<std::size_t>(std::max(motors, 0)), 0.0),
+      recent_seq_(kRecentFrames, 0),
+      recent_t_(kRecentFrames, 0.0),
       model_(sensors, motors) {
   if (sensors < 1 || motors < 1) {
     throw std::invalid_argument("RobotAnalysis needs at least one sensor and one motor");
@@ -43,6 +45,8 @@ bool RobotAnalysis::push_all(std::vector<std::unique_ptr<ShortTimeFourier>>& stf
 }
 
 double RobotAnalysis::time_of_seq(std::uint64_t seq) const {
+  const std::size_t slot = seq % kRecentFrames;
+  if (recent_seq_[slot] == seq + 1) return recent_t_[slot];
   return last_sensor_t_ +
          (static_cast<double>(seq) - static_cast<double>(last_sensor_seq_)) / rate_hz_;
 }
@@ -63,6 +67,7 @@ bool RobotAnalysis::add_sensors(std::uint64_t seq, double sim_time_s, const doub
     have_motor_ = false;
     rate_fixed_ = false;
     have_sensor_ = false;
+    std::fill(recent_seq_.begin(), recent_seq_.end(), 0);
   }
   if (!have_sensor_) {
     first_sensor_seq_ = seq;
@@ -90,6 +95,8 @@ bool RobotAnalysis::add_sensors(std::uint64_t seq, double sim_time_s, const doub
   have_sensor_ = true;
   last_sensor_seq_ = seq;
   last_sensor_t_ = sim_time_s;
+  recent_seq_[seq % kRecentFrames] = seq + 1;
+  recent_t_[seq % kRecentFrames] = sim_time_s;
   ++counters_.sensor_frames;
   return ready;
 }

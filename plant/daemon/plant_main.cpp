@@ -15,59 +15,12 @@
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/shutdown_signal.hpp"
+#include "hk/node/plant_flags.hpp"
 #include "hk/node/plant_node.hpp"
 #include "hk/plant/plant.hpp"
 
 namespace {
-
 using hk::common::LogLevel;
-
-struct PlantFlags {
-  hk::plant::PlantConfig plant;
-  bool sensors_given = false;
-};
-
-void add_plant_flags(CLI::App& app, PlantFlags& w, hk::node::PlantNodeConfig& c) {
-  hk::common::add_word_option(app, "--robot", w.plant.robot, hk::plant::robot_words(),
-                              "wheeled (two-wheeled robot) or sphere (spherical robot)");
-  hk::common::add_word_option(
-      app, "--sensors", w.plant.sensors, hk::plant::sensor_set_words(),
-      "sensor set: wheel (wheeled robot; the default there), axis (sphere, the body "
-      "z axis in world coordinates; the default there), vertical (sphere, the body "
-      "axes projected on the world z axis: Exp. IV) or ir (sphere, six infra-red "
-      "sensors)")
-      ->each([&w](const std::string&) { w.sensors_given = true; })
-      ->default_str("");
-  hk::common::add_word_option(app, "--env", w.plant.environment, hk::plant::environment_words(),
-                              "flat ground or the paraboloid basin");
-  app.add_option("--step", w.plant.step_s, "physics step in seconds")
-      ->check(CLI::Range(1e-4, 0.05))
-      ->capture_default_str();
-  app.add_option("--control-interval", c.control_interval,
-                 "physics steps per sensor frame (2 with a 0.01 s step: 50 Hz, the paper's rate)")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
-  app.add_option("--noise", w.plant.sensor_noise, "amplitude of uniform sensor noise U(-a, a)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  app.add_option("--seed", w.plant.seed, "seed of the sensor noise")->capture_default_str();
-  app.add_option("--motor-deadline", c.motor_deadline_s,
-                 "realtime: seconds without a motor frame before the safe state (0: five "
-                 "control periods)")
-      ->check(CLI::Range(0.0, 60.0))
-      ->capture_default_str();
-  app.add_option("--resend", c.resend_s,
-                 "lockstep: seconds before an unanswered sensor frame is sent again")
-      ->check(CLI::Range(0.001, 10.0))
-      ->capture_default_str();
-  app.add_option("--frames", c.frames, "stop after this many sensor frames (0: run until a signal)")
-      ->capture_default_str();
-  app.add_option("--wait-readers-timeout", c.wait_readers_timeout_s,
-                 "give up waiting for --wait-readers after this many seconds (exit 1)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,16 +34,11 @@ int main(int argc, char** argv) {
        "before the first frame, wait until this many hk/sensors readers are matched (e.g. 2: the "
        "controller and a monitor that must see every frame)",
        "write the run's figures (frames, rates, round trips, CPU time) as JSON at exit"});
-  PlantFlags words;
+  hk::node::PlantFlags words;
   hk::node::PlantNodeConfig config;
-  add_plant_flags(cli.app(), words, config);
+  hk::node::add_plant_flags(cli.app(), words, config);
   if (const int status = cli.parse(argc, argv); status >= 0) return status;
-  hk::plant::PlantConfig& plant_config = words.plant;
-  if (!words.sensors_given) {
-    plant_config.sensors = plant_config.robot == hk::plant::Robot::kWheeled
-                               ? hk::plant::SensorSet::kWheelVelocity
-                               : hk::plant::SensorSet::kAxis;
-  }
+  const hk::plant::PlantConfig plant_config = hk::node::plant_config(words);
   const hk::common::DaemonOptions& o = cli.options();
   static_cast<hk::common::NodeBasics&>(config) = o.basics();
 

@@ -32,7 +32,7 @@
 #include "hk/common/writer_pin.hpp"
 #include "hk/monitor/figure_renderer.hpp"
 #include "hk/monitor/robot_analysis.hpp"
-#include "hk/monitor/robot_records.hpp"
+#include "hk/monitor/robot_monitor.hpp"
 #include "hk/monitor/sample_admission.hpp"
 #include "loopPubSubTypes.h"
 #include "observationPubSubTypes.h"
@@ -192,7 +192,8 @@ class MonitorLoop {
     if (verdict != Admission::kAdmitted) return nullptr;
     MonitoredRobot r;
     try {
-      r.records = std::make_unique<hk::monitor::RobotRecords>(o_.out, robot, n, m, o_.max_hz);
+      r.monitor =
+          std::make_unique<hk::monitor::RobotMonitor>(o_.out, robot, n, m, o_.analysis, o_.max_hz);
     } catch (const std::exception& e) {
       admission_.refuse();
       rejections_.event(hk::common::monotonic_ns(), "robot not tracked", "%s: %s", robot.c_str(),
@@ -200,10 +201,9 @@ class MonitorLoop {
       return nullptr;
     }
     r.name = robot;
-    r.analysis = std::make_unique<hk::monitor::RobotAnalysis>(n, m, o_.analysis);
     r.figures = std::make_unique<hk::monitor::FigureRenderer>("hk-monitor: " + robot);
     log("%s: n = %d sensors, m = %d motors; records in %s", robot.c_str(), n, m,
-        r.records->dir().c_str());
+        r.monitor->dir().c_str());
     return &(robots_[robot] = std::move(r));
   }
 
@@ -268,33 +268,21 @@ class MonitorLoop {
       }
       MonitoredRobot* r = entry(robot, static_cast<int>(sensor_.x().size()), sensor_.motor_count());
       if (r == nullptr || !admit(*r, r->sensor_writer, sensor_.wire_version(), sensor_.x(),
-                                 r->analysis->sensors(), writer, "sensor frame")) {
+                                 r->monitor->analysis().sensors(), writer, "sensor frame")) {
         continue;
       }
       last_sample_ns_ = hk::common::monotonic_ns();
-      const std::uint64_t before = r->analysis->counters().sensor_frames;
-      const bool ready =
-          r->analysis->add_sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data(),
-                                   static_cast<int>(sensor_.x().size()));
-      if (r->analysis->counters().sensor_frames != before) {
-        r->records->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data());
-      }
-      if (ready) r->records->spectra(SpectrumKind::kSensors, *r->analysis);
+      r->monitor->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data(),
+                          static_cast<int>(sensor_.x().size()));
     }
     while (motors_.take(motor_, writer)) {
       MonitoredRobot* r = existing(motor_.robot().to_string());
       if (r == nullptr || !accepted(r->name, writer) ||
-          !admit(*r, r->motor_writer, motor_.wire_version(), motor_.y(), r->analysis->motors(),
-                 writer, "motor frame")) {
+          !admit(*r, r->motor_writer, motor_.wire_version(), motor_.y(),
+                 r->monitor->analysis().motors(), writer, "motor frame")) {
         continue;
       }
-      const std::uint64_t before = r->analysis->counters().motor_frames;
-      const bool ready = r->analysis->add_motors(motor_.seq(), motor_.y().data(),
-                                                 static_cast<int>(motor_.y().size()));
-      if (r->analysis->counters().motor_frames != before) {
-        r->records->motors(motor_.seq(), r->analysis->time_of_seq(motor_.seq()), motor_.y().data());
-      }
-      if (ready) r->records->spectra(SpectrumKind::kMotors, *r->analysis);
+      r->monitor->motors(motor_.seq(), motor_.y().data(), static_cast<int>(motor_.y().size()));
     }
     while (state_.take(state_sample_, writer)) {
       const std::string robot = state_sample_.robot().to_string();
@@ -322,7 +310,19 @@ class MonitorLoop {
         r = entry(robot, n, m);
         if (r == nullptr) continue;  // not tracked: counted by the admission
       }
-      if (r == nullptr || !sized || !r->analysis->add_model(A.data(), n, m)) {
+      hk::monitor::StateRecord s;
+      s.step = state_sample_.step();
+      s.seq = state_sample_.sensor_seq();
+      s.E = state_sample_.E();
+      s.xi_norm = state_sample_.xi_norm();
+      s.A = A.data();
+      s.C = C.data();
+      s.h = h.data();
+      s.b = b.data();
+      s.learn_controller = state_sample_.learn_controller();
+      s.learn_model = state_sample_.learn_model();
+      s.frozen = state_sample_.learning_frozen();
+      if (r == nullptr || !sized || !r->monitor->state(s, n, m)) {
         ++malformed_states_;
         rejections_.event(hk::common::monotonic_ns(), "malformed state",
                           "%s: step %llu (n = %d, m = %d, %zu entries of A; NaN or Inf counts)",
@@ -334,27 +334,12 @@ class MonitorLoop {
       r->E = state_sample_.E();
       r->learning_frozen = state_sample_.learning_frozen();
       r->learn_controller = state_sample_.learn_controller();
-      hk::monitor::StateRecord s;
-      s.step = state_sample_.step();
-      s.seq = state_sample_.sensor_seq();
-      s.t = r->analysis->time_of_seq(s.seq);
-      s.E = state_sample_.E();
-      s.xi_norm = state_sample_.xi_norm();
-      s.A = state_sample_.A().data();
-      s.C = state_sample_.C().data();
-      s.h = state_sample_.h().data();
-      s.b = state_sample_.b().data();
-      s.learn_controller = state_sample_.learn_controller();
-      s.learn_model = state_sample_.learn_model();
-      s.frozen = state_sample_.learning_frozen();
-      r->records->state(s, r->analysis->model());
     }
     while (pose_.take(pose_sample_, writer)) {
       MonitoredRobot* r = existing(pose_sample_.robot().to_string());
       if (r == nullptr || !accepted(r->name, writer)) continue;
-      r->records->pose(pose_sample_.seq(), pose_sample_.sim_time_s(),
+      r->monitor->pose(pose_sample_.seq(), pose_sample_.sim_time_s(),
                        pose_sample_.position_m().data(), pose_sample_.linear_velocity_m_s().data());
-      ++pose_samples_;
     }
     while (health_in_.take(health_sample_, writer)) {
       MonitoredRobot* r = existing(health_sample_.robot().to_string());
@@ -381,7 +366,7 @@ class MonitorLoop {
       h.wakeup_p99_us = health_sample_.wakeup_latency_p99_us();
       h.wakeup_max_us = health_sample_.wakeup_latency_max_us();
       h.learning_frozen = health_sample_.learning_frozen();
-      r->records->health(h);
+      r->monitor->health(h);
     }
   }
 
@@ -389,8 +374,8 @@ class MonitorLoop {
     rejections_.tick(hk::common::monotonic_ns());
     hk::common::tick_fastdds_log(hk::common::monotonic_ns());
     for (auto& [name, r] : robots_) {
-      r.records->flush();
-      const auto& c = r.analysis->counters();
+      r.monitor->flush();
+      const auto& c = r.monitor->analysis().counters();
       r.rate_hz = (c.sensor_frames - r.frames_at_last_view) / interval_s;
       r.frames_at_last_view = c.sensor_frames;
       publish_report(r);
@@ -400,7 +385,7 @@ class MonitorLoop {
   }
 
   void publish_report(const MonitoredRobot& r) {
-    const auto& a = *r.analysis;
+    const auto& a = r.monitor->analysis();
     report_sample_.robot(r.name);
     report_sample_.stamp_ns(hk::common::wall_clock_ns());
     report_sample_.step(r.state_step);
@@ -433,7 +418,7 @@ class MonitorLoop {
   }
 
   void publish_health(const MonitoredRobot& r) {
-    const auto& c = r.analysis->counters();
+    const auto& c = r.monitor->analysis().counters();
     health_out_sample_.robot(r.name);
     health_out_sample_.daemon("monitor");
     health_out_sample_.wire_version(hk::WIRE_VERSION_CURRENT);
@@ -461,25 +446,9 @@ class MonitorLoop {
     show_robots(robots_, live_, o_.domain);
   }
 
-  hk::monitor::FigureInputs figure_inputs(const MonitoredRobot& r) const {
-    const auto& c = r.analysis->counters();
-    hk::monitor::FigureInputs in;
-    in.dir = r.records->dir();
-    in.robot = r.name;
-    in.sensors = r.analysis->sensors();
-    in.motors = r.analysis->motors();
-    const auto window = [](const auto& stft) { return stft.front()->window_samples(); };
-    in.sensor_spectra = c.sensor_frames > window(r.analysis->spectra(SpectrumKind::kSensors));
-    in.motor_spectra = c.motor_frames > window(r.analysis->spectra(SpectrumKind::kMotors));
-    in.state = c.state_samples > 1;
-    in.motor_values = c.motor_frames > 1;
-    in.pose = pose_samples_ > 1;
-    return in;
-  }
-
   void render(MonitoredRobot& r) {
-    r.records->flush();
-    r.figures->render(figure_inputs(r));
+    r.monitor->flush();
+    r.figures->render(r.monitor->figure_inputs(r.name));
   }
 
   void finish() {
@@ -495,14 +464,15 @@ class MonitorLoop {
                {"bad_first_frames", admission_.counters().bad_first_frames},
                {"exit", exit_reason_}};
     for (auto& [name, r] : robots_) {
-      r.records->flush();
+      r.monitor->flush();
       bool figures_ok = true;
       if (!o_.no_figures) {
         r.figures->finish();
-        figures_ok = r.figures->render(figure_inputs(r)) && r.figures->finish();
+        figures_ok = r.figures->render(r.monitor->figure_inputs(r.name)) && r.figures->finish();
       }
-      const auto& c = r.analysis->counters();
-      summary["robots"][name] = {{"dir", r.records->dir()},
+      const auto& a = r.monitor->analysis();
+      const auto& c = a.counters();
+      summary["robots"][name] = {{"dir", r.monitor->dir()},
                                  {"sensor_frames", c.sensor_frames},
                                  {"motor_frames", c.motor_frames},
                                  {"state_samples", c.state_samples},
@@ -514,10 +484,10 @@ class MonitorLoop {
                                  {"non_finite_models", c.non_finite_models},
                                  {"foreign_frames", r.foreign_frames},
                                  {"invalid_frames", r.invalid_frames},
-                                 {"sample_rate_hz", r.analysis->sample_rate_hz()},
-                                 {"sim_time_s", r.analysis->sim_time_s()},
+                                 {"sample_rate_hz", a.sample_rate_hz()},
+                                 {"sim_time_s", a.sim_time_s()},
                                  {"figures", !o_.no_figures && figures_ok}};
-      hk::common::write_file_atomically(r.records->dir() + "/monitor.json",
+      hk::common::write_file_atomically(r.monitor->dir() + "/monitor.json",
                                         summary["robots"][name].dump(2) + "\n");
       log("%s: %llu sensor frames (%llu missed), %llu motor frames (%llu missed), %llu states; "
           "%s",
@@ -527,7 +497,7 @@ class MonitorLoop {
           static_cast<unsigned long long>(c.missed_motor_frames),
           static_cast<unsigned long long>(c.state_samples),
           o_.no_figures ? "no figures (--no-figures)"
-          : figures_ok  ? ("figures in " + r.records->dir()).c_str()
+          : figures_ok  ? ("figures in " + r.monitor->dir()).c_str()
                         : "figures failed");
     }
     std::filesystem::create_directories(o_.out);  // no robot seen: no robot folder made it
@@ -554,7 +524,7 @@ class MonitorLoop {
   hk::MonitorReport report_sample_;
   std::int64_t last_sample_ns_ = 0;
   const std::int64_t start_ns_ = hk::common::monotonic_ns();
-  std::uint64_t malformed_states_ = 0, pose_samples_ = 0;
+  std::uint64_t malformed_states_ = 0;
   const char* exit_reason_ = "signal";  // or "duration", "idle"
   hk::common::DaemonWaitSet wait_set_;  // every reader, and the shutdown
   hk::common::RateLimitedLog rejections_{"hk-monitor", {}, &hk::common::warning_sink};

@@ -22,7 +22,7 @@ std::string frequencies(const hk::monitor::RobotAnalysis& a, SpectrumKind kind) 
 }
 
 std::string block(const MonitoredRobot& r) {
-  const auto& a = *r.analysis;
+  const auto& a = r.monitor->analysis();
   const auto& c = a.counters();
   char line[512];
   std::string out;

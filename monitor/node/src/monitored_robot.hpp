@@ -10,8 +10,7 @@
 
 #include "hk/common/writer_pin.hpp"
 #include "hk/monitor/figure_renderer.hpp"
-#include "hk/monitor/robot_analysis.hpp"
-#include "hk/monitor/robot_records.hpp"
+#include "hk/monitor/robot_monitor.hpp"
 #include "observation.h"
 
 namespace hk::node {
@@ -21,8 +20,7 @@ constexpr std::int64_t kPinRelease_ns = 1'000'000'000;
 
 struct MonitoredRobot {
   std::string name;
-  std::unique_ptr<hk::monitor::RobotAnalysis> analysis;
-  std::unique_ptr<hk::monitor::RobotRecords> records;
+  std::unique_ptr<hk::monitor::RobotMonitor> monitor;  // analysis and records
   std::unique_ptr<hk::monitor::FigureRenderer> figures;
   std::uint64_t state_step = 0;
   double E = 0;

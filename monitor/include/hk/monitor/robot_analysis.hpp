@@ -76,8 +76,12 @@ class RobotAnalysis {
   double sample_rate_hz() const { return rate_hz_; }
   double sim_time_s() const { return last_sensor_t_; }
   std::uint64_t last_sensor_seq() const { return last_sensor_seq_; }
-  // Simulated time of a sensor seq (from the newest frame and the sample rate).
+  // Simulated time of a sensor seq: the frame's own time when it is one of the newest
+  // kRecentFrames frames, else extrapolated from the newest frame and the sample rate. So the
+  // time given to a motor frame or state does not depend on whether the sensor frames after it
+  // have been taken yet (the records of a run do not depend on the order the topics arrive in).
   double time_of_seq(std::uint64_t seq) const;
+  static constexpr std::size_t kRecentFrames = 256;
 
  private:
   void make_spectra(double rate_hz);
@@ -88,6 +92,8 @@ class RobotAnalysis {
   double rate_hz_;
   std::vector<std::unique_ptr<ShortTimeFourier>> sensor_stft_, motor_stft_;
   std::vector<double> last_x_, last_y_;
+  std::vector<std::uint64_t> recent_seq_;  // seq + 1 of the frame in each slot (0: none)
+  std::vector<double> recent_t_;
   bool have_sensor_ = false, have_motor_ = false, rate_fixed_ = false;
   std::uint64_t first_sensor_seq_ = 0, last_sensor_seq_ = 0, last_motor_seq_ = 0;
   double first_sensor_t_ = 0, last_sensor_t_ = 0;

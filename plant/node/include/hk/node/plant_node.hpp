@@ -32,21 +32,13 @@
 #include "hk/common/latency_histogram.hpp"
 #include "hk/common/pinned_reader.hpp"
 #include "hk/common/rate_limited_log.hpp"
+#include "hk/node/plant_node_config.hpp"
 #include "hk/plant/motor_watchdog.hpp"
 #include "hk/plant/plant.hpp"
 #include "loopPubSubTypes.h"
 #include "observationPubSubTypes.h"
 
 namespace hk::node {
-
-// name, mode, domain and wait_readers (hk/sensors readers before the first frame): NodeBasics.
-struct PlantNodeConfig : hk::common::NodeBasics {
-  int control_interval = 2;       // physics steps per sensor frame
-  double motor_deadline_s = 0.0;  // realtime; 0: five control periods
-  double resend_s = 0.2;          // lockstep: an unanswered frame goes again after this
-  std::uint64_t frames = 0;       // stop after this many frames (0: until a signal)
-  double wait_readers_timeout_s = 30.0;
-};
 
 class PlantNode {
  public:

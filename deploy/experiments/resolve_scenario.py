@@ -1,0 +1,129 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
+"""A scenario file made concrete for one run: the file deploy/experiment.sh hands to the daemons
+(--config), to hk-param (its [[schedule]]) and to hk-experiment (--scenario), so that the
+distributed and the in-process run read the very same settings.
+
+  resolve_scenario.py SCENARIO OUT [--seed S] [--control on|off] [--set NAME=VALUE ...]
+
+--seed S      every seed of the run from one number: the plant's noise seed, the controller's
+              seed, and the schedule's random draws ([experiment] random-c = [BASE, LAMBDA]: the
+              step-0 C request becomes C_ij = BASE + LAMBDA u_ij, u_ij uniform in [0, 1], Exp. I).
+              Two values of S are two independent runs. Without it the file's own seeds and
+              values are used.
+--control off controller learning off from the start (learn-controller = 0) and every schedule
+              entry that would switch it on dropped: the negative control of every experiment.
+--set N=V     a controller parameter for the whole run ([controller] N = V; schedule entries of N
+              are dropped). The daemons and hk-experiment check N and V as they check any key.
+Also: [controller] state-every = 5 (an hk/state sample every 5 steps, what the signatures read)
+unless the file sets it. Prints the number of schedule entries kept. Exit 2 on a bad file or
+argument, with the reason.
+"""
+import argparse
+import json
+import random
+import re
+import sys
+import tomllib
+
+NAME = re.compile(r"[A-Za-z][A-Za-z0-9_-]{0,30}")
+WORD = re.compile(r"[A-Za-z0-9_.+-]{0,64}")
+TABLES = ("plant", "controller", "monitor")
+
+
+def refuse(message):
+    sys.exit(f"resolve_scenario: {message}")
+
+
+def value_text(key, v, free_text=False):
+    if free_text and isinstance(v, str) and len(v) <= 200 and v.isprintable():
+        return json.dumps(v)
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, str) and WORD.fullmatch(v):
+        return f'"{v}"'
+    if isinstance(v, list) and all(isinstance(e, str) and WORD.fullmatch(e) for e in v):
+        return "[" + ", ".join(f'"{e}"' for e in v) + "]"
+    if isinstance(v, list) and all(isinstance(e, (int, float)) and not isinstance(e, bool) for e in v):
+        return "[" + ", ".join(value_text(key, e) for e in v) + "]"
+    if free_text and isinstance(v, list):
+        return "[" + ", ".join(value_text(key, e, True) for e in v) + "]"
+    refuse(f"{key}: {v!r} is not a number, a flag or a plain word")
+
+
+def number(text):
+    try:
+        return int(text) if re.fullmatch(r"[-+]?[0-9]+", text) else float(text)
+    except ValueError:
+        refuse(f"--set: '{text}' is not a number")
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("scenario")
+    p.add_argument("out")
+    p.add_argument("--seed", type=int)
+    p.add_argument("--control", choices=("on", "off"), default="on")
+    p.add_argument("--set", action="append", default=[], dest="sets")
+    a = p.parse_args()
+    try:
+        with open(a.scenario, "rb") as f:
+            doc = tomllib.load(f)
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        refuse(f"{a.scenario}: {e}")
+    experiment = doc.get("experiment", {})
+    tables = {t: dict(doc.get(t, {})) for t in TABLES}
+    schedule = [dict(e) for e in doc.get("schedule", [])]
+    for e in schedule:
+        if not isinstance(e.get("name"), str) or not NAME.fullmatch(e["name"]):
+            refuse(f"{a.scenario}: a [[schedule]] entry without a parameter name: {e!r}")
+    dropped = set()
+    for s in a.sets:
+        name, _, text = s.partition("=")
+        if not NAME.fullmatch(name) or not text:
+            refuse(f"--set needs NAME=NUMBER, not '{s}'")
+        tables["controller"][name.replace("_", "-")] = number(text)
+        dropped.add(name.replace("-", "_"))
+    if a.control == "off":
+        tables["controller"]["learn-controller"] = 0
+        dropped.add("learn_controller")
+    schedule = [e for e in schedule if e["name"].replace("-", "_") not in dropped]
+    tables["controller"].setdefault("state-every", 5)
+    if a.seed is not None:
+        rng = random.Random(a.seed)
+        tables["plant"]["seed"] = rng.randrange(1, 2**31)
+        tables["controller"]["seed"] = rng.randrange(1, 2**31)
+        draw = experiment.get("random-c")
+        if draw is not None:
+            if (not isinstance(draw, list) or len(draw) != 2
+                    or not all(isinstance(v, (int, float)) for v in draw)):
+                refuse(f"{a.scenario}: [experiment] random-c is [BASE, LAMBDA]")
+            for e in schedule:
+                if e["name"] == "C" and e.get("step", 0) == 0 and isinstance(e.get("value"), list):
+                    e["value"] = [draw[0] + draw[1] * rng.random() for _ in e["value"]]
+    lines = ["# Resolved by deploy/experiments/resolve_scenario.py from " + a.scenario.split("/")[-1],
+             f"# seed {a.seed if a.seed is not None else 'of the file'}, control {a.control}", ""]
+    experiment["run-seed"] = a.seed if a.seed is not None else -1
+    experiment["control"] = a.control
+    lines.append("[experiment]")
+    for k, v in experiment.items():
+        lines.append(f"{k} = {value_text(k, v, free_text=True)}")
+    for t in TABLES:
+        lines += ["", f"[{t}]"] + [f"{k} = {value_text(k, v)}" for k, v in tables[t].items()]
+    for e in schedule:
+        lines += ["", "[[schedule]]"]
+        if "step" in e:
+            lines.append(f"step = {value_text('step', e['step'])}")
+        lines.append(f'name = "{e["name"]}"')
+        lines.append(f"value = {value_text('value', e.get('value'))}")
+    with open(a.out, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print(len(schedule))
+
+
+if __name__ == "__main__":
+    main()

@@ -10,20 +10,22 @@
 #   deploy/experiment.sh ID [--seed S] [--control on|off] [--set NAME=VALUE ...] [--frames N]
 #                           [--offline] [--out DIR] [--no-figures] [--no-build]
 #   deploy/experiment.sh ID --seeds N [--seed-base S] [--frames N] [--out DIR] [--no-build]
-#   deploy/experiment.sh --all [--seeds N] [--seed-base S] [--no-build]
+#   deploy/experiment.sh --all [--seeds N] [--seed-base S] [--update-readme] [--no-build]
 #   deploy/experiment.sh --list
 #
 # ID is a file deploy/scenarios/ID.toml. --seed sets every seed of the run from one number;
 # --control off runs it with controller learning off from the start (the negative control);
-# --set overrides a controller parameter for the whole run (its schedule entries are dropped);
+# --set overrides a controller parameter for the whole run (its schedule entries are dropped;
+# plant.NAME=VALUE and monitor.NAME=VALUE set a key of those tables);
 # --frames shortens or lengthens it. --seeds N runs seeds S .. S+N-1 (--seed-base, default 1),
 # each with learning on and off, in process on both cores, and writes seeds.json (see
 # deploy/experiments/seed_report.py); --all does so for every scenario and writes
-# out/experiments/report.md. Exit 0 when every signature holds (a sweep: in at least 80 % of
-# the seeds, and the control fails in every seed), 1 when not, 2 on a usage error.
+# out/experiments/report.md (--update-readme: and the README's table). Exit 0 when every
+# signature holds (a sweep: in at least 80 % of the seeds, and the control fails in every seed),
+# 1 when not, 2 on a usage error.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-usage() { sed -n '3,24p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,25p' "$0" | sed 's/^# \{0,1\}//'; }
 source "$root/deploy/lib.sh"
 here=$root/deploy/experiments
 python=${HK_PYTHON:-python3}
@@ -37,6 +39,7 @@ whole() { [[ "$2" =~ ^[0-9]{1,9}$ ]] || { echo "experiment.sh: $1 needs a whole 
 
 id=""
 resolve_args=()
+set_args=()   # --set, also handed to every run of a sweep
 frames_override=""
 out=""
 build=1
@@ -45,11 +48,12 @@ figures=1
 seeds=""
 seed_base=1
 all=0
+readme=0
 while [ $# -gt 0 ]; do
   case "$1" in
-    --set) [[ "${2:-}" =~ ^[a-z][a-z_-]{0,30}=[-+.0-9eE]{1,40}$ ]] ||
-             { echo "experiment.sh: --set needs NAME=NUMBER (a controller parameter)" >&2; exit 2; }
-           resolve_args+=(--set "$2"); shift 2 ;;
+    --set) [[ "${2:-}" =~ ^((plant|controller|monitor)\.)?[a-z][a-z_-]{0,30}=[-+.0-9eE]{1,40}$ ]] ||
+             { echo "experiment.sh: --set needs [TABLE.]NAME=NUMBER (a controller parameter; plant. or monitor. for those tables)" >&2; exit 2; }
+           resolve_args+=(--set "$2"); set_args+=(--set "$2"); shift 2 ;;
     --seed) whole --seed "${2:-}"; resolve_args+=(--seed "$2"); shift 2 ;;
     --control) [[ "${2:-}" =~ ^(on|off)$ ]] || { echo "experiment.sh: --control on or off" >&2; exit 2; }
                resolve_args+=(--control "$2"); shift 2 ;;
@@ -61,6 +65,7 @@ while [ $# -gt 0 ]; do
     --no-figures) figures=0; shift ;;
     --no-build) build=0; shift ;;
     --all) all=1; shift ;;
+    --update-readme) readme=1; shift ;;
     --list) for f in "$root"/deploy/scenarios/*.toml; do
               printf '%-20s %s\n' "$(basename "$f" .toml)" "$(scenario_value "$f" description)"; done
             exit 0 ;;
@@ -82,7 +87,7 @@ sweep() {  # ID OUT: seeds seed_base .. with learning on and off; writes OUT/see
   echo "experiment $sid: $seeds seeds from $seed_base, learning on and off, in process"
   for ((s = seed_base; s < seed_base + seeds; s++)); do
     for control in on off; do
-      bash "$0" "$sid" --offline --no-build --no-figures --seed "$s" --control "$control" \
+      bash "$0" "$sid" --offline --no-build --no-figures --seed "$s" --control "$control" "${set_args[@]}" \
         ${frames_override:+--frames "$frames_override"} --out "$sout/seeds/$s-$control" \
         > "$sout/seeds/$s-$control.log" 2>&1 &
       while [ "$(jobs -rp | wc -l)" -ge 2 ]; do wait -n || true; done
@@ -98,7 +103,8 @@ if [ "$all" = 1 ]; then
   for f in "$root"/deploy/scenarios/*.toml; do
     sweep "$(basename "$f" .toml)" "$root/out/experiments/$(basename "$f" .toml)" || status=1
   done
-  "$python" "$here/seed_report.py" report "$root/out/experiments" "$root/out/experiments/report.md"
+  "$python" "$here/seed_report.py" report "$root/out/experiments" "$root/out/experiments/report.md" \
+    $([ "$readme" = 1 ] && echo "$root/README.md")
   exit $status
 fi
 

@@ -11,7 +11,10 @@ add_library(hk_monitor STATIC
   src/record_table.cpp
   src/experiment_signatures.cpp
   src/sample_admission.cpp
-  src/robot_monitor.cpp)
+  src/robot_monitor.cpp
+  src/body_motion.cpp
+  src/circulation_laps.cpp
+  src/frequency_episodes.cpp)
 target_include_directories(hk_monitor PUBLIC include)
 target_link_libraries(hk_monitor PUBLIC hk_common Eigen3::Eigen PkgConfig::FFTW3)
 

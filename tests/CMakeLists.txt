@@ -52,7 +52,10 @@ add_executable(hk_monitor_tests
   monitor/robot_analysis_test.cpp
   monitor/sample_admission_test.cpp
   monitor/robot_records_test.cpp
-  monitor/experiment_signatures_test.cpp)
+  monitor/experiment_signatures_test.cpp
+  monitor/body_motion_test.cpp
+  monitor/circulation_laps_test.cpp
+  monitor/frequency_episodes_test.cpp)
 target_link_libraries(hk_monitor_tests PRIVATE hk_monitor Catch2::Catch2WithMain)
 catch_discover_tests(hk_monitor_tests PROPERTIES LABELS unit)
 
@@ -156,6 +159,11 @@ add_test(NAME integration.experiments
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiments_test.sh ${PROJECT_SOURCE_DIR}
           ${PROJECT_BINARY_DIR} ${HK_DEBIAN_PYTHON})
 set_tests_properties(integration.experiments PROPERTIES LABELS integration TIMEOUT 900
+  RESOURCE_LOCK dds_shared_memory)
+add_test(NAME integration.experiment_identity
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiment_identity_test.sh
+          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${HK_DEBIAN_PYTHON})
+set_tests_properties(integration.experiment_identity PROPERTIES LABELS integration TIMEOUT 900
   RESOURCE_LOCK dds_shared_memory)
 add_test(NAME integration.discovery_server
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/discovery_server_test.sh

@@ -14,7 +14,8 @@ distributed and the in-process run read the very same settings.
 --control off controller learning off from the start (learn-controller = 0) and every schedule
               entry that would switch it on dropped: the negative control of every experiment.
 --set N=V     a controller parameter for the whole run ([controller] N = V; schedule entries of N
-              are dropped). The daemons and hk-experiment check N and V as they check any key.
+              are dropped); plant.N=V and monitor.N=V set a key of those tables. The daemons and
+              hk-experiment check N and V as they check any key of the file.
 Also: [controller] state-every = 5 (an hk/state sample every 5 steps, what the signatures read)
 unless the file sets it. Prints the number of schedule entries kept. Exit 2 on a bad file or
 argument, with the reason.
@@ -84,10 +85,13 @@ def main():
     dropped = set()
     for s in a.sets:
         name, _, text = s.partition("=")
-        if not NAME.fullmatch(name) or not text:
-            refuse(f"--set needs NAME=NUMBER, not '{s}'")
-        tables["controller"][name.replace("_", "-")] = number(text)
-        dropped.add(name.replace("-", "_"))
+        table, _, key = name.rpartition(".")
+        table = table or "controller"
+        if table not in TABLES or not NAME.fullmatch(key) or not text:
+            refuse(f"--set needs [TABLE.]NAME=NUMBER (TABLE plant, controller or monitor), not '{s}'")
+        tables[table][key.replace("_", "-")] = number(text)
+        if table == "controller":
+            dropped.add(key.replace("-", "_"))
     if a.control == "off":
         tables["controller"]["learn-controller"] = 0
         dropped.add("learn_controller")

@@ -83,7 +83,14 @@ void LockstepExperiment::step() {
 
   plant_.set_motors(y_.data(), static_cast<std::size_t>(y_.size()));
   const hk::plant::Pose p = plant_.pose();
-  monitor_.pose(seq, t, p.position_m.data(), p.linear_velocity_m_s.data());
+  hk::monitor::PoseRecord record;
+  record.seq = seq;
+  record.t = t;
+  record.position = p.position_m.data();
+  record.orientation = p.orientation.data();
+  record.velocity = p.linear_velocity_m_s.data();
+  record.angular_velocity = p.angular_velocity_rad_s.data();
+  monitor_.pose(record);
   for (int i = 0; i < config_.control_interval; ++i) plant_.step();
   ++frames_;
 }

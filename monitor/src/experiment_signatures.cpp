@@ -2,10 +2,15 @@
 #include "hk/monitor/experiment_signatures.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
+#include "hk/monitor/body_motion.hpp"
+#include "hk/monitor/circulation_laps.hpp"
+#include "hk/monitor/frequency_episodes.hpp"
 #include "hk/monitor/record_table.hpp"
 
 namespace hk::monitor {
@@ -35,39 +40,15 @@ void require_rows(const RecordTable& t, std::size_t rows, const std::string& wha
   }
 }
 
-// The longest held mode over all channels of a dominant-frequency table with prefix x or y.
-struct ModeSummary {
-  double longest_s = 0;
-  int modes = 0;
-  int distinct = 0;
-};
-
-ModeSummary modes_of(const RecordTable& dominant, char prefix, int channels, double min_hold_s,
-                     double tolerance_hz, double floor_hz) {
-  ModeSummary s;
-  std::vector<HeldMode> all;
-  for (int c = 0; c < channels; ++c) {
-    const std::string name = std::string(1, prefix) + std::to_string(c) + "_hz";
-    const auto modes =
-        held_modes(dominant.column("t"), dominant.column(name), min_hold_s, tolerance_hz, floor_hz);
-    for (const auto& m : modes) s.longest_s = std::max(s.longest_s, m.duration_s());
-    s.modes = std::max(s.modes, static_cast<int>(modes.size()));
-    s.distinct = std::max(s.distinct, distinct_frequencies(modes, tolerance_hz));
-    all.insert(all.end(), modes.begin(), modes.end());
-  }
-  return s;
-}
-
-int channels_with_prefix(const RecordTable& t, char prefix) {
+int columns_with_prefix(const RecordTable& t, const std::string& prefix) {
   int n = 0;
-  while (t.has(std::string(1, prefix) + std::to_string(n) + "_hz")) ++n;
+  while (t.has(prefix + std::to_string(n))) ++n;
   return n;
 }
 
 double rms(const RecordTable& motors, std::size_t from, std::size_t to) {
+  const int m = columns_with_prefix(motors, "y");
   double sum = 0;
-  int m = 0;
-  while (motors.has("y" + std::to_string(m))) ++m;
   for (int j = 0; j < m; ++j) {
     const auto& y = motors.column("y" + std::to_string(j));
     for (std::size_t i = from; i < to; ++i) sum += y[i] * y[i];
@@ -98,212 +79,216 @@ Signature activity(const RecordTable& motors, double threshold) {
   const double first = rms(motors, early.first, std::max(early.second, early.first + 1));
   const double last = rms(motors, motors.rows() * 9 / 10, motors.rows());
   return {"activity_emerges", last / std::max(first, 1e-9), threshold, true,
-          "motor RMS of the last tenth over that of the first 2 s"};
+          "motor RMS of the last tenth of the run over that of its first 2 s"};
 }
 
+std::vector<std::array<double, 4>> orientations(const RecordTable& pose) {
+  const auto &w = pose.column("qw"), &x = pose.column("qx"), &y = pose.column("qy"),
+             &z = pose.column("qz");
+  std::vector<std::array<double, 4>> q(pose.rows());
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = {w[i], x[i], y[i], z[i]};
+  return q;
+}
+
+std::vector<std::array<double, 3>> body_rates(const RecordTable& pose) {
+  const auto q = orientations(pose);
+  const auto &wx = pose.column("wx"), &wy = pose.column("wy"), &wz = pose.column("wz");
+  std::vector<std::array<double, 3>> out(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const double w[3] = {wx[i], wy[i], wz[i]};
+    out[i] = body_angular_velocity(q[i].data(), w);
+  }
+  return out;
+}
+
+// Exp. I (Fig. 1). A starts at the unit matrix; with C fixed the robot drives along p only and
+// model damping erodes A's gain along q (orthogonal to p): deprivation from the dynamics. After
+// the switch the robot rotates, and later drives straight and rotates by turns; A comes back.
 std::vector<Signature> deprivation(const std::string& dir, const SignatureOptions& o) {
   const RecordTable state = RecordTable::load(dir + "/state.csv");
   const RecordTable motors = RecordTable::load(dir + "/motors.csv");
+  const RecordTable pose = RecordTable::load(dir + "/pose.csv");
   require_rows(state, 20, "state.csv");
   require_rows(motors, static_cast<std::size_t>(o.switch_step) + 1000, "motors.csv");
   const auto& step = state.column("step");
-  const auto before = rows_between(step, o.switch_step - 1000, o.switch_step);
-  const auto end = rows_between(step, step.back() - 500, step.back() + 1);
-  const auto& ratio = state.column("sv_ratio");
-  // p^T A p with p = (1, 1)/sqrt 2: the model's gain along the driving direction.
-  std::vector<double> along_p(state.rows());
+  const auto& a00 = state.column("A_0_0");
+  const auto& a01 = state.column("A_0_1");
+  const auto& a10 = state.column("A_1_0");
+  const auto& a11 = state.column("A_1_1");
+  // p = (1, 1)/sqrt 2, q = (1, -1)/sqrt 2: p^T A p and q^T A q.
+  std::vector<double> along_p(state.rows()), along_q(state.rows());
   for (std::size_t i = 0; i < state.rows(); ++i) {
-    along_p[i] = 0.5 * (state.column("A_0_0")[i] + state.column("A_0_1")[i] +
-                        state.column("A_1_0")[i] + state.column("A_1_1")[i]);
+    along_p[i] = 0.5 * (a00[i] + a01[i] + a10[i] + a11[i]);
+    along_q[i] = 0.5 * (a00[i] - a01[i] - a10[i] + a11[i]);
   }
-  // Steering y0 - y1 in blocks of 250 steps (5 s): before the switch, and the largest after it.
+  const auto before = rows_between(step, o.switch_step - 500, o.switch_step);
+  const auto at_2000 = rows_between(step, 1900, 2100);
+  const auto end = rows_between(step, step.back() - 500, step.back() + 1);
+  const double q_before = mean(along_q, before.first, before.second);
+  const double q_2000 = mean(along_q, at_2000.first, at_2000.second);
+
+  // After the switch: the heading's range, and the share of 1 s windows (50 frames) in which the
+  // robot steers (|mean of y0 - y1| > 0.4: the wheels turn against each other) from 1000 steps
+  // after the switch on.
+  const auto& pose_seq = pose.column("seq");
+  const auto q = orientations(pose);
+  std::vector<double> heading;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (pose_seq[i] >= o.switch_step) heading.push_back(heading_rad(q[i].data()));
+  }
+  heading = unwrap(heading);
+  const double turned = heading.empty() ? 0.0
+                                        : *std::max_element(heading.begin(), heading.end()) -
+                                              *std::min_element(heading.begin(), heading.end());
   const auto& y0 = motors.column("y0");
   const auto& y1 = motors.column("y1");
-  std::vector<double> steer(y0.size());
-  for (std::size_t i = 0; i < y0.size(); ++i) steer[i] = y0[i] - y1[i];
-  const std::size_t block = 250;
-  const auto variances = block_variances(steer, block);
-  const std::size_t switch_block = static_cast<std::size_t>(o.switch_step) / block;
-  const double quiet =
-      mean(variances, std::min<std::size_t>(4, switch_block), switch_block);  // skip the start
-  double loudest = 0;
-  for (std::size_t k = switch_block + 1; k < variances.size(); ++k)
-    loudest = std::max(loudest, variances[k]);
+  std::size_t windows = 0, steering = 0;
+  for (std::size_t k = static_cast<std::size_t>(o.switch_step) + 1000; k + 50 <= y0.size();
+       k += 50) {
+    double d = 0;
+    for (std::size_t i = k; i < k + 50; ++i) d += y0[i] - y1[i];
+    ++windows;
+    if (std::abs(d / 50) > 0.4) ++steering;
+  }
+  const double share = windows > 0 ? static_cast<double>(steering) / windows : 0.0;
   return {
-      {"sv_ratio_before_switch", mean(ratio, before.first, before.second), 0.25, false,
-       "smallest/largest singular value of A, mean over the 1000 steps before the switch (A near "
-       "the projector alpha p p^T)"},
+      {"orthogonal_gain_before_switch", q_before, 0.25, false,
+       "q^T A q (q orthogonal to the driving direction p) over the 500 steps before the switch: "
+       "the model has lost the unexcited direction"},
+      {"orthogonal_gain_fall", q_before / std::max(std::abs(q_2000), 1e-12), 0.5, false,
+       "q^T A q before the switch over its value at step 2000: it falls by the dynamics"},
       {"gain_along_p_before_switch", mean(along_p, before.first, before.second), 0.7, true,
-       "p^T A p before the switch (A's p component approaches alpha)"},
-      {"steering_variance_gain", loudest / std::max(quiet, 1e-12), 20.0, true,
-       "largest variance of y0 - y1 in a 5 s block after the switch over its mean before "
-       "(rotational actions appear)"},
-      {"sv_ratio_at_end", mean(ratio, end.first, end.second), 0.7, true,
+       "p^T A p before the switch: the excited direction is kept"},
+      {"heading_turned_after_switch_rad", turned, kTwoPi, true,
+       "range of the robot's unwrapped heading after the switch: it rotates, at least a full turn"},
+      {"steering_window_share", share, 0.2, true,
+       "share of 1 s windows, from 1000 steps after the switch, with |mean(y0 - y1)| > 0.4"},
+      {"straight_window_share", 1.0 - share, 0.2, true,
+       "share of those windows without: straight and rotational modes are both visited"},
+      {"sv_ratio_at_end", mean(state.column("sv_ratio"), end.first, end.second), 0.7, true,
        "smallest/largest singular value of A over the last 500 steps (A back near alpha I)"},
   };
 }
 
-// Exp. II: the spectral centroid of y0 per STFT window (bins above 0 Hz), smoothed by a running
-// median over 41 windows (about 20 s at a 0.5 s hop), after the first 20 s.
+// Exp. II (Fig. 2): jumps of y0's dominant frequency that decay gradually, more model error then.
 std::vector<Signature> wandering(const std::string& dir) {
   const RecordTable grid = RecordTable::load(dir + "/spectrogram_y0.csv");
-  const auto& t = grid.column("t");
-  const auto& f = grid.column("f");
-  const auto& p = grid.column("power");
-  std::vector<double> times, centroid;
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (f[i] > 0) {
-      num += f[i] * p[i];
-      den += p[i];
+  const RecordTable state = RecordTable::load(dir + "/state.csv");
+  require_rows(state, 20, "state.csv");
+  std::vector<double> t;
+  std::vector<DominantPeak> peaks;
+  dominant_peaks(grid.column("t"), grid.column("f"), grid.column("power"), t, peaks);
+  if (t.size() < 240) {
+    throw std::runtime_error(dir + ": " + std::to_string(t.size()) +
+                             " motor spectra, need 240 (about 2 minutes)");
+  }
+  const auto episodes = decaying_jumps(t, peaks, FrequencyEpisodeOptions{});
+  const double minutes = (t.back() - t.front()) / 60.0;
+  return {
+      {"decaying_jumps_per_10_min", episodes.size() * 10.0 / std::max(minutes, 1e-9), 1.5, true,
+       "rises of y0's dominant frequency (a peak holding 20 % of the power above DC; 5 s "
+       "running median) 1 Hz above its trailing 60 s median within 5 s that decay over 10 s "
+       "or more, per 10 minutes"},
+      {"model_error_during_jumps",
+       inside_over_outside(state.column("t"), state.column("xi_norm"), episodes, 30.0), 1.0, true,
+       "mean model error |xi| during those episodes over its mean outside them (after 30 s): "
+       "the model does not understand the high frequency modes well"}};
+}
+
+RollingModeOptions rolling_options() {
+  RollingModeOptions r;
+  r.window_s = 1.0;
+  r.min_speed_rad_s = 1.0;
+  r.max_angle_deg = 20.0;
+  r.min_hold_s = 30.0;
+  return r;
+}
+
+// Exp. III (Fig. 3): rolling modes about axes fixed in the body, several, about different axes.
+std::vector<Signature> rolling(const std::string& dir) {
+  const RecordTable motors = RecordTable::load(dir + "/motors.csv");
+  const RecordTable pose = RecordTable::load(dir + "/pose.csv");
+  require_rows(pose, 1000, "pose.csv");
+  const auto& t = pose.column("t");
+  const auto modes = rolling_modes(t, body_rates(pose), rolling_options());
+  double longest = 0;
+  for (const auto& m : modes) longest = std::max(longest, m.duration_s());
+  const double per_20_min = modes.size() * 1200.0 / std::max(t.back() - t.front(), 1e-9);
+  return {activity(motors, 3.0),
+          {"longest_body_axis_mode_s", longest, 30.0, true,
+           "longest stretch of 1 s windows whose mean body angular velocity exceeds 1 rad/s "
+           "within 20 degrees of the stretch's first window: rolling about a body axis"},
+          {"body_axis_modes_per_20_min", per_20_min, 2.5, true,
+           "such modes of at least 30 s, per 20 minutes: new stable rolling periods"},
+          {"body_axes_of_modes", static_cast<double>(distinct_axes(modes, 45.0)), 1.5, true,
+           "body axes among the modes more than 45 degrees apart: rolling about different axes"},
+          {"travel_m", largest_distance_from_start(pose), 5.0, true,
+           "largest distance from the start (the sphere travels)"}};
+}
+
+// Exp. III with infra-red sensors (Fig. 4): rolling modes of different speeds and a rest.
+std::vector<Signature> infrared(const std::string& dir) {
+  const RecordTable motors = RecordTable::load(dir + "/motors.csv");
+  const RecordTable pose = RecordTable::load(dir + "/pose.csv");
+  require_rows(pose, 1000, "pose.csv");
+  const auto& t = pose.column("t");
+  const auto rates = body_rates(pose);
+  const auto modes = rolling_modes(t, rates, rolling_options());
+  double longest = 0;
+  for (const auto& m : modes) longest = std::max(longest, m.duration_s());
+  int rests = 0;
+  for (const auto& s : resting_stretches(t, rates, 1.0, 0.3, 10.0)) rests += s.start_s > 60.0;
+  return {activity(motors, 3.0),
+          {"longest_body_axis_mode_s", longest, 30.0, true,
+           "longest rolling about a body axis (as for the axis sensors): rolling about a slider "
+           "axis"},
+          {"mode_speed_levels", static_cast<double>(speed_levels(modes, 1.5)), 1.5, true,
+           "speeds among those modes that differ by a factor of 1.5 or more: modes of different "
+           "velocities"},
+          {"resting_modes", static_cast<double>(rests), 0.5, true,
+           "stretches of 10 s or more after the first minute with the body turning slower than "
+           "0.3 rad/s"},
+          {"travel_m", largest_distance_from_start(pose), 5.0, true,
+           "largest distance from the start (the sphere travels)"}};
+}
+
+// Exp. IV (Fig. 5): circulation in the basin at constant height, det A falling during it and
+// recovering after it.
+std::vector<Signature> basin(const std::string& dir) {
+  const RecordTable motors = RecordTable::load(dir + "/motors.csv");
+  const RecordTable pose = RecordTable::load(dir + "/pose.csv");
+  const RecordTable state = RecordTable::load(dir + "/state.csv");
+  require_rows(pose, 1000, "pose.csv");
+  require_rows(state, 20, "state.csv");
+  const auto episodes = circulation_episodes(
+      laps(pose.column("t"), pose.column("px"), pose.column("py")), 0.10, 3, 0.3);
+  int most_laps = 0;
+  double fall = episodes.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+  double recovery = 0.0;
+  bool recovery_seen = false;
+  for (const auto& e : episodes) {
+    most_laps = std::max(most_laps, e.laps);
+    const DetThroughEpisode d =
+        det_a_through(state.column("t"), state.column("det_A"), e, 5.0, 30.0);
+    fall = std::min(fall, d.fall());
+    if (std::isfinite(d.highest_after)) {
+      recovery = recovery_seen ? std::min(recovery, d.recovery()) : d.recovery();
+      recovery_seen = true;
     }
-    if (i + 1 == t.size() || t[i + 1] != t[i]) {
-      if (t[i] >= 20.0) {
-        times.push_back(t[i]);
-        centroid.push_back(den > 0 ? num / den : 0.0);
-      }
-      num = den = 0;
-    }
   }
-  if (centroid.size() < 40) {
-    throw std::runtime_error(dir + ": " + std::to_string(centroid.size()) +
-                             " motor spectra after 20 s, need 40 (about 40 s of data)");
-  }
-  const std::size_t half = 20;
-  std::vector<double> smooth(centroid.size());
-  for (std::size_t i = 0; i < centroid.size(); ++i) {
-    const std::size_t lo = i >= half ? i - half : 0;
-    const std::size_t hi = std::min(centroid.size(), i + half + 1);
-    std::vector<double> w(centroid.begin() + static_cast<long>(lo),
-                          centroid.begin() + static_cast<long>(hi));
-    std::nth_element(w.begin(), w.begin() + static_cast<long>(w.size() / 2), w.end());
-    smooth[i] = w[w.size() / 2];
-  }
-  std::vector<double> sorted = smooth;
-  std::sort(sorted.begin(), sorted.end());
-  const double median = sorted[sorted.size() / 2];
-  const double range = sorted.back() - sorted.front();
-  // Jumps to high frequencies that decay: the smoothed centroid rises 1 Hz above its median and
-  // comes back within 0.5 Hz of it.
-  int episodes = 0;
-  bool high = false;
-  for (double c : smooth) {
-    if (!high && c > median + 1.0) high = true;
-    if (high && c < median + 0.5) {
-      high = false;
-      ++episodes;
-    }
-  }
-  return {{"centroid_range_hz", range, 1.5, true,
-           "range of the motor spectrum's centroid (y0, 20 s running median): the frequency "
-           "wanders"},
-          {"decaying_high_frequency_jumps", static_cast<double>(episodes), 0.5, true,
-           "times the smoothed centroid rose 1 Hz above its median and decayed back"}};
+  return {activity(motors, 3.0),
+          {"circulation_laps", static_cast<double>(most_laps), 2.5, true,
+           "laps in the longest circulation episode: consecutive laps around the centre the same "
+           "way with the radius within +-10 % (constant height)"},
+          {"det_A_fall_in_circulation", fall, 2.0, true,
+           "smallest, over the episodes, of |det A| at the start over |det A| at the end (5 s "
+           "medians): det A falls while the mode lasts"},
+          {"det_A_recovery_after_circulation", recovery, 2.0, true,
+           "smallest, over the episodes that end 30 s before the run, of the highest |det A| in "
+           "those 30 s over the episode's lowest (5 s running medians): it recovers"}};
 }
 
 }  // namespace
-
-std::vector<HeldMode> held_modes(const std::vector<double>& t, const std::vector<double>& hz,
-                                 double min_hold_s, double tolerance_hz, double floor_hz) {
-  std::vector<HeldMode> modes;
-  std::size_t start = 0;
-  for (std::size_t i = 1; i <= hz.size(); ++i) {
-    if (i < hz.size() && std::abs(hz[i] - hz[start]) <= tolerance_hz) continue;
-    const double duration = t[i - 1] - t[start];
-    if (duration >= min_hold_s && hz[start] > floor_hz) {
-      double sum = 0;
-      for (std::size_t k = start; k < i; ++k) sum += hz[k];
-      modes.push_back({t[start], t[i - 1], sum / static_cast<double>(i - start)});
-    }
-    start = i;
-  }
-  return modes;
-}
-
-int distinct_frequencies(const std::vector<HeldMode>& modes, double tolerance_hz) {
-  std::vector<double> f;
-  for (const auto& m : modes) f.push_back(m.hz);
-  std::sort(f.begin(), f.end());
-  int distinct = 0;
-  double last = -1e300;
-  for (double v : f) {
-    if (v - last > tolerance_hz) {
-      ++distinct;
-      last = v;
-    }
-  }
-  return distinct;
-}
-
-Circulation circulation(const std::vector<double>& t, const std::vector<double>& px,
-                        const std::vector<double>& py, double window_s, double max_cv,
-                        double min_radius_m) {
-  Circulation best;
-  const std::size_t n = t.size();
-  if (n < 3) return best;
-  // Unwrapped polar angle.
-  std::vector<double> angle(n);
-  angle[0] = std::atan2(py[0], px[0]);
-  for (std::size_t i = 1; i < n; ++i) {
-    double d = std::atan2(py[i], px[i]) - std::atan2(py[i - 1], px[i - 1]);
-    if (d > kTwoPi / 2) d -= kTwoPi;
-    if (d < -kTwoPi / 2) d += kTwoPi;
-    angle[i] = angle[i - 1] + d;
-  }
-  double run_start = -1, run_radius_sum = 0;
-  std::size_t run_first = 0, run_windows = 0;
-  std::size_t lo = 0;
-  double sum = 0, sum2 = 0;
-  for (std::size_t hi = 0; hi < n; ++hi) {
-    const double r = std::hypot(px[hi], py[hi]);
-    sum += r;
-    sum2 += r * r;
-    while (t[hi] - t[lo] > window_s) {
-      const double rl = std::hypot(px[lo], py[lo]);
-      sum -= rl;
-      sum2 -= rl * rl;
-      ++lo;
-    }
-    const bool full = t[hi] - t.front() >= window_s;
-    const double count = static_cast<double>(hi - lo + 1);
-    const double m = sum / count;
-    const double sd = std::sqrt(std::max(0.0, sum2 / count - m * m));
-    const bool ok = full && m > min_radius_m && sd / m < max_cv;
-    if (ok && run_start < 0) {
-      run_start = t[lo];
-      run_first = lo;
-      run_radius_sum = 0;
-      run_windows = 0;
-    }
-    if (ok) {
-      run_radius_sum += m;
-      ++run_windows;
-    }
-    if ((!ok || hi + 1 == n) && run_start >= 0) {
-      const std::size_t last = ok ? hi : hi - 1;
-      const double duration = t[last] - run_start;
-      if (duration > best.duration_s) {
-        best.duration_s = duration;
-        best.turns = std::abs(angle[last] - angle[run_first]) / kTwoPi;
-        best.radius_m = run_radius_sum / static_cast<double>(run_windows);
-        best.start_s = run_start;
-      }
-      run_start = -1;
-    }
-  }
-  return best;
-}
-
-std::vector<double> block_variances(const std::vector<double>& v, std::size_t block) {
-  std::vector<double> out;
-  for (std::size_t k = 0; block > 1 && (k + 1) * block <= v.size(); ++k) {
-    const double m = mean(v, k * block, (k + 1) * block);
-    double s = 0;
-    for (std::size_t i = k * block; i < (k + 1) * block; ++i) s += (v[i] - m) * (v[i] - m);
-    out.push_back(s / static_cast<double>(block));
-  }
-  return out;
-}
 
 std::vector<std::string> experiment_ids() {
   return {"wheeled-deprivation", "wheeled-wandering", "sphere-axis-flat", "sphere-ir-flat",
@@ -313,63 +298,11 @@ std::vector<std::string> experiment_ids() {
 std::vector<Signature> experiment_signatures(const std::string& id, const std::string& dir,
                                              const SignatureOptions& o) {
   if (id == "wheeled-deprivation") return deprivation(dir, o);
-  const auto ids = experiment_ids();
-  if (std::find(ids.begin(), ids.end(), id) == ids.end()) {
-    throw std::runtime_error("no signatures for experiment '" + id + "'");
-  }
-  const RecordTable motors = RecordTable::load(dir + "/motors.csv");
   if (id == "wheeled-wandering") return wandering(dir);
-  const RecordTable dominant = RecordTable::load(dir + "/dominant_sensors.csv");
-  const RecordTable pose = RecordTable::load(dir + "/pose.csv");
-  require_rows(dominant, 20, "dominant_sensors.csv");
-  const int channels = channels_with_prefix(dominant, 'x');
-  const bool ir = id == "sphere-ir-flat";
-  const ModeSummary s = modes_of(dominant, 'x', channels, ir ? 20.0 : 10.0, 0.1, 0.15);
-  std::vector<Signature> out = {
-      activity(motors, 3.0),
-      {"longest_rolling_mode_s", s.longest_s, ir ? 30.0 : 20.0, true,
-       "longest stretch of a dominant sensor frequency (above 0.15 Hz: rolling, not drift) held "
-       "within 0.1 Hz"},
-      {"distinct_rolling_modes", static_cast<double>(s.distinct), 1.5, true,
-       "distinct frequencies among the held modes (the mode changes over time)"}};
-  if (id != "sphere-axis-basin") {
-    out.push_back({"travel_m", largest_distance_from_start(pose), 5.0, true,
-                   "largest distance from the start (the sphere travels)"});
-    return out;
-  }
-  const Circulation c =
-      circulation(pose.column("t"), pose.column("px"), pose.column("py"), 10.0, 0.15, 0.3);
-  out.push_back({"circulation_turns", c.turns, 2.0, true,
-                 "turns around the basin's centre in the longest stretch at near-constant radius "
-                 "(radius CV < 0.15 over 10 s windows)"});
-  // det A falls while a mode lasts and recovers: the largest drop of |det A| from a running
-  // maximum to a minimum that is followed by a recovery to at least half that maximum.
-  const RecordTable state = RecordTable::load(dir + "/state.csv");
-  require_rows(state, 20, "state.csv");
-  const auto& det = state.column("det_A");
-  int recoveries = 0;
-  double peak = std::abs(det.front()), trough = peak;
-  bool fallen = false;
-  for (double d : det) {
-    const double v = std::abs(d);
-    if (!fallen) {
-      if (v > peak) peak = trough = v;
-      if (v < 0.2 * peak) {
-        fallen = true;
-        trough = v;
-      }
-    } else {
-      trough = std::min(trough, v);
-      if (v > 0.5 * peak) {
-        ++recoveries;
-        fallen = false;
-        peak = trough = v;
-      }
-    }
-  }
-  out.push_back({"det_A_fall_and_recovery", static_cast<double>(recoveries), 0.5, true,
-                 "times |det A| fell below 0.2x its running peak and recovered above 0.5x it"});
-  return out;
+  if (id == "sphere-axis-flat") return rolling(dir);
+  if (id == "sphere-ir-flat") return infrared(dir);
+  if (id == "sphere-axis-basin") return basin(dir);
+  throw std::runtime_error("no signatures for experiment '" + id + "'");
 }
 
 }  // namespace hk::monitor

@@ -30,9 +30,8 @@ bool RobotMonitor::state(StateRecord s, int n, int m) {
   return true;
 }
 
-void RobotMonitor::pose(std::uint64_t seq, double sim_time_s, const double* position,
-                        const double* velocity) {
-  records_.pose(seq, sim_time_s, position, velocity);
+void RobotMonitor::pose(const PoseRecord& p) {
+  records_.pose(p);
   ++pose_samples_;
 }
 

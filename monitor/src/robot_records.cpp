@@ -109,7 +109,7 @@ RobotRecords::RobotRecords(const std::string& root, const std::string& robot, in
   sensors_ = open("sensors.csv", "seq,t" + xs);
   motors_ = open("motors.csv", "seq,t" + ys);
   state_ = open("state.csv", state);
-  pose_ = open("pose.csv", "seq,t,px,py,pz,radius,speed");
+  pose_ = open("pose.csv", "seq,t,px,py,pz,radius,speed,qw,qx,qy,qz,wx,wy,wz");
   health_ = open("health.csv",
                  "wall_s,daemon,steps,rate_hz,overruns,deadline_misses,rejected_frames,"
                  "wakeup_p50_us,wakeup_p99_us,wakeup_max_us,learning_frozen");
@@ -180,11 +180,15 @@ void RobotRecords::state(const StateRecord& s, const ModelMatrixSummary& model) 
                s.frozen ? 1 : 0);
 }
 
-void RobotRecords::pose(std::uint64_t seq, double t, const double* p, const double* v) {
-  std::fprintf(pose_, "%llu,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n",
-               static_cast<unsigned long long>(seq), t, p[0], p[1], p[2],
+void RobotRecords::pose(const PoseRecord& r) {
+  const double *p = r.position, *q = r.orientation, *v = r.velocity, *w = r.angular_velocity;
+  std::fprintf(pose_,
+               "%llu,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
+               "%.10g\n",
+               static_cast<unsigned long long>(r.seq), r.t, p[0], p[1], p[2],
                std::sqrt(p[0] * p[0] + p[1] * p[1]),
-               std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+               std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), q[0], q[1], q[2], q[3], w[0],
+               w[1], w[2]);
 }
 
 void RobotRecords::health(const HealthRecord& h) {

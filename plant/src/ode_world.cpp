@@ -56,7 +56,7 @@ void OdeWorld::near_callback(void* data, dGeomID a, dGeomID b) {
     s.mu = ma->mu * mb->mu;
     s.slip1 = s.slip2 = ma->slip + mb->slip;
     s.soft_erp = 0.9;
-    s.soft_cfm = 1e-4;
+    s.soft_cfm = std::max(ma->soft_cfm, mb->soft_cfm);
     const double rolling = std::max(ma->rolling, mb->rolling);
     if (rolling > 0.0) {
       s.mode |= dContactRolling;

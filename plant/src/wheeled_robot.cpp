@@ -11,8 +11,8 @@ constexpr double kWheelMass_kg = 0.2;
 constexpr double kWheelOffset_m = 0.35;
 constexpr double kHalfPi = 1.5707963267948966;
 
-const SurfaceMaterial kWheelSurface{5.0, 0.0, 0.0};
-const SurfaceMaterial kBodySurface{0.1, 0.0, 0.0};
+const SurfaceMaterial kWheelSurface{5.0, 0.0, 0.0, 0.1};
+const SurfaceMaterial kBodySurface{0.1, 0.0, 0.0, 0.1};
 
 }  // namespace
 

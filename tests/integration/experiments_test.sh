@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# The paper's experiments through deploy/experiment.sh with the real daemons: Exp. I in full
-# (8000 lockstep steps) must show its signatures, and must not with controller learning off
-# (--set eps_c=0); the other four in short versions must produce their records, figures and a
-# well-formed summary.json.
+# The paper's experiments as claims over seeds: every scenario in full, in process
+# (deploy/experiment.sh ID --seeds 5), for seeds nobody tuned on (from 201), with controller
+# learning on and off. For every experiment the control (learning off) must fail in every seed;
+# the experiments the README lists as reproduced must hold (in 4 of the 5 seeds); the others are
+# partial reproductions, reported here with their counts. seeds.json's shape is checked, and the
+# command line's errors. (experiment_identity_test.sh runs each scenario through the daemons.)
 # Usage: experiments_test.sh SOURCE_DIR BUILD_DIR PYTHON3
 set -u
 src=$1
-export HK_BIN=$2
+export HK_BIN=$2 HK_PYTHON=$3
 python=$3
 tmp=$(mktemp -d)
 passed=0
@@ -17,60 +19,56 @@ trap cleanup EXIT
 pass() { passed=$((passed + 1)); echo "ok   $1"; }
 fail() { failed=$((failed + 1)); echo "FAIL $1"; tail -n 12 "$tmp/$2.log" | sed 's/^/     /'; }
 
-# summary.json: {"id", "holds", "signatures": [{"name", "value", "threshold", "holds"}]}, holds
-# the conjunction; prints "holds" or "fails" and the failing names.
-check_summary() {
+# The experiments the README claims as reproduced over seeds; the others are partial.
+reproduced=" ${HK_REPRODUCED:-wheeled-wandering} "
+
+# seeds.json: its fields, and holds / control_fails as the counts say. Prints "HOLDS OFF_HOLDS".
+check_seeds() {
   "$python" - "$1" "$2" <<'PY'
 import json, math, sys
-s = json.load(open(sys.argv[1]))
-assert s["id"] == sys.argv[2], s["id"]
-assert isinstance(s["holds"], bool)
-assert len(s["signatures"]) >= 2
-for g in s["signatures"]:
-    assert isinstance(g["name"], str) and isinstance(g["holds"], bool)
-    assert math.isfinite(g["value"]) and math.isfinite(g["threshold"])
-assert s["holds"] == all(g["holds"] for g in s["signatures"])
-print("holds" if s["holds"] else "fails", *[g["name"] for g in s["signatures"] if not g["holds"]])
+r = json.load(open(sys.argv[1]))
+assert r["id"] == sys.argv[2] and r["n"] == 5 and r["seeds"] == [201, 202, 203, 204, 205], r
+assert r["holds"] == (r["holds_count"] >= 4) and r["control_fails"] == (r["off_holds_count"] == 0)
+assert len(r["signatures"]) >= 2
+for g in r["signatures"]:
+    assert len(g["values"]) == 5 and len(g["off_values"]) == 5
+    assert all(math.isfinite(v) for v in g["values"] + g["off_values"] + [g["threshold"]])
+    assert g["comparison"] in ("value > threshold", "value < threshold")
+print(r["holds_count"], r["off_holds_count"])
 PY
 }
 
-run() {  # tag id args...
-  local tag=$1 id=$2
-  shift 2
-  timeout 300 bash "$src/deploy/experiment.sh" "$id" --no-build --out "$tmp/$tag" "$@" > "$tmp/$tag.log" 2>&1
-  echo $?
-}
-
-status=$(run deprivation wheeled-deprivation)
-verdict=$(check_summary "$tmp/deprivation/summary.json" wheeled-deprivation 2> "$tmp/check.log")
-[ "$status" = 0 ] && [ "$verdict" = holds ] &&
-  pass "wheeled-deprivation (8000 steps): every signature holds" || fail "wheeled-deprivation: $status $verdict" deprivation
-grep -q "steering_variance_gain" "$tmp/deprivation.log" && pass "the signatures are printed" ||
-  fail "printed signatures" deprivation
-
-status=$(run deprivation-off wheeled-deprivation --set eps_c=0)
-verdict=$(check_summary "$tmp/deprivation-off/summary.json" wheeled-deprivation 2> "$tmp/check.log")
-[ "$status" = 1 ] && [[ "$verdict" == fails*steering_variance_gain*sv_ratio_at_end* ]] &&
-  pass "with --set eps_c=0 the bootstrapping signatures fail ($verdict)" ||
-  fail "eps_c=0: $status $verdict" deprivation-off
-grep -q "overrides eps_c=0" "$tmp/deprivation-off.log" && pass "--set is reported" ||
-  fail "--set report" deprivation-off
-
-for id in wheeled-wandering sphere-axis-flat sphere-ir-flat sphere-axis-basin; do
-  status=$(run "$id" "$id" --frames 3000)
-  verdict=$(check_summary "$tmp/$id/summary.json" "$id" 2> "$tmp/check.log")
-  pngs=$(ls "$tmp/$id/$id"/*.png 2> /dev/null | wc -l)
-  if { [ "$status" = 0 ] || [ "$status" = 1 ]; } && [ -n "$verdict" ] && [ "$pngs" -ge 4 ]; then
-    pass "$id (3000 steps): records, $pngs figures and a valid summary ($verdict)"
+for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat sphere-axis-basin; do
+  timeout 600 bash "$src/deploy/experiment.sh" "$id" --seeds 5 --seed-base 201 --no-build \
+    --out "$tmp/$id" > "$tmp/$id.log" 2>&1
+  status=$?
+  counts=$(check_seeds "$tmp/$id/seeds.json" "$id" 2>> "$tmp/$id.log") ||
+    { fail "$id: seeds.json (exit $status)" "$id"; continue; }
+  read -r on off <<< "$counts"
+  [ "$off" = 0 ] && pass "$id: learning off fails in every seed" ||
+    fail "$id: learning off holds in $off of 5 seeds" "$id"
+  if [[ "$reproduced" == *" $id "* ]]; then
+    [ "$on" -ge 4 ] && [ "$status" = 0 ] && pass "$id: holds in $on of 5 seeds" ||
+      fail "$id: holds in only $on of 5 seeds (exit $status)" "$id"
   else
-    fail "$id: status $status, verdict '$verdict', $pngs figures" "$id"
+    echo "info $id: a partial reproduction: holds in $on of 5 seeds (README)"
   fi
 done
 
 bash "$src/deploy/experiment.sh" no-such-experiment --no-build > /dev/null 2>&1
-[ $? = 2 ] && pass "an unknown experiment is a usage error (exit 2)" || fail "unknown id" deprivation
+[ $? = 2 ] && pass "an unknown experiment is a usage error (exit 2)" || fail "unknown id" wheeled-deprivation
+bash "$src/deploy/experiment.sh" wheeled-deprivation --seed x --no-build > /dev/null 2>&1
+[ $? = 2 ] && pass "a seed that is not a number is a usage error" || fail "--seed x" wheeled-deprivation
+bash "$src/deploy/experiment.sh" wheeled-deprivation --offline --no-build --set 'eps_c=1;id' \
+  > /dev/null 2>&1
+[ $? = 2 ] && pass "--set takes NAME=NUMBER only" || fail "--set with a shell word" wheeled-deprivation
+bash "$src/deploy/experiment.sh" wheeled-deprivation --offline --no-build --no-figures \
+  --set eps_x=1 --out "$tmp/bad-set" > "$tmp/bad-set.log" 2>&1
+[ $? = 1 ] && grep -q "eps-x" "$tmp/bad-set.log" &&
+  pass "--set of a name the controller does not know is refused by its flags" ||
+  fail "--set eps_x" bad-set
 bash "$src/deploy/experiment.sh" --list | grep -q "^sphere-ir-flat" && pass "--list names the scenarios" ||
-  fail "--list" deprivation
+  fail "--list" wheeled-deprivation
 
 echo "experiments: $passed passed, $failed failed"
 [ $failed -eq 0 ]

@@ -31,21 +31,22 @@ double yaw(const hk::plant::Pose& p) {
 }  // namespace
 
 TEST_CASE("EqualCommandsDriveStraight", "[plant][wheeled]") {
-  const double y = GENERATE(0.5, -0.3);
+  // Up to the top speed: the robot once turned unstable above about 0.8 of it and spun in place.
+  const double y = GENERATE(0.5, -0.3, 0.95, -0.95);
   Plant plant(wheeled());
   const double command[2] = {y, y};
   REQUIRE(plant.set_motors(command, 2) == hk::plant::MotorStatus::kApplied);
   run(plant, 2.0);  // accelerate
   const auto start = plant.pose();
-  run(plant, 3.0);
+  run(plant, 10.0);
   const auto end = plant.pose();
-  const double speed = (end.position_m[0] - start.position_m[0]) / 3.0;
+  const double speed = (end.position_m[0] - start.position_m[0]) / 10.0;
   const double expected = y * hk::plant::kWheelMaxSpeed_rad_s * hk::plant::kWheelRadius_m;
   INFO("speed " << speed << " m/s, expected " << expected << ", lateral "
                 << end.position_m[1] - start.position_m[1]);
   // Within 10 %: the motors reach their target velocity, the wheels roll without much slip.
   CHECK(speed == Approx(expected).epsilon(0.1));
-  CHECK(std::abs(end.position_m[1] - start.position_m[1]) < 0.05 * std::abs(expected) * 3.0);
+  CHECK(std::abs(end.position_m[1] - start.position_m[1]) < 0.05 * std::abs(expected) * 10.0);
   CHECK(std::abs(yaw(end)) < 0.05);
 }
 

@@ -338,8 +338,14 @@ class MonitorLoop {
     while (pose_.take(pose_sample_, writer)) {
       MonitoredRobot* r = existing(pose_sample_.robot().to_string());
       if (r == nullptr || !accepted(r->name, writer)) continue;
-      r->monitor->pose(pose_sample_.seq(), pose_sample_.sim_time_s(),
-                       pose_sample_.position_m().data(), pose_sample_.linear_velocity_m_s().data());
+      hk::monitor::PoseRecord p;
+      p.seq = pose_sample_.seq();
+      p.t = pose_sample_.sim_time_s();
+      p.position = pose_sample_.position_m().data();
+      p.orientation = pose_sample_.orientation().data();
+      p.velocity = pose_sample_.linear_velocity_m_s().data();
+      p.angular_velocity = pose_sample_.angular_velocity_rad_s().data();
+      r->monitor->pose(p);
     }
     while (health_in_.take(health_sample_, writer)) {
       MonitoredRobot* r = existing(health_sample_.robot().to_string());

@@ -30,7 +30,7 @@ class RobotMonitor {
   void motors(std::uint64_t seq, const double* y, int m);
   // s.t is set here, from the sensor frame s.seq. False when A is not n x m or not finite.
   bool state(StateRecord s, int n, int m);
-  void pose(std::uint64_t seq, double sim_time_s, const double* position, const double* velocity);
+  void pose(const PoseRecord& p);
   void health(const RobotRecords::HealthRecord& h) { records_.health(h); }
   void flush() { records_.flush(); }
 

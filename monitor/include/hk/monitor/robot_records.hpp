@@ -9,7 +9,9 @@
 //   motors.csv             seq,t,y0..y{m-1}
 //   state.csv              step,seq,t,E,xi_norm,det_A,sv_ratio,sv0..,A_i_j..,C_i_j..,h..,b..,
 //                          learn_controller,learn_model,frozen   (A n x m, C m x n, row-major)
-//   pose.csv               seq,t,px,py,pz,radius,speed          (radius = sqrt(px^2 + py^2))
+//   pose.csv               seq,t,px,py,pz,radius,speed,qw,qx,qy,qz,wx,wy,wz
+//                          (radius = sqrt(px^2 + py^2); q the body-to-world unit quaternion,
+//                          w the angular velocity in world coordinates, rad/s)
 //   health.csv             wall_s,daemon,steps,rate_hz,overruns,deadline_misses,rejected_frames,
 //                          wakeup_p50_us,wakeup_p99_us,wakeup_max_us,learning_frozen
 //                          (every hk/health sample of the robot's plant and controller; daemon is
@@ -42,6 +44,16 @@ struct StateRecord {
   bool learn_controller = false, learn_model = false, frozen = false;
 };
 
+// The plant's ground truth at sensor frame `seq` (PlantPose).
+struct PoseRecord {
+  std::uint64_t seq = 0;
+  double t = 0;
+  const double* position = nullptr;          // 3, m
+  const double* orientation = nullptr;       // 4, w x y z
+  const double* velocity = nullptr;          // 3, m/s
+  const double* angular_velocity = nullptr;  // 3, rad/s, world coordinates
+};
+
 class RobotRecords {
  public:
   static constexpr int kMaxEarlierRuns = 1000;
@@ -58,7 +70,7 @@ class RobotRecords {
   void sensors(std::uint64_t seq, double t, const double* x);
   void motors(std::uint64_t seq, double t, const double* y);
   void state(const StateRecord& s, const ModelMatrixSummary& model);
-  void pose(std::uint64_t seq, double t, const double* position, const double* velocity);
+  void pose(const PoseRecord& p);
   struct HealthRecord {
     double wall_s = 0;
     int daemon = 2;

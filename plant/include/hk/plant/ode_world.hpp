@@ -5,7 +5,8 @@
 //
 // Contacts: every geom in the space may carry a SurfaceMaterial (geom data). A contact between
 // two geoms gets friction mu = mu_1 * mu_2 (pyramid approximation), slip = slip_1 + slip_2 (force-
-// dependent slip), rolling friction max(rolling_1, rolling_2), soft ERP 0.9 and soft CFM 1e-4.
+// dependent slip), rolling friction max(rolling_1, rolling_2), soft ERP 0.9 and soft CFM
+// max(soft_cfm_1, soft_cfm_2).
 // Geoms of bodies joined by a joint do not collide. Geoms without a material do not collide.
 // Deterministic: the same sequence of inputs gives bit-identical states, also with several worlds
 // in one process (each keeps its own state of ODE's internal random generator).
@@ -18,6 +19,10 @@ struct SurfaceMaterial {
   double mu;       // Coulomb friction coefficient (combined by product)
   double slip;     // force-dependent slip (combined by sum)
   double rolling;  // rolling friction coefficient rho (combined by max); 0 = none
+  // Contact softness (constraint force mixing, combined by max). The authors' wheeled robot has
+  // soft contacts (0.1): with stiff ones (1e-4) it turned unstable above about 0.8 of its top
+  // speed, started to spin about the vertical with both wheels driving forward, and kept spinning.
+  double soft_cfm = 1e-4;
 };
 
 class OdeWorld {

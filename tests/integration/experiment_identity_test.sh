@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# The in-process runner (hk-experiment, deploy/experiment.sh --offline) writes the records of the
+# distributed run: for every scenario, a shortened run through the daemons (hk-plant,
+# hk-controller, hk-monitor, hk-param over DDS in lockstep) and the same run in process, with a
+# seed that is not the file's, must give byte-identical CSV records (health.csv aside: it holds
+# wall-clock figures of the daemons) and the same summary.json. One case also runs the control
+# (--control off) both ways.
+# Usage: experiment_identity_test.sh SOURCE_DIR BUILD_DIR PYTHON3
+set -u
+src=$1
+export HK_BIN=$2 HK_PYTHON=$3
+python=$3
+tmp=$(mktemp -d)
+passed=0
+failed=0
+cleanup() { [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
+trap cleanup EXIT
+pass() { passed=$((passed + 1)); echo "ok   $1"; }
+fail() { failed=$((failed + 1)); echo "FAIL $1"; tail -n 12 "$tmp/$2.log" | sed 's/^/     /'; }
+
+compare() {  # tag id: every CSV of the distributed run equals the in-process one
+  local tag=$1 id=$2 differ=() files=0 f
+  for f in "$tmp/$tag-distributed/$id"/*.csv; do
+    [ "$(basename "$f")" = health.csv ] && continue
+    files=$((files + 1))
+    cmp -s "$f" "$tmp/$tag-offline/$id/$(basename "$f")" || differ+=("$(basename "$f")")
+  done
+  "$python" - "$tmp/$tag-distributed/summary.json" "$tmp/$tag-offline/summary.json" <<'PY' || differ+=(summary.json)
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert (a.pop("runner"), b.pop("runner")) == ("distributed", "in-process")
+assert a == b, (a, b)
+PY
+  if [ "$files" -ge 8 ] && [ ${#differ[@]} -eq 0 ]; then
+    pass "$tag: $files CSV records and summary.json identical in process and through the daemons"
+  else
+    fail "$tag: $files records; differ: ${differ[*]:-none}" "$tag-distributed"
+  fi
+}
+
+case_run() {  # tag id args...
+  local tag=$1 id=$2
+  shift 2
+  timeout 300 bash "$src/deploy/experiment.sh" "$id" --no-build --no-figures \
+    --out "$tmp/$tag-distributed" "$@" > "$tmp/$tag-distributed.log" 2>&1
+  timeout 120 bash "$src/deploy/experiment.sh" "$id" --offline --no-build --no-figures \
+    --out "$tmp/$tag-offline" "$@" > "$tmp/$tag-offline.log" 2>&1
+  compare "$tag" "$id"
+}
+
+case_run wheeled-deprivation wheeled-deprivation --seed 41 --frames 6000
+case_run wheeled-deprivation-off wheeled-deprivation --seed 41 --frames 6000 --control off
+for id in wheeled-wandering sphere-axis-flat sphere-ir-flat sphere-axis-basin; do
+  case_run "$id" "$id" --seed 42 --frames 3000
+done
+
+grep -q '^seed = ' "$tmp/wheeled-deprivation-offline/scenario.toml" &&
+  ! cmp -s <(grep -A4 'name = "C"' "$tmp/wheeled-deprivation-offline/scenario.toml") \
+    <(grep -A4 'name = "C"' "$src/deploy/scenarios/wheeled-deprivation.toml") &&
+  pass "--seed draws Exp. I's C anew (random-c) and sets the plant's and controller's seeds" ||
+  fail "--seed: C and seeds" wheeled-deprivation-offline
+timeout 60 bash "$src/deploy/experiment.sh" wheeled-wandering --offline --no-build --no-figures \
+  --seed 43 --frames 3000 --out "$tmp/other-seed" > "$tmp/other-seed.log" 2>&1
+! cmp -s "$tmp/other-seed/wheeled-wandering/sensors.csv" \
+  "$tmp/wheeled-wandering-offline/wheeled-wandering/sensors.csv" &&
+  ! cmp -s "$tmp/other-seed/wheeled-wandering/motors.csv" \
+  "$tmp/wheeled-wandering-offline/wheeled-wandering/motors.csv" &&
+  pass "another --seed gives another run (sensor and motor records differ)" ||
+  fail "--seed 43 vs 42" other-seed
+
+echo "experiment identity: $passed passed, $failed failed"
+[ $failed -eq 0 ]

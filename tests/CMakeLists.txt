@@ -42,7 +42,8 @@ add_executable(hk_plant_tests
   plant/infrared_and_basin_test.cpp
   plant/plant_test.cpp
   plant/paraboloid_basin_test.cpp
-  plant/motor_watchdog_test.cpp)
+  plant/motor_watchdog_test.cpp
+  plant/plant_behaviour_test.cpp)
 target_link_libraries(hk_plant_tests PRIVATE hk_plant Catch2::Catch2WithMain)
 catch_discover_tests(hk_plant_tests PROPERTIES LABELS unit)
 

@@ -126,6 +126,16 @@ std::vector<Signature> deprivation(const std::string& dir, const SignatureOption
   const auto end = rows_between(step, step.back() - 500, step.back() + 1);
   const double q_before = mean(along_q, before.first, before.second);
   const double q_2000 = mean(along_q, at_2000.first, at_2000.second);
+  // Steps after the switch until A has learnt q back (q^T A q above 0.5); the rest of the run when
+  // it never does. With learning off this is babbling: the same motor noise, no purpose.
+  const double after_switch = step.back() - o.switch_step;
+  double relearnt = after_switch;
+  for (std::size_t i = before.second; i < state.rows(); ++i) {
+    if (along_q[i] > 0.5) {
+      relearnt = step[i] - o.switch_step;
+      break;
+    }
+  }
 
   // After the switch: the heading's range, and the share of 1 s windows (50 frames) in which the
   // robot steers (|mean of y0 - y1| > 0.4: the wheels turn against each other) from 1000 steps
@@ -167,6 +177,9 @@ std::vector<Signature> deprivation(const std::string& dir, const SignatureOption
        "share of those windows without: straight and rotational modes are both visited"},
       {"sv_ratio_at_end", mean(state.column("sv_ratio"), end.first, end.second), 0.7, true,
        "smallest/largest singular value of A over the last 500 steps (A back near alpha I)"},
+      {"orthogonal_relearnt_after_steps", relearnt, 0.9 * after_switch, false,
+       "steps after the switch until q^T A q exceeds 0.5 again (the whole rest of the run when it "
+       "never does): against babbling, learning off with the same motor noise"},
   };
 }
 

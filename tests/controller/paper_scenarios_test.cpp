@@ -6,7 +6,10 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/LU>
+
 #include "hk/controller/homeokinetic_controller.hpp"
+#include "time_loop_error.hpp"
 
 using hk::controller::ControllerParams;
 using hk::controller::HomeokineticController;
@@ -158,4 +161,60 @@ TEST_CASE("ActivityEmergesFromDoNothingKnowNothing", "[paper][closed_loop]") {
   CHECK(early_rms < 0.02);
   CHECK(late_rms > 0.3);
   CHECK(max_late_E < 10.0);
+}
+
+TEST_CASE("DeprivationComesFromTheDynamicsFromTheUnitMatrix", "[paper][deprivation]") {
+  // Sec. 3.1 from A = I (a_init = 1), as Experiment I starts: with actions only along p, model
+  // damping erodes A's gain along p_perp (nothing excites it), while learning keeps the p gain.
+  ControllerParams p = deprivation_params();
+  p.a_init = 1.0;
+  p.damping = 0.0005;
+  HomeokineticController controller(2, 2, p);
+  controller.set_controller_matrix(kGamma * kP * kP.transpose());
+  LinearPlant plant(2, 0.01, 4);
+  plant.act(Eigen::Vector2d(0.3, 0.3));
+  CHECK(component(controller.state().A, kPPerp, kPPerp) == Approx(1.0));
+  double perp_at_2000 = 0;
+  run(controller, plant, 4550, [&](int t, HomeokineticController& c, const Eigen::VectorXd&) {
+    c.set_controller_bias(0.8 * std::sin(2 * kPi * t / 200.0) * kP);
+    if (t == 2000) perp_at_2000 = component(c.state().A, kPPerp, kPPerp);
+  });
+  const double perp = component(controller.state().A, kPPerp, kPPerp);
+  INFO("A =\n" << controller.state().A << "\nperp at 2000: " << perp_at_2000);
+  CHECK(perp < 0.25);
+  CHECK(perp < 0.5 * perp_at_2000);
+  CHECK(component(controller.state().A, kP, kP) == Approx(kAlpha).epsilon(0.1));
+}
+
+TEST_CASE("TheDeprivedLoopErrorLivesInTheUnlearntSubspace", "[paper][bootstrapping]") {
+  // Eq. 16-18 in the linear (small z) case: A = alpha p p^T, C = gamma p p^T + mu p_perp p_perp^T,
+  // an action y = s p + sigma p_perp gives xi = alpha sigma p_perp (Eq. 17), and with the model
+  // step dA = eps xi y^T, L = (A + dA) C. Then (L L^T)^-1 is (to leading order) the projector on
+  // p_perp, and E = xi^T (L L^T)^-1 xi grows as 1 / mu^2 (Eq. 18): halving mu quadruples E.
+  const double s = 0.5, sigma = 0.1, eps = 0.1, gamma = kGamma;
+  const auto E_of = [&](double mu, double* perp_over_p) {
+    const Eigen::Vector2d y = s * kP + sigma * kPPerp;
+    const Eigen::Vector2d xi = kAlpha * sigma * kPPerp;
+    const Eigen::Matrix2d A = kAlpha * kP * kP.transpose() + eps * xi * y.transpose();
+    const Eigen::Matrix2d C = gamma * kP * kP.transpose() + mu * kPPerp * kPPerp.transpose();
+    hk::controller::TimeLoopError tle(2, 2);
+    // y = 0 for the loop's derivative: g' = 1, the linear case the paper treats.
+    REQUIRE(tle.evaluate(C, A, Eigen::VectorXd::Zero(2), xi, 0.0));
+    const Eigen::Matrix2d L = A * C;
+    const Eigen::Matrix2d inverse = (L * L.transpose()).inverse();
+    *perp_over_p = kPPerp.dot(inverse * kPPerp) / std::abs(kP.dot(inverse * kP));
+    return tle.error();
+  };
+  double ratio_mu = 0, ratio_2mu = 0;
+  const double mu = 0.01;
+  const double e1 = E_of(mu, &ratio_mu), e2 = E_of(2 * mu, &ratio_2mu);
+  INFO("E(mu) = " << e1 << ", E(2 mu) = " << e2
+                  << ", Eq. 18: " << 1 / (2 * sigma * sigma * eps * eps * mu * mu)
+                  << "; perp/p of (L L^T)^-1: " << ratio_mu << ", " << ratio_2mu);
+  CHECK(ratio_mu >= 100);
+  CHECK(ratio_2mu >= 100);
+  CHECK(e1 / e2 == Approx(4.0).epsilon(0.1));
+  // With unit p and p_perp (Eq. 14) the value is exactly 1 / (sigma^2 eps^2 mu^2) here; the paper
+  // prints 1 / (2 sigma^2 eps^2 mu^2) (and 1 / 4 in the line before): a factor in its algebra.
+  CHECK(e1 == Approx(1 / (sigma * sigma * eps * eps * mu * mu)).epsilon(1e-6));
 }

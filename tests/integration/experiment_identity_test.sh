@@ -51,7 +51,8 @@ case_run() {  # tag id args...
 
 case_run wheeled-deprivation wheeled-deprivation --seed 41 --frames 6000
 case_run wheeled-deprivation-off wheeled-deprivation --seed 41 --frames 6000 --control off
-for id in wheeled-wandering sphere-axis-flat sphere-ir-flat sphere-axis-basin; do
+case_run wheeled-wandering wheeled-wandering --seed 42 --frames 7000  # its signatures need 2 minutes
+for id in sphere-axis-flat sphere-ir-flat sphere-axis-basin; do
   case_run "$id" "$id" --seed 42 --frames 3000
 done
 
@@ -61,7 +62,7 @@ grep -q '^seed = ' "$tmp/wheeled-deprivation-offline/scenario.toml" &&
   pass "--seed draws Exp. I's C anew (random-c) and sets the plant's and controller's seeds" ||
   fail "--seed: C and seeds" wheeled-deprivation-offline
 timeout 60 bash "$src/deploy/experiment.sh" wheeled-wandering --offline --no-build --no-figures \
-  --seed 43 --frames 3000 --out "$tmp/other-seed" > "$tmp/other-seed.log" 2>&1
+  --seed 43 --frames 7000 --out "$tmp/other-seed" > "$tmp/other-seed.log" 2>&1
 ! cmp -s "$tmp/other-seed/wheeled-wandering/sensors.csv" \
   "$tmp/wheeled-wandering-offline/wheeled-wandering/sensors.csv" &&
   ! cmp -s "$tmp/other-seed/wheeled-wandering/motors.csv" \

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -42,4 +43,76 @@ TEST_CASE("RecordTableReadsColumnsAndNamesBadLines", "[monitor][signatures]") {
 
 TEST_CASE("UnknownExperimentIsRefused", "[monitor][signatures]") {
   CHECK_THROWS_WITH(experiment_signatures("no-such", ".", {}), Catch::Contains("no-such"));
+}
+
+namespace {
+
+enum class DetA { kFallsAndRecovers, kOnlyFalls, kNoise };
+
+// Records of a synthetic basin run at 50 Hz: 100 s near the centre, 6 laps on a 2 m circle (60 s),
+// 140 s near the centre again; motors quiet for 2 s, then active; det A as `det`.
+std::string basin_records(const std::string& name, DetA det) {
+  const std::string dir = "signatures_" + name;
+  std::filesystem::create_directories(dir);
+  std::ofstream motors(dir + "/motors.csv"), pose(dir + "/pose.csv"), state(dir + "/state.csv");
+  motors << "seq,t,y0,y1,y2\n";
+  pose << "seq,t,px,py\n";
+  state << "step,seq,t,det_A\n";
+  unsigned noise = 12345;
+  for (int k = 0; k < 300 * 50; ++k) {
+    const double t = k * 0.02;
+    const double y = t < 2 ? 0.01 : 0.5 * std::sin(t);
+    motors << k << ',' << t << ',' << y << ',' << -y << ',' << y << '\n';
+    const bool circling = t >= 100 && t < 160;
+    const double a = kTwoPi * 0.1 * (t - 100);
+    pose << k << ',' << t << ',' << (circling ? 2 * std::cos(a) : 0.1 * std::sin(0.3 * t)) << ','
+         << (circling ? 2 * std::sin(a) : 0.05) << '\n';
+    if (k % 5 != 0) continue;
+    double d = 0.2;
+    if (det == DetA::kNoise) {
+      noise = noise * 1103515245u + 12345u;
+      d = 0.1 + 0.1 * static_cast<double>(noise % 1000) / 1000.0;
+    } else if (t >= 100) {
+      const double during = 0.2 * std::pow(0.1, std::min(1.0, (t - 100) / 60));
+      d = t < 160 || det == DetA::kOnlyFalls ? during : std::min(0.2, 0.02 + 0.009 * (t - 160));
+    }
+    state << k << ',' << k << ',' << t << ',' << d << '\n';
+  }
+  return dir;
+}
+
+double value_of(const std::vector<Signature>& s, const std::string& name, bool* holds) {
+  for (const auto& g : s) {
+    if (g.name == name) {
+      *holds = g.holds();
+      return g.value;
+    }
+  }
+  FAIL("no signature " << name);
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("BasinSignaturesNeedCirculationAndDetAFallingAndRecovering", "[monitor][signatures]") {
+  bool holds = false;
+  const auto good = experiment_signatures("sphere-axis-basin",
+                                          basin_records("good", DetA::kFallsAndRecovers), {});
+  for (const auto& g : good) {
+    INFO(g.name << " = " << g.value);
+    CHECK(g.holds());
+  }
+  CHECK(value_of(good, "circulation_laps", &holds) >= 4);
+  const auto falls =
+      experiment_signatures("sphere-axis-basin", basin_records("falls", DetA::kOnlyFalls), {});
+  CHECK(value_of(falls, "det_A_fall_in_circulation", &holds) > 2);
+  CHECK(holds);
+  value_of(falls, "det_A_recovery_after_circulation", &holds);
+  CHECK_FALSE(holds);
+  const auto noise =
+      experiment_signatures("sphere-axis-basin", basin_records("noise", DetA::kNoise), {});
+  value_of(noise, "det_A_fall_in_circulation", &holds);
+  CHECK_FALSE(holds);
+  value_of(noise, "det_A_recovery_after_circulation", &holds);
+  CHECK_FALSE(holds);
 }

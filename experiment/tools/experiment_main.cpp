@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
     bool figures = false;
     if (!no_figures) {
       hk::monitor::FigureRenderer renderer("hk-experiment: " + config.robot);
-      figures = renderer.render(run.monitor().figure_inputs(config.robot)) && renderer.finish();
+      hk::monitor::FigureInputs inputs = run.monitor().figure_inputs(config.robot);
+      inputs.svg = true;
+      figures = renderer.render(inputs) && renderer.finish();
     }
     std::printf(
         "hk-experiment: %s: %llu frames, %.1f s simulated in %.2f s (%.0fx real time); records "

@@ -17,10 +17,15 @@ Vec cross(const Vec& a, const Vec& b) {
 double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double norm(const Vec& a) { return std::sqrt(dot(a, a)); }
 
+// The series' sample step (0 for fewer than two samples).
+double step_of(const std::vector<double>& t) {
+  return t.size() < 2 ? 0.0 : (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+}
+
 // Samples per window (at least 1) from the series' step.
 std::size_t samples_per_window(const std::vector<double>& t, double window_s) {
-  if (t.size() < 2) return 1;
-  const double step = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  const double step = step_of(t);
+  if (step <= 0) return 1;
   return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window_s / step)));
 }
 
@@ -96,7 +101,7 @@ std::vector<RollingMode> rolling_modes(const std::vector<double>& t, const std::
     }
     RollingMode mode;
     mode.start_s = t[i * n];
-    mode.end_s = t[std::min(t.size() - 1, (j + 1) * n - 1)];
+    mode.end_s = mode.start_s + static_cast<double>((j - i + 1) * n) * step_of(t);
     mode.axis = axis;
     mode.speed_rad_s = speed_sum / static_cast<double>(j - i + 1);
     if (mode.duration_s() >= o.min_hold_s) modes.push_back(mode);
@@ -115,6 +120,20 @@ int distinct_axes(const std::vector<RollingMode>& modes, double min_angle_deg) {
     if (!seen) axes.push_back(mode.axis);
   }
   return static_cast<int>(axes.size());
+}
+
+int separate_modes(const std::vector<RollingMode>& modes, double min_gap_s, double min_angle_deg) {
+  const double cos_min = std::cos(min_angle_deg * kPi / 180);
+  int count = 0;
+  const RollingMode* last = nullptr;
+  for (const auto& mode : modes) {
+    if (last == nullptr || mode.start_s - last->end_s >= min_gap_s ||
+        std::abs(dot(mode.axis, last->axis)) < cos_min) {
+      ++count;
+    }
+    last = &mode;
+  }
+  return count;
 }
 
 int speed_levels(const std::vector<RollingMode>& modes, double ratio) {
@@ -150,7 +169,7 @@ std::vector<Stretch> resting_stretches(const std::vector<double>& t, const std::
     }
     std::size_t j = i;
     while (j + 1 < speed.size() && speed[j + 1] < max_speed_rad_s) ++j;
-    const Stretch s{t[i * n], t[std::min(t.size() - 1, (j + 1) * n - 1)]};
+    const Stretch s{t[i * n], t[i * n] + static_cast<double>((j - i + 1) * n) * step_of(t)};
     if (s.duration_s() >= min_hold_s) out.push_back(s);
     i = j + 1;
   }

@@ -51,27 +51,36 @@ std::vector<Lap> laps(const std::vector<double>& t, const std::vector<double>& p
 std::vector<CirculationEpisode> circulation_episodes(const std::vector<Lap>& laps,
                                                      double max_variation, int min_laps,
                                                      double min_radius_m) {
+  // A lap's radii within +-max_variation of `mid`.
+  const auto within = [&](const Lap& l, double mid) {
+    return l.min_radius_m > min_radius_m && l.min_radius_m >= (1 - max_variation) * mid &&
+           l.max_radius_m <= (1 + max_variation) * mid;
+  };
+  const auto own_mid = [](const Lap& l) { return (l.min_radius_m + l.max_radius_m) / 2; };
   std::vector<CirculationEpisode> out;
   std::size_t i = 0;
   while (i < laps.size()) {
-    double lo = laps[i].min_radius_m, hi = laps[i].max_radius_m;
-    const auto fits = [&](double a, double b) {
-      return a > min_radius_m && (b - a) <= max_variation * (b + a);
-    };
-    if (!fits(lo, hi)) {
+    if (!within(laps[i], own_mid(laps[i]))) {
       ++i;
       continue;
     }
+    // The next lap must turn the same way and lie within the band around the median mid radius
+    // of the (up to) three laps before it: a radius that drifts slowly stays one episode.
     std::size_t j = i;
-    while (j + 1 < laps.size() && laps[j + 1].direction == laps[i].direction &&
-           laps[j + 1].start_s == laps[j].end_s &&
-           fits(std::min(lo, laps[j + 1].min_radius_m), std::max(hi, laps[j + 1].max_radius_m))) {
+    while (j + 1 < laps.size() && laps[j + 1].direction == laps[i].direction) {
+      std::vector<double> mids;
+      for (std::size_t k = (j >= i + 2 ? j - 2 : i); k <= j; ++k) mids.push_back(own_mid(laps[k]));
+      std::sort(mids.begin(), mids.end());
+      if (!within(laps[j + 1], mids[mids.size() / 2])) break;
       ++j;
-      lo = std::min(lo, laps[j].min_radius_m);
-      hi = std::max(hi, laps[j].max_radius_m);
     }
     const int count = static_cast<int>(j - i + 1);
     if (count >= min_laps) {
+      double lo = laps[i].min_radius_m, hi = laps[i].max_radius_m;
+      for (std::size_t k = i; k <= j; ++k) {
+        lo = std::min(lo, laps[k].min_radius_m);
+        hi = std::max(hi, laps[k].max_radius_m);
+      }
       out.push_back({laps[i].start_s, laps[j].end_s, count, laps[i].direction, (hi + lo) / 2,
                      (hi - lo) / (hi + lo)});
     }

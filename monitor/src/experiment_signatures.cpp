@@ -137,9 +137,9 @@ std::vector<Signature> deprivation(const std::string& dir, const SignatureOption
     }
   }
 
-  // After the switch: the heading's range, and the share of 1 s windows (50 frames) in which the
-  // robot steers (|mean of y0 - y1| > 0.4: the wheels turn against each other) from 1000 steps
-  // after the switch on.
+  // After the switch: the heading's range; and, from 1000 steps after the switch on, the share of
+  // 1 s windows of the robot's motion (from its pose) in which it rotates (the heading turns by
+  // more than 1 rad). A robot that stands and jitters, its wheels flipping, turns in none.
   const auto& pose_seq = pose.column("seq");
   const auto q = orientations(pose);
   std::vector<double> heading;
@@ -150,17 +150,19 @@ std::vector<Signature> deprivation(const std::string& dir, const SignatureOption
   const double turned = heading.empty() ? 0.0
                                         : *std::max_element(heading.begin(), heading.end()) -
                                               *std::min_element(heading.begin(), heading.end());
-  const auto& y0 = motors.column("y0");
-  const auto& y1 = motors.column("y1");
-  std::size_t windows = 0, steering = 0;
-  for (std::size_t k = static_cast<std::size_t>(o.switch_step) + 1000; k + 50 <= y0.size();
-       k += 50) {
-    double d = 0;
-    for (std::size_t i = k; i < k + 50; ++i) d += y0[i] - y1[i];
+  std::size_t windows = 0, rotating = 0;
+  for (std::size_t k = 1000; k + 50 < heading.size(); k += 50) {
     ++windows;
-    if (std::abs(d / 50) > 0.4) ++steering;
+    rotating += std::abs(heading[k + 50] - heading[k]) > 1.0;
   }
-  const double share = windows > 0 ? static_cast<double>(steering) / windows : 0.0;
+  const auto share = [&](std::size_t count) {
+    return windows > 0 ? static_cast<double>(count) / static_cast<double>(windows) : 0.0;
+  };
+  // A towards the unit matrix (times alpha, the p gain the model had learnt): both gains back.
+  const double alpha = mean(along_p, before.first, before.second);
+  const double gains_at_end =
+      std::min(mean(along_p, end.first, end.second), mean(along_q, end.first, end.second)) /
+      std::max(alpha, 1e-12);
   return {
       {"orthogonal_gain_before_switch", q_before, 0.25, false,
        "q^T A q (q orthogonal to the driving direction p) over the 500 steps before the switch: "
@@ -171,16 +173,41 @@ std::vector<Signature> deprivation(const std::string& dir, const SignatureOption
        "p^T A p before the switch: the excited direction is kept"},
       {"heading_turned_after_switch_rad", turned, kTwoPi, true,
        "range of the robot's unwrapped heading after the switch: it rotates, at least a full turn"},
-      {"steering_window_share", share, 0.2, true,
-       "share of 1 s windows, from 1000 steps after the switch, with |mean(y0 - y1)| > 0.4"},
-      {"straight_window_share", 1.0 - share, 0.2, true,
-       "share of those windows without: straight and rotational modes are both visited"},
-      {"sv_ratio_at_end", mean(state.column("sv_ratio"), end.first, end.second), 0.7, true,
-       "smallest/largest singular value of A over the last 500 steps (A back near alpha I)"},
+      {"rotating_window_share", share(rotating), 0.2, true,
+       "share of 1 s windows, from 1000 steps after the switch, in which the heading turns by "
+       "more than 1 rad"},
+      {"rotating_window_share_at_most", share(rotating), 0.8, false,
+       "the same share below 0.8: the robot does not only rotate (\"later both straight and "
+       "rotational modes are equally visited\"); a robot that stands and jitters turns in no "
+       "window"},
+      {"gains_at_end_over_alpha", gains_at_end, 0.7, true,
+       "the smaller of p^T A p and q^T A q over the last 500 steps, over p^T A p before the "
+       "switch: A back near alpha I, not only round"},
       {"orthogonal_relearnt_after_steps", relearnt, 0.9 * after_switch, false,
        "steps after the switch until q^T A q exceeds 0.5 again (the whole rest of the run when it "
        "never does): against babbling, learning off with the same motor noise"},
   };
+}
+
+// inside_over_outside() of the episodes over the largest of it for the episodes moved by k/20 of
+// the run (k = 1..19, wrapping around): above 1 when the model error is higher during the
+// episodes than at 19 other times of the run with the same pattern of episodes.
+double above_chance(const std::vector<double>& t, const std::vector<double>& v,
+                    const std::vector<FrequencyEpisode>& episodes, double from_s) {
+  if (episodes.empty() || t.empty()) return 0.0;
+  const double ratio = inside_over_outside(t, v, episodes, from_s);
+  const double span = t.back() - from_s;
+  double chance = 0;
+  for (int k = 1; k < 20; ++k) {
+    std::vector<FrequencyEpisode> moved = episodes;
+    for (auto& e : moved) {
+      const double length = e.end_s - e.start_s;
+      e.start_s = from_s + std::fmod(e.start_s - from_s + span * k / 20.0, span);
+      e.end_s = e.start_s + length;
+    }
+    chance = std::max(chance, inside_over_outside(t, v, moved, from_s));
+  }
+  return chance > 0 ? ratio / chance : 0.0;
 }
 
 // Exp. II (Fig. 2): jumps of y0's dominant frequency that decay gradually, more model error then.
@@ -197,15 +224,16 @@ std::vector<Signature> wandering(const std::string& dir) {
   }
   const auto episodes = decaying_jumps(t, peaks, FrequencyEpisodeOptions{});
   const double minutes = (t.back() - t.front()) / 60.0;
-  return {
-      {"decaying_jumps_per_10_min", episodes.size() * 10.0 / std::max(minutes, 1e-9), 1.5, true,
-       "rises of y0's dominant frequency (a peak holding 20 % of the power above DC; 5 s "
-       "running median) 1 Hz above its trailing 60 s median within 5 s that decay over 10 s "
-       "or more, per 10 minutes"},
-      {"model_error_during_jumps",
-       inside_over_outside(state.column("t"), state.column("xi_norm"), episodes, 30.0), 1.0, true,
-       "mean model error |xi| during those episodes over its mean outside them (after 30 s): "
-       "the model does not understand the high frequency modes well"}};
+  return {{"decaying_jumps_per_10_min", episodes.size() * 10.0 / std::max(minutes, 1e-9), 1.5, true,
+           "rises of y0's dominant frequency (a peak holding 20 % of the power above DC; 5 s "
+           "running median) 1 Hz above its trailing 60 s median within 5 s that decay over 10 s "
+           "or more, per 10 minutes"},
+          {"model_error_during_jumps",
+           above_chance(state.column("t"), state.column("xi_norm"), episodes, 30.0), 1.0, true,
+           "mean model error |xi| during those episodes over its mean outside them (after 30 s), "
+           "over the largest such ratio of the same episodes shifted in time by 19 fixed offsets "
+           "(a permutation test at 5 %): the model does not understand the high frequency modes "
+           "well"}};
 }
 
 RollingModeOptions rolling_options() {
@@ -226,13 +254,15 @@ std::vector<Signature> rolling(const std::string& dir) {
   const auto modes = rolling_modes(t, body_rates(pose), rolling_options());
   double longest = 0;
   for (const auto& m : modes) longest = std::max(longest, m.duration_s());
-  const double per_20_min = modes.size() * 1200.0 / std::max(t.back() - t.front(), 1e-9);
+  const double per_20_min =
+      separate_modes(modes, 5.0, 45.0) * 1200.0 / std::max(t.back() - t.front(), 1e-9);
   return {activity(motors, 3.0),
           {"longest_body_axis_mode_s", longest, 30.0, true,
            "longest stretch of 1 s windows whose mean body angular velocity exceeds 1 rad/s "
            "within 20 degrees of the stretch's first window: rolling about a body axis"},
           {"body_axis_modes_per_20_min", per_20_min, 2.5, true,
-           "such modes of at least 30 s, per 20 minutes: new stable rolling periods"},
+           "such modes of at least 30 s, per 20 minutes, each after 5 s without a mode or about an "
+           "axis 45 degrees from the one before: new stable rolling periods"},
           {"body_axes_of_modes", static_cast<double>(distinct_axes(modes, 45.0)), 1.5, true,
            "body axes among the modes more than 45 degrees apart: rolling about different axes"},
           {"travel_m", largest_distance_from_start(pose), 5.0, true,
@@ -298,7 +328,7 @@ std::vector<Signature> basin(const std::string& dir) {
            "medians): det A falls while the mode lasts"},
           {"det_A_recovery_after_circulation", recovery, 2.0, true,
            "smallest, over the episodes that end 30 s before the run, of the highest |det A| in "
-           "those 30 s over the episode's lowest (5 s running medians): it recovers"}};
+           "those 30 s over its value at the episode's end (5 s medians): it recovers"}};
 }
 
 }  // namespace

@@ -5,7 +5,8 @@ namespace hk::monitor {
 
 const std::string& figure_script() {
   static const std::string script =
-      R"gp(# hk-monitor figures: a fixed script, run in a robot's records folder.
+      R"gp(# hk-monitor figures: a fixed script, run in a robot's records folder: each figure as PNG, and as
+# SVG too when ARG9 is 'MAX_ENTRIES svg' (gnuplot -c takes nine arguments).
 # gnuplot -c figures.gp ROBOT N M SENSOR_SPECTRA MOTOR_SPECTRA STATE MOTOR_VALUES POSE MAX_ENTRIES
 robot = ARG1
 n = int(ARG2)
@@ -15,26 +16,37 @@ motor_spectra = int(ARG5)
 state = int(ARG6)
 motor_values = int(ARG7)
 pose = int(ARG8)
-max_entries = int(ARG9)
+max_entries = int(word(ARG9, 1))
+formats = word(ARG9, 2) eq 'svg' ? 'png svg' : 'png'
 k = n < m ? n : m
 a_first = 8 + k
 c_first = a_first + n * m
 entries = max_entries < n * m ? max_entries : n * m
 set datafile separator ','
 set key outside right
+# Spectrograms: low energy dark, a perceptually uniform map (viridis), one scale for every panel
+# of a figure (the strongest bin of its channels and six decades below), a labelled colour bar.
+set palette defined (0 '#440154', 1 '#472c7a', 2 '#3b518b', 3 '#2c718e', 4 '#21908d', 5 '#27ad81', 6 '#5cc863', 7 '#aadc32', 8 '#fde725')
+do for [fmt in formats] {
 do for [pass = 1:2] {
   if ((pass == 1 && motor_spectra) || (pass == 2 && sensor_spectra)) {
     kind = pass == 1 ? 'y' : 'x'
     what = pass == 1 ? 'motors' : 'sensors'
     channels = pass == 1 ? m : n
+    top = -300
+    do for [c = 0:channels - 1] {
+      stats sprintf('spectrogram_%s%d.csv', kind, c) using (log10($3 + 1e-12)) nooutput
+      if (STATS_max > top) { top = STATS_max }
+    }
     height = 220 * channels < 300 ? 300 : 220 * channels
-    set terminal pngcairo size 1200, height noenhanced
-    set output 'spectrogram_' . what . '.png'
-    set multiplot layout channels, 1 title robot . ': STFT of the ' . what . ' (log10 power)'
+    if (fmt eq 'png') { set terminal pngcairo size 1200, height noenhanced } else { set terminal svg size 1200, height noenhanced }
+    set output 'spectrogram_' . what . '.' . fmt
+    set multiplot layout channels, 1 title robot . ': STFT of the ' . what
     set view map
     unset key
     set ylabel 'Hz'
-    set palette rgb 33,13,10
+    set cbrange [top - 6:top]
+    set cblabel 'log10 power'
     do for [c = 0:channels - 1] {
       set title sprintf('%s%d', kind, c)
       if (c == channels - 1) { set xlabel 'time (s)' } else { unset xlabel }
@@ -43,14 +55,16 @@ do for [pass = 1:2] {
     unset multiplot
     unset view
     set view 60,30
+    set autoscale cb
+    unset cblabel
     unset xlabel
     unset ylabel
   }
 }
 set key outside right
 if (state) {
-  set terminal pngcairo size 1200,500 noenhanced
-  set output 'det_A.png'
+  if (fmt eq 'png') { set terminal pngcairo size 1200,500 noenhanced } else { set terminal svg size 1200,500 noenhanced }
+  set output 'det_A.' . fmt
   set title robot . ': det A and the singular-value ratio of A'
   set xlabel 'time (s)'
   set key top right inside
@@ -58,8 +72,8 @@ if (state) {
 }
 if (state || motor_values) {
   panels = (state ? 2 : 0) + (motor_values ? 1 : 0)
-  set terminal pngcairo size 1200, 300 * panels noenhanced
-  set output 'model_controller.png'
+  if (fmt eq 'png') { set terminal pngcairo size 1200, 300 * panels noenhanced } else { set terminal svg size 1200, 300 * panels noenhanced }
+  set output 'model_controller.' . fmt
   set multiplot layout panels, 1 title robot . ': model A, controller C and motor values'
   set key outside right
   unset xlabel
@@ -70,15 +84,19 @@ if (state || motor_values) {
     plot for [i = c_first:c_first + entries - 1] 'state.csv' using 3:i with lines title columnheader(i)
   }
   if (motor_values) {
-    set title 'motor values y'
+    set title m == 2 ? 'motor values y and the steering y0 - y1' : 'motor values y'
     set xlabel 'time (s)'
-    plot for [i = 3:2 + m] 'motors.csv' using 2:i with lines title columnheader(i)
+    if (m == 2) {
+      plot for [i = 3:4] 'motors.csv' using 2:i with lines title columnheader(i), '' using 2:($3 - $4) with lines title 'y0 - y1'
+    } else {
+      plot for [i = 3:2 + m] 'motors.csv' using 2:i with lines title columnheader(i)
+    }
   }
   unset multiplot
 }
 if (pose) {
-  set terminal pngcairo size 800,800 noenhanced
-  set output 'trajectory.png'
+  if (fmt eq 'png') { set terminal pngcairo size 800,800 noenhanced } else { set terminal svg size 800,800 noenhanced }
+  set output 'trajectory.' . fmt
   set title robot . ': path in the ground plane'
   set size ratio -1
   set xlabel 'x (m)'
@@ -86,6 +104,8 @@ if (pose) {
   unset key
   plot 'pose.csv' using 3:4 with lines
   set size noratio
+  unset ylabel
+}
 }
 unset output
 )gp";
@@ -102,7 +122,7 @@ std::vector<std::string> figure_arguments(const FigureInputs& in) {
           flag(in.state),
           flag(in.motor_values),
           flag(in.pose),
-          std::to_string(in.max_entries)};
+          std::to_string(in.max_entries) + (in.svg ? " svg" : "")};
 }
 
 }  // namespace hk::monitor

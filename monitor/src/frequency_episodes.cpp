@@ -87,12 +87,18 @@ std::vector<FrequencyEpisode> decaying_jumps(const std::vector<double>& t,
     std::size_t peak = i, j = i;
     while (j + 1 < f.size() && f[j + 1] >= e.baseline_hz + o.jump_hz / 2) {
       ++j;
-      if (f[j] > f[peak]) peak = j;
+      if (f[j] >= f[peak]) peak = j;  // the last sample at the top: where the decay begins
     }
     e.peak_s = t[peak];
     e.peak_hz = f[peak];
     e.end_s = t[j];
-    if (e.end_s - e.peak_s >= o.decay_s && j + 1 < f.size()) out.push_back(e);
+    // Gradual: from the peak it takes at least half_decay_s to come down to half its height.
+    const double half = e.baseline_hz + (e.peak_hz - e.baseline_hz) / 2;
+    std::size_t h = peak;
+    while (h < j && f[h] > half) ++h;
+    if (e.end_s - e.peak_s >= o.decay_s && t[h] - e.peak_s >= o.half_decay_s && j + 1 < f.size()) {
+      out.push_back(e);
+    }
     i = j + 1;
     last_low = std::min(i, f.size() - 1);
   }

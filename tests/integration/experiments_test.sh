@@ -3,9 +3,10 @@
 # The paper's experiments as claims over seeds: every scenario in full, in process
 # (deploy/experiment.sh ID --seeds 5), for seeds nobody tuned on (from 201), with controller
 # learning on and off. For every experiment the control (learning off) must fail in every seed;
-# the experiments the README lists as reproduced must hold (in 4 of the 5 seeds); the others are
-# partial reproductions, reported here with their counts. seeds.json's shape is checked, and the
-# command line's errors. (experiment_identity_test.sh runs each scenario through the daemons.)
+# the signatures the README claims as reproduced must hold in 4 of the 5 seeds, and the
+# experiments it claims whole (none yet) must hold; the rest are partial reproductions, reported
+# with their counts. seeds.json's shape is checked, and the command line's errors.
+# (experiment_identity_test.sh runs each scenario through the daemons.)
 # Usage: experiments_test.sh SOURCE_DIR BUILD_DIR PYTHON3
 set -u
 src=$1
@@ -19,32 +20,48 @@ trap cleanup EXIT
 pass() { passed=$((passed + 1)); echo "ok   $1"; }
 fail() { failed=$((failed + 1)); echo "FAIL $1"; tail -n 12 "$tmp/$2.log" | sed 's/^/     /'; }
 
-# The experiments the README claims as reproduced over seeds; the others are partial.
-reproduced=" ${HK_REPRODUCED:-wheeled-wandering} "
+# The experiments the README claims as reproduced over seeds (every signature in 4 of 5 seeds):
+# none yet. The signatures the README claims as reproduced on their own, per experiment: each must
+# hold in at least 4 of the 5 seeds with learning on.
+reproduced=" ${HK_REPRODUCED:-} "
+declare -A claimed=(
+  [wheeled-deprivation]="orthogonal_gain_before_switch orthogonal_gain_fall gain_along_p_before_switch"
+  [wheeled-wandering]="decaying_jumps_per_10_min"
+  [sphere-axis-flat]="activity_emerges travel_m"
+  [sphere-ir-flat]="activity_emerges travel_m"
+  [sphere-axis-basin]="activity_emerges"
+)
 
-# seeds.json: its fields, and holds / control_fails as the counts say. Prints "HOLDS OFF_HOLDS".
+# seeds.json: its fields, and holds / control_fails as the counts say. Prints "HOLDS OFF_HOLDS"
+# and, for each claimed signature, "NAME:COUNT".
 check_seeds() {
-  "$python" - "$1" "$2" <<'PY'
+  "$python" - "$1" "$2" $3 <<'PY2'
 import json, math, sys
 r = json.load(open(sys.argv[1]))
 assert r["id"] == sys.argv[2] and r["n"] == 5 and r["seeds"] == [201, 202, 203, 204, 205], r
 assert r["holds"] == (r["holds_count"] >= 4) and r["control_fails"] == (r["off_holds_count"] == 0)
 assert len(r["signatures"]) >= 2
+by_name = {}
 for g in r["signatures"]:
     assert len(g["values"]) == 5 and len(g["off_values"]) == 5
     assert all(math.isfinite(v) for v in g["values"] + g["off_values"] + [g["threshold"]])
     assert g["comparison"] in ("value > threshold", "value < threshold")
-print(r["holds_count"], r["off_holds_count"])
-PY
+    by_name[g["name"]] = g["holds_count"]
+print(r["holds_count"], r["off_holds_count"], *[f"{n}:{by_name[n]}" for n in sys.argv[3:]])
+PY2
 }
 
 for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat sphere-axis-basin; do
   timeout 600 bash "$src/deploy/experiment.sh" "$id" --seeds 5 --seed-base 201 --no-build \
     --out "$tmp/$id" > "$tmp/$id.log" 2>&1
   status=$?
-  counts=$(check_seeds "$tmp/$id/seeds.json" "$id" 2>> "$tmp/$id.log") ||
+  counts=$(check_seeds "$tmp/$id/seeds.json" "$id" "${claimed[$id]}" 2>> "$tmp/$id.log") ||
     { fail "$id: seeds.json (exit $status)" "$id"; continue; }
-  read -r on off <<< "$counts"
+  read -r on off signatures <<< "$counts"
+  for s in $signatures; do
+    [ "${s#*:}" -ge 4 ] && pass "$id: ${s%%:*} holds in ${s#*:} of 5 seeds" ||
+      fail "$id: ${s%%:*} holds in only ${s#*:} of 5 seeds" "$id"
+  done
   [ "$off" = 0 ] && pass "$id: learning off fails in every seed" ||
     fail "$id: learning off holds in $off of 5 seeds" "$id"
   if [[ "$reproduced" == *" $id "* ]]; then

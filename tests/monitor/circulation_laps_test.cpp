@@ -70,6 +70,11 @@ TEST_CASE("CirculationNeedsAConstantRadius", "[monitor][signatures]") {
   Path tiny;  // turning on the spot near the centre is no circulation
   tiny.circle(40, 0.1, 0.2);
   CHECK(circulation_episodes(laps(tiny.t, tiny.x, tiny.y), 0.10, 3, 0.3).empty());
+  Path drifting;  // 12 laps while the radius drifts from 2 to 2.8 m: one episode
+  for (int lap = 0; lap < 12; ++lap) drifting.circle(10, 2.0 + 0.07 * lap, 0.1);
+  const auto d = circulation_episodes(laps(drifting.t, drifting.x, drifting.y), 0.10, 3, 0.3);
+  REQUIRE(d.size() == 1);
+  CHECK(d[0].laps >= 10);
   Path back_and_forth;  // three laps one way, then three back: two episodes of three, not six
   back_and_forth.circle(30, 2.0, 0.1);
   back_and_forth.circle(30, 2.0, -0.1);

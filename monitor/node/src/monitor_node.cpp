@@ -474,7 +474,9 @@ class MonitorLoop {
       bool figures_ok = true;
       if (!o_.no_figures) {
         r.figures->finish();
-        figures_ok = r.figures->render(r.monitor->figure_inputs(r.name)) && r.figures->finish();
+        hk::monitor::FigureInputs last = r.monitor->figure_inputs(r.name);
+        last.svg = true;  // the run's final figures, also as SVG
+        figures_ok = r.figures->render(last) && r.figures->finish();
       }
       const auto& a = r.monitor->analysis();
       const auto& c = a.counters();

@@ -16,6 +16,9 @@
 //                          own axes. Windows are consecutive blocks of samples.
 //   distinct_axes          how many of the modes' axes differ pairwise by more than min_angle_deg
 //                          (as lines: rolling backwards about an axis is the same axis)
+//   separate_modes         the modes that are new rolling periods: after a gap of min_gap_s
+//                          without a mode, or about an axis more than min_angle_deg from the one
+//                          before (an axis that drifts is cut into back-to-back pieces: one mode)
 //   resting_stretches      stretches of at least min_hold_s in which every window's mean speed
 //                          |w| is below max_speed_rad_s
 //   speed_levels           how many modes' mean speeds differ pairwise by a factor > ratio
@@ -49,6 +52,7 @@ std::vector<RollingMode> rolling_modes(const std::vector<double>& t,
                                        const std::vector<std::array<double, 3>>& w_body,
                                        const RollingModeOptions& options);
 int distinct_axes(const std::vector<RollingMode>& modes, double min_angle_deg);
+int separate_modes(const std::vector<RollingMode>& modes, double min_gap_s, double min_angle_deg);
 int speed_levels(const std::vector<RollingMode>& modes, double ratio);
 
 struct Stretch {

@@ -5,14 +5,16 @@
 //   laps                  the path cut into laps around the basin's centre: a lap ends where the
 //                         unwrapped polar angle has turned 2 pi (either way) from the lap's start;
 //                         its radius figures are those of the samples in it
-//   circulation_episodes  runs of at least min_laps consecutive laps turning the same way whose
-//                         radii all lie within +-max_variation of the run's mid radius
-//                         ((max - min) / (max + min) <= max_variation) and above min_radius_m:
-//                         constant height, since the basin's height is a function of the radius
+//   circulation_episodes  runs of at least min_laps consecutive laps turning the same way, each
+//                         with its radii within +-max_variation of the median mid radius of the
+//                         (up to) three laps before it, and above min_radius_m: constant height
+//                         (the basin's height is a function of the radius), a slow drift allowed
 //   det_a_through         what |det A| does over an episode: its median over the first and over
 //                         the last settle_s of it, its smallest running median (over settle_s)
 //                         inside it, and its largest running median in the after_s that follow
-//                         (NaN when the run ends before that)
+//                         (NaN when the run ends before that). fall() = start / end, recovery()
+//                         = the largest after it / its end: a det A that only fluctuates inside
+//                         the episode does not pass for a recovery
 
 #include <vector>
 
@@ -29,7 +31,7 @@ struct CirculationEpisode {
   int laps = 0;
   int direction = 0;
   double radius_m = 0;          // mid radius (max + min) / 2
-  double radius_variation = 0;  // (max - min) / (max + min)
+  double radius_variation = 0;  // (max - min) / (max + min) over the whole episode
 };
 
 std::vector<Lap> laps(const std::vector<double>& t, const std::vector<double>& px,
@@ -43,7 +45,7 @@ struct DetThroughEpisode {
   double lowest = 0;                // smallest running median inside
   double highest_after = 0;         // largest running median in (end, end + after_s]; NaN: none
   double fall() const { return at_start / (at_end > 0 ? at_end : 1e-300); }
-  double recovery() const { return highest_after / (lowest > 0 ? lowest : 1e-300); }
+  double recovery() const { return highest_after / (at_end > 0 ? at_end : 1e-300); }
 };
 
 // t and det of state.csv (t increasing). Throws std::invalid_argument when the episode holds

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The gnuplot script that renders one robot's figures (PNG, pngcairo) from its CSV logs
-// (robot_records.hpp), in the style of the paper's figures:
+// The gnuplot script that renders one robot's figures (PNG with pngcairo, and SVG) from its CSV
+// logs (robot_records.hpp), in the style of the paper's figures (spectrograms: low energy dark on
+// the perceptually uniform viridis map, one colour scale across a figure's panels, a labelled
+// colour bar):
 //   spectrogram_motors.png   STFT of each y_j over time, log10 power (Fig. 2)
 //   spectrogram_sensors.png  STFT of each x_i over time (Fig. 3, 4, 5)
 //   det_A.png                det A and the singular-value ratio of A over time (Fig. 5)
-//   model_controller.png     the entries of A and of C, and the motor values y, over time (Fig. 1)
+//   model_controller.png     the entries of A and of C, the motor values y (with two motors also
+//                            the steering y0 - y1), over time (Fig. 1)
 //   trajectory.png           the robot's path in the ground plane, from hk/pose
 // The script is fixed text: nothing received is ever pasted into it. It runs in the robot's
 // records folder as `gnuplot -c figures.gp ARG1 ... ARG9` (figure_arguments()); the robot's name
@@ -24,13 +27,14 @@ struct FigureInputs {
   bool sensor_spectra = false, motor_spectra = false, state = false, pose = false,
        motor_values = false;
   int max_entries = 16;  // at most this many entries of A and of C are drawn
+  bool svg = false;      // also SVG files (at the end of a run: they take longer)
 };
 
 // The script text (the same for every robot and every call).
 const std::string& figure_script();
 
 // ARG1 .. ARG9 of the script: robot, n, m, then 0/1 for the sensor spectra, motor spectra, state,
-// motor values and pose figures, then max_entries.
+// motor values and pose figures, then max_entries, followed by " svg" for SVG files too.
 std::vector<std::string> figure_arguments(const FigureInputs& in);
 
 }  // namespace hk::monitor

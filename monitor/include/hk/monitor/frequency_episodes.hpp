@@ -4,13 +4,16 @@
 // frequency of a motor channel (the strongest bin above DC of each STFT window, from its
 // spectrogram file), not on a centroid that a noise floor moves.
 //   dominant_peak  the strongest bin above DC and its share of the power above DC: a window whose
-//                  peak holds less than min_share of it has no dominant frequency (white noise
-//                  spreads its power: its peak holds a few per cent), and counts as 0 Hz
+//                  peak holds less than min_share of it has no dominant frequency and counts as
+//                  0 Hz (white noise spreads its power; over the 20 bins of a 2 s window up to
+//                  10 Hz its peak still holds 20 % in about a fifth of the windows)
 //   smoothed   a running median over smooth_s (windows centred on each sample)
 //   baseline   at each sample, the median of the smoothed frequency over the trailing baseline_s
 //   an episode the smoothed frequency rises from below baseline + jump/2 to above baseline + jump
 //              within rise_s, then stays above baseline + jump/2 (the baseline frozen at the
-//              rise) for at least decay_s after its peak: a jump that decays gradually
+//              rise) for at least decay_s after its peak, and takes at least half_decay_s from
+//              the peak down to half its height over the baseline: a jump that decays gradually,
+//              not a plateau that drops
 
 #include <cstddef>
 #include <vector>
@@ -36,6 +39,7 @@ struct FrequencyEpisodeOptions {
   double jump_hz = 1.0;
   double rise_s = 5.0;
   double decay_s = 10.0;
+  double half_decay_s = 5.0;
 };
 
 struct FrequencyEpisode {

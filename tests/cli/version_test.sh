@@ -10,7 +10,7 @@ version=$2
 wire=$3
 failed=0
 for binary in plant/hk-plant controller/hk-controller controller/hk-param controller/hk-replay \
-  monitor/hk-monitor monitor/hk-signatures; do
+  monitor/hk-monitor monitor/hk-signatures experiment/hk-experiment; do
   name=$(basename "$binary")
   out=$("$build/$binary" --version 2>&1)
   status=$?

@@ -12,12 +12,9 @@ src=$1
 export HK_BIN=$2 HK_PYTHON=$3
 python=$3
 tmp=$(mktemp -d)
-passed=0
-failed=0
 cleanup() { [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
 trap cleanup EXIT
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1"; tail -n 12 "$tmp/$2.log" | sed 's/^/     /'; }
+source "$src/tests/integration/test_report.sh"
 
 compare() {  # tag id: every CSV of the distributed run equals the in-process one
   local tag=$1 id=$2 differ=() files=0 f
@@ -70,5 +67,4 @@ timeout 60 bash "$src/deploy/experiment.sh" wheeled-wandering --offline --no-bui
   pass "another --seed gives another run (sensor and motor records differ)" ||
   fail "--seed 43 vs 42" other-seed
 
-echo "experiment identity: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish "experiment identity"

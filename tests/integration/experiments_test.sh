@@ -13,12 +13,9 @@ src=$1
 export HK_BIN=$2 HK_PYTHON=$3
 python=$3
 tmp=$(mktemp -d)
-passed=0
-failed=0
 cleanup() { [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
 trap cleanup EXIT
-pass() { passed=$((passed + 1)); echo "ok   $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1"; tail -n 12 "$tmp/$2.log" | sed 's/^/     /'; }
+source "$src/tests/integration/test_report.sh"
 
 # The experiments the README claims as reproduced over seeds (every signature in 4 of 5 seeds):
 # none yet. The signatures the README claims as reproduced on their own, per experiment: each must
@@ -87,5 +84,4 @@ bash "$src/deploy/experiment.sh" wheeled-deprivation --offline --no-build --no-f
 bash "$src/deploy/experiment.sh" --list | grep -q "^sphere-ir-flat" && pass "--list names the scenarios" ||
   fail "--list" wheeled-deprivation
 
-echo "experiments: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish "experiments"

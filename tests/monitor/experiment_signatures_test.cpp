@@ -116,3 +116,38 @@ TEST_CASE("BasinSignaturesNeedCirculationAndDetAFallingAndRecovering", "[monitor
   value_of(noise, "det_A_recovery_after_circulation", &holds);
   CHECK_FALSE(holds);
 }
+
+namespace {
+
+// A sphere run of 300 s at 50 Hz at rest, whose motors are `quiet` except `loud` in [from, to) of
+// the run's length.
+std::string sphere_records(const std::string& name, double from, double to) {
+  const std::string dir = "signatures_" + name;
+  std::filesystem::create_directories(dir);
+  std::ofstream motors(dir + "/motors.csv"), pose(dir + "/pose.csv");
+  motors << "seq,t,y0,y1,y2\n";
+  pose << "seq,t,px,py,qw,qx,qy,qz,wx,wy,wz\n";
+  const int frames = 300 * 50;
+  for (int k = 0; k < frames; ++k) {
+    const double t = k * 0.02, share = static_cast<double>(k) / frames;
+    const double y = (share >= from && share < to ? 0.5 : 0.01) * std::sin(3 * t);
+    motors << k << ',' << t << ',' << y << ',' << y << ',' << y << '\n';
+    pose << k << ',' << t << ",0,0,1,0,0,0,0,0,0\n";
+  }
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("ActivityMustHaveEmergedByTheEnd", "[monitor][signatures]") {
+  bool holds = false;
+  const auto emerged =
+      experiment_signatures("sphere-axis-flat", sphere_records("late", 0.9, 1.0), {});
+  CHECK(value_of(emerged, "activity_emerges", &holds) > 10);
+  CHECK(holds);
+  // Active in the middle and quiet again in the last tenth: activity has not emerged.
+  const auto gone =
+      experiment_signatures("sphere-axis-flat", sphere_records("middle", 0.2, 0.8), {});
+  CHECK(value_of(gone, "activity_emerges", &holds) < 2);
+  CHECK_FALSE(holds);
+}

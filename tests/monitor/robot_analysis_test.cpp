@@ -76,3 +76,28 @@ TEST_CASE("ModelSamplesGiveDetAndSingularValues", "[monitor][analysis]") {
   CHECK_FALSE(a.add_model(A, 2, 3));
   CHECK(a.counters().state_samples == 1);
 }
+
+TEST_CASE("LostFramesAreFilledSoTheSpectraKeepTheirTimeBase", "[monitor][analysis]") {
+  // 400 frames at 50 Hz, with frames 150..169 lost: the gap is filled with the last value, so
+  // the spectra come at the same frames and with the same times as without the loss.
+  AnalysisSettings s;
+  s.sensors = {2.0, 0.5};
+  s.motors = {2.0, 0.5};
+  RobotAnalysis full(1, 1, s), lossy(1, 1, s);
+  std::vector<double> full_t, lossy_t;
+  for (std::uint64_t k = 0; k < 400; ++k) {
+    const double v[1] = {std::sin(0.3 * static_cast<double>(k))};
+    const double t = 0.02 * static_cast<double>(k);
+    if (full.add_sensors(k, t, v, 1))
+      full_t.push_back(full.spectrum_time_s(SpectrumKind::kSensors));
+    if (k >= 150 && k < 170) continue;
+    if (lossy.add_sensors(k, t, v, 1)) {
+      lossy_t.push_back(lossy.spectrum_time_s(SpectrumKind::kSensors));
+    }
+  }
+  CHECK(lossy.counters().missed_sensor_frames == 20);
+  // A gap may complete several windows at once (one spectrum is reported for them); the last
+  // spectrum comes at the same frame as without the loss (unfilled, 20 frames later).
+  REQUIRE(lossy_t.size() >= full_t.size() - 2);
+  CHECK(lossy_t.back() == Approx(full_t.back()));
+}

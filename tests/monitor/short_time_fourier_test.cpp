@@ -59,3 +59,18 @@ TEST_CASE("StftArgumentsAreValidated", "[monitor][stft]") {
   CHECK_THROWS(ShortTimeFourier(50.0, 1.0, 2.0));
   CHECK_THROWS_WITH(ShortTimeFourier(50.0, 0.01, 0.01), Catch::Contains("two samples"));
 }
+
+TEST_CASE("TheHannWindowKeepsLeakageAwayFromThePeak", "[monitor][stft]") {
+  // A sine half-way between two bins (10.25 Hz: bin 20.5 of 0.5 Hz bins) leaks into the bins
+  // around it. Through the Hann window the power 10 bins away is below 1e-4 of the peak; a
+  // rectangular window leaves about 1e-3 there.
+  ShortTimeFourier stft(50.0, 2.0, 0.5);
+  bool ready = false;
+  for (int i = 0; i < 100; ++i) ready = stft.push(std::sin(kTwoPi * 10.25 * i / 50.0));
+  REQUIRE(ready);
+  const auto& p = stft.power();
+  const double peak = std::max(p[20], p[21]);
+  INFO("bins 10 and 31: " << p[10] / peak << ", " << p[31] / peak);
+  CHECK(p[10] < 1e-4 * peak);
+  CHECK(p[31] < 1e-4 * peak);
+}

@@ -103,18 +103,21 @@ TEST_CASE("BasinSignaturesNeedCirculationAndDetAFallingAndRecovering", "[monitor
     CHECK(g.holds());
   }
   CHECK(value_of(good, "circulation_laps", &holds) >= 4);
+  std::filesystem::remove_all("signatures_good");
   const auto falls =
       experiment_signatures("sphere-axis-basin", basin_records("falls", DetA::kOnlyFalls), {});
   CHECK(value_of(falls, "det_A_fall_in_circulation", &holds) > 2);
   CHECK(holds);
   value_of(falls, "det_A_recovery_after_circulation", &holds);
   CHECK_FALSE(holds);
+  std::filesystem::remove_all("signatures_falls");
   const auto noise =
       experiment_signatures("sphere-axis-basin", basin_records("noise", DetA::kNoise), {});
   value_of(noise, "det_A_fall_in_circulation", &holds);
   CHECK_FALSE(holds);
   value_of(noise, "det_A_recovery_after_circulation", &holds);
   CHECK_FALSE(holds);
+  std::filesystem::remove_all("signatures_noise");
 }
 
 namespace {
@@ -145,9 +148,11 @@ TEST_CASE("ActivityMustHaveEmergedByTheEnd", "[monitor][signatures]") {
       experiment_signatures("sphere-axis-flat", sphere_records("late", 0.9, 1.0), {});
   CHECK(value_of(emerged, "activity_emerges", &holds) > 10);
   CHECK(holds);
+  std::filesystem::remove_all("signatures_late");
   // Active in the middle and quiet again in the last tenth: activity has not emerged.
   const auto gone =
       experiment_signatures("sphere-axis-flat", sphere_records("middle", 0.2, 0.8), {});
   CHECK(value_of(gone, "activity_emerges", &holds) < 2);
   CHECK_FALSE(holds);
+  std::filesystem::remove_all("signatures_middle");
 }

@@ -2,7 +2,7 @@
 #pragma once
 // One of the paper's experiments in one process, with no DDS: the plant, the controller and the
 // monitor libraries driven in the order the daemons follow in lockstep, so that the records are
-// the ones the distributed run writes (tests/integration/experiment_offline_test.sh compares
+// the ones the distributed run writes (tests/integration/experiment_identity_test.sh compares
 // them). One frame k:
 //   plant      x_k = sense() (noise included), t_k = simulated time        (hk-plant: publish)
 //   monitor    sensors(k, t_k, x_k)
@@ -62,7 +62,6 @@ class LockstepExperiment {
   bool done() const { return frames_ >= config_.frames; }
 
   const hk::plant::Plant& plant() const { return plant_; }
-  const hk::controller::HomeokineticController* controller() const { return controller_.get(); }
   hk::monitor::RobotMonitor& monitor() { return monitor_; }
 
  private:

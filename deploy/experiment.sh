@@ -9,6 +9,7 @@
 #
 #   deploy/experiment.sh ID [--seed S] [--control on|off] [--set NAME=VALUE ...] [--frames N]
 #                           [--offline] [--out DIR] [--no-figures] [--no-build]
+#                           [--freeze-at STEP --frozen-episode START,END]
 #   deploy/experiment.sh ID --seeds N [--seed-base S] [--frames N] [--out DIR] [--no-build]
 #   deploy/experiment.sh --all [--seeds N] [--seed-base S] [--update-readme] [--no-build]
 #   deploy/experiment.sh --list
@@ -16,7 +17,10 @@
 # ID is a file deploy/scenarios/ID.toml. --seed sets every seed of the run from one number;
 # --control off runs it with controller learning off from the start (the negative control);
 # --set overrides a controller parameter for the whole run (its schedule entries are dropped;
-# plant.NAME=VALUE and monitor.NAME=VALUE set a key of those tables);
+# plant.NAME=VALUE and monitor.NAME=VALUE set a key of those tables); --freeze-at switches
+# controller learning off at STEP and --frozen-episode hands the signatures that episode's times
+# (s): the frozen-C control of Exp. IV, which a sweep runs by itself for a scenario whose
+# [experiment] has frozen-control = true, in each seed whose learning-on run circulates;
 # --frames shortens or lengthens it. --seeds N runs seeds S .. S+N-1 (--seed-base, default 1),
 # each with learning on and off, in process on both cores, and writes seeds.json (see
 # deploy/experiments/seed_report.py); --all does so for every scenario and writes
@@ -25,7 +29,7 @@
 # 1 when not, 2 on a usage error.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-usage() { sed -n '3,25p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,29p' "$0" | sed 's/^# \{0,1\}//'; }
 source "$root/deploy/lib.sh"
 here=$root/deploy/experiments
 python=${HK_PYTHON:-python3}
@@ -41,6 +45,7 @@ id=""
 resolve_args=()
 set_args=()   # --set, also handed to every run of a sweep
 frames_override=""
+frozen_episode=""
 out=""
 build=1
 offline=0
@@ -55,6 +60,10 @@ while [ $# -gt 0 ]; do
              { echo "experiment.sh: --set needs [TABLE.]NAME=NUMBER (a controller parameter; plant. or monitor. for those tables)" >&2; exit 2; }
            resolve_args+=(--set "$2"); set_args+=(--set "$2"); shift 2 ;;
     --seed) whole --seed "${2:-}"; resolve_args+=(--seed "$2"); shift 2 ;;
+    --freeze-at) whole --freeze-at "${2:-}"; resolve_args+=(--freeze-at "$2"); shift 2 ;;
+    --frozen-episode) [[ "${2:-}" =~ ^[0-9]{1,7}(\.[0-9]{1,6})?,[0-9]{1,7}(\.[0-9]{1,6})?$ ]] ||
+                        { echo "experiment.sh: --frozen-episode needs START,END in seconds" >&2; exit 2; }
+                      frozen_episode=$2; shift 2 ;;
     --control) [[ "${2:-}" =~ ^(on|off)$ ]] || { echo "experiment.sh: --control on or off" >&2; exit 2; }
                resolve_args+=(--control "$2"); shift 2 ;;
     --seeds) whole --seeds "${2:-}"; seeds=$2; shift 2 ;;
@@ -94,7 +103,21 @@ sweep() {  # ID OUT: seeds seed_base .. with learning on and off; writes OUT/see
     done
   done
   wait || true
+  [ "$(scenario_value "$root/deploy/scenarios/$sid.toml" frozen-control)" != True ] || frozen_runs "$sid" "$sout"
   "$python" "$here/seed_report.py" seeds "$sid" "$sout/seeds" "$sout/seeds.json"
+}
+# The frozen-C control: for each seed whose learning-on run circulates, the same run with
+# controller learning switched off at the start of its first episode that ends 30 s before the
+# run does (seed_report.py frozen-plan prints SEED STEP START,END per such seed).
+frozen_runs() {  # ID OUT
+  local sid=$1 sout=$2 s step span
+  while read -r s step span; do
+    bash "$0" "$sid" --offline --no-build --no-figures --seed "$s" --freeze-at "$step" \
+      --frozen-episode "$span" "${set_args[@]}" ${frames_override:+--frames "$frames_override"} \
+      --out "$sout/seeds/$s-frozen" > "$sout/seeds/$s-frozen.log" 2>&1 &
+    while [ "$(jobs -rp | wc -l)" -ge 2 ]; do wait -n || true; done
+  done < <("$python" "$here/seed_report.py" frozen-plan "$sout/seeds")
+  wait || true
 }
 if [ "$all" = 1 ]; then
   [ -z "$id" ] || { echo "experiment.sh: --all takes no ID" >&2; exit 2; }
@@ -185,7 +208,7 @@ fi
 
 status=0
 "$bin/monitor/hk-signatures" --id "$id" --records "$out/$robot" --summary "$out/summary.json" \
-  "${signature_args[@]}" || status=$?
+  "${signature_args[@]}" ${frozen_episode:+--frozen-episode "$frozen_episode"} || status=$?
 [ "$status" -le 1 ] || exit "$status"
 "$python" "$here/seed_report.py" annotate "$out/summary.json" "$resolved" \
   "$([ "$offline" = 1 ] && echo in-process || echo distributed)"

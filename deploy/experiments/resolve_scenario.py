@@ -4,7 +4,8 @@
 (--config), to hk-param (its [[schedule]]) and to hk-experiment (--scenario), so that the
 distributed and the in-process run read the very same settings.
 
-  resolve_scenario.py SCENARIO OUT [--seed S] [--control on|off] [--set NAME=VALUE ...]
+  resolve_scenario.py SCENARIO OUT [--seed S] [--control on|off] [--freeze-at STEP]
+                                    [--set NAME=VALUE ...]
 
 --seed S      every seed of the run from one number: the plant's noise seed, the controller's
               seed, and the schedule's random draws ([experiment] random-c = [BASE, LAMBDA]: the
@@ -13,6 +14,8 @@ distributed and the in-process run read the very same settings.
               values are used.
 --control off controller learning off from the start (learn-controller = 0) and every schedule
               entry that would switch it on dropped: the negative control of every experiment.
+--freeze-at K controller learning switched off at step K (a schedule entry): the frozen-C
+              control of Exp. IV, C held from the start of a circulation episode on.
 --set N=V     a controller parameter for the whole run ([controller] N = V; schedule entries of N
               are dropped); plant.N=V and monitor.N=V set a key of those tables. The daemons and
               hk-experiment check N and V as they check any key of the file.
@@ -69,8 +72,11 @@ def main():
     p.add_argument("out")
     p.add_argument("--seed", type=int)
     p.add_argument("--control", choices=("on", "off"), default="on")
+    p.add_argument("--freeze-at", type=int)
     p.add_argument("--set", action="append", default=[], dest="sets")
     a = p.parse_args()
+    if a.freeze_at is not None and (a.freeze_at < 1 or a.control == "off"):
+        refuse("--freeze-at needs a step of at least 1, and learning on")
     try:
         with open(a.scenario, "rb") as f:
             doc = tomllib.load(f)
@@ -96,6 +102,9 @@ def main():
         tables["controller"]["learn-controller"] = 0
         dropped.add("learn_controller")
     schedule = [e for e in schedule if e["name"].replace("-", "_") not in dropped]
+    if a.freeze_at is not None:
+        schedule.append({"step": a.freeze_at, "name": "learn_controller", "value": 0})
+        schedule.sort(key=lambda e: e.get("step", 0))
     tables["controller"].setdefault("state-every", 5)
     if a.seed is not None:
         rng = random.Random(a.seed)
@@ -112,7 +121,9 @@ def main():
     lines = ["# Resolved by deploy/experiments/resolve_scenario.py from " + a.scenario.split("/")[-1],
              f"# seed {a.seed if a.seed is not None else 'of the file'}, control {a.control}", ""]
     experiment["run-seed"] = a.seed if a.seed is not None else -1
-    experiment["control"] = a.control
+    experiment["control"] = a.control if a.freeze_at is None else "frozen"
+    if a.freeze_at is not None:
+        experiment["frozen-at-step"] = a.freeze_at
     lines.append("[experiment]")
     for k, v in experiment.items():
         lines.append(f"{k} = {value_text(k, v, free_text=True)}")

@@ -9,15 +9,27 @@
                                                     exit 0 when the experiment holds and its
                                                     control fails in every seed, 1 when not, 2
                                                     when a run left no summary
+  seed_report.py frozen-plan DIR                    for each DIR/S-on/summary.json with a
+                                                    circulation episode that ends 30 s before the
+                                                    run: "S STEP START,END" (the frozen-C control
+                                                    of Exp. IV: learning off at STEP)
   seed_report.py report DIR OUT [README]            every DIR/ID/seeds.json -> OUT (report.md);
                                                     with README, also the block between its
                                                     <!-- seeds:begin --> and <!-- seeds:end -->
+  seed_report.py robustness DIR OUT [README]        every DIR/ID/VARIANT/seeds.json and
+                                                    variant.json (experiments/robustness.sh) ->
+                                                    OUT (robustness.md); with README, also its
+                                                    <!-- robustness:begin --> ... :end --> block
 
 seeds.json: {"id", "n", "seeds", "holds_count", "holds", "off_holds_count", "control_fails",
 "signatures": [{"name", "threshold", "comparison", "values", "median", "holds_count",
 "off_values", "off_median", "off_holds_count", "meaning"}]}. A seed holds when every signature
 holds in it; the experiment holds when at least 80 % of its seeds do (4 of 5); the control fails
-when no seed of it holds. values[i] and off_values[i] are of seeds[i].
+when no seed of it holds. values[i] and off_values[i] are of seeds[i]. With frozen-C runs
+(DIR/S-frozen/, Exp. IV) also "frozen": {"seeds", "recovery_on", "recovery_frozen", "fall_frozen",
+"holds_count", "fails"}: the recovery of det A after the episode with learning on and with C
+frozen at the episode's start, per such seed; "fails" when no frozen run holds (then
+control_fails also needs it).
 """
 import glob
 import json
@@ -47,6 +59,37 @@ def annotate(summary, resolved, runner):
         json.dump(s, f, indent=2)
         f.write("\n")
     os.replace(summary + ".tmp", summary)
+
+
+def frozen_plan(folder):
+    for path in sorted(glob.glob(os.path.join(folder, "*-on", "summary.json"))):
+        seed = os.path.basename(os.path.dirname(path)).split("-")[0]
+        usable = [e for e in load(path).get("episodes", []) if e["recovery_window"]]
+        if not usable:
+            continue
+        with open(os.path.join(os.path.dirname(path), "scenario.toml"), "rb") as f:
+            plant = tomllib.load(f).get("plant", {})
+        frame_s = float(plant.get("step", 0.01)) * int(plant.get("control-interval", 2))
+        e = usable[0]
+        print(f"{seed} {max(1, round(e['start_s'] / frame_s))} {e['start_s']:.2f},{e['end_s']:.2f}")
+
+
+def value_of(summary, name):
+    return next(g["value"] for g in summary["signatures"] if g["name"] == name)
+
+
+def frozen_report(folder, order, on):
+    chosen = [(s, r) for s, r in zip(order, on)
+              if os.path.isfile(os.path.join(folder, f"{s}-frozen", "summary.json"))]
+    if not chosen:
+        return None
+    frozen = [load(os.path.join(folder, f"{s}-frozen", "summary.json")) for s, _ in chosen]
+    holds_count = sum(r["holds"] for r in frozen)
+    return {"seeds": [s for s, _ in chosen],
+            "recovery_on": [value_of(r, "det_A_recovery_after_circulation") for _, r in chosen],
+            "recovery_frozen": [value_of(r, "det_A_recovery_after_circulation") for r in frozen],
+            "fall_frozen": [value_of(r, "det_A_fall_in_circulation") for r in frozen],
+            "holds_count": holds_count, "fails": holds_count == 0}
 
 
 def seeds(eid, folder, out):
@@ -82,6 +125,10 @@ def seeds(eid, folder, out):
               "holds": holds_count >= math.ceil(HOLD_SHARE * n),
               "off_holds_count": off_holds_count, "control_fails": off_holds_count == 0,
               "signatures": signatures}
+    frozen = frozen_report(folder, order, on)
+    if frozen:
+        report["frozen"] = frozen
+        report["control_fails"] = report["control_fails"] and frozen["fails"]
     with open(out + ".tmp", "w") as f:
         json.dump(report, f, indent=2)
         f.write("\n")
@@ -91,6 +138,10 @@ def seeds(eid, folder, out):
         print(f"  {g['name']:30s} {g['comparison'].replace('value ', ''):>14s} {g['threshold']:<8.4g}"
               f" on: median {g['median']:<10.4g} ({g['holds_count']}/{n})"
               f"  off: median {g['off_median']:<10.4g} ({g['off_holds_count']}/{n})")
+    if frozen:
+        print(f"  frozen C from an episode's start, seeds {frozen['seeds']}: det A recovery "
+              f"{[round(v, 3) for v in frozen['recovery_frozen']]} (learning on: "
+              f"{[round(v, 3) for v in frozen['recovery_on']]}); holds in {frozen['holds_count']}")
     print(f"{eid}: {'holds' if report['holds'] else 'DOES NOT HOLD'} over seeds; control "
           f"{'fails in every seed' if report['control_fails'] else 'HOLDS IN SOME SEED'}; {out}")
     sys.exit(0 if report["holds"] and report["control_fails"] else 1)
@@ -120,22 +171,62 @@ def report(folder, out, readme=None):
             detail.append(f"| {g['name']} | {g['comparison'].replace('threshold', format(g['threshold'], '.4g'))} "
                           f"| {spread(g['values'])} ({g['holds_count']}/{r['n']}) "
                           f"| {spread(g['off_values'])} ({g['off_holds_count']}/{r['n']}) |")
+        if "frozen" in r:
+            z = r["frozen"]
+            detail += ["", f"Frozen-C control (controller learning off from the start of a "
+                       f"circulation episode), seeds {', '.join(map(str, z['seeds']))}: det A's "
+                       f"recovery after the episode {', '.join(f'{v:.3g}' for v in z['recovery_frozen'])} "
+                       f"(learning on: {', '.join(f'{v:.3g}' for v in z['recovery_on'])}); the "
+                       f"frozen run holds in {z['holds_count']} of {len(z['seeds'])}."]
     with open(out, "w") as f:
         f.write("\n".join(lines + detail) + "\n")
     print(f"report: {out}")
     if readme:
-        begin, end = "<!-- seeds:begin -->", "<!-- seeds:end -->"
-        text = open(readme).read()
-        if begin not in text or end not in text:
-            print(f"seed_report: {readme} has no {begin} ... {end} block", file=sys.stderr)
-            sys.exit(2)
-        block = "\n".join(lines[4:] + [l.replace("## ", "#### ") for l in detail])
-        head, rest = text.split(begin, 1)
-        text = head + begin + "\n" + block + "\n" + end + rest.split(end, 1)[1]
-        with open(readme + ".tmp", "w") as f:
-            f.write(text)
-        os.replace(readme + ".tmp", readme)
-        print(f"report: the table in {readme}")
+        replace_block(readme, "seeds", lines[4:] + [l.replace("## ", "#### ") for l in detail])
+
+
+def replace_block(readme, name, lines):
+    """Replaces the text between README's <!-- NAME:begin --> and <!-- NAME:end -->."""
+    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
+    text = open(readme).read()
+    if begin not in text or end not in text:
+        print(f"seed_report: {readme} has no {begin} ... {end} block", file=sys.stderr)
+        sys.exit(2)
+    head, rest = text.split(begin, 1)
+    text = head + begin + "\n" + "\n".join(lines) + "\n" + end + rest.split(end, 1)[1]
+    with open(readme + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(readme + ".tmp", readme)
+    print(f"report: the {name} block in {readme}")
+
+
+def robustness(folder, out, readme=None):
+    """One row per experiment and variant: how many seeds hold, and each signature's count."""
+    rows = {}
+    for path in glob.glob(os.path.join(folder, "*", "*", "seeds.json")):
+        variant_path = os.path.join(os.path.dirname(path), "variant.json")
+        if os.path.exists(variant_path):
+            r, v = load(path), load(variant_path)
+            rows.setdefault(r["id"], []).append((v["order"], v, r))
+    lines = ["| experiment | variant | holds (on) | holds (off) | signatures holding (on) |",
+             "|---|---|---|---|---|"]
+    for eid in sorted(rows):
+        for _, v, r in sorted(rows[eid], key=lambda row: row[0]):
+            counts = ", ".join(f"{g['name']} {g['holds_count']}" for g in r["signatures"])
+            lines.append(f"| {eid} | {v['description']} | {r['holds_count']}/{r['n']} | "
+                         f"{r['off_holds_count']}/{r['n']} | {counts} |")
+    if not rows:
+        print(f"seed_report: no variants under {folder}", file=sys.stderr)
+        sys.exit(2)
+    seeds = sorted({tuple(r["seeds"]) for eid in rows for _, _, r in rows[eid]})
+    note = (f"Seeds {', '.join(f'{s[0]} to {s[-1]}' for s in seeds)}; one choice moved at a "
+            "time (deploy/experiments/robustness.sh). A seed holds when every signature holds "
+            "in it; the counts after each name are seeds.")
+    with open(out, "w") as f:
+        f.write("\n".join(["# Robustness of the experiments", "", note, ""] + lines) + "\n")
+    print(f"report: {out}")
+    if readme:
+        replace_block(readme, "robustness", [note, ""] + lines)
 
 
 def main():
@@ -143,8 +234,12 @@ def main():
         annotate(*sys.argv[2:])
     elif len(sys.argv) == 5 and sys.argv[1] == "seeds":
         seeds(*sys.argv[2:])
+    elif len(sys.argv) == 3 and sys.argv[1] == "frozen-plan":
+        frozen_plan(sys.argv[2])
     elif len(sys.argv) in (4, 5) and sys.argv[1] == "report":
         report(*sys.argv[2:])
+    elif len(sys.argv) in (4, 5) and sys.argv[1] == "robustness":
+        robustness(*sys.argv[2:])
     else:
         print(__doc__, file=sys.stderr)
         sys.exit(2)

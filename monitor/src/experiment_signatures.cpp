@@ -297,20 +297,32 @@ std::vector<Signature> infrared(const std::string& dir) {
 
 // Exp. IV (Fig. 5): circulation in the basin at constant height, det A falling during it and
 // recovering after it.
-std::vector<Signature> basin(const std::string& dir) {
+std::vector<CirculationEpisode> episodes_in(const RecordTable& pose) {
+  return circulation_episodes(laps(pose.column("t"), pose.column("px"), pose.column("py")), 0.10, 3,
+                              0.3);
+}
+
+// With o.frozen_episode_*: the frozen-C control, det A over the given episode's times.
+std::vector<Signature> basin(const std::string& dir, const SignatureOptions& o) {
   const RecordTable motors = RecordTable::load(dir + "/motors.csv");
   const RecordTable pose = RecordTable::load(dir + "/pose.csv");
   const RecordTable state = RecordTable::load(dir + "/state.csv");
   require_rows(pose, 1000, "pose.csv");
   require_rows(state, 20, "state.csv");
-  const auto episodes = circulation_episodes(
-      laps(pose.column("t"), pose.column("px"), pose.column("py")), 0.10, 3, 0.3);
+  const auto episodes = episodes_in(pose);
   int most_laps = 0;
-  double fall = episodes.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+  for (const auto& e : episodes) most_laps = std::max(most_laps, e.laps);
+  std::vector<CirculationEpisode> measured = episodes;
+  if (o.frozen_episode_start_s >= 0) {
+    CirculationEpisode given;
+    given.start_s = o.frozen_episode_start_s;
+    given.end_s = o.frozen_episode_end_s;
+    measured = {given};
+  }
+  double fall = measured.empty() ? 0.0 : std::numeric_limits<double>::infinity();
   double recovery = 0.0;
   bool recovery_seen = false;
-  for (const auto& e : episodes) {
-    most_laps = std::max(most_laps, e.laps);
+  for (const auto& e : measured) {
     const DetThroughEpisode d =
         det_a_through(state.column("t"), state.column("det_A"), e, 5.0, 30.0);
     fall = std::min(fall, d.fall());
@@ -340,12 +352,29 @@ std::vector<std::string> experiment_ids() {
 
 std::vector<Signature> experiment_signatures(const std::string& id, const std::string& dir,
                                              const SignatureOptions& o) {
+  if (o.frozen_episode_start_s >= 0 && id != "sphere-axis-basin") {
+    throw std::runtime_error("a frozen episode applies to sphere-axis-basin only");
+  }
+  if (o.frozen_episode_start_s >= 0 && !(o.frozen_episode_end_s > o.frozen_episode_start_s)) {
+    throw std::runtime_error("a frozen episode needs its end after its start");
+  }
   if (id == "wheeled-deprivation") return deprivation(dir, o);
   if (id == "wheeled-wandering") return wandering(dir);
   if (id == "sphere-axis-flat") return rolling(dir);
   if (id == "sphere-ir-flat") return infrared(dir);
-  if (id == "sphere-axis-basin") return basin(dir);
+  if (id == "sphere-axis-basin") return basin(dir, o);
   throw std::runtime_error("no signatures for experiment '" + id + "'");
+}
+
+std::vector<EpisodeSpan> basin_episodes(const std::string& dir) {
+  const RecordTable pose = RecordTable::load(dir + "/pose.csv");
+  require_rows(pose, 1000, "pose.csv");
+  const double last_s = pose.column("t").back();
+  std::vector<EpisodeSpan> spans;
+  for (const auto& e : episodes_in(pose)) {
+    spans.push_back({e.start_s, e.end_s, e.laps, e.end_s + 30.0 <= last_s});
+  }
+  return spans;
 }
 
 }  // namespace hk::monitor

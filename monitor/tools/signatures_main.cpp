@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 // hk-signatures: the measured signatures of one of the paper's experiments from hk-monitor's
 // records of a robot; writes summary.json ({"id", "holds", "signatures": [{"name", "value",
-// "threshold", "holds", ...}]}) and prints a table. Exit status 0 when every signature holds,
+// "threshold", "holds", ...}], and for sphere-axis-basin "episodes": [{"start_s", "end_s",
+// "laps", "recovery_window"}]}) and prints a table. Exit status 0 when every signature holds,
 // 1 when one does not, 2 on bad records or a bad command line.
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -32,7 +34,19 @@ int main(int argc, char** argv) {
   app.add_option("--switch-step", options.switch_step,
                  "wheeled-deprivation: the step at which controller learning is switched on")
       ->capture_default_str();
+  std::vector<double> frozen;
+  app.add_option("--frozen-episode", frozen,
+                 "sphere-axis-basin, the frozen-C control: START,END (s) of the episode of the "
+                 "same seed's run at whose start controller learning was switched off; det A is "
+                 "measured over those times")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(CLI::Range(0.0, 1e7));
   if (const int status = hk::common::parse_flags(app, argc, argv); status >= 0) return status;
+  if (!frozen.empty()) {
+    options.frozen_episode_start_s = frozen[0];
+    options.frozen_episode_end_s = frozen[1];
+  }
   try {
     const auto signatures = hk::monitor::experiment_signatures(id, records, options);
     bool holds = true;
@@ -48,7 +62,16 @@ int main(int argc, char** argv) {
       std::printf("%-28s %12.4g %s %-10.4g %s\n", s.name.c_str(), s.value, s.above ? ">" : "<",
                   s.threshold, s.holds() ? "holds" : "DOES NOT HOLD");
     }
-    const nlohmann::json out = {{"id", id}, {"holds", holds}, {"signatures", list}};
+    nlohmann::json out = {{"id", id}, {"holds", holds}, {"signatures", list}};
+    if (id == "sphere-axis-basin") {
+      out["episodes"] = nlohmann::json::array();
+      for (const auto& e : hk::monitor::basin_episodes(records)) {
+        out["episodes"].push_back({{"start_s", e.start_s},
+                                   {"end_s", e.end_s},
+                                   {"laps", e.laps},
+                                   {"recovery_window", e.recovery_window}});
+      }
+    }
     if (!summary.empty()) hk::common::write_file_atomically(summary, out.dump(2) + "\n");
     std::printf("%s: %s\n", id.c_str(),
                 holds ? "every signature holds" : "not every signature holds");

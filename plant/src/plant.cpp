@@ -21,13 +21,13 @@ const PlantConfig& validated(const PlantConfig& config) {
 
 std::unique_ptr<RobotBody> make_robot(const PlantConfig& config, OdeWorld& world,
                                       const Terrain& terrain) {
-  const double ground = Terrain::height_m(config.environment, 0.0, 0.0);
+  const double ground = Terrain::height_m(config.environment, 0.0, 0.0, config.basin_curvature);
   if (config.robot == Robot::kWheeled) {
     return std::make_unique<WheeledRobot>(world, 0.0, 0.0, ground);
   }
   return std::make_unique<SphereRobot>(
       world, std::array<double, 3>{0.0, 0.0, ground + kSphereDiameter_m / 2}, config.sensors,
-      terrain.geom());
+      terrain.geom(), config.shell_damping_Nms);
 }
 
 }  // namespace
@@ -62,7 +62,7 @@ bool check_motors(const double* y, std::size_t count, int expected, char* reason
 Plant::Plant(const PlantConfig& config)
     : config_(validated(config)),
       world_(config.step_s),
-      terrain_(world_, config.environment),
+      terrain_(world_, config.environment, config.basin_curvature),
       robot_(make_robot(config, world_, terrain_)),
       rng_(config.seed) {
   set_safe_motors();

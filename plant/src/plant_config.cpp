@@ -77,6 +77,14 @@ void validate(const PlantConfig& config) {
     throw std::invalid_argument("sensor noise must be in [0, 1], got " +
                                 std::to_string(config.sensor_noise));
   }
+  if (!(config.shell_damping_Nms >= 0.0 && config.shell_damping_Nms <= 10.0)) {
+    throw std::invalid_argument("shell damping must be in [0, 10] N m s, got " +
+                                std::to_string(config.shell_damping_Nms));
+  }
+  if (!(config.basin_curvature >= 0.01 && config.basin_curvature <= 0.12)) {
+    throw std::invalid_argument("basin curvature must be in [0.01, 0.12] 1/m, got " +
+                                std::to_string(config.basin_curvature));
+  }
 }
 
 }  // namespace hk::plant

@@ -14,15 +14,14 @@ constexpr double kStop = 1.1;  // slider stops at +-1.1 x range
 constexpr double kIrRange_m = 1.5 * kSphereDiameter_m;
 
 const SurfaceMaterial kShellSurface{2.0, 0.005, 0.005};
-// Rolling losses of the shell (deformation, air) as a torque -c omega: without them the masses
-// can drive the sphere ever faster (rolling friction alone does not grow with speed).
-constexpr double kShellDamping_Nms = 0.3;
 
 }  // namespace
 
 SphereRobot::SphereRobot(OdeWorld& world, const std::array<double, 3>& centre_m, SensorSet sensors,
-                         dGeomID terrain)
-    : sensors_(sensors), ir_(kSphereDiameter_m / 2, kIrRange_m, terrain) {
+                         dGeomID terrain, double shell_damping_Nms)
+    : shell_damping_Nms_(shell_damping_Nms),
+      sensors_(sensors),
+      ir_(kSphereDiameter_m / 2, kIrRange_m, terrain) {
   if (sensors == SensorSet::kWheelVelocity) {
     throw std::invalid_argument("the sphere has no wheel-velocity sensors");
   }
@@ -66,8 +65,8 @@ void SphereRobot::before_step(double) {
     dJointAddSliderForce(sliders_[i], std::clamp(force, -servo_.max_force, servo_.max_force));
   }
   const dReal* w = dBodyGetAngularVel(shell_);
-  dBodyAddTorque(shell_, -kShellDamping_Nms * w[0], -kShellDamping_Nms * w[1],
-                 -kShellDamping_Nms * w[2]);
+  dBodyAddTorque(shell_, -shell_damping_Nms_ * w[0], -shell_damping_Nms_ * w[1],
+                 -shell_damping_Nms_ * w[2]);
 }
 
 void SphereRobot::sense(double* x) const {

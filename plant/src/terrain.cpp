@@ -12,16 +12,17 @@ const SurfaceMaterial kGround{0.8, 0.005, 0.0};
 
 }  // namespace
 
-double Terrain::height_m(Environment environment, double x_m, double y_m) {
+double Terrain::height_m(Environment environment, double x_m, double y_m, double basin_curvature) {
   if (environment == Environment::kFlat) return 0.0;
-  return Paraboloid{kBasinCurvature, kBasinRadius_m}.height_m(std::hypot(x_m, y_m));
+  return Paraboloid{basin_curvature, kBasinRadius_m}.height_m(std::hypot(x_m, y_m));
 }
 
-Terrain::Terrain(OdeWorld& world, Environment environment) : environment_(environment) {
+Terrain::Terrain(OdeWorld& world, Environment environment, double basin_curvature)
+    : environment_(environment) {
   if (environment == Environment::kFlat) {
     geom_ = dCreatePlane(world.space(), 0, 0, 1, 0);
   } else {
-    geom_ = create_basin_geom(world.space(), Paraboloid{kBasinCurvature, kBasinRadius_m});
+    geom_ = create_basin_geom(world.space(), Paraboloid{basin_curvature, kBasinRadius_m});
   }
   OdeWorld::set_material(geom_, kGround);
 }

@@ -218,3 +218,36 @@ TEST_CASE("TheDeprivedLoopErrorLivesInTheUnlearntSubspace", "[paper][bootstrappi
   // prints 1 / (2 sigma^2 eps^2 mu^2) (and 1 / 4 in the line before): a factor in its algebra.
   CHECK(e1 == Approx(1 / (sigma * sigma * eps * eps * mu * mu)).epsilon(1e-6));
 }
+
+TEST_CASE("TheLoopErrorIsBlindToTheSignOfTheOrthogonalGain", "[paper][bootstrapping]") {
+  // Why Exp. I bootstraps into one of two behaviours (README, "Where the reproduction is
+  // partial"): with C = gamma p p^T + mu p_perp p_perp^T, C(-mu) = C(mu) R for the reflection
+  // R = I - 2 p_perp p_perp^T, so L L^T and E are the same for mu and -mu, and Eq. 11 grows |mu|
+  // whichever sign the noise gave it. A negative mu makes the loop alternate at the control rate
+  // (the wheels driven against each other on every step), a positive one turns the robot.
+  const double s = 0.5, sigma = 0.1, eps = 0.1;
+  const Eigen::Vector2d y0 = s * kP + sigma * kPPerp;
+  const Eigen::Vector2d xi = kAlpha * sigma * kPPerp;
+  const Eigen::MatrixXd A = kAlpha * kP * kP.transpose() + eps * xi * y0.transpose();
+  const Eigen::VectorXd x = s * kP;  // the deprived state: sensors along p only
+  const auto step = [&](double mu, double* E) {
+    Eigen::MatrixXd C = kGamma * kP * kP.transpose() + mu * kPPerp * kPPerp.transpose();
+    Eigen::VectorXd h = Eigen::VectorXd::Zero(2);
+    const Eigen::VectorXd y = (C * x).array().tanh().matrix();
+    hk::controller::TimeLoopError tle(2, 2);
+    REQUIRE(tle.evaluate(C, A, y, xi, 0.0));
+    *E = tle.error();
+    const Eigen::MatrixXd before = C;
+    REQUIRE(tle.apply_controller_step(x, y, 0.1, 0.0, C, h));
+    return component(C - before, kPPerp, kPPerp) + component(C - before, kPPerp, kP);
+  };
+  for (double mu : {0.01, 0.1, 0.5}) {
+    double e_plus = 0, e_minus = 0;
+    const double d_plus = step(mu, &e_plus), d_minus = step(-mu, &e_minus);
+    INFO("mu " << mu << ": E " << e_plus << " / " << e_minus << ", d(p_perp row) " << d_plus
+               << " / " << d_minus);
+    CHECK(e_plus == Approx(e_minus).epsilon(1e-9));
+    CHECK(d_plus * mu > 0);  // |mu| grows, either way
+    CHECK(d_minus * -mu > 0);
+  }
+}

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # The paper's experiments as claims over seeds: every scenario in full, in process
 # (deploy/experiment.sh ID --seeds 5), for seeds nobody tuned on (from 201), with controller
-# learning on and off. For every experiment the control (learning off) must fail in every seed;
+# learning on and off. For every experiment the control (learning off) must fail in every seed,
+# and for Exp. IV also the frozen-C control in every seed that circulates;
 # the signatures the README claims as reproduced must hold in 4 of the 5 seeds, and the
 # experiments it claims whole (none yet) must hold; the rest are partial reproductions, reported
 # with their counts. seeds.json's shape is checked, and the command line's errors.
@@ -29,14 +30,17 @@ declare -A claimed=(
   [sphere-axis-basin]="activity_emerges"
 )
 
-# seeds.json: its fields, and holds / control_fails as the counts say. Prints "HOLDS OFF_HOLDS"
-# and, for each claimed signature, "NAME:COUNT".
+# seeds.json: its fields, and holds / control_fails as the counts say. Prints "HOLDS OFF_HOLDS
+# FROZEN_RUNS FROZEN_HOLDS" and, for each claimed signature, "NAME:COUNT".
 check_seeds() {
   "$python" - "$1" "$2" $3 <<'PY2'
 import json, math, sys
 r = json.load(open(sys.argv[1]))
 assert r["id"] == sys.argv[2] and r["n"] == 5 and r["seeds"] == [201, 202, 203, 204, 205], r
-assert r["holds"] == (r["holds_count"] >= 4) and r["control_fails"] == (r["off_holds_count"] == 0)
+z = r.get("frozen", {"fails": True, "seeds": [], "holds_count": 0})
+assert r["holds"] == (r["holds_count"] >= 4)
+assert r["control_fails"] == (r["off_holds_count"] == 0 and z["fails"])
+assert z["fails"] == (z["holds_count"] == 0)
 assert len(r["signatures"]) >= 2
 by_name = {}
 for g in r["signatures"]:
@@ -44,7 +48,8 @@ for g in r["signatures"]:
     assert all(math.isfinite(v) for v in g["values"] + g["off_values"] + [g["threshold"]])
     assert g["comparison"] in ("value > threshold", "value < threshold")
     by_name[g["name"]] = g["holds_count"]
-print(r["holds_count"], r["off_holds_count"], *[f"{n}:{by_name[n]}" for n in sys.argv[3:]])
+print(r["holds_count"], r["off_holds_count"], len(z["seeds"]), z["holds_count"],
+      *[f"{n}:{by_name[n]}" for n in sys.argv[3:]])
 PY2
 }
 
@@ -54,13 +59,21 @@ for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat 
   status=$?
   counts=$(check_seeds "$tmp/$id/seeds.json" "$id" "${claimed[$id]}" 2>> "$tmp/$id.log") ||
     { fail "$id: seeds.json (exit $status)" "$id"; continue; }
-  read -r on off signatures <<< "$counts"
+  read -r on off frozen frozen_holds signatures <<< "$counts"
   for s in $signatures; do
     [ "${s#*:}" -ge 4 ] && pass "$id: ${s%%:*} holds in ${s#*:} of 5 seeds" ||
       fail "$id: ${s%%:*} holds in only ${s#*:} of 5 seeds" "$id"
   done
   [ "$off" = 0 ] && pass "$id: learning off fails in every seed" ||
     fail "$id: learning off holds in $off of 5 seeds" "$id"
+  # Exp. IV's frozen-C control: in every seed that circulates, C frozen from the episode's start
+  # and det A must not recover.
+  if [ "$frozen" -gt 0 ]; then
+    [ "$frozen_holds" = 0 ] && pass "$id: with C frozen from an episode's start det A does not recover ($frozen seeds)" ||
+      fail "$id: with C frozen the experiment holds in $frozen_holds of $frozen seeds" "$id"
+  elif [ "$id" = sphere-axis-basin ]; then
+    echo "info $id: no seed circulated with 30 s to spare: the frozen-C control did not run"
+  fi
   if [[ "$reproduced" == *" $id "* ]]; then
     [ "$on" -ge 4 ] && [ "$status" = 0 ] && pass "$id: holds in $on of 5 seeds" ||
       fail "$id: holds in only $on of 5 seeds (exit $status)" "$id"

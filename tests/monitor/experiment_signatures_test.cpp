@@ -120,6 +120,45 @@ TEST_CASE("BasinSignaturesNeedCirculationAndDetAFallingAndRecovering", "[monitor
   std::filesystem::remove_all("signatures_noise");
 }
 
+// The frozen-C control reads det A over the episode it is given, not over the episodes it finds:
+// a run that circulates with det A only falling fails for recovery whichever episode it finds,
+// and a given window over the good run's fall and rise holds.
+TEST_CASE("FrozenControlMeasuresDetAOverTheGivenEpisode", "[monitor][signatures]") {
+  bool holds = false;
+  const std::string good = basin_records("frozen_good", DetA::kFallsAndRecovers);
+  const auto spans = basin_episodes(good);
+  REQUIRE(spans.size() == 1);
+  CHECK(spans[0].start_s >= 100);  // a lap or two in: the first laps set the radius
+  CHECK(spans[0].start_s < 125);
+  CHECK(spans[0].end_s == Approx(160).margin(10.1));
+  CHECK(spans[0].laps >= 4);
+  CHECK(spans[0].recovery_window);
+  SignatureOptions frozen;
+  frozen.frozen_episode_start_s = 100;
+  frozen.frozen_episode_end_s = 160;
+  value_of(experiment_signatures("sphere-axis-basin", good, frozen),
+           "det_A_recovery_after_circulation", &holds);
+  CHECK(holds);
+  frozen.frozen_episode_start_s = 200;  // after the recovery: det A flat at 0.2
+  frozen.frozen_episode_end_s = 240;
+  value_of(experiment_signatures("sphere-axis-basin", good, frozen),
+           "det_A_recovery_after_circulation", &holds);
+  CHECK_FALSE(holds);
+  std::filesystem::remove_all(good);
+  const std::string falls = basin_records("frozen_falls", DetA::kOnlyFalls);
+  frozen.frozen_episode_start_s = 100;
+  frozen.frozen_episode_end_s = 160;
+  const auto f = experiment_signatures("sphere-axis-basin", falls, frozen);
+  CHECK(value_of(f, "det_A_fall_in_circulation", &holds) > 2);
+  value_of(f, "det_A_recovery_after_circulation", &holds);
+  CHECK_FALSE(holds);
+  frozen.frozen_episode_end_s = 90;
+  CHECK_THROWS(experiment_signatures("sphere-axis-basin", falls, frozen));
+  frozen.frozen_episode_end_s = 160;
+  CHECK_THROWS(experiment_signatures("sphere-axis-flat", falls, frozen));
+  std::filesystem::remove_all(falls);
+}
+
 namespace {
 
 // A sphere run of 300 s at 50 Hz at rest, whose motors are `quiet` except `loud` in [from, to) of

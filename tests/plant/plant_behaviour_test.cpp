@@ -7,8 +7,10 @@
 #include <cmath>
 #include <vector>
 
+#include "hk/plant/ode_world.hpp"
 #include "hk/plant/plant.hpp"
 #include "hk/plant/sphere_robot.hpp"
+#include "hk/plant/terrain.hpp"
 
 using hk::plant::Plant;
 using hk::plant::PlantConfig;
@@ -34,12 +36,14 @@ double speed(const hk::plant::Pose& p) {
 
 }  // namespace
 
-TEST_CASE("ARollingSphereRollsOutInTheDocumentedTime", "[plant][sphere]") {
-  // For 5 s the x and z masses are kept ahead of the centre (towards world +x) from the pose, so
-  // the sphere rolls about its y axis; centred, it rolls out. The shell's rolling damping
-  // (0.3 N m s) and rolling friction bring it below 0.05 m/s within 4 to 12 s; without the
-  // damping it rolls for longer than 12 s.
-  Plant plant(sphere());
+namespace {
+
+// Drives the sphere for 5 s with the masses ahead of its rolling axis (about its y axis), then
+// centres them: the seconds until it rolls slower than 0.05 m/s (-1: not within `limit_s`).
+double rollout_s(double shell_damping_Nms, double limit_s) {
+  PlantConfig c = sphere();
+  c.shell_damping_Nms = shell_damping_Nms;
+  Plant plant(c);
   for (int i = 0; i < 500; ++i) {
     const auto& q = plant.pose().orientation;
     // World x components of the body x and z axes (first row of R(q)).
@@ -53,14 +57,51 @@ TEST_CASE("ARollingSphereRollsOutInTheDocumentedTime", "[plant][sphere]") {
   INFO("rolling at " << rolling << " m/s");
   REQUIRE(rolling > 0.5);
   plant.set_safe_motors();
-  double stopped_after = -1;
-  for (int i = 1; i <= 3000 && stopped_after < 0; ++i) {
+  for (int i = 1; i <= std::lround(limit_s / c.step_s); ++i) {
     plant.step();
-    if (speed(plant.pose()) < 0.05) stopped_after = i * plant.config().step_s;
+    if (speed(plant.pose()) < 0.05) return i * c.step_s;
   }
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("ARollingSphereRollsOutInTheDocumentedTime", "[plant][sphere]") {
+  // The shell's rolling damping (0.3 N m s) and rolling friction bring it below 0.05 m/s within
+  // 4 to 12 s; without the damping it rolls on for 30 s; doubled, it stops sooner.
+  const double stopped_after = rollout_s(hk::plant::kShellDamping_Nms, 30.0);
   INFO("below 0.05 m/s after " << stopped_after << " s");
   CHECK(stopped_after > 4.0);
   CHECK(stopped_after < 12.0);
+  CHECK(rollout_s(0.0, 30.0) < 0);
+  const double doubled = rollout_s(2 * hk::plant::kShellDamping_Nms, 30.0);
+  CHECK(doubled > 0);
+  CHECK(doubled < 0.8 * stopped_after);
+}
+
+TEST_CASE("TheBasinCurvatureShapesTheBowlAndIsBounded", "[plant][basin]") {
+  // With k = 0.1 the bowl is twice as steep: at r = 2 m it is 0.4 m high, and the +x IR sensor of
+  // a sphere 0.5 m above the wall at r = 2 m sees the wall where z = k r^2 says.
+  const double k = 0.1;
+  CHECK(hk::plant::Terrain::height_m(hk::plant::Environment::kBasin, 2.0, 0.0, k) == Approx(0.4));
+  hk::plant::OdeWorld world(0.01);
+  hk::plant::Terrain basin(world, hk::plant::Environment::kBasin, k);
+  const double z = hk::plant::Terrain::height_m(hk::plant::Environment::kBasin, 2.0, 0, k) + 0.5;
+  hk::plant::SphereRobot robot(world, {2.0, 0, z}, hk::plant::SensorSet::kInfrared, basin.geom());
+  double x[6];
+  robot.sense(x);
+  const double wall_r = std::sqrt(z / k);  // 2.958 m: 0.458 m ahead of the sensor at r = 2.5 m
+  CHECK(x[0] == Approx(std::pow((1.5 - (wall_r - 2.5)) / 1.5, 1.5)).margin(1e-9));
+  PlantConfig c = sphere(hk::plant::Environment::kBasin);
+  for (double bad : {0.0, 0.005, 0.13, -1.0}) {
+    c.basin_curvature = bad;
+    CHECK_THROWS_AS(hk::plant::validate(c), std::invalid_argument);
+  }
+  c.basin_curvature = 0.05;
+  for (double bad : {-0.1, 10.5}) {
+    c.shell_damping_Nms = bad;
+    CHECK_THROWS_AS(hk::plant::validate(c), std::invalid_argument);
+  }
 }
 
 TEST_CASE("TheSphereRestsOnTheBasinBottomWhereTheGeometrySays", "[plant][basin]") {

@@ -31,6 +31,15 @@ void add_plant_flags(CLI::App& app, PlantFlags& w, PlantNodeConfig& c) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--seed", w.plant.seed, "seed of the sensor noise")->capture_default_str();
+  app.add_option("--shell-damping", w.plant.shell_damping_Nms,
+                 "sphere: the shell's rolling damping torque -c omega, c in N m s (ours: the "
+                 "paper gives none)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  app.add_option("--basin-curvature", w.plant.basin_curvature,
+                 "basin: k of the bowl z = k r^2 (1/m; rim at r = 5 m; ours: the paper gives none)")
+      ->check(CLI::Range(0.01, 0.12))
+      ->capture_default_str();
   app.add_option("--motor-deadline", c.motor_deadline_s,
                  "realtime: seconds without a motor frame before the safe state (0: five "
                  "control periods)")

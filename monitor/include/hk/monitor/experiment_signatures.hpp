@@ -22,7 +22,22 @@ struct Signature {
 
 struct SignatureOptions {
   double switch_step = 4550;  // wheeled-deprivation: where controller learning is switched on
+  // sphere-axis-basin, the frozen-C control (Sec. 4.4): a run whose controller learning was
+  // switched off at the start of a circulation episode of the same seed's run. det A is then
+  // measured over that episode's times [start, end] (s), not over the episodes found in this run.
+  double frozen_episode_start_s = -1;  // < 0: not such a run
+  double frozen_episode_end_s = -1;
 };
+
+// A circulation episode of a basin run, for summary.json ("episodes"): what the frozen-C control
+// reruns. recovery_window: the run lasts at least 30 s beyond its end.
+struct EpisodeSpan {
+  double start_s = 0, end_s = 0;
+  int laps = 0;
+  bool recovery_window = false;
+};
+// The circulation episodes in the records of `dir` (sphere-axis-basin's measure).
+std::vector<EpisodeSpan> basin_episodes(const std::string& dir);
 
 // The signatures of experiment `id` from the records in `dir`. Throws std::runtime_error for an
 // unknown id or missing/short records.

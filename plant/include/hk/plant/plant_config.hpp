@@ -24,6 +24,9 @@ struct PlantConfig {
   double step_s = 0.01;       // physics step
   double sensor_noise = 0.0;  // amplitude a of uniform noise U(-a, a) added to every sensor value
   std::uint64_t seed = 1;     // seed of the sensor noise
+  // Constants of ours that the paper does not give (the robustness table moves them):
+  double shell_damping_Nms = 0.3;  // sphere: rolling damping torque -c omega (sphere_robot.hpp)
+  double basin_curvature = 0.05;   // basin: k of z = k r^2, 1/m (terrain.hpp)
 };
 
 // Word -> choice.
@@ -41,7 +44,8 @@ std::string to_string(Environment environment);
 
 // Throws std::invalid_argument when the combination or a value is not valid: the wheeled robot
 // has wheel-velocity sensors only, the sphere axis or infrared; 1e-4 <= step_s <= 0.05;
-// 0 <= sensor_noise <= 1.
+// 0 <= sensor_noise <= 1; 0 <= shell_damping_Nms <= 10; 0.01 <= basin_curvature <= 0.12 (below
+// 0.14 the bowl's focal height 1 / (2 k) stays above its rim at r = 5 m).
 void validate(const PlantConfig& config);
 
 }  // namespace hk::plant

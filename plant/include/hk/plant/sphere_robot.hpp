@@ -16,7 +16,8 @@
 //                     (3 values, a unit vector)
 //           infrared: six distance sensors (see infrared_sensors.hpp), 6 values in [0, 1]
 // The shell has friction 2 and slip 0.005, a small rolling friction (0.005) so that a released
-// sphere comes to rest, and a rolling damping torque -0.3 N m s x omega that bounds its speed.
+// sphere comes to rest, and a rolling damping torque -c omega that bounds its speed (c = 0.3 N m s
+// unless the plant's config sets shell_damping_Nms).
 
 #include <array>
 
@@ -31,6 +32,9 @@ namespace hk::plant {
 
 inline constexpr double kSphereDiameter_m = 1.0;
 inline constexpr double kSliderRange_m = 0.25 * kSphereDiameter_m;
+// Rolling losses of the shell (deformation, air) as a torque -c omega: without them the masses
+// can drive the sphere ever faster (rolling friction alone does not grow with speed).
+inline constexpr double kShellDamping_Nms = 0.3;
 
 struct SliderServo {
   double kp = 200.0;
@@ -45,7 +49,7 @@ class SphereRobot : public RobotBody {
   // kAxis, kVertical or kInfrared (the six IR sensors are read against `terrain`).
   // Throws std::invalid_argument for kWheelVelocity.
   SphereRobot(OdeWorld& world, const std::array<double, 3>& centre_m, SensorSet sensors,
-              dGeomID terrain);
+              dGeomID terrain, double shell_damping_Nms = kShellDamping_Nms);
 
   int motors() const override { return 3; }
   int sensors() const override { return sensors_ == SensorSet::kInfrared ? 6 : 3; }
@@ -65,6 +69,7 @@ class SphereRobot : public RobotBody {
   std::array<double, 3> target_m_{};
   std::array<double, 3> integral_{};
   SliderServo servo_;
+  double shell_damping_Nms_;
   SensorSet sensors_;
   InfraredSensors ir_;
 };

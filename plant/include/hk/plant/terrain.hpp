@@ -2,7 +2,8 @@
 #pragma once
 // The ground the robots live on.
 //   flat:  the plane z = 0.
-//   basin: a circular paraboloid bowl z = kBasinCurvature * r^2 for r <= kBasinRadius_m
+//   basin: a circular paraboloid bowl z = k r^2 for r <= kBasinRadius_m (k = kBasinCurvature
+//          unless the plant's config sets basin_curvature)
 //          (r = sqrt(x^2 + y^2), k = 0.05 / m, rim height 1.25 m at r = 5 m; the wall slope is
 //          2 k r, 0.2 at r = 2 m), flat at the rim height beyond, as exact geometry
 //          (paraboloid_basin.hpp). A circulation at radius r needs v = r sqrt(2 g k), 1 m/s at
@@ -22,7 +23,7 @@ inline constexpr double kBasinRadius_m = 5.0;
 
 class Terrain {
  public:
-  Terrain(OdeWorld& world, Environment environment);
+  Terrain(OdeWorld& world, Environment environment, double basin_curvature = kBasinCurvature);
   ~Terrain();
   Terrain(const Terrain&) = delete;
   Terrain& operator=(const Terrain&) = delete;
@@ -31,7 +32,8 @@ class Terrain {
   Environment environment() const { return environment_; }
 
   // Height of the ground surface at (x, y), in metres (the analytic shape, not the samples).
-  static double height_m(Environment environment, double x_m, double y_m);
+  static double height_m(Environment environment, double x_m, double y_m,
+                         double basin_curvature = kBasinCurvature);
 
  private:
   Environment environment_;

@@ -208,7 +208,8 @@ fi
 
 status=0
 "$bin/monitor/hk-signatures" --id "$id" --records "$out/$robot" --summary "$out/summary.json" \
-  "${signature_args[@]}" ${frozen_episode:+--frozen-episode "$frozen_episode"} || status=$?
+  "${signature_args[@]}" ${frozen_episode:+--frozen-episode "$frozen_episode"} \
+  $([ "$figures" = 1 ] && echo --figures) || status=$?
 [ "$status" -le 1 ] || exit "$status"
 "$python" "$here/seed_report.py" annotate "$out/summary.json" "$resolved" \
   "$([ "$offline" = 1 ] && echo in-process || echo distributed)"

@@ -8,6 +8,7 @@ add_library(hk_monitor STATIC
   src/robot_records.cpp
   src/figure_script.cpp
   src/figure_renderer.cpp
+  src/basin_figure.cpp
   src/record_table.cpp
   src/experiment_signatures.cpp
   src/sample_admission.cpp

@@ -53,6 +53,7 @@ add_executable(hk_monitor_tests
   monitor/robot_analysis_test.cpp
   monitor/sample_admission_test.cpp
   monitor/robot_records_test.cpp
+  monitor/basin_figure_test.cpp
   monitor/experiment_signatures_test.cpp
   monitor/body_motion_test.cpp
   monitor/circulation_laps_test.cpp

@@ -18,16 +18,22 @@ extern char** environ;
 namespace hk::monitor {
 
 bool FigureRenderer::render(const FigureInputs& in) {
+  return render_script(in.dir, "figures.gp", figure_script(), figure_arguments(in));
+}
+
+bool FigureRenderer::render_script(const std::string& dir, const std::string& file,
+                                   const std::string& script,
+                                   const std::vector<std::string>& arguments) {
   if (busy()) return false;
-  hk::common::write_file_atomically(in.dir + "/figures.gp", figure_script());
-  std::vector<std::string> args = {"gnuplot", "-c", "figures.gp"};
-  for (auto& a : figure_arguments(in)) args.push_back(std::move(a));
+  hk::common::write_file_atomically(dir + "/" + file, script);
+  std::vector<std::string> args = {"gnuplot", "-c", file};
+  for (const auto& a : arguments) args.push_back(a);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addchdir_np(&actions, in.dir.c_str());
+  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, "figures.log",
                                    O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
@@ -44,7 +50,7 @@ bool FigureRenderer::render(const FigureInputs& in) {
     }
     return false;
   }
-  log_path_ = in.dir + "/figures.log";
+  log_path_ = dir + "/figures.log";
   return true;
 }
 

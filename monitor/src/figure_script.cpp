@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/monitor/figure_script.hpp"
 
+#include <algorithm>
+
 namespace hk::monitor {
 
 const std::string& figure_script() {
   static const std::string script =
       R"gp(# hk-monitor figures: a fixed script, run in a robot's records folder: each figure as PNG, and as
-# SVG too when ARG9 is 'MAX_ENTRIES svg' (gnuplot -c takes nine arguments).
+# SVG too when ARG9 is 'MAX_ENTRIES svg NAMES' (gnuplot -c takes nine arguments); NAMES is the
+# channel name set (wheel, axis, vertical, ir) or -.
 # gnuplot -c figures.gp ROBOT N M SENSOR_SPECTRA MOTOR_SPECTRA STATE MOTOR_VALUES POSE MAX_ENTRIES
 robot = ARG1
 n = int(ARG2)
@@ -18,6 +21,15 @@ motor_values = int(ARG7)
 pose = int(ARG8)
 max_entries = int(word(ARG9, 1))
 formats = word(ARG9, 2) eq 'svg' ? 'png svg' : 'png'
+names = word(ARG9, 3)
+array wheel_x[2] = ['x0: left wheel velocity', 'x1: right wheel velocity']
+array wheel_y[2] = ['y0: left wheel target velocity', 'y1: right wheel target velocity']
+array axis_x[3] = ['x0: body z axis, world x', 'x1: body z axis, world y', 'x2: body z axis, world z']
+array vertical_x[3] = ['x0: body x axis on the vertical', 'x1: body y axis on the vertical', 'x2: body z axis on the vertical']
+array ir_x[6] = ['x0: IR +x', 'x1: IR -x', 'x2: IR +y', 'x3: IR -y', 'x4: IR +z', 'x5: IR -z']
+array sphere_y[3] = ['y0: mass on the body x axis', 'y1: mass on the body y axis', 'y2: mass on the body z axis']
+sensor_name(c) = names eq 'wheel' && c < 2 ? wheel_x[c + 1] : names eq 'axis' && c < 3 ? axis_x[c + 1] : names eq 'vertical' && c < 3 ? vertical_x[c + 1] : names eq 'ir' && c < 6 ? ir_x[c + 1] : sprintf('x%d', c)
+motor_name(c) = names eq 'wheel' && c < 2 ? wheel_y[c + 1] : (names eq 'axis' || names eq 'vertical' || names eq 'ir') && c < 3 ? sphere_y[c + 1] : sprintf('y%d', c)
 k = n < m ? n : m
 a_first = 8 + k
 c_first = a_first + n * m
@@ -48,7 +60,7 @@ do for [pass = 1:2] {
     set cbrange [top - 6:top]
     set cblabel 'log10 power'
     do for [c = 0:channels - 1] {
-      set title sprintf('%s%d', kind, c)
+      set title pass == 1 ? motor_name(c) : sensor_name(c)
       if (c == channels - 1) { set xlabel 'time (s)' } else { unset xlabel }
       splot sprintf('spectrogram_%s%d.csv', kind, c) using 1:2:(log10($3 + 1e-12)) with pm3d
     }
@@ -112,8 +124,16 @@ unset output
   return script;
 }
 
+const std::vector<std::string>& channel_name_sets() {
+  static const std::vector<std::string> sets = {"wheel", "axis", "vertical", "ir"};
+  return sets;
+}
+
 std::vector<std::string> figure_arguments(const FigureInputs& in) {
   const auto flag = [](bool b) { return std::string(b ? "1" : "0"); };
+  const auto& sets = channel_name_sets();
+  const std::string names =
+      std::find(sets.begin(), sets.end(), in.channel_names) != sets.end() ? in.channel_names : "-";
   return {in.robot,
           std::to_string(in.sensors),
           std::to_string(in.motors),
@@ -122,7 +142,7 @@ std::vector<std::string> figure_arguments(const FigureInputs& in) {
           flag(in.state),
           flag(in.motor_values),
           flag(in.pose),
-          std::to_string(in.max_entries) + (in.svg ? " svg" : "")};
+          std::to_string(in.max_entries) + (in.svg ? " svg " : " png ") + names};
 }
 
 }  // namespace hk::monitor

@@ -48,6 +48,7 @@ FigureInputs RobotMonitor::figure_inputs(const std::string& title) const {
   in.state = c.state_samples > 1;
   in.motor_values = c.motor_frames > 1;
   in.pose = pose_samples_ > 1;
+  in.channel_names = analysis_.settings().channel_names;
   return in;
 }
 

@@ -16,7 +16,9 @@
 #include "hk/common/command_line.hpp"
 
 #include "hk/common/atomic_file.hpp"
+#include "hk/monitor/basin_figure.hpp"
 #include "hk/monitor/experiment_signatures.hpp"
+#include "hk/monitor/figure_renderer.hpp"
 
 int main(int argc, char** argv) {
   std::string id, records, summary;
@@ -34,6 +36,10 @@ int main(int argc, char** argv) {
   app.add_option("--switch-step", options.switch_step,
                  "wheeled-deprivation: the step at which controller learning is switched on")
       ->capture_default_str();
+  bool figures = false;
+  app.add_flag("--figures", figures,
+               "sphere-axis-basin: also draw Fig. 5 (det A above the sensor spectra, the "
+               "circulation episodes marked) as fig5.png and fig5.svg in the records folder");
   std::vector<double> frozen;
   app.add_option("--frozen-episode", frozen,
                  "sphere-axis-basin, the frozen-C control: START,END (s) of the episode of the "
@@ -65,7 +71,17 @@ int main(int argc, char** argv) {
     nlohmann::json out = {{"id", id}, {"holds", holds}, {"signatures", list}};
     if (id == "sphere-axis-basin") {
       out["episodes"] = nlohmann::json::array();
-      for (const auto& e : hk::monitor::basin_episodes(records)) {
+      const auto episodes = hk::monitor::basin_episodes(records);
+      if (figures) {
+        hk::monitor::write_episodes_csv(records, episodes);
+        hk::monitor::FigureRenderer renderer("hk-signatures");
+        const bool drawn = renderer.render_script(
+                               records, "fig5.gp", hk::monitor::basin_figure_script(),
+                               hk::monitor::basin_figure_arguments(id, true, episodes.size())) &&
+                           renderer.finish();
+        std::printf("Fig. 5: %s\n", drawn ? (records + "/fig5.png").c_str() : "not drawn");
+      }
+      for (const auto& e : episodes) {
         out["episodes"].push_back({{"start_s", e.start_s},
                                    {"end_s", e.end_s},
                                    {"laps", e.laps},

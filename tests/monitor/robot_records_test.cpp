@@ -110,6 +110,42 @@ TEST_CASE("FiguresRunNothingFromAHostileRobotName", "[monitor][records][hostile]
   std::filesystem::remove_all("figure_injection_test");
 }
 
+// The panels are titled for what the channels measure; only a known set's word reaches gnuplot.
+TEST_CASE("FigureTitlesNameTheChannelsOfAKnownSetOnly", "[monitor][records][hostile]") {
+  FigureInputs in;
+  in.robot = "r";
+  in.channel_names = "vertical";
+  CHECK(figure_arguments(in).back() == "16 png vertical");
+  in.svg = true;
+  in.channel_names = "ir";
+  CHECK(figure_arguments(in).back() == "16 svg ir");
+  for (const std::string bad : {"", "Vertical", "ir x", "a'; system('id'); b='"}) {
+    in.channel_names = bad;
+    CHECK(figure_arguments(in).back() == "16 svg -");
+  }
+  std::filesystem::remove_all("figure_names_test");
+  {
+    RobotRecords records("figure_names_test", "r", 6, 3, 10.0);
+    for (std::uint64_t k = 0; k < 10; ++k) {
+      const double x[6] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, y[3] = {0.5, -0.5, 0.1};
+      records.sensors(k, 0.02 * static_cast<double>(k), x);
+      records.motors(k, 0.02 * static_cast<double>(k), y);
+    }
+    records.flush();
+  }
+  in.dir = "figure_names_test/r";
+  in.sensors = 6;
+  in.motors = 3;
+  in.motor_values = true;
+  in.svg = true;
+  in.channel_names = "ir";
+  FigureRenderer renderer("test");
+  REQUIRE(renderer.render(in));
+  CHECK(renderer.finish());
+  CHECK(std::filesystem::exists(in.dir + "/model_controller.svg"));
+  std::filesystem::remove_all("figure_names_test");
+}
+
 TEST_CASE("RecordsStayUnderTheRootAndKeepEarlierRuns", "[monitor][records][hostile]") {
   std::filesystem::remove_all("records_root_test");
   CHECK_THROWS_AS(RobotRecords("records_root_test", "../../X", 1, 1, 10.0), std::invalid_argument);

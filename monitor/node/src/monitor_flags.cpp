@@ -3,6 +3,8 @@
 
 #include <cstdio>
 
+#include "hk/monitor/figure_script.hpp"
+
 namespace hk::node {
 
 void add_analysis_flags(CLI::App& app, hk::monitor::AnalysisSettings& analysis, double& max_hz) {
@@ -25,6 +27,10 @@ void add_analysis_flags(CLI::App& app, hk::monitor::AnalysisSettings& analysis, 
                  "sample rate until two sensor frames give it from their simulated time, Hz")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--channel-names", analysis.channel_names,
+                 "what the channels measure, for the figures' titles: the plant's sensor set "
+                 "(wheel, axis, vertical or ir); x0.. and y0.. without it")
+      ->check(CLI::IsMember(hk::monitor::channel_name_sets()));
   app.add_option("--max-hz", max_hz, "highest frequency written to the spectrogram files")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

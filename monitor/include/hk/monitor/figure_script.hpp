@@ -28,13 +28,21 @@ struct FigureInputs {
        motor_values = false;
   int max_entries = 16;  // at most this many entries of A and of C are drawn
   bool svg = false;      // also SVG files (at the end of a run: they take longer)
+  // What the channels measure, for the panels' titles: one of channel_name_sets() (the plant's
+  // sensor sets), or "" for plain x0.., y0..
+  std::string channel_names;
 };
+
+// "wheel", "axis", "vertical", "ir": the channel name sets the script knows.
+const std::vector<std::string>& channel_name_sets();
 
 // The script text (the same for every robot and every call).
 const std::string& figure_script();
 
 // ARG1 .. ARG9 of the script: robot, n, m, then 0/1 for the sensor spectra, motor spectra, state,
-// motor values and pose figures, then max_entries, followed by " svg" for SVG files too.
+// motor values and pose figures, then "MAX_ENTRIES FORMAT NAMES": max_entries, svg (SVG files
+// too) or png, and the channel name set (a word of channel_name_sets(), or - for none; any other
+// value is sent as -).
 std::vector<std::string> figure_arguments(const FigureInputs& in);
 
 }  // namespace hk::monitor

@@ -32,6 +32,7 @@ struct AnalysisSettings {
   SpectrumSettings sensors;             // STFT of x_i
   SpectrumSettings motors;              // STFT of y_i
   double fallback_sample_rate_hz = 50;  // until two sensor frames give the simulated rate
+  std::string channel_names;            // the figures' channel titles (figure_script.hpp)
 };
 
 enum class SpectrumKind { kSensors, kMotors };
@@ -52,6 +53,7 @@ struct RobotCounters {
 class RobotAnalysis {
  public:
   RobotAnalysis(int sensors, int motors, const AnalysisSettings& settings);
+  const AnalysisSettings& settings() const { return settings_; }
 
   int sensors() const { return n_; }
   int motors() const { return m_; }

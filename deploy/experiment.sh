@@ -83,6 +83,12 @@ while [ $# -gt 0 ]; do
     *) [ -z "$id" ] || { echo "experiment.sh: one ID only" >&2; exit 2; }; id=$1; shift ;;
   esac
 done
+if [ -n "$frozen_episode" ] || [[ " ${resolve_args[*]} " == *" --freeze-at "* ]]; then
+  [ -n "$frozen_episode" ] && [[ " ${resolve_args[*]} " == *" --freeze-at "* ]] && [ -z "$seeds" ] && [ "$all" = 0 ] ||
+    { echo "experiment.sh: --freeze-at and --frozen-episode go together, for one run (not --seeds or --all)" >&2; exit 2; }
+  "$python" -c 'import sys; a, b = map(float, sys.argv[1].split(",")); sys.exit(0 if a < b else 1)' "$frozen_episode" ||
+    { echo "experiment.sh: --frozen-episode START,END needs START < END" >&2; exit 2; }
+fi
 bin=${HK_BIN:-$root/build}
 binaries=(hk-experiment hk-signatures)
 [ "$offline" = 1 ] || [ -n "$seeds" ] || [ "$all" = 1 ] || binaries+=(hk-plant hk-controller hk-monitor hk-param)
@@ -103,20 +109,25 @@ sweep() {  # ID OUT: seeds seed_base .. with learning on and off; writes OUT/see
     done
   done
   wait || true
-  [ "$(scenario_value "$root/deploy/scenarios/$sid.toml" frozen-control)" != True ] || frozen_runs "$sid" "$sout"
+  if [ "$(scenario_value "$root/deploy/scenarios/$sid.toml" frozen-control)" = True ]; then
+    frozen_runs "$sid" "$sout" || return 2
+  fi
   "$python" "$here/seed_report.py" seeds "$sid" "$sout/seeds" "$sout/seeds.json"
 }
 # The frozen-C control: for each seed whose learning-on run circulates, the same run with
 # controller learning switched off at the start of its first episode that ends 30 s before the
-# run does (seed_report.py frozen-plan prints SEED STEP START,END per such seed).
+# run does (seed_report.py frozen-plan writes "SEED STEP START,END RECOVERY" per such seed into
+# frozen-plan.txt, which seed_report.py seeds reads back).
 frozen_runs() {  # ID OUT
-  local sid=$1 sout=$2 s step span
-  while read -r s step span; do
+  local sid=$1 sout=$2 s step span recovery
+  "$python" "$here/seed_report.py" frozen-plan "$sout/seeds" > "$sout/seeds/frozen-plan.txt" ||
+    { echo "experiment.sh: $sid: no frozen-C plan" >&2; return 2; }
+  while read -r s step span recovery; do
     bash "$0" "$sid" --offline --no-build --no-figures --seed "$s" --freeze-at "$step" \
       --frozen-episode "$span" "${set_args[@]}" ${frames_override:+--frames "$frames_override"} \
-      --out "$sout/seeds/$s-frozen" > "$sout/seeds/$s-frozen.log" 2>&1 &
+      --out "$sout/seeds/$s-frozen" < /dev/null > "$sout/seeds/$s-frozen.log" 2>&1 &
     while [ "$(jobs -rp | wc -l)" -ge 2 ]; do wait -n || true; done
-  done < <("$python" "$here/seed_report.py" frozen-plan "$sout/seeds")
+  done < "$sout/seeds/frozen-plan.txt"
   wait || true
 }
 if [ "$all" = 1 ]; then

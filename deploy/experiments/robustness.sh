@@ -9,7 +9,7 @@
 #   (constants of ours that the paper does not give).
 # Writes out/experiments/robustness/ID/VARIANT/seeds.json and out/experiments/robustness.md;
 # --update-readme also the README's block between <!-- robustness:begin --> and
-# <!-- robustness:end -->. About 10 minutes for 5 seeds on 2 cores.
+# <!-- robustness:end -->. About half an hour for 5 seeds on 2 cores.
 #
 #   deploy/experiments/robustness.sh [--seeds N] [--seed-base S] [--only ID] [--update-readme]
 #                                    [--no-build]

@@ -11,8 +11,8 @@
                                                     when a run left no summary
   seed_report.py frozen-plan DIR                    for each DIR/S-on/summary.json with a
                                                     circulation episode that ends 30 s before the
-                                                    run: "S STEP START,END" (the frozen-C control
-                                                    of Exp. IV: learning off at STEP)
+                                                    run: "S STEP START,END RECOVERY" (the frozen-C
+                                                    control of Exp. IV: learning off at STEP)
   seed_report.py report DIR OUT [README]            every DIR/ID/seeds.json -> OUT (report.md);
                                                     with README, also the block between its
                                                     <!-- seeds:begin --> and <!-- seeds:end -->
@@ -26,10 +26,11 @@ seeds.json: {"id", "n", "seeds", "holds_count", "holds", "off_holds_count", "con
 "off_values", "off_median", "off_holds_count", "meaning"}]}. A seed holds when every signature
 holds in it; the experiment holds when at least 80 % of its seeds do (4 of 5); the control fails
 when no seed of it holds. values[i] and off_values[i] are of seeds[i]. With frozen-C runs
-(DIR/S-frozen/, Exp. IV) also "frozen": {"seeds", "recovery_on", "recovery_frozen", "fall_frozen",
-"holds_count", "fails"}: the recovery of det A after the episode with learning on and with C
-frozen at the episode's start, per such seed; "fails" when no frozen run holds (then
-control_fails also needs it).
+(DIR/frozen-plan.txt and DIR/S-frozen/, Exp. IV) also "frozen": {"seeds", "recovery_on",
+"recovery_frozen", "fall_frozen", "telling", "telling_count", "recovers_count", "fails"}: det A's
+recovery after the same episode with learning on and with C frozen from its start, per seed that
+circulated; a seed tells when det A recovered with learning on; "fails" when it recovers with C
+frozen in none of those (control_fails then also needs it).
 """
 import glob
 import json
@@ -63,33 +64,45 @@ def annotate(summary, resolved, runner):
 
 def frozen_plan(folder):
     for path in sorted(glob.glob(os.path.join(folder, "*-on", "summary.json"))):
-        seed = os.path.basename(os.path.dirname(path)).split("-")[0]
-        usable = [e for e in load(path).get("episodes", []) if e["recovery_window"]]
-        if not usable:
+        seed = os.path.basename(os.path.dirname(path))[:-len("-on")]
+        if not re.fullmatch(r"\d{1,9}", seed):
             continue
-        with open(os.path.join(os.path.dirname(path), "scenario.toml"), "rb") as f:
-            plant = tomllib.load(f).get("plant", {})
-        frame_s = float(plant.get("step", 0.01)) * int(plant.get("control-interval", 2))
-        e = usable[0]
-        print(f"{seed} {max(1, round(e['start_s'] / frame_s))} {e['start_s']:.2f},{e['end_s']:.2f}")
+        usable = [e for e in load(path).get("episodes", []) if e["recovery_window"]]
+        if usable:
+            e = usable[0]
+            print(f"{seed} {max(1, int(e['start_seq']))} {e['start_s']:.2f},{e['end_s']:.2f} "
+                  f"{e['det_A_recovery']:.6g}")
+
+
+def frozen_report(folder, threshold):
+    """The frozen-C control's verdict from DIR/frozen-plan.txt (what experiment.sh ran) and the
+    frozen runs' summaries. A seed tells only where det A recovered with learning on; the control
+    fails when it recovers with C frozen in none of those."""
+    plan_path = os.path.join(folder, "frozen-plan.txt")
+    if not os.path.isfile(plan_path):
+        return None
+    plan = [line.split() for line in open(plan_path) if line.strip()]
+    seeds, recovery_on, recovery_frozen, fall_frozen = [], [], [], []
+    for seed, _, _, on in plan:
+        summary = os.path.join(folder, f"{seed}-frozen", "summary.json")
+        if not os.path.isfile(summary):
+            print(f"seed_report: the frozen-C run of seed {seed} left no summary.json "
+                  f"(see {folder}/{seed}-frozen.log)", file=sys.stderr)
+            sys.exit(2)
+        r = load(summary)
+        seeds.append(int(seed))
+        recovery_on.append(float(on))
+        recovery_frozen.append(value_of(r, "det_A_recovery_after_circulation"))
+        fall_frozen.append(value_of(r, "det_A_fall_in_circulation"))
+    telling = [on > threshold for on in recovery_on]
+    recovers = sum(t and f > threshold for t, f in zip(telling, recovery_frozen))
+    return {"seeds": seeds, "recovery_on": recovery_on, "recovery_frozen": recovery_frozen,
+            "fall_frozen": fall_frozen, "telling": telling, "telling_count": sum(telling),
+            "recovers_count": recovers, "fails": recovers == 0}
 
 
 def value_of(summary, name):
     return next(g["value"] for g in summary["signatures"] if g["name"] == name)
-
-
-def frozen_report(folder, order, on):
-    chosen = [(s, r) for s, r in zip(order, on)
-              if os.path.isfile(os.path.join(folder, f"{s}-frozen", "summary.json"))]
-    if not chosen:
-        return None
-    frozen = [load(os.path.join(folder, f"{s}-frozen", "summary.json")) for s, _ in chosen]
-    holds_count = sum(r["holds"] for r in frozen)
-    return {"seeds": [s for s, _ in chosen],
-            "recovery_on": [value_of(r, "det_A_recovery_after_circulation") for _, r in chosen],
-            "recovery_frozen": [value_of(r, "det_A_recovery_after_circulation") for r in frozen],
-            "fall_frozen": [value_of(r, "det_A_fall_in_circulation") for r in frozen],
-            "holds_count": holds_count, "fails": holds_count == 0}
 
 
 def seeds(eid, folder, out):
@@ -125,7 +138,8 @@ def seeds(eid, folder, out):
               "holds": holds_count >= math.ceil(HOLD_SHARE * n),
               "off_holds_count": off_holds_count, "control_fails": off_holds_count == 0,
               "signatures": signatures}
-    frozen = frozen_report(folder, order, on)
+    recovery = [g for g in on[0]["signatures"] if g["name"] == "det_A_recovery_after_circulation"]
+    frozen = frozen_report(folder, recovery[0]["threshold"] if recovery else 2.0)
     if frozen:
         report["frozen"] = frozen
         report["control_fails"] = report["control_fails"] and frozen["fails"]
@@ -141,7 +155,8 @@ def seeds(eid, folder, out):
     if frozen:
         print(f"  frozen C from an episode's start, seeds {frozen['seeds']}: det A recovery "
               f"{[round(v, 3) for v in frozen['recovery_frozen']]} (learning on: "
-              f"{[round(v, 3) for v in frozen['recovery_on']]}); holds in {frozen['holds_count']}")
+              f"{[round(v, 3) for v in frozen['recovery_on']]}); of the {frozen['telling_count']} "
+              f"that recover with learning on, {frozen['recovers_count']} recover with C frozen")
     print(f"{eid}: {'holds' if report['holds'] else 'DOES NOT HOLD'} over seeds; control "
           f"{'fails in every seed' if report['control_fails'] else 'HOLDS IN SOME SEED'}; {out}")
     sys.exit(0 if report["holds"] and report["control_fails"] else 1)
@@ -176,8 +191,9 @@ def report(folder, out, readme=None):
             detail += ["", f"Frozen-C control (controller learning off from the start of a "
                        f"circulation episode), seeds {', '.join(map(str, z['seeds']))}: det A's "
                        f"recovery after the episode {', '.join(f'{v:.3g}' for v in z['recovery_frozen'])} "
-                       f"(learning on: {', '.join(f'{v:.3g}' for v in z['recovery_on'])}); the "
-                       f"frozen run holds in {z['holds_count']} of {len(z['seeds'])}."]
+                       f"(learning on: {', '.join(f'{v:.3g}' for v in z['recovery_on'])}); of the "
+                       f"{z['telling_count']} seeds where it recovers with learning on, it recovers "
+                       f"with C frozen in {z['recovers_count']}."]
     with open(out, "w") as f:
         f.write("\n".join(lines + detail) + "\n")
     print(f"report: {out}")

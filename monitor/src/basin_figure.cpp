@@ -50,7 +50,7 @@ do for [fmt in formats] {
   set cbrange [top - 6:top]
   set cblabel 'log10 power'
   do for [c = 0:2] {
-    set title sprintf('(%s) STFT of %s (10 s windows)', c == 0 ? 'b' : c == 1 ? 'c' : 'd', channel[c + 1])
+    set title sprintf('(%s) STFT of %s', c == 0 ? 'b' : c == 1 ? 'c' : 'd', channel[c + 1])
     if (c == 2) { set xlabel 'time (s)' }
     do for [i = 1:episodes] {
       set object i rect from from[i], graph 0 to to[i], graph 1 front fillstyle empty border lc rgb 'white' lw 2 dashtype 2

@@ -368,11 +368,26 @@ std::vector<Signature> experiment_signatures(const std::string& id, const std::s
 
 std::vector<EpisodeSpan> basin_episodes(const std::string& dir) {
   const RecordTable pose = RecordTable::load(dir + "/pose.csv");
+  const RecordTable state = RecordTable::load(dir + "/state.csv");
   require_rows(pose, 1000, "pose.csv");
-  const double last_s = pose.column("t").back();
+  require_rows(state, 20, "state.csv");
+  const auto& t = pose.column("t");
+  const auto& seq = pose.column("seq");
   std::vector<EpisodeSpan> spans;
   for (const auto& e : episodes_in(pose)) {
-    spans.push_back({e.start_s, e.end_s, e.laps, e.end_s + 30.0 <= last_s});
+    EpisodeSpan span;
+    span.start_s = e.start_s;
+    span.end_s = e.end_s;
+    span.laps = e.laps;
+    const auto first = std::lower_bound(t.begin(), t.end(), e.start_s);
+    span.start_seq =
+        static_cast<std::uint64_t>(seq[first == t.end() ? t.size() - 1 : first - t.begin()]);
+    const DetThroughEpisode d =
+        det_a_through(state.column("t"), state.column("det_A"), e, 5.0, 30.0);
+    span.fall = d.fall();
+    span.recovery_window = std::isfinite(d.highest_after);
+    span.recovery = span.recovery_window ? d.recovery() : 0.0;
+    spans.push_back(span);
   }
   return spans;
 }

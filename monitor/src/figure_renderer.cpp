@@ -35,7 +35,8 @@ bool FigureRenderer::render_script(const std::string& dir, const std::string& fi
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, "figures.log",
+  const std::string log = file.substr(0, file.rfind('.')) + ".log";  // figures.gp: figures.log
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   const int rc = posix_spawnp(&child_, "gnuplot", &actions, nullptr, argv.data(), environ);
@@ -50,7 +51,7 @@ bool FigureRenderer::render_script(const std::string& dir, const std::string& fi
     }
     return false;
   }
-  log_path_ = dir + "/figures.log";
+  log_path_ = dir + "/" + log;
   return true;
 }
 

@@ -2,9 +2,11 @@
 // hk-signatures: the measured signatures of one of the paper's experiments from hk-monitor's
 // records of a robot; writes summary.json ({"id", "holds", "signatures": [{"name", "value",
 // "threshold", "holds", ...}], and for sphere-axis-basin "episodes": [{"start_s", "end_s",
-// "laps", "recovery_window"}]}) and prints a table. Exit status 0 when every signature holds,
-// 1 when one does not, 2 on bad records or a bad command line.
+// "laps", "start_seq", "det_A_fall", "det_A_recovery", "recovery_window"}]}) and prints a table.
+// Exit status 0 when every signature holds, 1 when one does not, 2 on bad records or a bad command
+// line.
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -50,6 +52,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e7));
   if (const int status = hk::common::parse_flags(app, argc, argv); status >= 0) return status;
   if (!frozen.empty()) {
+    if (!std::isfinite(frozen[0]) || !std::isfinite(frozen[1]) || !(frozen[1] > frozen[0])) {
+      std::fprintf(stderr, "hk-signatures: --frozen-episode needs finite START < END\n");
+      return 2;
+    }
     options.frozen_episode_start_s = frozen[0];
     options.frozen_episode_end_s = frozen[1];
   }
@@ -85,6 +91,9 @@ int main(int argc, char** argv) {
         out["episodes"].push_back({{"start_s", e.start_s},
                                    {"end_s", e.end_s},
                                    {"laps", e.laps},
+                                   {"start_seq", e.start_seq},
+                                   {"det_A_fall", e.fall},
+                                   {"det_A_recovery", e.recovery},
                                    {"recovery_window", e.recovery_window}});
       }
     }

@@ -5,7 +5,7 @@
 # learning on and off. For every experiment the control (learning off) must fail in every seed,
 # and for Exp. IV also the frozen-C control in every seed that circulates;
 # the signatures the README claims as reproduced must hold in 4 of the 5 seeds, and the
-# experiments it claims whole (none yet) must hold; the rest are partial reproductions, reported
+# experiments it claims whole (Exp. II) must hold; the rest are partial reproductions, reported
 # with their counts. seeds.json's shape is checked, and the command line's errors.
 # (experiment_identity_test.sh runs each scenario through the daemons.)
 # Usage: experiments_test.sh SOURCE_DIR BUILD_DIR PYTHON3
@@ -19,28 +19,29 @@ trap cleanup EXIT
 source "$src/tests/integration/test_report.sh"
 
 # The experiments the README claims as reproduced over seeds (every signature in 4 of 5 seeds):
-# none yet. The signatures the README claims as reproduced on their own, per experiment: each must
+# Exp. II. The signatures the README claims as reproduced on their own, per experiment: each must
 # hold in at least 4 of the 5 seeds with learning on.
-reproduced=" ${HK_REPRODUCED:-} "
+reproduced=" wheeled-wandering "
 declare -A claimed=(
   [wheeled-deprivation]="orthogonal_gain_before_switch orthogonal_gain_fall gain_along_p_before_switch"
-  [wheeled-wandering]="decaying_jumps_per_10_min"
+  [wheeled-wandering]="decaying_jumps_per_10_min model_error_during_jumps"
   [sphere-axis-flat]="activity_emerges travel_m"
   [sphere-ir-flat]="activity_emerges travel_m"
   [sphere-axis-basin]="activity_emerges"
 )
 
 # seeds.json: its fields, and holds / control_fails as the counts say. Prints "HOLDS OFF_HOLDS
-# FROZEN_RUNS FROZEN_HOLDS" and, for each claimed signature, "NAME:COUNT".
+# TELLING RECOVERS" (the frozen-C control: seeds where det A recovered with learning on, and of
+# those where it recovered with C frozen) and, for each claimed signature, "NAME:COUNT".
 check_seeds() {
   "$python" - "$1" "$2" $3 <<'PY2'
 import json, math, sys
 r = json.load(open(sys.argv[1]))
 assert r["id"] == sys.argv[2] and r["n"] == 5 and r["seeds"] == [201, 202, 203, 204, 205], r
-z = r.get("frozen", {"fails": True, "seeds": [], "holds_count": 0})
+z = r.get("frozen", {"fails": True, "seeds": [], "telling_count": 0, "recovers_count": 0})
 assert r["holds"] == (r["holds_count"] >= 4)
 assert r["control_fails"] == (r["off_holds_count"] == 0 and z["fails"])
-assert z["fails"] == (z["holds_count"] == 0)
+assert z["fails"] == (z["recovers_count"] == 0) and z["recovers_count"] <= z["telling_count"]
 assert len(r["signatures"]) >= 2
 by_name = {}
 for g in r["signatures"]:
@@ -48,7 +49,7 @@ for g in r["signatures"]:
     assert all(math.isfinite(v) for v in g["values"] + g["off_values"] + [g["threshold"]])
     assert g["comparison"] in ("value > threshold", "value < threshold")
     by_name[g["name"]] = g["holds_count"]
-print(r["holds_count"], r["off_holds_count"], len(z["seeds"]), z["holds_count"],
+print(r["holds_count"], r["off_holds_count"], z["telling_count"], z["recovers_count"],
       *[f"{n}:{by_name[n]}" for n in sys.argv[3:]])
 PY2
 }
@@ -59,20 +60,20 @@ for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat 
   status=$?
   counts=$(check_seeds "$tmp/$id/seeds.json" "$id" "${claimed[$id]}" 2>> "$tmp/$id.log") ||
     { fail "$id: seeds.json (exit $status)" "$id"; continue; }
-  read -r on off frozen frozen_holds signatures <<< "$counts"
+  read -r on off telling recovers signatures <<< "$counts"
   for s in $signatures; do
     [ "${s#*:}" -ge 4 ] && pass "$id: ${s%%:*} holds in ${s#*:} of 5 seeds" ||
       fail "$id: ${s%%:*} holds in only ${s#*:} of 5 seeds" "$id"
   done
   [ "$off" = 0 ] && pass "$id: learning off fails in every seed" ||
     fail "$id: learning off holds in $off of 5 seeds" "$id"
-  # Exp. IV's frozen-C control: in every seed that circulates, C frozen from the episode's start
-  # and det A must not recover.
-  if [ "$frozen" -gt 0 ]; then
-    [ "$frozen_holds" = 0 ] && pass "$id: with C frozen from an episode's start det A does not recover ($frozen seeds)" ||
-      fail "$id: with C frozen the experiment holds in $frozen_holds of $frozen seeds" "$id"
+  # Exp. IV's frozen-C control: in every seed where det A recovers after an episode with
+  # learning on, it must not recover with C frozen from the episode's start.
+  if [ "$telling" -gt 0 ]; then
+    [ "$recovers" = 0 ] && pass "$id: with C frozen from an episode's start det A does not recover ($telling seeds)" ||
+      fail "$id: with C frozen det A recovers in $recovers of $telling seeds" "$id"
   elif [ "$id" = sphere-axis-basin ]; then
-    echo "info $id: no seed circulated with 30 s to spare: the frozen-C control did not run"
+    echo "info $id: in no seed did det A recover after an episode with learning on: the frozen-C control tells nothing here"
   fi
   if [[ "$reproduced" == *" $id "* ]]; then
     [ "$on" -ge 4 ] && [ "$status" = 0 ] && pass "$id: holds in $on of 5 seeds" ||
@@ -94,6 +95,14 @@ bash "$src/deploy/experiment.sh" wheeled-deprivation --offline --no-build --no-f
 [ $? = 1 ] && grep -q "eps-x" "$tmp/bad-set.log" &&
   pass "--set of a name the controller does not know is refused by its flags" ||
   fail "--set eps_x" bad-set
+bash "$src/deploy/experiment.sh" sphere-axis-basin --offline --no-build --freeze-at 100 > /dev/null 2>&1
+[ $? = 2 ] && pass "--freeze-at needs --frozen-episode" || fail "--freeze-at alone" sphere-axis-basin
+bash "$src/deploy/experiment.sh" sphere-axis-basin --seeds 2 --no-build --freeze-at 100 \
+  --frozen-episode 2,4 > /dev/null 2>&1
+[ $? = 2 ] && pass "--freeze-at is for one run, not a sweep" || fail "--freeze-at with --seeds" sphere-axis-basin
+bash "$src/deploy/experiment.sh" sphere-axis-basin --offline --no-build --freeze-at 100 \
+  --frozen-episode 4,2 > /dev/null 2>&1
+[ $? = 2 ] && pass "--frozen-episode needs START < END" || fail "--frozen-episode 4,2" sphere-axis-basin
 bash "$src/deploy/experiment.sh" --list | grep -q "^sphere-ir-flat" && pass "--list names the scenarios" ||
   fail "--list" wheeled-deprivation
 

@@ -44,6 +44,7 @@ std::string basin_run(const std::string& dir) {
 
 TEST_CASE("Fig5IsDrawnWithItsEpisodesMarked", "[monitor][figures]") {
   const std::string dir = basin_run("basin_figure_test");
+  const std::string pwned = std::filesystem::absolute(dir + "/PWNED").string();
   for (std::size_t n : {std::size_t{0}, std::size_t{2}}) {
     std::vector<EpisodeSpan> episodes;
     if (n == 2) episodes = {{60, 100, 5, true}, {150, 170.5, 3, true}};
@@ -57,12 +58,16 @@ TEST_CASE("Fig5IsDrawnWithItsEpisodesMarked", "[monitor][figures]") {
       CHECK(first == "60,100,5");
     }
     std::filesystem::remove(dir + "/fig5.png");
+    std::filesystem::remove(dir + "/fig5.svg");
     FigureRenderer renderer("test");
-    REQUIRE(renderer.render_script(dir, "fig5.gp", basin_figure_script(),
-                                   basin_figure_arguments("r'; system('id'); b='", true, n)));
+    REQUIRE(renderer.render_script(
+        dir, "fig5.gp", basin_figure_script(),
+        basin_figure_arguments("r'\nsystem 'touch " + pwned + "'\n#", true, n)));
     CHECK(renderer.finish());
     CHECK(std::filesystem::file_size(dir + "/fig5.png") > 10000);
     CHECK(std::filesystem::exists(dir + "/fig5.svg"));
+    CHECK(std::filesystem::exists(dir + "/fig5.log"));
+    CHECK_FALSE(std::filesystem::exists(pwned));
   }
   CHECK(basin_figure_script().find("system") == std::string::npos);
   CHECK(basin_figure_script().find('@') == std::string::npos);  // no macros

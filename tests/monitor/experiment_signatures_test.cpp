@@ -133,6 +133,9 @@ TEST_CASE("FrozenControlMeasuresDetAOverTheGivenEpisode", "[monitor][signatures]
   CHECK(spans[0].end_s == Approx(160).margin(10.1));
   CHECK(spans[0].laps >= 4);
   CHECK(spans[0].recovery_window);
+  CHECK(spans[0].start_seq == static_cast<std::uint64_t>(std::lround(spans[0].start_s / 0.02)));
+  CHECK(spans[0].fall > 2);  // this episode's own det A figures, as the signatures measure them
+  CHECK(spans[0].recovery > 2);
   SignatureOptions frozen;
   frozen.frozen_episode_start_s = 100;
   frozen.frozen_episode_end_s = 160;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <stdexcept>
 #include <string>
@@ -134,15 +135,33 @@ TEST_CASE("FigureTitlesNameTheChannelsOfAKnownSetOnly", "[monitor][records][host
     records.flush();
   }
   in.dir = "figure_names_test/r";
+  for (const std::string kind : {"x", "y"}) {  // a small spectrogram per channel
+    for (int c = 0; c < (kind == "x" ? 6 : 3); ++c) {
+      std::ofstream grid(in.dir + "/spectrogram_" + kind + std::to_string(c) + ".csv");
+      grid << "t,f,power\n";
+      for (int w = 0; w < 4; ++w) {
+        for (int b = 0; b < 4; ++b) grid << w << ',' << b << ',' << 1 + w + b << '\n';
+        grid << '\n';
+      }
+    }
+  }
   in.sensors = 6;
   in.motors = 3;
-  in.motor_values = true;
+  in.sensor_spectra = in.motor_spectra = true;
   in.svg = true;
   in.channel_names = "ir";
   FigureRenderer renderer("test");
   REQUIRE(renderer.render(in));
   CHECK(renderer.finish());
-  CHECK(std::filesystem::exists(in.dir + "/model_controller.svg"));
+  const auto text = [](const std::string& path) {
+    std::ifstream f(path);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  const std::string sensors = text(in.dir + "/spectrogram_sensors.svg");
+  CHECK(sensors.find("x0: IR +x") != std::string::npos);
+  CHECK(sensors.find("x5: IR -z") != std::string::npos);
+  CHECK(text(in.dir + "/spectrogram_motors.svg").find("y1: mass on the body y axis") !=
+        std::string::npos);
   std::filesystem::remove_all("figure_names_test");
 }
 

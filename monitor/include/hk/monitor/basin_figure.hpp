@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Fig. 5 of the paper for a basin run (sphere-axis-basin): |det A| over time above the STFT of
-// the three sensors (the projections of the body's x, y and z axes on the world's vertical, 10 s
-// windows), each circulation episode (circulation_laps.hpp) shaded on det A and framed on the
-// spectra. hk-signatures --figures writes the episodes as episodes.csv (a '#' header line, then
-// start_s,end_s,laps per episode) into the robot's records folder and runs this fixed script
-// there: `gnuplot -c fig5.gp ROBOT FORMATS EPISODES` (FORMATS png or svg: PNG, and SVG too;
-// EPISODES the row count). Like figure_script.hpp it is fixed text: nothing received is pasted
-// into it, the robot's name is only a title string. Writes fig5.png (and fig5.svg).
+// the three sensors (the scenario's vertical sensors: the projections of the body's x, y and z
+// axes on the world's vertical; titled so), each circulation episode (circulation_laps.hpp) shaded
+// on det A and framed on the spectra. hk-signatures --figures writes the episodes as episodes.csv
+// (a '#' header line, then start_s,end_s,laps per episode) into the robot's records folder and runs
+// this fixed script there: `gnuplot -c fig5.gp ROBOT FORMATS EPISODES` (FORMATS png or svg: PNG,
+// and SVG too; EPISODES the row count). Like figure_script.hpp it is fixed text: nothing received
+// is pasted into it, the robot's name is only a title string. Writes fig5.png (and fig5.svg), its
+// log fig5.log.
 
 #include <string>
 #include <vector>

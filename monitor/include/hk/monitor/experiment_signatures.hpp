@@ -6,6 +6,7 @@
 // threshold; the thresholds are ours, set from the distributions over seeds with learning on and
 // off (deploy/experiment.sh --seeds, README), and each must fail when its mechanism is absent.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,11 +31,15 @@ struct SignatureOptions {
 };
 
 // A circulation episode of a basin run, for summary.json ("episodes"): what the frozen-C control
-// reruns. recovery_window: the run lasts at least 30 s beyond its end.
+// reruns. start_seq: the seq of the first frame at or after start_s (the controller's step there
+// in lockstep); fall and recovery: det_a_through()'s for this episode alone; recovery_window:
+// state.csv goes on for 30 s after it (else recovery is 0).
 struct EpisodeSpan {
   double start_s = 0, end_s = 0;
   int laps = 0;
   bool recovery_window = false;
+  std::uint64_t start_seq = 0;
+  double fall = 0, recovery = 0;
 };
 // The circulation episodes in the records of `dir` (sphere-axis-basin's measure).
 std::vector<EpisodeSpan> basin_episodes(const std::string& dir);

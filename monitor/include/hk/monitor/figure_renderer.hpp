@@ -26,7 +26,7 @@ class FigureRenderer {
   // cannot be started.
   bool render(const FigureInputs& in);
   // Writes `script` (fixed text of ours) as DIR/FILE and starts `gnuplot -c FILE ARGS...` in DIR,
-  // its output in DIR/figures.log; the same busy and failure rules as render().
+  // its output in DIR/NAME.log for FILE NAME.gp; the same busy and failure rules as render().
   bool render_script(const std::string& dir, const std::string& file, const std::string& script,
                      const std::vector<std::string>& arguments);
   // Waits for a running gnuplot; false if it failed.

@@ -8,7 +8,8 @@
 //            2 k^2 s^3 + (1 - 2 k z) s - rho = 0, compared with the rim and the plateau)
 //   capsule: three spheres along its axis (ends and middle)
 //   ray:     the first root of the ray's quadratic in the bowl, or its hit on the plateau
-// Valid for centres below the focal height 1 / (2 k) (10 m for k = 0.05), far above the rim.
+// Valid for centres below the centre of curvature at the bottom, 1 / (2 k) (10 m for k = 0.05), far
+// above the rim.
 
 #include <ode/ode.h>
 

@@ -44,8 +44,9 @@ std::string to_string(Environment environment);
 
 // Throws std::invalid_argument when the combination or a value is not valid: the wheeled robot
 // has wheel-velocity sensors only, the sphere axis or infrared; 1e-4 <= step_s <= 0.05;
-// 0 <= sensor_noise <= 1; 0 <= shell_damping_Nms <= 10; 0.01 <= basin_curvature <= 0.12 (below
-// 0.14 the bowl's focal height 1 / (2 k) stays above its rim at r = 5 m).
+// 0 <= sensor_noise <= 1; 0 <= shell_damping_Nms <= 10; 0.01 <= basin_curvature <= 0.12 (up to
+// 0.12 the bowl's centre of curvature at the bottom, 1 / (2 k), stays above a sphere on its rim at
+// r = 5 m: paraboloid_basin.hpp's closest point is unique there).
 void validate(const PlantConfig& config);
 
 }  // namespace hk::plant

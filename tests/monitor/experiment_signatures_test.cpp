@@ -198,3 +198,56 @@ TEST_CASE("ActivityMustHaveEmergedByTheEnd", "[monitor][signatures]") {
   CHECK_FALSE(holds);
   std::filesystem::remove_all("signatures_middle");
 }
+
+namespace {
+
+// A synthetic Exp. II run of 600 s: y0's spectrum (0.5 s hop, bins every 0.5 Hz to 10 Hz) peaks
+// at 0.5 Hz, but three times (at 100, 250 and 400 s) jumps to 3 Hz within 2 s and decays over
+// 25 s; |xi| is 1, or 2 during the jumps when `error_in_jumps`.
+std::string wandering_records(const std::string& name, bool error_in_jumps) {
+  const std::string dir = "signatures_" + name;
+  std::filesystem::create_directories(dir);
+  std::ofstream grid(dir + "/spectrogram_y0.csv"), state(dir + "/state.csv");
+  grid << "t,f,power\n";
+  state << "step,seq,t,xi_norm\n";
+  const auto peak_hz = [](double t) {
+    for (double start : {100.0, 250.0, 400.0}) {
+      if (t >= start && t < start + 2) return 0.5 + 2.5 * (t - start) / 2;
+      if (t >= start + 2 && t < start + 27) return 3.0 - 2.5 * (t - start - 2) / 25;
+    }
+    return 0.5;
+  };
+  for (int w = 4; w < 1200; ++w) {
+    const double t = 0.5 * w;
+    const double hz = std::round(peak_hz(t) * 2) / 2;
+    for (int b = 0; b <= 20; ++b)
+      grid << t << ',' << 0.5 * b << ',' << (0.5 * b == hz ? 10 : 1) << '\n';
+  }
+  for (int k = 0; k < 600 * 10; ++k) {
+    const double t = 0.1 * k;
+    const bool jump = peak_hz(t) > 0.75;
+    state << 5 * k << ',' << 5 * k << ',' << t << ',' << (error_in_jumps && jump ? 2.0 : 1.0)
+          << '\n';
+  }
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("WanderingNeedsDecayingJumpsWithMoreModelErrorInThem", "[monitor][signatures]") {
+  bool holds = false;
+  const std::string good = wandering_records("wandering_good", true);
+  const auto g = experiment_signatures("wheeled-wandering", good, {});
+  CHECK(value_of(g, "decaying_jumps_per_10_min", &holds) == Approx(3).margin(0.1));
+  CHECK(holds);
+  CHECK(value_of(g, "model_error_during_jumps", &holds) > 1.2);
+  CHECK(holds);
+  std::filesystem::remove_all(good);
+  const std::string flat = wandering_records("wandering_flat", false);
+  const auto f = experiment_signatures("wheeled-wandering", flat, {});
+  value_of(f, "decaying_jumps_per_10_min", &holds);
+  CHECK(holds);
+  value_of(f, "model_error_during_jumps", &holds);  // an error the jumps do not raise: chance
+  CHECK_FALSE(holds);
+  std::filesystem::remove_all(flat);
+}

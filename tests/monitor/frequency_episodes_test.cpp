@@ -77,3 +77,15 @@ TEST_CASE("WhiteNoiseHasNoDecayingJumps", "[monitor][signatures]") {
   }
   CHECK(decaying_jumps(t, peaks, FrequencyEpisodeOptions{}).empty());
 }
+
+TEST_CASE("TheDominantPeakLiesAboveDC", "[monitor][signatures]") {
+  // A drift or offset puts most power in the DC bin: the dominant frequency is the strongest bin
+  // above it, its share of the power above DC. (Counting DC would make any offset a 0 Hz mode.)
+  const double f[5] = {0.0, 0.5, 1.0, 1.5, 2.0};
+  const double power[5] = {100.0, 1.0, 6.0, 2.0, 1.0};
+  const DominantPeak p = dominant_peak(f, power, 5);
+  CHECK(p.hz == 1.0);
+  CHECK(p.share == Approx(0.6));
+  const double flat[5] = {100.0, 0.0, 0.0, 0.0, 0.0};
+  CHECK(dominant_peak(f, flat, 5).share == 0.0);
+}

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "hk/common/atomic_file.hpp"
+#include "hk/monitor/figure_script.hpp"
 
 namespace hk::monitor {
 
@@ -14,15 +15,15 @@ robot = ARG1
 formats = ARG2 eq 'svg' ? 'png svg' : 'png'
 episodes = int(ARG3)
 set datafile separator ','
-array channel[3] = ['x0: body x axis on the vertical', 'x1: body y axis on the vertical', 'x2: body z axis on the vertical']
-array from[episodes > 0 ? episodes : 1]
+names = 'vertical'
+)gp" + figure_style() +
+      R"gp(array from[episodes > 0 ? episodes : 1]
 array to[episodes > 0 ? episodes : 1]
 do for [i = 1:episodes] {
   stats 'episodes.csv' every ::i-1::i-1 using 1:2 nooutput
   from[i] = STATS_min_x
   to[i] = STATS_min_y
 }
-set palette defined (0 '#440154', 1 '#472c7a', 2 '#3b518b', 3 '#2c718e', 4 '#21908d', 5 '#27ad81', 6 '#5cc863', 7 '#aadc32', 8 '#fde725')
 top = -300
 do for [c = 0:2] {
   stats sprintf('spectrogram_x%d.csv', c) using (log10($3 + 1e-12)) nooutput
@@ -50,7 +51,7 @@ do for [fmt in formats] {
   set cbrange [top - 6:top]
   set cblabel 'log10 power'
   do for [c = 0:2] {
-    set title sprintf('(%s) STFT of %s', c == 0 ? 'b' : c == 1 ? 'c' : 'd', channel[c + 1])
+    set title sprintf('(%s) STFT of %s', c == 0 ? 'b' : c == 1 ? 'c' : 'd', sensor_name(c))
     if (c == 2) { set xlabel 'time (s)' }
     do for [i = 1:episodes] {
       set object i rect from from[i], graph 0 to to[i], graph 1 front fillstyle empty border lc rgb 'white' lw 2 dashtype 2

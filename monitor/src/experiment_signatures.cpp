@@ -297,37 +297,54 @@ std::vector<Signature> infrared(const std::string& dir) {
 
 // Exp. IV (Fig. 5): circulation in the basin at constant height, det A falling during it and
 // recovering after it.
-std::vector<CirculationEpisode> episodes_in(const RecordTable& pose) {
-  return circulation_episodes(laps(pose.column("t"), pose.column("px"), pose.column("py")), 0.10, 3,
-                              0.3);
+// An episode's span with det A through it (det_a_through(), 5 s medians, 30 s after).
+EpisodeSpan span_of(const CirculationEpisode& e, const RecordTable& pose,
+                    const RecordTable& state) {
+  EpisodeSpan span;
+  span.start_s = e.start_s;
+  span.end_s = e.end_s;
+  span.laps = e.laps;
+  const auto& t = pose.column("t");
+  const auto first = std::lower_bound(t.begin(), t.end(), e.start_s);
+  span.start_seq = static_cast<std::uint64_t>(
+      pose.column("seq")[first == t.end() ? t.size() - 1 : first - t.begin()]);
+  const DetThroughEpisode d = det_a_through(state.column("t"), state.column("det_A"), e, 5.0, 30.0);
+  span.fall = d.fall();
+  span.recovery_window = std::isfinite(d.highest_after);
+  span.recovery = span.recovery_window ? d.recovery() : 0.0;
+  return span;
 }
 
-// With o.frozen_episode_*: the frozen-C control, det A over the given episode's times.
-std::vector<Signature> basin(const std::string& dir, const SignatureOptions& o) {
+// With o.frozen_episode_*: the frozen-C control, det A over the given episode's times. The spans
+// of the episodes found go to `found`.
+std::vector<Signature> basin(const std::string& dir, const SignatureOptions& o,
+                             std::vector<EpisodeSpan>& found) {
   const RecordTable motors = RecordTable::load(dir + "/motors.csv");
   const RecordTable pose = RecordTable::load(dir + "/pose.csv");
   const RecordTable state = RecordTable::load(dir + "/state.csv");
   require_rows(pose, 1000, "pose.csv");
   require_rows(state, 20, "state.csv");
-  const auto episodes = episodes_in(pose);
+  found.clear();
   int most_laps = 0;
-  for (const auto& e : episodes) most_laps = std::max(most_laps, e.laps);
-  std::vector<CirculationEpisode> measured = episodes;
+  for (const auto& e : circulation_episodes(
+           laps(pose.column("t"), pose.column("px"), pose.column("py")), 0.10, 3, 0.3)) {
+    most_laps = std::max(most_laps, e.laps);
+    found.push_back(span_of(e, pose, state));
+  }
+  std::vector<EpisodeSpan> measured = found;
   if (o.frozen_episode_start_s >= 0) {
     CirculationEpisode given;
     given.start_s = o.frozen_episode_start_s;
     given.end_s = o.frozen_episode_end_s;
-    measured = {given};
+    measured = {span_of(given, pose, state)};
   }
   double fall = measured.empty() ? 0.0 : std::numeric_limits<double>::infinity();
   double recovery = 0.0;
   bool recovery_seen = false;
   for (const auto& e : measured) {
-    const DetThroughEpisode d =
-        det_a_through(state.column("t"), state.column("det_A"), e, 5.0, 30.0);
-    fall = std::min(fall, d.fall());
-    if (std::isfinite(d.highest_after)) {
-      recovery = recovery_seen ? std::min(recovery, d.recovery()) : d.recovery();
+    fall = std::min(fall, e.fall);
+    if (e.recovery_window) {
+      recovery = recovery_seen ? std::min(recovery, e.recovery) : e.recovery;
       recovery_seen = true;
     }
   }
@@ -351,7 +368,8 @@ std::vector<std::string> experiment_ids() {
 }
 
 std::vector<Signature> experiment_signatures(const std::string& id, const std::string& dir,
-                                             const SignatureOptions& o) {
+                                             const SignatureOptions& o,
+                                             std::vector<EpisodeSpan>* episodes) {
   if (o.frozen_episode_start_s >= 0 && id != "sphere-axis-basin") {
     throw std::runtime_error("a frozen episode applies to sphere-axis-basin only");
   }
@@ -362,34 +380,13 @@ std::vector<Signature> experiment_signatures(const std::string& id, const std::s
   if (id == "wheeled-wandering") return wandering(dir);
   if (id == "sphere-axis-flat") return rolling(dir);
   if (id == "sphere-ir-flat") return infrared(dir);
-  if (id == "sphere-axis-basin") return basin(dir, o);
-  throw std::runtime_error("no signatures for experiment '" + id + "'");
-}
-
-std::vector<EpisodeSpan> basin_episodes(const std::string& dir) {
-  const RecordTable pose = RecordTable::load(dir + "/pose.csv");
-  const RecordTable state = RecordTable::load(dir + "/state.csv");
-  require_rows(pose, 1000, "pose.csv");
-  require_rows(state, 20, "state.csv");
-  const auto& t = pose.column("t");
-  const auto& seq = pose.column("seq");
-  std::vector<EpisodeSpan> spans;
-  for (const auto& e : episodes_in(pose)) {
-    EpisodeSpan span;
-    span.start_s = e.start_s;
-    span.end_s = e.end_s;
-    span.laps = e.laps;
-    const auto first = std::lower_bound(t.begin(), t.end(), e.start_s);
-    span.start_seq =
-        static_cast<std::uint64_t>(seq[first == t.end() ? t.size() - 1 : first - t.begin()]);
-    const DetThroughEpisode d =
-        det_a_through(state.column("t"), state.column("det_A"), e, 5.0, 30.0);
-    span.fall = d.fall();
-    span.recovery_window = std::isfinite(d.highest_after);
-    span.recovery = span.recovery_window ? d.recovery() : 0.0;
-    spans.push_back(span);
+  if (id == "sphere-axis-basin") {
+    std::vector<EpisodeSpan> found;
+    auto signatures = basin(dir, o, found);
+    if (episodes != nullptr) *episodes = std::move(found);
+    return signatures;
   }
-  return spans;
+  throw std::runtime_error("no signatures for experiment '" + id + "'");
 }
 
 }  // namespace hk::monitor

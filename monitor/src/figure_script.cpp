@@ -5,6 +5,24 @@
 
 namespace hk::monitor {
 
+const std::string& figure_style() {
+  static const std::string style =
+      R"gp(# The figures' style: what the channels of set `names` measure, and the spectrogram palette.
+array wheel_x[2] = ['x0: left wheel velocity', 'x1: right wheel velocity']
+array wheel_y[2] = ['y0: left wheel target velocity', 'y1: right wheel target velocity']
+array axis_x[3] = ['x0: body z axis, world x', 'x1: body z axis, world y', 'x2: body z axis, world z']
+array vertical_x[3] = ['x0: body x axis on the vertical', 'x1: body y axis on the vertical', 'x2: body z axis on the vertical']
+array ir_x[6] = ['x0: IR +x', 'x1: IR -x', 'x2: IR +y', 'x3: IR -y', 'x4: IR +z', 'x5: IR -z']
+array sphere_y[3] = ['y0: mass on the body x axis', 'y1: mass on the body y axis', 'y2: mass on the body z axis']
+sensor_name(c) = names eq 'wheel' && c < 2 ? wheel_x[c + 1] : names eq 'axis' && c < 3 ? axis_x[c + 1] : names eq 'vertical' && c < 3 ? vertical_x[c + 1] : names eq 'ir' && c < 6 ? ir_x[c + 1] : sprintf('x%d', c)
+motor_name(c) = names eq 'wheel' && c < 2 ? wheel_y[c + 1] : (names eq 'axis' || names eq 'vertical' || names eq 'ir') && c < 3 ? sphere_y[c + 1] : sprintf('y%d', c)
+# Spectrograms: low energy dark, a perceptually uniform map (viridis), one scale for every panel
+# of a figure (the strongest bin of its channels and six decades below), a labelled colour bar.
+set palette defined (0 '#440154', 1 '#472c7a', 2 '#3b518b', 3 '#2c718e', 4 '#21908d', 5 '#27ad81', 6 '#5cc863', 7 '#aadc32', 8 '#fde725')
+)gp";
+  return style;
+}
+
 const std::string& figure_script() {
   static const std::string script =
       R"gp(# hk-monitor figures: a fixed script, run in a robot's records folder: each figure as PNG, and as
@@ -22,23 +40,13 @@ pose = int(ARG8)
 max_entries = int(word(ARG9, 1))
 formats = word(ARG9, 2) eq 'svg' ? 'png svg' : 'png'
 names = word(ARG9, 3)
-array wheel_x[2] = ['x0: left wheel velocity', 'x1: right wheel velocity']
-array wheel_y[2] = ['y0: left wheel target velocity', 'y1: right wheel target velocity']
-array axis_x[3] = ['x0: body z axis, world x', 'x1: body z axis, world y', 'x2: body z axis, world z']
-array vertical_x[3] = ['x0: body x axis on the vertical', 'x1: body y axis on the vertical', 'x2: body z axis on the vertical']
-array ir_x[6] = ['x0: IR +x', 'x1: IR -x', 'x2: IR +y', 'x3: IR -y', 'x4: IR +z', 'x5: IR -z']
-array sphere_y[3] = ['y0: mass on the body x axis', 'y1: mass on the body y axis', 'y2: mass on the body z axis']
-sensor_name(c) = names eq 'wheel' && c < 2 ? wheel_x[c + 1] : names eq 'axis' && c < 3 ? axis_x[c + 1] : names eq 'vertical' && c < 3 ? vertical_x[c + 1] : names eq 'ir' && c < 6 ? ir_x[c + 1] : sprintf('x%d', c)
-motor_name(c) = names eq 'wheel' && c < 2 ? wheel_y[c + 1] : (names eq 'axis' || names eq 'vertical' || names eq 'ir') && c < 3 ? sphere_y[c + 1] : sprintf('y%d', c)
-k = n < m ? n : m
+)gp" + figure_style() +
+      R"gp(k = n < m ? n : m
 a_first = 8 + k
 c_first = a_first + n * m
 entries = max_entries < n * m ? max_entries : n * m
 set datafile separator ','
 set key outside right
-# Spectrograms: low energy dark, a perceptually uniform map (viridis), one scale for every panel
-# of a figure (the strongest bin of its channels and six decades below), a labelled colour bar.
-set palette defined (0 '#440154', 1 '#472c7a', 2 '#3b518b', 3 '#2c718e', 4 '#21908d', 5 '#27ad81', 6 '#5cc863', 7 '#aadc32', 8 '#fde725')
 do for [fmt in formats] {
 do for [pass = 1:2] {
   if ((pass == 1 && motor_spectra) || (pass == 2 && sensor_spectra)) {

@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
     options.frozen_episode_end_s = frozen[1];
   }
   try {
-    const auto signatures = hk::monitor::experiment_signatures(id, records, options);
+    std::vector<hk::monitor::EpisodeSpan> episodes;
+    const auto signatures = hk::monitor::experiment_signatures(id, records, options, &episodes);
     bool holds = true;
     nlohmann::json list = nlohmann::json::array();
     for (const auto& s : signatures) {
@@ -77,7 +78,6 @@ int main(int argc, char** argv) {
     nlohmann::json out = {{"id", id}, {"holds", holds}, {"signatures", list}};
     if (id == "sphere-axis-basin") {
       out["episodes"] = nlohmann::json::array();
-      const auto episodes = hk::monitor::basin_episodes(records);
       if (figures) {
         hk::monitor::write_episodes_csv(records, episodes);
         hk::monitor::FigureRenderer renderer("hk-signatures");

@@ -126,7 +126,8 @@ TEST_CASE("BasinSignaturesNeedCirculationAndDetAFallingAndRecovering", "[monitor
 TEST_CASE("FrozenControlMeasuresDetAOverTheGivenEpisode", "[monitor][signatures]") {
   bool holds = false;
   const std::string good = basin_records("frozen_good", DetA::kFallsAndRecovers);
-  const auto spans = basin_episodes(good);
+  std::vector<EpisodeSpan> spans;
+  experiment_signatures("sphere-axis-basin", good, {}, &spans);
   REQUIRE(spans.size() == 1);
   CHECK(spans[0].start_s >= 100);  // a lap or two in: the first laps set the radius
   CHECK(spans[0].start_s < 125);

@@ -41,13 +41,12 @@ struct EpisodeSpan {
   std::uint64_t start_seq = 0;
   double fall = 0, recovery = 0;
 };
-// The circulation episodes in the records of `dir` (sphere-axis-basin's measure).
-std::vector<EpisodeSpan> basin_episodes(const std::string& dir);
-
-// The signatures of experiment `id` from the records in `dir`. Throws std::runtime_error for an
+// The signatures of experiment `id` from the records in `dir`; for sphere-axis-basin also the
+// circulation episodes found, into `episodes` when given. Throws std::runtime_error for an
 // unknown id or missing/short records.
 std::vector<Signature> experiment_signatures(const std::string& id, const std::string& dir,
-                                             const SignatureOptions& options);
+                                             const SignatureOptions& options,
+                                             std::vector<EpisodeSpan>* episodes = nullptr);
 
 // The ids experiment_signatures() knows.
 std::vector<std::string> experiment_ids();

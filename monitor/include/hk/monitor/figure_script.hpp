@@ -39,6 +39,11 @@ const std::vector<std::string>& channel_name_sets();
 // The script text (the same for every robot and every call).
 const std::string& figure_script();
 
+// The gnuplot lines every figure script of ours starts with (figure_script(), Fig. 5's): the
+// channel titles sensor_name(c) and motor_name(c) for the set in gnuplot's variable `names` (set
+// it first), and the viridis palette. Fixed text.
+const std::string& figure_style();
+
 // ARG1 .. ARG9 of the script: robot, n, m, then 0/1 for the sensor spectra, motor spectra, state,
 // motor values and pose figures, then "MAX_ENTRIES FORMAT NAMES": max_entries, svg (SVG files
 // too) or png, and the channel name set (a word of channel_name_sets(), or - for none; any other

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Installs every Debian 12 package homeokinesis-dds needs to build, test and benchmark.
+# Then the dashboard's npm packages (dashboard/web/package-lock.json) into dashboard/web/node_modules.
 # Idempotent: when everything is installed it only checks (about a second) and changes nothing.
 set -euo pipefail
 
@@ -26,6 +27,8 @@ packages=(
   openssl                            # deploy/security/make-security.sh (CA, identities, signing)
   tcpdump                            # the security test's capture (no plaintext on the wire)
   cyclonedds-dev cyclonedds-tools    # the interop test: a Cyclone DDS client (idlc) taps our topics
+  libwebsocketpp-dev libasio-dev     # the monitor's live dashboard: HTTP + WebSocket server
+  chromium                           # the dashboard's browser test (headless)
 )
 
 missing=()
@@ -35,8 +38,26 @@ for p in "${packages[@]}"; do
   fi
 done
 
+root=$(cd "$(dirname "$0")/.." && pwd)
+# The dashboard's npm packages (uPlot; puppeteer-core for its test), exactly as the lock file pins
+# them; again only when the lock file changed (its copy in node_modules is the stamp).
+npm_packages() {
+  local web=$root/dashboard/web
+  if cmp -s "$web/package-lock.json" "$web/node_modules/.hk-package-lock.json"; then
+    echo "install-deps: dashboard npm packages present"
+    return
+  fi
+  echo "install-deps: npm ci in dashboard/web"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$web/package-lock.json" "$web/node_modules/.hk-package-lock.json"
+}
+# Node.js and npm: Debian's, unless the machine has them already (a newer Node.js with its own
+# npm, which Debian's npm package would conflict with).
+command -v npm > /dev/null || missing+=(nodejs npm)
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
+  npm_packages
   exit 0
 fi
 
@@ -48,3 +69,4 @@ echo "install-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq -o Dpkg::Use-Pty=0 "${missing[@]}"
+npm_packages

@@ -25,7 +25,7 @@ add_library(hk_monitor_node STATIC
   node/src/monitor_view.cpp
   node/src/monitor_flags.cpp)
 target_include_directories(hk_monitor_node PUBLIC node/include)
-target_link_libraries(hk_monitor_node PUBLIC hk_monitor hk_common_daemon)
+target_link_libraries(hk_monitor_node PUBLIC hk_monitor hk_dashboard hk_common_daemon)
 
 # hk-monitor: flags -> config -> participant -> node.
 add_executable(hk-monitor daemon/monitor_main.cpp)

@@ -61,6 +61,11 @@ add_executable(hk_monitor_tests
 target_link_libraries(hk_monitor_tests PRIVATE hk_monitor Catch2::Catch2WithMain)
 catch_discover_tests(hk_monitor_tests PROPERTIES LABELS unit)
 
+add_executable(hk_dashboard_tests dashboard/live_robot_test.cpp dashboard/listen_address_test.cpp)
+target_link_libraries(hk_dashboard_tests PRIVATE hk_dashboard nlohmann_json::nlohmann_json
+  Catch2::Catch2WithMain)
+catch_discover_tests(hk_dashboard_tests PROPERTIES LABELS unit)
+
 add_executable(hk_wire_tests idl/wire_roundtrip_test.cpp idl/parameter_wire_test.cpp
   idl/parameter_commands_test.cpp)
 target_link_libraries(hk_wire_tests PRIVATE hk_controller_node Catch2::Catch2WithMain)
@@ -146,7 +151,7 @@ endforeach()
 
 # Every in-process test binary (label "unit"), for the sanitizer build of deploy/test.sh.
 add_custom_target(hk_unit_test_binaries DEPENDS
-  hk_unit_tests hk_wire_tests hk_plant_tests hk_monitor_tests
+  hk_unit_tests hk_wire_tests hk_plant_tests hk_monitor_tests hk_dashboard_tests
   hk_step_allocation_test hk_plant_step_allocation_test hk_stft_allocation_test)
 
 add_executable(hk_test_report_tap integration/report_tap.cpp)
@@ -156,6 +161,14 @@ add_test(NAME integration.monitor_daemon
           $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-monitor>
           $<TARGET_FILE:hk_test_report_tap>)
 set_tests_properties(integration.monitor_daemon PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK dds_shared_memory)
+# The dashboard in headless Chromium (Debian's chromium; puppeteer-core and uPlot from npm,
+# installed by deploy/install-deps.sh into dashboard/web/node_modules).
+add_test(NAME integration.dashboard
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard_test.sh
+          $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-monitor>
+          ${PROJECT_SOURCE_DIR}/dashboard/web/node_modules)
+set_tests_properties(integration.dashboard PROPERTIES LABELS integration TIMEOUT 300
   RESOURCE_LOCK dds_shared_memory)
 add_test(NAME integration.experiments
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiments_test.sh ${PROJECT_SOURCE_DIR}

@@ -16,6 +16,7 @@
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/robot_name.hpp"
 #include "hk/common/shutdown_signal.hpp"
+#include "hk/dashboard/listen_address.hpp"
 #include "hk/node/monitor_flags.hpp"
 #include "hk/node/monitor_node.hpp"
 
@@ -57,6 +58,22 @@ int main(int argc, char** argv) {
   app.add_option("--idle-exit", o.idle_exit_s,
                  "stop this many seconds after the last sample, once a robot was seen (0: never)")
       ->check(CLI::NonNegativeNumber);
+  o.http_root = HK_DASHBOARD_WEB_DIR;
+  app.add_option("--http", o.http,
+                 "serve the live dashboard on HOST:PORT (e.g. 127.0.0.1:8080; port 0: any free "
+                 "port, logged); another host than loopback only when given")
+      ->check([](const std::string& text) {
+        hk::dashboard::ListenAddress parsed;
+        return hk::dashboard::parse_listen_address(text, &parsed);
+      });
+  app.add_option("--http-root", o.http_root, "the dashboard page's files")->capture_default_str();
+  app.add_option("--http-every", o.http_every_s, "seconds between the dashboard's frames")
+      ->check(CLI::Range(0.02, 10.0))
+      ->capture_default_str();
+  app.add_option("--http-max-clients", o.http_max_clients,
+                 "dashboard clients at once; further ones are refused (503) and counted")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   if (const int status = cli.parse(argc, argv); status >= 0) return status;
   const hk::common::DaemonOptions& daemon = cli.options();
   o.domain = daemon.domain;

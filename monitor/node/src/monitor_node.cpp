@@ -30,6 +30,8 @@
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
 #include "hk/common/writer_pin.hpp"
+#include "hk/dashboard/dashboard_server.hpp"
+#include "hk/dashboard/live_robot.hpp"
 #include "hk/monitor/figure_renderer.hpp"
 #include "hk/monitor/robot_analysis.hpp"
 #include "hk/monitor/robot_monitor.hpp"
@@ -52,6 +54,8 @@ using hk::monitor::SpectrumKind;
 // Frames the monitor can fall behind by before best-effort samples are lost (per robot).
 constexpr int kLoopDepth = 2000;
 constexpr int kStateDepth = 256;
+// Samples of one kind a robot's dashboard frame holds at most (50 Hz x 0.1 s is 5).
+constexpr std::size_t kLiveSamplesPerFrame = 512;
 
 hk::monitor::SampleAdmission::Limits admission_limits() {
   hk::monitor::SampleAdmission::Limits l;
@@ -90,12 +94,14 @@ class MonitorLoop {
                     &pose_.data_condition(), &health_in_.data_condition()}) {
       wait_set_.attach(*c);
     }
+    if (!o.http.empty()) start_dashboard();
   }
 
   void run() {
     const std::int64_t start = hk::common::monotonic_ns();
     std::int64_t last_view = start, last_figures = start;
     last_sample_ns_ = start;
+    last_live_ns_ = start;
     while (!hk::common::shutdown_requested()) {
       wait_set_.wait_until(next_duty_ns(start, last_view, last_figures));
       take_all();
@@ -108,6 +114,10 @@ class MonitorLoop {
           (now - last_figures) * 1e-9 >= o_.figures_every_s) {
         for (auto& [name, r] : robots_) render(r);
         last_figures = now;
+      }
+      if (dashboard_ && (now - last_live_ns_) * 1e-9 >= o_.http_every_s) {
+        publish_live();
+        last_live_ns_ = now;
       }
       if (o_.duration_s > 0 && (now - start) * 1e-9 >= o_.duration_s) {
         log("--duration %.1f s reached", o_.duration_s);
@@ -138,7 +148,28 @@ class MonitorLoop {
     if (o_.idle_exit_s > 0 && !robots_.empty()) {
       due = std::min(due, last_sample_ns_ + static_cast<std::int64_t>(o_.idle_exit_s * 1e9));
     }
+    if (dashboard_) {
+      due = std::min(due, last_live_ns_ + static_cast<std::int64_t>(o_.http_every_s * 1e9));
+    }
     return due;
+  }
+
+  void start_dashboard() {
+    hk::dashboard::DashboardServerConfig c;
+    const std::string problem = hk::dashboard::parse_listen_address(o_.http, &c.listen);
+    if (!problem.empty()) throw std::invalid_argument("--http " + o_.http + ": " + problem);
+    c.web_root = o_.http_root;
+    c.max_clients = static_cast<std::size_t>(o_.http_max_clients);
+    dashboard_ = std::make_unique<hk::dashboard::DashboardServer>(c);
+    log("dashboard at %s (live stream ws://%s:%d/live)", dashboard_->url().c_str(),
+        c.listen.host.c_str(), dashboard_->port());
+  }
+
+  // Every robot's news since the last tick, one frame each, to the dashboard's clients.
+  void publish_live() {
+    for (auto& [name, r] : robots_) {
+      if (r.live && r.live->has_news()) dashboard_->publish(r.live->frame_json());
+    }
   }
 
   void log(const char* format, ...) const __attribute__((format(printf, 2, 3))) {
@@ -202,6 +233,9 @@ class MonitorLoop {
     }
     r.name = robot;
     r.figures = std::make_unique<hk::monitor::FigureRenderer>("hk-monitor: " + robot);
+    if (dashboard_) {
+      r.live = std::make_unique<hk::dashboard::LiveRobot>(robot, n, m, kLiveSamplesPerFrame);
+    }
     log("%s: n = %d sensors, m = %d motors; records in %s", robot.c_str(), n, m,
         r.monitor->dir().c_str());
     return &(robots_[robot] = std::move(r));
@@ -274,6 +308,7 @@ class MonitorLoop {
       last_sample_ns_ = hk::common::monotonic_ns();
       r->monitor->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data(),
                           static_cast<int>(sensor_.x().size()));
+      if (r->live) r->live->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data());
     }
     while (motors_.take(motor_, writer)) {
       MonitoredRobot* r = existing(motor_.robot().to_string());
@@ -283,6 +318,7 @@ class MonitorLoop {
         continue;
       }
       r->monitor->motors(motor_.seq(), motor_.y().data(), static_cast<int>(motor_.y().size()));
+      if (r->live) r->live->motors(motor_.seq(), motor_.y().data());
     }
     while (state_.take(state_sample_, writer)) {
       const std::string robot = state_sample_.robot().to_string();
@@ -334,6 +370,7 @@ class MonitorLoop {
       r->E = state_sample_.E();
       r->learning_frozen = state_sample_.learning_frozen();
       r->learn_controller = state_sample_.learn_controller();
+      if (r->live) live_model(*r, s);
     }
     while (pose_.take(pose_sample_, writer)) {
       MonitoredRobot* r = existing(pose_sample_.robot().to_string());
@@ -346,6 +383,7 @@ class MonitorLoop {
       p.velocity = pose_sample_.linear_velocity_m_s().data();
       p.angular_velocity = pose_sample_.angular_velocity_rad_s().data();
       r->monitor->pose(p);
+      if (r->live) r->live->pose(p.t, p.position[0], p.position[1]);
     }
     while (health_in_.take(health_sample_, writer)) {
       MonitoredRobot* r = existing(health_sample_.robot().to_string());
@@ -373,7 +411,39 @@ class MonitorLoop {
       h.wakeup_max_us = health_sample_.wakeup_latency_max_us();
       h.learning_frozen = health_sample_.learning_frozen();
       r->monitor->health(h);
+      if (r->live) {
+        hk::dashboard::DaemonHealthView v;
+        v.steps = h.steps;
+        v.rate_hz = h.rate_hz;
+        v.deadline_misses = h.deadline_misses;
+        v.overruns = h.overruns;
+        v.rejected_frames = h.rejected_frames;
+        v.wakeup_p99_us = h.wakeup_p99_us;
+        v.learning_frozen = h.learning_frozen;
+        v.note = health_sample_.note().to_string();
+        r->live->health(daemon, v);
+      }
     }
+  }
+
+  // A state the analysis took: det A and the singular values as it computed them.
+  void live_model(MonitoredRobot& r, const hk::monitor::StateRecord& s) {
+    const auto& a = r.monitor->analysis();
+    hk::dashboard::ModelSample live;
+    live.step = s.step;
+    live.seq = s.seq;
+    live.t = a.time_of_seq(s.seq);
+    live.det_A = a.model().det;
+    live.sigma_max = a.model().singular_values.front();
+    live.sigma_min = a.model().singular_values.back();
+    live.E = s.E;
+    live.xi_norm = s.xi_norm;
+    live.A = s.A;
+    live.C = s.C;
+    live.learn_controller = s.learn_controller;
+    live.learn_model = s.learn_model;
+    live.frozen = s.frozen;
+    r.live->model(live);
   }
 
   void periodic(double interval_s) {
@@ -469,6 +539,19 @@ class MonitorLoop {
                {"bad_shape", admission_.counters().bad_shape},
                {"bad_first_frames", admission_.counters().bad_first_frames},
                {"exit", exit_reason_}};
+    if (dashboard_) {
+      const auto d = dashboard_->counters();
+      summary["dashboard"] = {{"url", dashboard_->url()},
+                              {"clients_served", d.clients_served},
+                              {"clients_refused", d.clients_refused},
+                              {"frames_published", d.frames_published},
+                              {"frames_not_handed_over", d.frames_not_handed_over},
+                              {"frames_sent", d.frames_sent},
+                              {"frames_dropped_for_clients", d.frames_dropped_for_clients},
+                              {"pages_served", d.pages_served},
+                              {"bad_requests", d.bad_requests},
+                              {"client_messages", d.client_messages}};
+    }
     for (auto& [name, r] : robots_) {
       r.monitor->flush();
       bool figures_ok = true;
@@ -530,7 +613,8 @@ class MonitorLoop {
   hk::PlantPose pose_sample_;
   hk::DaemonHealth health_sample_, health_out_sample_;
   hk::MonitorReport report_sample_;
-  std::int64_t last_sample_ns_ = 0;
+  std::int64_t last_sample_ns_ = 0, last_live_ns_ = 0;
+  std::unique_ptr<hk::dashboard::DashboardServer> dashboard_;  // with --http only
   const std::int64_t start_ns_ = hk::common::monotonic_ns();
   std::uint64_t malformed_states_ = 0;
   const char* exit_reason_ = "signal";  // or "duration", "idle"

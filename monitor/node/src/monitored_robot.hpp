@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hk/common/writer_pin.hpp"
+#include "hk/dashboard/live_robot.hpp"
 #include "hk/monitor/figure_renderer.hpp"
 #include "hk/monitor/robot_monitor.hpp"
 #include "observation.h"
@@ -22,6 +23,7 @@ struct MonitoredRobot {
   std::string name;
   std::unique_ptr<hk::monitor::RobotMonitor> monitor;  // analysis and records
   std::unique_ptr<hk::monitor::FigureRenderer> figures;
+  std::unique_ptr<hk::dashboard::LiveRobot> live;  // with the dashboard only
   std::uint64_t state_step = 0;
   double E = 0;
   bool learning_frozen = false, learn_controller = false;

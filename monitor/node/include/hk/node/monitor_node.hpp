@@ -8,6 +8,8 @@
 // (robot_analysis.hpp); publishes the results on hk/monitor_report and its own health on
 // hk/health; shows a text view; writes CSV records (robot_records.hpp) and PNG figures
 // (figure_renderer.hpp) into OUT/ROBOT/ while running and at the end, and OUT/monitor.json.
+// With `http` set it also serves the live dashboard (dashboard_server.hpp): every robot's frame
+// (live_robot.hpp) every http_every_s.
 
 #include <map>
 #include <memory>
@@ -44,6 +46,11 @@ struct MonitorNodeConfig {
   double idle_exit_s = 0.0;
   bool no_figures = false;
   int max_robots = 32;
+  // The live dashboard (dashboard/): off while `http` is empty, else HOST:PORT to listen on.
+  std::string http;
+  std::string http_root;      // the page's files (index.html, dashboard.js, ..., node_modules)
+  double http_every_s = 0.1;  // one frame per robot this often
+  int http_max_clients = 8;
 };
 
 class MonitorLoop;

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// What the dashboard shows of one robot, gathered between two frames of the page and written as
+// one JSON text (frame_json):
+//   sensors  seq, simulated time t (s) and x_i of every sensor frame since the last frame
+//   motors   seq and y_i of every motor frame since the last frame
+//   model    per ControllerState: step, t, det A, the smallest and largest singular value of A,
+//            the time-loop error E (Eq. 8) and |xi|; the newest A (n x m) and C (m x n)
+//            row-major, and the learning switches then in force
+//   path     the plant's position (x, y in m, world frame) per pose sample
+//   health   the newest health of the plant and the controller (rate, deadline misses, overruns,
+//            wake-up p99, learning frozen, the daemon's note)
+//   dropped  samples not kept because a frame's bound was reached (counted, per kind)
+// Every buffer is reserved at construction for `max_samples` entries per frame; what comes beyond
+// them before the next frame is counted, not kept, so a frame has a bound and nothing grows with
+// the run. Text from the wire (a daemon's note) is escaped by the JSON writer, and bytes that are
+// not UTF-8 are replaced, never thrown on. Not thread-safe: the monitor's thread feeds and drains.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace hk::dashboard {
+
+// One ControllerState as the monitor analysed it.
+struct ModelSample {
+  std::uint64_t step = 0, seq = 0;
+  double t = 0;  // simulated time of sensor frame seq, s
+  double det_A = 0, sigma_min = 0, sigma_max = 0, E = 0, xi_norm = 0;
+  const double* A = nullptr;  // n x m row-major
+  const double* C = nullptr;  // m x n row-major
+  bool learn_controller = false, learn_model = false, frozen = false;
+};
+
+struct DaemonHealthView {
+  std::uint64_t steps = 0, deadline_misses = 0, overruns = 0, rejected_frames = 0;
+  double rate_hz = 0, wakeup_p99_us = 0;
+  bool learning_frozen = false;
+  std::string note;
+};
+
+class LiveRobot {
+ public:
+  // Throws std::invalid_argument unless 1 <= n, m and max_samples >= 1.
+  LiveRobot(std::string name, int sensors, int motors, std::size_t max_samples);
+
+  void sensors(std::uint64_t seq, double t, const double* x);
+  void motors(std::uint64_t seq, const double* y);
+  void model(const ModelSample& s);
+  void pose(double t, double x_m, double y_m);
+  // daemon: "plant" or "controller" (others are ignored).
+  void health(const std::string& daemon, const DaemonHealthView& h);
+
+  // The frame since the last call, then empties the buffers. Has `"type": "robot"`.
+  std::string frame_json();
+  // Whether anything arrived since the last frame.
+  bool has_news() const;
+
+  const std::string& name() const { return name_; }
+  int sensor_count() const { return n_; }
+  int motor_count() const { return m_; }
+
+ private:
+  struct Series {
+    std::vector<std::uint64_t> seq;
+    std::vector<double> values;  // row per sample
+    std::uint64_t dropped = 0;
+  };
+  bool room(Series& s) const;
+
+  std::string name_;
+  int n_, m_;
+  std::size_t max_;
+  Series sensors_, motors_, model_, path_;
+  std::vector<double> A_, C_;
+  bool have_matrices_ = false;
+  bool learn_controller_ = false, learn_model_ = false, frozen_ = false;
+  std::map<std::string, DaemonHealthView> health_;
+  bool health_news_ = false;
+};
+
+}  // namespace hk::dashboard

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "hk/dashboard/listen_address.hpp"
+
+#include <arpa/inet.h>
+
+#include <cctype>
+
+namespace hk::dashboard {
+
+std::string parse_listen_address(const std::string& text, ListenAddress* out) {
+  if (text.size() > 64) return "an address of at most 64 characters is expected";
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string::npos) return "expected HOST:PORT, e.g. 127.0.0.1:8080";
+  std::string host = text.substr(0, colon);
+  const std::string port = text.substr(colon + 1);
+  if (port.empty() || port.size() > 5) return "the port must be a number from 0 to 65535";
+  for (char c : port) {
+    if (!std::isdigit(static_cast<unsigned char>(c))) {
+      return "the port must be a number from 0 to 65535";
+    }
+  }
+  const int number = std::stoi(port);
+  if (number > 65535) return "the port must be a number from 0 to 65535";
+  if (host == "localhost") host = "127.0.0.1";
+  in_addr parsed{};
+  if (::inet_pton(AF_INET, host.c_str(), &parsed) != 1) {
+    return "the host must be an IPv4 address such as 127.0.0.1";
+  }
+  out->host = host;
+  out->port = number;
+  return "";
+}
+
+bool host_allowed(const std::string& host_header, const ListenAddress& listen) {
+  const std::string port = ":" + std::to_string(listen.port);
+  if (host_header == listen.host + port) return true;
+  const bool loopback = listen.host.rfind("127.", 0) == 0;
+  return loopback && (host_header == "localhost" + port || host_header == "127.0.0.1" + port);
+}
+
+bool origin_allowed(const std::string& origin, const ListenAddress& listen) {
+  if (origin.empty()) return true;
+  const std::string prefix = "http://";
+  return origin.rfind(prefix, 0) == 0 && host_allowed(origin.substr(prefix.size()), listen);
+}
+
+}  // namespace hk::dashboard

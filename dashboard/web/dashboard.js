@@ -1,0 +1,220 @@
+// SPDX-License-Identifier: Apache-2.0
+// hk-monitor's live dashboard. Reads the /live WebSocket stream (one JSON frame per robot and
+// tick, live_robot.hpp) and draws each robot's panels with uPlot. Keeps the last WINDOW_S seconds
+// of simulated time (and at most MAX_POINTS per series). Text from the stream is only ever set as
+// textContent. window.hkDashboard holds what the browser test reads.
+"use strict";
+
+const WINDOW_S = 60;
+const MAX_POINTS = 4000;
+const PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b"];
+
+const state = { robots: {}, frames: 0, droppedForUs: 0, errors: [] };
+window.hkDashboard = state;
+
+function fmt(v) {
+  if (v === null || v === undefined || Number.isNaN(v)) return "-";
+  return Number(v).toPrecision(6);
+}
+
+function chart(el, labels, opts = {}) {
+  const series = [{ label: opts.xLabel || "t (s)" }].concat(
+    labels.map((label, i) => ({ label, stroke: PALETTE[i % PALETTE.length], width: 1.5,
+                                points: { show: false } })));
+  const width = Math.max(380, el.clientWidth || 420);
+  const data = [[]].concat(labels.map(() => []));
+  return new uPlot({ width, height: 180, series, scales: { x: { time: false } },
+                     legend: { live: false } }, data, el);
+}
+
+function pathChart(el) {
+  const width = Math.max(380, el.clientWidth || 420);
+  return new uPlot({
+    mode: 2, width, height: 260,
+    scales: { x: { time: false, auto: true }, y: { auto: true } },
+    axes: [{ label: "x (m)" }, { label: "y (m)" }],
+    legend: { show: false },
+    series: [{}, { label: "path", stroke: PALETTE[0], width: 1.5, points: { show: false },
+                   facets: [{ scale: "x", auto: true }, { scale: "y", auto: true }] }],
+  }, [null, [[], []]], el);
+}
+
+function makeRobot(frame) {
+  const waiting = document.getElementById("waiting");
+  if (waiting) waiting.remove();
+  const node = document.getElementById("robot-template").content.firstElementChild.cloneNode(true);
+  node.dataset.robot = frame.robot;
+  node.querySelector(".name").textContent = frame.robot;
+  document.getElementById("robots").appendChild(node);
+  const panel = (name) => node.querySelector(`[data-panel="${name}"]`);
+  const xs = Array.from({ length: frame.n }, (_, i) => `x${i}`);
+  const ys = Array.from({ length: frame.m }, (_, j) => `y${j}`);
+  const r = {
+    node, n: frame.n, m: frame.m, frames: 0, step: null, t: null, det_A: null,
+    model: { t: [], det_A: [], sigma_min: [], sigma_max: [], E: [], xi: [] },
+    sensors: { t: [], x: xs.map(() => []) },
+    motors: { t: [], y: ys.map(() => []) },
+    path: { x: [], y: [] },
+    seqTime: new Map(),
+    charts: {
+      model: chart(panel("model"), ["|det A|", "sigma_min", "sigma_max"]),
+      error: chart(panel("error"), ["E", "|xi|"]),
+      sensors: chart(panel("sensors"), xs),
+      motors: chart(panel("motors"), ys),
+      path: pathChart(panel("path")),
+    },
+    dirty: true,
+  };
+  state.robots[frame.robot] = r;
+  return r;
+}
+
+// Appends `values` to `list`, keeping at most MAX_POINTS.
+function append(list, values) {
+  for (const v of values) list.push(v);
+  if (list.length > MAX_POINTS) list.splice(0, list.length - MAX_POINTS);
+}
+
+// Drops what lies more than WINDOW_S before the newest time of `series` (columns aligned to t).
+function trim(series, columns) {
+  const t = series.t;
+  if (t.length === 0) return;
+  const newest = t[t.length - 1];
+  let k = 0;
+  while (k < t.length && t[k] < newest - WINDOW_S) k++;
+  if (k > 0) for (const c of columns) c.splice(0, k);
+}
+
+function onRobotFrame(f) {
+  const r = state.robots[f.robot] || makeRobot(f);
+  r.frames++;
+  f.sensors.seq.forEach((seq, i) => r.seqTime.set(seq, f.sensors.t[i]));
+  while (r.seqTime.size > 4 * MAX_POINTS) r.seqTime.delete(r.seqTime.keys().next().value);
+  append(r.sensors.t, f.sensors.t);
+  f.sensors.x.forEach((col, i) => append(r.sensors.x[i], col));
+  trim(r.sensors, [r.sensors.t, ...r.sensors.x]);
+  const motorTimes = f.motors.seq.map((seq) => r.seqTime.get(seq));
+  motorTimes.forEach((t, k) => {
+    if (t === undefined) return;
+    r.motors.t.push(t);
+    f.motors.y.forEach((col, j) => r.motors.y[j].push(col[k]));
+  });
+  trim(r.motors, [r.motors.t, ...r.motors.y]);
+  const m = f.model;
+  append(r.model.t, m.t);
+  append(r.model.det_A, m.det_A.map((v) => (v === null ? null : Math.abs(v))));
+  // E is sent as -1 where it is undefined (L L^T singular): a gap, not a value.
+  append(r.model.E, m.E.map((v) => (v === null || v < 0 ? null : v)));
+  for (const key of ["sigma_min", "sigma_max", "xi"]) append(r.model[key], m[key]);
+  trim(r.model, Object.values(r.model));
+  if (m.step.length > 0) {
+    const last = m.step.length - 1;
+    r.step = m.step[last];
+    r.t = m.t[last];
+    r.det_A = m.det_A[last];
+  }
+  append(r.path.x, f.path.x);
+  append(r.path.y, f.path.y);
+  if (f.matrices) r.matrices = f.matrices;
+  r.learning = f.learning;
+  if (f.health) r.health = f.health;
+  r.dropped = f.dropped;
+  r.dirty = true;
+}
+
+// Red for positive, blue for negative, white for 0; |v| = scale is full colour.
+function colour(v, scale) {
+  const a = Math.min(1, Math.abs(v) / scale);
+  const fade = Math.round(255 * (1 - a));
+  return v >= 0 ? `rgb(255,${fade},${fade})` : `rgb(${fade},${fade},255)`;
+}
+
+function drawMatrix(table, values, rows, cols) {
+  const scale = Math.max(1e-9, ...values.map(Math.abs));
+  table.replaceChildren();
+  for (let i = 0; i < rows; i++) {
+    const tr = table.insertRow();
+    for (let j = 0; j < cols; j++) {
+      const td = tr.insertCell();
+      const v = values[i * cols + j];
+      td.textContent = v.toFixed(2);
+      td.style.background = colour(v, scale);
+    }
+  }
+}
+
+function drawHealth(table, health) {
+  table.replaceChildren();
+  const head = table.insertRow();
+  for (const h of ["", "rate (Hz)", "deadline misses", "overruns", "wake-up p99 (us)", "rejected", "note"]) {
+    const th = document.createElement("th");
+    th.textContent = h;
+    head.appendChild(th);
+  }
+  for (const [daemon, h] of Object.entries(health)) {
+    const tr = table.insertRow();
+    tr.dataset.daemon = daemon;
+    const cells = [daemon, h.rate_hz.toFixed(1), h.deadline_misses, h.overruns,
+                   h.wakeup_p99_us.toFixed(0), h.rejected_frames, h.note];
+    cells.forEach((v, k) => {
+      const td = tr.insertCell();
+      td.textContent = String(v);
+      if (k === 6) td.className = "note";
+    });
+  }
+}
+
+function draw() {
+  for (const r of Object.values(state.robots)) {
+    if (!r.dirty) continue;
+    r.dirty = false;
+    r.charts.model.setData([r.model.t, r.model.det_A, r.model.sigma_min, r.model.sigma_max]);
+    r.charts.error.setData([r.model.t, r.model.E, r.model.xi]);
+    r.charts.sensors.setData([r.sensors.t, ...r.sensors.x]);
+    r.charts.motors.setData([r.motors.t, ...r.motors.y]);
+    r.charts.path.setData([null, [r.path.x, r.path.y]]);
+    const field = (name) => r.node.querySelector(`[data-field="${name}"]`);
+    field("step").textContent = r.step === null ? "-" : String(r.step);
+    field("t").textContent = r.t === null ? "-" : r.t.toFixed(2);
+    field("det_A").textContent = fmt(r.det_A);
+    field("det_A").dataset.step = r.step === null ? "" : String(r.step);
+    const learning = !r.learning ? "-" : r.learning.frozen ? "frozen"
+                   : r.learning.controller || r.learning.model ? "on" : "off";
+    field("learning").textContent = !r.learning ? "-" : learning === "on"
+      ? `learning on (C ${r.learning.controller ? "on" : "off"}, A ${r.learning.model ? "on" : "off"})`
+      : `learning ${learning}`;
+    field("learning").dataset.state = learning;
+    if (r.matrices) {
+      drawMatrix(r.node.querySelector('[data-matrix="A"]'), r.matrices.A, r.n, r.m);
+      drawMatrix(r.node.querySelector('[data-matrix="C"]'), r.matrices.C, r.m, r.n);
+    }
+    if (r.health) drawHealth(r.node.querySelector("table.health"), r.health);
+  }
+  requestAnimationFrame(draw);
+}
+
+function connect(delay_ms) {
+  const conn = document.getElementById("connection");
+  const ws = new WebSocket(`ws://${location.host}/live`);
+  ws.onopen = () => { conn.textContent = "live"; conn.dataset.state = "open"; delay_ms = 500; };
+  ws.onmessage = (event) => {
+    const f = JSON.parse(event.data);
+    state.frames++;
+    if (f.type === "robot") onRobotFrame(f);
+    if (f.type === "client") {
+      state.droppedForUs = f.dropped;
+      const d = document.getElementById("dropped");
+      d.hidden = false;
+      d.textContent = `${f.dropped} frames dropped: this page fell behind the stream`;
+    }
+  };
+  ws.onclose = () => {
+    conn.textContent = "disconnected: retrying";
+    conn.dataset.state = "closed";
+    setTimeout(() => connect(Math.min(10000, delay_ms * 2)), delay_ms);
+  };
+}
+
+window.addEventListener("error", (e) => state.errors.push(String(e.message)));
+connect(500);
+requestAnimationFrame(draw);

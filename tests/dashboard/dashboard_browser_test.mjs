@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: Apache-2.0
+// The dashboard in a real browser (Debian's headless Chromium, driven by puppeteer-core) while a
+// run goes on: every panel has data, the values shown change, no error reaches the console.
+// Writes what the page showed as JSON (the caller compares det A with the monitor's record) and
+// a screenshot. RESULT.json.ready appears once the page is loaded (before any robot runs).
+//   node dashboard_browser_test.mjs URL SCREENSHOT.png RESULT.json [CHROMIUM]
+import { createRequire } from "node:module";
+import { writeFileSync } from "node:fs";
+
+const require = createRequire(import.meta.url);
+const puppeteer = require(process.env.HK_NODE_MODULES + "/puppeteer-core");
+const [url, screenshot, resultPath, chromium = "/usr/bin/chromium"] = process.argv.slice(2);
+
+const result = { console_errors: [], page_errors: [], checks: {} };
+const browser = await puppeteer.launch({
+  executablePath: chromium,
+  headless: true,
+  args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
+  timeout: 60000,
+});
+try {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1400, height: 1000 });
+  page.on("console", (m) => { if (m.type() === "error") result.console_errors.push(m.text()); });
+  page.on("pageerror", (e) => result.page_errors.push(String(e)));
+  page.on("requestfailed", (r) => result.console_errors.push("request failed: " + r.url()));
+  await page.goto(url, { waitUntil: "load", timeout: 30000 });
+  writeFileSync(resultPath + ".ready", "loaded\n");  // the caller starts the run now
+  // A robot's section with a det A shown.
+  await page.waitForFunction(() => {
+    const r = Object.values(window.hkDashboard.robots)[0];
+    return r && r.step !== null && r.sensors.t.length > 10 && r.motors.t.length > 10 &&
+      r.path.x.length > 10 && r.matrices && r.health && r.health.plant && r.health.controller;
+  }, { timeout: 60000, polling: 200 });
+  const read = () => page.evaluate(() => {
+    const r = Object.values(window.hkDashboard.robots)[0];
+    const q = (sel) => r.node.querySelector(sel);
+    const chartPoints = (c) => c.data.slice(c.mode === 2 ? 1 : 0)
+      .map((d) => (c.mode === 2 ? d[0].length : d.length));
+    return {
+      robot: r.node.dataset.robot,
+      step_shown: q('[data-field="step"]').textContent,
+      det_A_shown: q('[data-field="det_A"]').textContent,
+      det_A_step: q('[data-field="det_A"]').dataset.step,
+      learning: q('[data-field="learning"]').dataset.state,
+      points: Object.fromEntries(Object.entries(r.charts).map(([k, c]) => [k, chartPoints(c)])),
+      canvases: [...r.node.querySelectorAll("canvas")].length,
+      matrix_cells: { A: q('[data-matrix="A"]').querySelectorAll("td").length,
+                      C: q('[data-matrix="C"]').querySelectorAll("td").length },
+      A_first_cell: q('[data-matrix="A"] td').textContent,
+      health_rows: [...q("table.health").querySelectorAll("tr[data-daemon]")].map((tr) => tr.dataset.daemon),
+      frames: window.hkDashboard.frames,
+      n: r.n, m: r.m,
+      errors: window.hkDashboard.errors,
+    };
+  });
+  const first = await read();
+  await new Promise((done) => setTimeout(done, 3000));
+  await page.waitForFunction((step) => {
+    const r = Object.values(window.hkDashboard.robots)[0];
+    return r.step !== null && String(r.step) !== step;
+  }, { timeout: 30000, polling: 200 }, first.det_A_step);
+  const second = await read();
+  result.first = first;
+  result.second = second;
+  await page.screenshot({ path: screenshot, fullPage: true });
+} finally {
+  await browser.close();
+}
+writeFileSync(resultPath, JSON.stringify(result, null, 2) + "\n");

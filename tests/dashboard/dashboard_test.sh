@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# hk-monitor's live dashboard during a lockstep run of real daemons over real DDS (loopback):
+#   - what a hostile peer can send it: paths, methods, other Host and Origin headers, more
+#     clients than allowed, a client that never reads (its frames are dropped, the monitor's
+#     records stay complete);
+#   - the page in headless Chromium (dashboard_browser_test.mjs): every panel has data, the values
+#     change, det A shown at a step equals the monitor's record of that step, no console error.
+# Usage: dashboard_test.sh HK_PLANT HK_CONTROLLER HK_MONITOR NODE_MODULES [SCREENSHOT]
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
+set -u
+plant=$1
+controller=$2
+monitor=$3
+node_modules=$(cd "$4" && pwd)
+screenshot=${5:-}
+here=$(cd "$(dirname "$0")" && pwd)
+tmp=$(mktemp -d)
+domain=$(hk_pick_domain 20 99)
+cleanup() { kill -9 $(jobs -p) 2> /dev/null; [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
+trap cleanup EXIT
+source "$here/../integration/test_report.sh"
+ws() { timeout 20 python3 "$here/ws_client.py" "$@"; }
+frames=40000
+
+# --http takes an IPv4 address and a port, nothing else.
+for bad in "127.0.0.1:65536" "127.0.0.1:80;touch $tmp/pwned" "example.com:80" "::1" "127.0.0.1:"; do
+  timeout 10 "$monitor" --http "$bad" --duration 1 --view none --out "$tmp/bad" > /dev/null 2> "$tmp/bad.log"
+  status=$?
+  [ $status -eq 2 ] && grep -q -- "--http" "$tmp/bad.log" && [ ! -e "$tmp/pwned" ] &&
+    pass "--http '$bad' refused with a message (exit 2)" || fail "--http '$bad': exit $status"
+done
+
+timeout 150 "$monitor" --all --domain $domain --out "$tmp/out" --view none --idle-exit 3 --no-figures \
+  --http 127.0.0.1:0 --http-max-clients 2 > /dev/null 2> "$tmp/monitor.log" &
+monitor_pid=$!
+url=""
+for _ in $(seq 100); do
+  url=$(sed -n 's/.*dashboard at \(http:\/\/127\.0\.0\.1:[0-9]*\).*/\1/p' "$tmp/monitor.log")
+  [ -n "$url" ] && break
+  sleep 0.1
+done
+[ -n "$url" ] && pass "the monitor logs the dashboard's address ($url)" || fail "no dashboard address"
+live=${url/http:/ws:}/live
+hostport=${url#http://}
+
+code() { curl -s -o /dev/null -w "%{http_code}" --max-time 5 "$@"; }
+[ "$(code "$url/")" = 200 ] && curl -s -D - -o /dev/null "$url/" | grep -qi "content-security-policy: default-src 'self'" &&
+  pass "the page is served with a content security policy" || fail "page"
+[ "$(code --path-as-is "$url/../../../etc/passwd")" = 404 ] && [ "$(code "$url/node_modules/uplot/package.json")" = 404 ] &&
+  [ "$(code "$url/%2e%2e/index.html")" = 404 ] && [ "$(code -X POST "$url/")" = 404 ] &&
+  pass "only the page's own files are served (paths, encodings, methods)" || fail "paths"
+[ "$(code -H "Host: attacker.example:${hostport#*:}" "$url/")" = 403 ] &&
+  pass "a request for another host name (DNS rebinding) is refused" || fail "Host"
+[ "$(ws status "$live" "http://attacker.example")" = 403 ] && [ "$(ws status "$live" "http://$hostport")" = 101 ] &&
+  [ "$(ws status "${live%/live}/other" "http://$hostport")" = 404 ] &&
+  pass "the stream opens for the page's own origin only" || fail "Origin"
+
+# Two clients at most (--http-max-clients 2): a stalled one, a reading one, then a third is refused.
+ws stall "$live" 60 > "$tmp/stall.txt" &
+stall_pid=$!
+ws hold "$live" 4 > "$tmp/hold.txt" &
+hold_pid=$!
+sleep 1.5
+[ "$(ws status "$live")" = 503 ] && pass "a client beyond --http-max-clients is refused (503)" || fail "max clients"
+wait $hold_pid
+
+HK_NODE_MODULES=$node_modules timeout 120 node "$here/dashboard_browser_test.mjs" "$url" "$tmp/page.png" \
+  "$tmp/page.json" > "$tmp/browser.log" 2>&1 &
+browser_pid=$!
+for _ in $(seq 600); do [ -e "$tmp/page.json.ready" ] || ! kill -0 $browser_pid 2> /dev/null && break; sleep 0.1; done
+timeout 150 "$controller" --name S --mode lockstep --steps $frames --domain $domain --wait-readers 2 \
+  --c-init 0 --a-init 0.1 --init-random 0.05 --eps-c 0.1 --eps-a 0.05 --damping 0.001 --reg 0.001 \
+  --clip-c 0.01 --clip-a 0.1 --noise 0.05 --state-every 5 > "$tmp/c.log" 2>&1 &
+timeout 150 "$plant" --robot sphere --sensors axis --noise 0.03 --name S --mode lockstep --frames $frames \
+  --domain $domain --wait-readers 2 > "$tmp/p.log" 2>&1 &
+wait $browser_pid
+browser_status=$?
+[ $browser_status -eq 0 ] && pass "headless Chromium opened the page and read it twice" ||
+  { fail "browser test (exit $browser_status)"; cat "$tmp/browser.log"; }
+wait $monitor_pid
+kill $stall_pid 2> /dev/null
+
+check() {  # NAME PYTHON-EXPRESSION over page (the page's JSON), summary (monitor.json)
+  python3 - "$tmp/page.json" "$tmp/out/monitor.json" "$2" << 'PY' && pass "$1" || fail "$1"
+import json, sys
+try:
+    page = json.load(open(sys.argv[1])); summary = json.load(open(sys.argv[2]))
+except Exception as e:
+    sys.exit(f"  unreadable: {e}")
+ok = eval(sys.argv[3])
+if not ok:
+    print("  page:", json.dumps(page)[:1500]); print("  dashboard:", summary.get("dashboard"))
+sys.exit(0 if ok else 1)
+PY
+}
+check "every panel has data (charts, A and C, plant and controller health)" \
+  'all(all(min(v) > 10 for v in page[r]["points"].values()) and page[r]["matrix_cells"] == {"A": 9, "C": 9} and sorted(page[r]["health_rows"]) == ["controller", "plant"] for r in ("first", "second"))'
+check "the values shown change as the run goes on" \
+  'int(page["second"]["step_shown"]) > int(page["first"]["step_shown"]) and page["second"]["det_A_shown"] != page["first"]["det_A_shown"] and page["second"]["frames"] > page["first"]["frames"]'
+check "no error in the browser's console" \
+  'not page["console_errors"] and not page["page_errors"] and not page["first"]["errors"]'
+check "the stalled client missed frames, counted; the page kept receiving" \
+  'summary["dashboard"]["frames_dropped_for_clients"] > 0 and summary["dashboard"]["clients_refused"] >= 1'
+check "the monitor's records stay complete with a stalled client (at most 1% missed)" \
+  'summary["robots"]["S"]["sensor_frames"] >= 0.99 * '$frames' and summary["robots"]["S"]["missed_sensor_frames"] <= 0.01 * '$frames
+# det A on the page equals the monitor's own record of that step.
+for read in first second; do
+  step=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))[sys.argv[2]]["det_A_step"])' "$tmp/page.json" $read)
+  shown=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))[sys.argv[2]]["det_A_shown"])' "$tmp/page.json" $read)
+  python3 - "$tmp/out/S/state.csv" "$step" "$shown" << 'PY' && pass "det A shown at step $step ($shown) is the monitor's record" || fail "det A at step $step"
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["step"] == sys.argv[2]]
+shown = float(sys.argv[3])
+ok = len(rows) == 1 and abs(float(rows[0]["det_A"]) - shown) <= 1e-5 * abs(shown) + 1e-12
+if not ok:
+    print("  record:", rows[0]["det_A"] if rows else "no row of that step")
+sys.exit(0 if ok else 1)
+PY
+done
+[ -n "$screenshot" ] && [ -s "$tmp/page.png" ] && cp "$tmp/page.png" "$screenshot"
+finish dashboard

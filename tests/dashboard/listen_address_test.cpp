@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "hk/dashboard/listen_address.hpp"
+
+#include <string>
+
+#include <catch2/catch.hpp>
+
+using hk::dashboard::host_allowed;
+using hk::dashboard::ListenAddress;
+using hk::dashboard::origin_allowed;
+using hk::dashboard::parse_listen_address;
+
+TEST_CASE("TheDashboardsAddressIsAnIpv4AddressAndAPortNothingElse", "[dashboard]") {
+  ListenAddress a;
+  CHECK(parse_listen_address("127.0.0.1:8080", &a).empty());
+  CHECK(a.host == "127.0.0.1");
+  CHECK(a.port == 8080);
+  CHECK(parse_listen_address("localhost:0", &a).empty());
+  CHECK(a.host == "127.0.0.1");
+  CHECK(a.port == 0);
+  CHECK(parse_listen_address("0.0.0.0:9000", &a).empty());  // asked for: every interface
+  for (const char* bad : {"", "8080", "127.0.0.1", "127.0.0.1:", "127.0.0.1:65536", "127.0.0.1:-1",
+                          "127.0.0.1:80a", "127.0.0.1: 80", "example.com:80", "127.0.0.1;id:80",
+                          "[::1]:80", "127.0.0.256:80", "127.0.0.1:0080000"}) {
+    ListenAddress untouched;
+    INFO(bad);
+    CHECK_FALSE(parse_listen_address(bad, &untouched).empty());
+    CHECK(untouched.port == 8080);
+  }
+  CHECK_FALSE(parse_listen_address(std::string(100, '1') + ":80", &a).empty());
+}
+
+TEST_CASE("OnlyTheServersOwnNamesMayBeItsHostAndItsPagesOrigin", "[dashboard]") {
+  ListenAddress loopback{"127.0.0.1", 8080};
+  CHECK(host_allowed("127.0.0.1:8080", loopback));
+  CHECK(host_allowed("localhost:8080", loopback));
+  CHECK_FALSE(host_allowed("attacker.example:8080", loopback));  // DNS rebinding
+  CHECK_FALSE(host_allowed("127.0.0.1:8081", loopback));
+  CHECK_FALSE(host_allowed("", loopback));
+  CHECK(origin_allowed("", loopback));  // a client that is not a browser
+  CHECK(origin_allowed("http://localhost:8080", loopback));
+  CHECK_FALSE(origin_allowed("http://attacker.example", loopback));
+  CHECK_FALSE(origin_allowed("https://127.0.0.1:8080", loopback));
+  CHECK_FALSE(origin_allowed("null", loopback));
+  ListenAddress lan{"192.168.1.5", 9000};
+  CHECK(host_allowed("192.168.1.5:9000", lan));
+  CHECK_FALSE(host_allowed("localhost:9000", lan));
+}

@@ -5,9 +5,10 @@
 add_library(hk_dashboard STATIC
   src/live_robot.cpp
   src/listen_address.cpp
+  src/dashboard_command.cpp
   src/dashboard_server.cpp)
 target_include_directories(hk_dashboard PUBLIC include)
-target_link_libraries(hk_dashboard PUBLIC hk_common PRIVATE nlohmann_json::nlohmann_json
+target_link_libraries(hk_dashboard PUBLIC hk_common nlohmann_json::nlohmann_json PRIVATE
   Threads::Threads)
 target_compile_definitions(hk_dashboard PUBLIC
   HK_DASHBOARD_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web")

@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # The whole system in one command: installs what is missing, builds, runs hk-plant, hk-controller
-# and hk-monitor as separate processes over DDS on loopback (lockstep, a few simulated minutes),
-# shows the monitor's live view, writes its figures, records and a summary into out/demo/, stops
-# every process it started and exits 0.
+# and hk-monitor as separate processes over DDS on loopback (lockstep by default: a few simulated
+# minutes in seconds), shows the monitor's live view, writes its figures, records and a summary
+# into out/demo/, stops every process it started and exits 0. The monitor serves the live
+# dashboard on loopback and the demo prints its address (http://127.0.0.1:PORT; a free port, or
+# --port P); --realtime runs the robot at 50 Hz so that the page can be watched as it learns
+# (M minutes take M minutes).
 #
-#   deploy/demo.sh [SCENARIO] [--minutes M]
+#   deploy/demo.sh [SCENARIO] [--minutes M] [--realtime] [--port P]
 #
 # SCENARIO is ROBOT-SENSORS-ENV: sphere-axis-flat (default), sphere-ir-flat, sphere-axis-basin,
 # sphere-vertical-basin, sphere-vertical-flat, sphere-ir-basin, wheeled-wheel-flat,
@@ -17,12 +20,18 @@ cd "$root"
 
 scenario=sphere-axis-flat
 minutes=3
+mode=lockstep
+port=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --minutes)
       if [ $# -lt 2 ]; then echo "demo.sh: --minutes needs a number of minutes (see --help)" >&2; exit 2; fi
       minutes=$2; shift 2 ;;
-    -h|--help) sed -n '3,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --realtime) mode=realtime; shift ;;
+    --port)
+      [[ "${2:-}" =~ ^[0-9]{1,5}$ ]] || { echo "demo.sh: --port needs a port number (see --help)" >&2; exit 2; }
+      port=$2; shift 2 ;;
+    -h|--help) sed -n '3,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "demo.sh: unknown option $1" >&2; exit 2 ;;
     *) scenario=$1; shift ;;
   esac
@@ -50,15 +59,24 @@ echo "demo: $scenario for $minutes simulated minutes ($frames frames at 50 Hz), 
 window=2
 [ "$sensors" = ir ] && window=10
 hk_start "$out/monitor.log" /dev/stdout build/monitor/hk-monitor --robot demo --domain $domain \
-  --out "$out" --idle-exit 3 --sensor-window $window --sensor-hop 1 --figures-every 30
+  --out "$out" --idle-exit 3 --sensor-window $window --sensor-hop 1 --figures-every 30 \
+  --http "127.0.0.1:$port"
 monitor_pid=$HK_STARTED
-hk_start "$out/controller.log" /dev/null build/controller/hk-controller --name demo --mode lockstep \
+for _ in $(seq 100); do
+  url=$(sed -n 's/.*dashboard at \(http:[^ ]*\).*/\1/p' "$out/monitor.log")
+  [ -n "$url" ] && break
+  kill -0 "$monitor_pid" 2> /dev/null || { echo "demo: hk-monitor stopped: $(tail -n 1 "$out/monitor.log")" >&2; exit 1; }
+  sleep 0.1
+done
+echo "demo: dashboard at ${url:-(none: see $out/monitor.log)}"
+[ "$mode" = lockstep ] || sleep 3  # time to open the page before the robot starts
+hk_start "$out/controller.log" /dev/null build/controller/hk-controller --name demo --mode $mode \
   --domain $domain --steps $frames --wait-readers 2 \
   --c-init 0 --a-init 0.1 --init-random 0.05 --noise 0.05 --reg 0.001 --clip-c 0.01 \
   --clip-a 0.1 --damping 0.001 --eps-c 0.1 --eps-a 0.05 --state-every 5 \
   --checkpoint "$out/controller.json" --fresh
 hk_start "$out/plant.log" /dev/null build/plant/hk-plant --robot "$robot" --sensors "$sensors" \
-  --env "$env" --name demo --mode lockstep --domain $domain --frames $frames --wait-readers 2
+  --env "$env" --name demo --mode $mode --domain $domain --frames $frames --wait-readers 2
 plant_pid=$HK_STARTED
 wait "$plant_pid" || true
 wait "$monitor_pid" || true

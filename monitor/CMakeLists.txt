@@ -25,7 +25,9 @@ add_library(hk_monitor_node STATIC
   node/src/monitor_view.cpp
   node/src/monitor_flags.cpp)
 target_include_directories(hk_monitor_node PUBLIC node/include)
-target_link_libraries(hk_monitor_node PUBLIC hk_monitor hk_dashboard hk_common_daemon)
+# hk_controller_node for the parameter requests' words (parameter_commands.hpp), the dashboard's.
+target_link_libraries(hk_monitor_node PUBLIC hk_monitor hk_dashboard hk_controller_node
+  hk_common_daemon)
 
 # hk-monitor: flags -> config -> participant -> node.
 add_executable(hk-monitor daemon/monitor_main.cpp)

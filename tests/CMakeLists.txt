@@ -61,7 +61,8 @@ add_executable(hk_monitor_tests
 target_link_libraries(hk_monitor_tests PRIVATE hk_monitor Catch2::Catch2WithMain)
 catch_discover_tests(hk_monitor_tests PROPERTIES LABELS unit)
 
-add_executable(hk_dashboard_tests dashboard/live_robot_test.cpp dashboard/listen_address_test.cpp)
+add_executable(hk_dashboard_tests dashboard/live_robot_test.cpp dashboard/listen_address_test.cpp
+  dashboard/dashboard_command_test.cpp)
 target_link_libraries(hk_dashboard_tests PRIVATE hk_dashboard nlohmann_json::nlohmann_json
   Catch2::Catch2WithMain)
 catch_discover_tests(hk_dashboard_tests PROPERTIES LABELS unit)

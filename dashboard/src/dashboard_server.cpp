@@ -86,11 +86,8 @@ class DashboardServer::Impl {
     server_.set_open_handler([this](connection_hdl h) { opened(h); });
     server_.set_close_handler([this](connection_hdl h) { closed(h); });
     server_.set_fail_handler([this](connection_hdl h) { closed(h); });
-    server_.set_message_handler([this](connection_hdl, Server::message_ptr) {
-      ++counters_.client_messages;
-      events_.event(now_ns(), "message from a dashboard client",
-                    "ignored: the dashboard takes no commands while control is off");
-    });
+    server_.set_message_handler(
+        [this](connection_hdl, Server::message_ptr message) { received(message->get_payload()); });
     asio::error_code ec;
     const asio::ip::tcp::endpoint endpoint(asio::ip::make_address(config_.listen.host, ec),
                                            static_cast<unsigned short>(config_.listen.port));
@@ -141,6 +138,14 @@ class DashboardServer::Impl {
     return true;
   }
 
+  std::vector<std::string> take_commands() {
+    std::vector<std::string> out;
+    std::lock_guard<std::mutex> lock(inbox_mutex_);
+    out.swap(inbox_);
+    counters_.commands_taken += out.size();
+    return out;
+  }
+
   DashboardCounters counters() const {
     DashboardCounters c;
     c.clients_now = counters_.clients_now;
@@ -153,6 +158,8 @@ class DashboardServer::Impl {
     c.pages_served = counters_.pages_served;
     c.bad_requests = counters_.bad_requests;
     c.client_messages = counters_.client_messages;
+    c.commands_taken = counters_.commands_taken;
+    c.commands_dropped = counters_.commands_dropped;
     return c;
   }
 
@@ -166,6 +173,7 @@ class DashboardServer::Impl {
     std::atomic<std::uint64_t> frames_published{0}, frames_not_handed_over{0};
     std::atomic<std::uint64_t> frames_sent{0}, frames_dropped_for_clients{0};
     std::atomic<std::uint64_t> pages_served{0}, bad_requests{0}, client_messages{0};
+    std::atomic<std::uint64_t> commands_taken{0}, commands_dropped{0};
   };
 
   void refuse(Server::connection_ptr con, websocketpp::http::status_code::value code,
@@ -222,8 +230,30 @@ class DashboardServer::Impl {
     return true;
   }
 
+  void received(const std::string& text) {
+    ++counters_.client_messages;
+    if (!config_.accept_commands) {
+      events_.event(now_ns(), "message from a dashboard client",
+                    "ignored: parameter control is off (hk-monitor --http-control)");
+      return;
+    }
+    std::lock_guard<std::mutex> lock(inbox_mutex_);
+    if (inbox_.size() >= config_.max_pending_commands) {
+      ++counters_.commands_dropped;
+      events_.event(now_ns(), "dashboard command dropped", "%zu commands wait already",
+                    inbox_.size());
+      return;
+    }
+    inbox_.push_back(text);
+  }
+
   void opened(connection_hdl h) {
     clients_[h] = Client{};
+    asio::error_code ec;
+    server_.send(h,
+                 std::string("{\"type\":\"hello\",\"control\":") +
+                     (config_.accept_commands ? "true" : "false") + "}",
+                 websocketpp::frame::opcode::text, ec);
     ++counters_.clients_served;
     counters_.clients_now = clients_.size();
     events_.event(now_ns(), "dashboard client", "opened from %s (%zu now)",
@@ -269,6 +299,8 @@ class DashboardServer::Impl {
   Server server_;
   std::map<connection_hdl, Client, std::owner_less<connection_hdl>> clients_;  // server's thread
   std::atomic<std::size_t> pending_{0};
+  std::mutex inbox_mutex_;
+  std::vector<std::string> inbox_;
   Counters counters_;
   hk::common::RateLimitedLog events_{"hk-monitor", {}, &info_sink};
   std::unique_ptr<asio::steady_timer> stop_timer_;
@@ -282,5 +314,6 @@ int DashboardServer::port() const { return impl_->port(); }
 std::string DashboardServer::url() const { return impl_->url(); }
 bool DashboardServer::publish(std::string frame) { return impl_->publish(std::move(frame)); }
 DashboardCounters DashboardServer::counters() const { return impl_->counters(); }
+std::vector<std::string> DashboardServer::take_commands() { return impl_->take_commands(); }
 
 }  // namespace hk::dashboard

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/dashboard/live_robot.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
@@ -37,6 +38,12 @@ LiveRobot::LiveRobot(std::string name, int sensors, int motors, std::size_t max_
   reserve(motors_, m_);
   reserve(model_, kModelColumns);
   reserve(path_, kPathColumns);
+  answers_.reserve(kMaxAnswersPerFrame);
+  for (Spectra* sp : {&sensor_spectra_, &motor_spectra_}) {
+    const int channels = sp == &sensor_spectra_ ? n_ : m_;
+    sp->t.reserve(kMaxColumnsPerFrame);
+    sp->power.reserve(kMaxColumnsPerFrame * static_cast<std::size_t>(channels * kMaxBins));
+  }
   A_.assign(static_cast<std::size_t>(n_ * m_), 0.0);
   C_.assign(static_cast<std::size_t>(n_ * m_), 0.0);
 }
@@ -82,6 +89,45 @@ void LiveRobot::pose(double t, double x_m, double y_m) {
   for (double v : {t, x_m, y_m}) path_.values.push_back(v);
 }
 
+void LiveRobot::spectrum(bool motors, double t, const double* powers, int bins, double bin_hz) {
+  add_column(motors ? motor_spectra_ : sensor_spectra_, motors ? m_ : n_, t, powers, bins, bin_hz);
+}
+
+void LiveRobot::add_column(Spectra& s, int channels, double t, const double* powers, int bins,
+                           double bin_hz) {
+  if (bins < 1 || !(bin_hz > 0)) return;
+  const int kept = std::min(bins, kMaxBins);
+  if (kept != s.bins || bin_hz != s.bin_hz) {  // the sample rate was fixed anew: start over
+    s.t.clear();
+    s.power.clear();
+    s.bins = kept;
+    s.bin_hz = bin_hz;
+  }
+  if (s.t.size() >= kMaxColumnsPerFrame) {
+    ++s.dropped;
+    return;
+  }
+  s.t.push_back(t);
+  for (int c = 0; c < channels; ++c) {
+    const double* channel = powers + static_cast<std::ptrdiff_t>(c) * bins;
+    s.power.insert(s.power.end(), channel, channel + kept);
+  }
+}
+
+void LiveRobot::parameter(const ParameterAnswer& answer) {
+  const auto known = in_force_.find(answer.name);
+  const bool change = answer.applied && !answer.listing &&
+                      (known == in_force_.end() || known->second != answer.value);
+  if (answer.applied && (in_force_.size() < kMaxParameters || known != in_force_.end())) {
+    in_force_[answer.name] = answer.value;
+  }
+  if (answers_.size() >= kMaxAnswersPerFrame) {
+    ++dropped_answers_;
+    return;
+  }
+  answers_.emplace_back(answer, change);
+}
+
 void LiveRobot::health(const std::string& daemon, const DaemonHealthView& h) {
   if (daemon != "plant" && daemon != "controller") return;
   health_[daemon] = h;
@@ -90,7 +136,8 @@ void LiveRobot::health(const std::string& daemon, const DaemonHealthView& h) {
 
 bool LiveRobot::has_news() const {
   return !sensors_.seq.empty() || !motors_.seq.empty() || !model_.seq.empty() ||
-         !path_.seq.empty() || health_news_;
+         !path_.seq.empty() || !sensor_spectra_.t.empty() || !motor_spectra_.t.empty() ||
+         !answers_.empty() || health_news_;
 }
 
 std::string LiveRobot::frame_json() {
@@ -110,9 +157,42 @@ std::string LiveRobot::frame_json() {
   for (int c = 0; c < kModelColumns; ++c) model[names[c]] = column(model_.values, kModelColumns, c);
   if (have_matrices_) f["matrices"] = {{"A", A_}, {"C", C_}};
   f["learning"] = {{"controller", learn_controller_}, {"model", learn_model_}, {"frozen", frozen_}};
+  for (const bool motors : {false, true}) {
+    const Spectra& sp = motors ? motor_spectra_ : sensor_spectra_;
+    const int channels = motors ? m_ : n_;
+    nlohmann::json power = nlohmann::json::array();
+    const std::size_t column = static_cast<std::size_t>(channels * sp.bins);
+    for (int c = 0; c < channels; ++c) {
+      nlohmann::json columns = nlohmann::json::array();
+      for (std::size_t k = 0; k < sp.t.size(); ++k) {
+        const auto first =
+            sp.power.begin() +
+            static_cast<std::ptrdiff_t>(k * column + static_cast<std::size_t>(c * sp.bins));
+        columns.push_back(std::vector<double>(first, first + sp.bins));
+      }
+      power.push_back(std::move(columns));
+    }
+    f["spectra"][motors ? "motors" : "sensors"] = {
+        {"t", sp.t}, {"bin_hz", sp.bin_hz}, {"bins", sp.bins}, {"power", std::move(power)}};
+  }
   f["path"] = {{"t", column(path_.values, kPathColumns, 0)},
                {"x", column(path_.values, kPathColumns, 1)},
                {"y", column(path_.values, kPathColumns, 2)}};
+  auto& params = f["params"];
+  params["answers"] = nlohmann::json::array();
+  for (const auto& [a, change] : answers_) {
+    params["answers"].push_back({{"step", a.step},
+                                 {"t", a.t},
+                                 {"name", a.name},
+                                 {"result", a.result},
+                                 {"value", a.value},
+                                 {"reason", a.reason},
+                                 {"applied", a.applied},
+                                 {"listing", a.listing},
+                                 {"change", change}});
+  }
+  params["in_force"] = in_force_;
+  answers_.clear();
   if (health_news_) {
     auto& health = f["health"];
     for (const auto& [daemon, h] : health_) {
@@ -129,10 +209,16 @@ std::string LiveRobot::frame_json() {
   f["dropped"] = {{"sensors", sensors_.dropped},
                   {"motors", motors_.dropped},
                   {"model", model_.dropped},
-                  {"path", path_.dropped}};
+                  {"path", path_.dropped},
+                  {"spectra", sensor_spectra_.dropped + motor_spectra_.dropped},
+                  {"params", dropped_answers_}};
   for (Series* series : {&sensors_, &motors_, &model_, &path_}) {
     series->seq.clear();
     series->values.clear();
+  }
+  for (Spectra* sp : {&sensor_spectra_, &motor_spectra_}) {
+    sp->t.clear();
+    sp->power.clear();
   }
   health_news_ = false;
   return f.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);

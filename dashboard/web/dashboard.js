@@ -9,12 +9,35 @@ const WINDOW_S = 60;
 const MAX_POINTS = 4000;
 const PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b"];
 
-const state = { robots: {}, frames: 0, droppedForUs: 0, errors: [] };
+const state = { robots: {}, frames: 0, droppedForUs: 0, errors: [], control: false, socket: null };
 window.hkDashboard = state;
 
 function fmt(v) {
   if (v === null || v === undefined || Number.isNaN(v)) return "-";
   return Number(v).toPrecision(6);
+}
+
+// Draws every parameter change at its time as a dashed vertical line, named.
+function markChanges(u, marks) {
+  const ctx = u.ctx;
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(u.bbox.left, u.bbox.top, u.bbox.width, u.bbox.height);
+  ctx.clip();
+  ctx.strokeStyle = "#e08000";
+  ctx.fillStyle = "#b06000";
+  ctx.setLineDash([4, 3]);
+  ctx.font = `${Math.round(10 * devicePixelRatio)}px sans-serif`;
+  for (const m of marks) {
+    const x = u.valToPos(m.t, "x", true);
+    if (x < u.bbox.left || x > u.bbox.left + u.bbox.width) continue;
+    ctx.beginPath();
+    ctx.moveTo(x, u.bbox.top);
+    ctx.lineTo(x, u.bbox.top + u.bbox.height);
+    ctx.stroke();
+    ctx.fillText(m.label, x + 3, u.bbox.top + 12 * devicePixelRatio);
+  }
+  ctx.restore();
 }
 
 function chart(el, labels, opts = {}) {
@@ -23,8 +46,9 @@ function chart(el, labels, opts = {}) {
                                 points: { show: false } })));
   const width = Math.max(380, el.clientWidth || 420);
   const data = [[]].concat(labels.map(() => []));
+  const hooks = opts.marks ? { draw: [(u) => markChanges(u, opts.marks)] } : {};
   return new uPlot({ width, height: 180, series, scales: { x: { time: false } },
-                     legend: { live: false } }, data, el);
+                     legend: { live: false }, hooks }, data, el);
 }
 
 function pathChart(el) {
@@ -39,6 +63,55 @@ function pathChart(el) {
   }, [null, [[], []]], el);
 }
 
+// A spectrogram of one channel: uPlot's axes and scales, the columns drawn as cells in its
+// draw hook (uPlot has no heatmap series). Colour: log10 power from the window's lowest to its
+// highest value in that channel.
+const RAMP = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
+function ramp(a) {
+  const x = Math.max(0, Math.min(1, a)) * (RAMP.length - 1);
+  const i = Math.min(RAMP.length - 2, Math.floor(x));
+  const f = x - i;
+  const c = RAMP[i].map((v, k) => Math.round(v + f * (RAMP[i + 1][k] - v)));
+  return `rgb(${c[0]},${c[1]},${c[2]})`;
+}
+
+function drawSpectrogram(u, s, channel) {
+  const cols = s.power[channel];
+  if (!cols || cols.length === 0) return;
+  let lo = Infinity, hi = -Infinity;
+  const logs = cols.map((col) => col.map((p) => Math.log10(p + 1e-12)));
+  for (const col of logs) for (const v of col) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+  const span = Math.max(1e-9, hi - lo);
+  const ctx = u.ctx;
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(u.bbox.left, u.bbox.top, u.bbox.width, u.bbox.height);
+  ctx.clip();
+  for (let k = 0; k < logs.length; k++) {
+    const dt = k > 0 ? s.t[k] - s.t[k - 1] : (s.t[1] - s.t[0]) || 0.5;
+    const x0 = u.valToPos(s.t[k] - dt, "x", true), x1 = u.valToPos(s.t[k], "x", true);
+    for (let b = 0; b < logs[k].length; b++) {
+      const y0 = u.valToPos((b + 0.5) * s.bin_hz, "y", true);
+      const y1 = u.valToPos((b - 0.5) * s.bin_hz, "y", true);
+      ctx.fillStyle = ramp((logs[k][b] - lo) / span);
+      ctx.fillRect(x0, y0, Math.max(1, x1 - x0 + 0.5), Math.max(1, y1 - y0 + 0.5));
+    }
+  }
+  ctx.restore();
+}
+
+function spectrogramChart(el, label, s, channel) {
+  const width = Math.max(380, el.clientWidth || 420);
+  return new uPlot({
+    width, height: 110, legend: { show: false },
+    title: label,
+    series: [{}, { label, stroke: "transparent", points: { show: false } }],
+    scales: { x: { time: false }, y: { range: () => [0, Math.max(1e-9, s.bins * s.bin_hz)] } },
+    axes: [{}, { label: "Hz", size: 50 }],
+    hooks: { draw: [(u) => drawSpectrogram(u, s, channel)] },
+  }, [[], []], el);
+}
+
 function makeRobot(frame) {
   const waiting = document.getElementById("waiting");
   if (waiting) waiting.remove();
@@ -49,22 +122,42 @@ function makeRobot(frame) {
   const panel = (name) => node.querySelector(`[data-panel="${name}"]`);
   const xs = Array.from({ length: frame.n }, (_, i) => `x${i}`);
   const ys = Array.from({ length: frame.m }, (_, j) => `y${j}`);
+  const marks = [];
   const r = {
+    marks, answers: [], inForce: {},
     node, n: frame.n, m: frame.m, frames: 0, step: null, t: null, det_A: null,
     model: { t: [], det_A: [], sigma_min: [], sigma_max: [], E: [], xi: [] },
     sensors: { t: [], x: xs.map(() => []) },
     motors: { t: [], y: ys.map(() => []) },
-    path: { x: [], y: [] },
+    path: { x: [], y: [] }, pathCount: 0, pathEvery: 1,
     seqTime: new Map(),
+    spectra: { sensors: { t: [], power: xs.map(() => []), bin_hz: 0, bins: 0 },
+               motors: { t: [], power: ys.map(() => []), bin_hz: 0, bins: 0 } },
     charts: {
-      model: chart(panel("model"), ["|det A|", "sigma_min", "sigma_max"]),
-      error: chart(panel("error"), ["E", "|xi|"]),
-      sensors: chart(panel("sensors"), xs),
-      motors: chart(panel("motors"), ys),
+      model: chart(panel("model"), ["|det A|", "sigma_min", "sigma_max"], { marks }),
+      error: chart(panel("error"), ["E", "|xi|"], { marks }),
+      sensors: chart(panel("sensors"), xs, { marks }),
+      motors: chart(panel("motors"), ys, { marks }),
       path: pathChart(panel("path")),
     },
     dirty: true,
   };
+  xs.forEach((name, i) => {
+    r.charts[`spectrum_${name}`] = spectrogramChart(panel("sensor-spectra"), name, r.spectra.sensors, i);
+  });
+  ys.forEach((name, j) => {
+    r.charts[`spectrum_${name}`] = spectrogramChart(panel("motor-spectra"), name, r.spectra.motors, j);
+  });
+  const form = node.querySelector(".param-form");
+  form.hidden = !state.control;
+  form.addEventListener("submit", (event) => {
+    event.preventDefault();
+    const name = form.elements.name.value, value = Number(form.elements.value.value);
+    if (!state.socket || !Number.isFinite(value)) return;
+    state.socket.send(JSON.stringify({ type: "set", robot: frame.robot, name, value }));
+    form.querySelector(".form-status").textContent = `${name} = ${value} sent; waiting for the controller`;
+    r.awaiting = name;
+  });
   state.robots[frame.robot] = r;
   return r;
 }
@@ -113,8 +206,41 @@ function onRobotFrame(f) {
     r.t = m.t[last];
     r.det_A = m.det_A[last];
   }
-  append(r.path.x, f.path.x);
-  append(r.path.y, f.path.y);
+  for (const kind of ["sensors", "motors"]) {
+    const incoming = f.spectra[kind], s = r.spectra[kind];
+    if (incoming.t.length === 0) continue;
+    if (incoming.bins !== s.bins || incoming.bin_hz !== s.bin_hz) {  // a new sample rate
+      s.t.length = 0;
+      s.power.forEach((p) => { p.length = 0; });
+      s.bins = incoming.bins;
+      s.bin_hz = incoming.bin_hz;
+    }
+    append(s.t, incoming.t);
+    incoming.power.forEach((cols, c) => append(s.power[c], cols));
+    trim(s, [s.t, ...s.power]);
+  }
+  for (const a of f.params.answers) {
+    r.answers.push(a);
+    if (a.change) r.marks.push({ t: a.t, label: `${a.name} = ${a.value}` });
+    if (r.awaiting === a.name && !a.listing) {
+      r.node.querySelector(".form-status").textContent = `${a.name}: ${a.result} at step ${a.step}`;
+      r.awaiting = null;
+    }
+  }
+  if (r.answers.length > 50) r.answers.splice(0, r.answers.length - 50);
+  if (r.marks.length > 100) r.marks.splice(0, r.marks.length - 100);
+  r.inForce = f.params.in_force;
+  // The whole path: past MAX_POINTS every other point is dropped (the path keeps its shape).
+  for (let k = 0; k < f.path.x.length; k++) {
+    if (++r.pathCount % r.pathEvery !== 0) continue;
+    r.path.x.push(f.path.x[k]);
+    r.path.y.push(f.path.y[k]);
+  }
+  if (r.path.x.length > MAX_POINTS) {
+    r.path.x = r.path.x.filter((_, i) => i % 2 === 0);
+    r.path.y = r.path.y.filter((_, i) => i % 2 === 0);
+    r.pathEvery *= 2;
+  }
   if (f.matrices) r.matrices = f.matrices;
   r.learning = f.learning;
   if (f.health) r.health = f.health;
@@ -139,6 +265,7 @@ function drawMatrix(table, values, rows, cols) {
       const v = values[i * cols + j];
       td.textContent = v.toFixed(2);
       td.style.background = colour(v, scale);
+      td.style.color = Math.abs(v) > 0.6 * scale ? "#fff" : "#222";
     }
   }
 }
@@ -164,6 +291,25 @@ function drawHealth(table, health) {
   }
 }
 
+function drawParams(r) {
+  const table = r.node.querySelector("table.in-force");
+  table.replaceChildren();
+  for (const [name, value] of Object.entries(r.inForce)) {
+    const tr = table.insertRow();
+    tr.dataset.param = name;
+    tr.insertCell().textContent = name;
+    tr.insertCell().textContent = String(value);
+  }
+  const list = r.node.querySelector("ol.answers");
+  list.replaceChildren();
+  for (const a of r.answers.filter((x) => !x.listing || !x.applied).slice(-12)) {
+    const li = document.createElement("li");
+    li.dataset.applied = String(a.applied);
+    li.textContent = `step ${a.step}: ${a.name} = ${a.value}: ${a.result}${a.reason ? " (" + a.reason + ")" : ""}`;
+    list.appendChild(li);
+  }
+}
+
 function draw() {
   for (const r of Object.values(state.robots)) {
     if (!r.dirty) continue;
@@ -173,6 +319,12 @@ function draw() {
     r.charts.sensors.setData([r.sensors.t, ...r.sensors.x]);
     r.charts.motors.setData([r.motors.t, ...r.motors.y]);
     r.charts.path.setData([null, [r.path.x, r.path.y]]);
+    for (const [kind, names] of [["sensors", "x"], ["motors", "y"]]) {
+      const s = r.spectra[kind];
+      s.power.forEach((_, c) => {
+        r.charts[`spectrum_${names}${c}`].setData([s.t, s.t.map(() => null)]);
+      });
+    }
     const field = (name) => r.node.querySelector(`[data-field="${name}"]`);
     field("step").textContent = r.step === null ? "-" : String(r.step);
     field("t").textContent = r.t === null ? "-" : r.t.toFixed(2);
@@ -189,6 +341,7 @@ function draw() {
       drawMatrix(r.node.querySelector('[data-matrix="C"]'), r.matrices.C, r.m, r.n);
     }
     if (r.health) drawHealth(r.node.querySelector("table.health"), r.health);
+    drawParams(r);
   }
   requestAnimationFrame(draw);
 }
@@ -196,11 +349,16 @@ function draw() {
 function connect(delay_ms) {
   const conn = document.getElementById("connection");
   const ws = new WebSocket(`ws://${location.host}/live`);
+  state.socket = ws;
   ws.onopen = () => { conn.textContent = "live"; conn.dataset.state = "open"; delay_ms = 500; };
   ws.onmessage = (event) => {
     const f = JSON.parse(event.data);
     state.frames++;
     if (f.type === "robot") onRobotFrame(f);
+    if (f.type === "hello") {
+      state.control = f.control;
+      for (const r of Object.values(state.robots)) r.node.querySelector(".param-form").hidden = !f.control;
+    }
     if (f.type === "client") {
       state.droppedForUs = f.dropped;
       const d = document.getElementById("dropped");

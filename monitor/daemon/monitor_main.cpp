@@ -59,13 +59,18 @@ int main(int argc, char** argv) {
                  "stop this many seconds after the last sample, once a robot was seen (0: never)")
       ->check(CLI::NonNegativeNumber);
   o.http_root = HK_DASHBOARD_WEB_DIR;
-  app.add_option("--http", o.http,
-                 "serve the live dashboard on HOST:PORT (e.g. 127.0.0.1:8080; port 0: any free "
-                 "port, logged); another host than loopback only when given")
-      ->check([](const std::string& text) {
-        hk::dashboard::ListenAddress parsed;
-        return hk::dashboard::parse_listen_address(text, &parsed);
-      });
+  auto* http =
+      app.add_option("--http", o.http,
+                     "serve the live dashboard on HOST:PORT (e.g. 127.0.0.1:8080; port 0: any free "
+                     "port, logged); another host than loopback only when given")
+          ->check([](const std::string& text) {
+            hk::dashboard::ListenAddress parsed;
+            return hk::dashboard::parse_listen_address(text, &parsed);
+          });
+  app.add_flag("--http-control", o.http_control,
+               "let the dashboard's page set parameters (through hk/params, as hk-param does); "
+               "a write path, off by default")
+      ->needs(http);
   app.add_option("--http-root", o.http_root, "the dashboard page's files")->capture_default_str();
   app.add_option("--http-every", o.http_every_s, "seconds between the dashboard's frames")
       ->check(CLI::Range(0.02, 10.0))

@@ -50,11 +50,30 @@ try {
       A_first_cell: q('[data-matrix="A"] td').textContent,
       health_rows: [...q("table.health").querySelectorAll("tr[data-daemon]")].map((tr) => tr.dataset.daemon),
       frames: window.hkDashboard.frames,
+      control: window.hkDashboard.control,
+      in_force: Object.fromEntries([...q("table.in-force").querySelectorAll("tr[data-param]")]
+        .map((tr) => [tr.dataset.param, Number(tr.cells[1].textContent)])),
+      marks: r.marks.map((m) => m.label),
+      form_status: q(".form-status").textContent,
+      answers_shown: [...q("ol.answers").querySelectorAll("li")].map((li) => li.textContent),
       n: r.n, m: r.m,
       errors: window.hkDashboard.errors,
     };
   });
   const first = await read();
+  if (first.control) {  // a parameter set from the page, as a user would: the form
+    await page.waitForFunction(() => Object.keys(Object.values(window.hkDashboard.robots)[0].inForce).length > 0,
+                               { timeout: 20000, polling: 100 });
+    result.before_set = await read();
+    const form = `section[data-robot="${first.robot}"] .param-form`;
+    await page.select(`${form} select[name="name"]`, "eps_c");
+    await page.type(`${form} input[name="value"]`, "0.05");
+    await page.click(`${form} button[type="submit"]`);
+    await page.waitForFunction(() => {
+      const r = Object.values(window.hkDashboard.robots)[0];
+      return r.marks.length > 0 && r.inForce.eps_c === 0.05;
+    }, { timeout: 20000, polling: 100 });
+  }
   await new Promise((done) => setTimeout(done, 3000));
   await page.waitForFunction((step) => {
     const r = Object.values(window.hkDashboard.robots)[0];

@@ -21,7 +21,7 @@ cleanup() { kill -9 $(jobs -p) 2> /dev/null; [ -n "${HK_KEEP_TMP:-}" ] && echo "
 trap cleanup EXIT
 source "$here/../integration/test_report.sh"
 ws() { timeout 20 python3 "$here/ws_client.py" "$@"; }
-frames=40000
+frames=200000  # an upper bound: the run is stopped once the browser has read the page
 
 # --http takes an IPv4 address and a port, nothing else.
 for bad in "127.0.0.1:65536" "127.0.0.1:80;touch $tmp/pwned" "example.com:80" "::1" "127.0.0.1:"; do
@@ -31,8 +31,23 @@ for bad in "127.0.0.1:65536" "127.0.0.1:80;touch $tmp/pwned" "example.com:80" ":
     pass "--http '$bad' refused with a message (exit 2)" || fail "--http '$bad': exit $status"
 done
 
+timeout 10 "$monitor" --http-control --duration 1 --view none --out "$tmp/bad" > /dev/null 2> "$tmp/bad.log"
+[ $? -eq 2 ] && grep -q -- "--http" "$tmp/bad.log" && pass "--http-control needs --http" || fail "--http-control alone"
+
+# Without --http-control the page's commands are counted and ignored.
+timeout 20 "$monitor" --domain $domain --out "$tmp/off" --view none --no-figures --duration 4 \
+  --http 127.0.0.1:0 > /dev/null 2> "$tmp/off.log" &
+off_pid=$!
+for _ in $(seq 100); do grep -q "dashboard at" "$tmp/off.log" && break; sleep 0.1; done
+off_url=$(sed -n 's/.*dashboard at http:\/\/\([0-9.:]*\).*/\1/p' "$tmp/off.log")
+ws send "ws://$off_url/live" '{"type":"set","robot":"S","name":"eps_c","value":5}' > /dev/null
+wait $off_pid
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1]))["dashboard"]; sys.exit(not (d["client_messages"] == 1 and d["commands_taken"] == 0))' \
+  "$tmp/off/monitor.json" 2> /dev/null && grep -q "parameter control is off" "$tmp/off.log" &&
+  pass "without --http-control a command from a client is counted, logged and ignored" || fail "control off"
+
 timeout 150 "$monitor" --all --domain $domain --out "$tmp/out" --view none --idle-exit 3 --no-figures \
-  --http 127.0.0.1:0 --http-max-clients 2 > /dev/null 2> "$tmp/monitor.log" &
+  --http 127.0.0.1:0 --http-max-clients 2 --http-control > /dev/null 2> "$tmp/monitor.log" &
 monitor_pid=$!
 url=""
 for _ in $(seq 100); do
@@ -72,12 +87,18 @@ for _ in $(seq 600); do [ -e "$tmp/page.json.ready" ] || ! kill -0 $browser_pid 
 timeout 150 "$controller" --name S --mode lockstep --steps $frames --domain $domain --wait-readers 2 \
   --c-init 0 --a-init 0.1 --init-random 0.05 --eps-c 0.1 --eps-a 0.05 --damping 0.001 --reg 0.001 \
   --clip-c 0.01 --clip-a 0.1 --noise 0.05 --state-every 5 > "$tmp/c.log" 2>&1 &
+controller_pid=$!
 timeout 150 "$plant" --robot sphere --sensors axis --noise 0.03 --name S --mode lockstep --frames $frames \
   --domain $domain --wait-readers 2 > "$tmp/p.log" 2>&1 &
+plant_pid=$!
 wait $browser_pid
 browser_status=$?
 [ $browser_status -eq 0 ] && pass "headless Chromium opened the page and read it twice" ||
   { fail "browser test (exit $browser_status)"; cat "$tmp/browser.log"; }
+kill -TERM $plant_pid $controller_pid 2> /dev/null
+wait $plant_pid $controller_pid
+sent=$(sed -n 's/.*stopped[a-z ]*: \([0-9]*\) frames.*/\1/p' "$tmp/p.log")
+[ -n "$sent" ] && [ "$sent" -gt 1000 ] && pass "the plant stopped on SIGTERM after $sent frames" || fail "plant stop '$sent'"
 wait $monitor_pid
 kill $stall_pid 2> /dev/null
 
@@ -103,7 +124,15 @@ check "no error in the browser's console" \
 check "the stalled client missed frames, counted; the page kept receiving" \
   'summary["dashboard"]["frames_dropped_for_clients"] > 0 and summary["dashboard"]["clients_refused"] >= 1'
 check "the monitor's records stay complete with a stalled client (at most 1% missed)" \
-  'summary["robots"]["S"]["sensor_frames"] >= 0.99 * '$frames' and summary["robots"]["S"]["missed_sensor_frames"] <= 0.01 * '$frames
+  'summary["robots"]["S"]["sensor_frames"] >= 0.99 * '${sent:-1000000}' and summary["robots"]["S"]["missed_sensor_frames"] <= 0.01 * '${sent:-0}
+check "the page shows the parameters in force (asked of the controller at its start)" \
+  'page["before_set"]["in_force"].get("eps_c") == 0.1 and page["before_set"]["in_force"].get("eps_a") == 0.05'
+check "a parameter set from the page reaches the controller, which applies it; the page says so" \
+  'page["second"]["in_force"]["eps_c"] == 0.05 and "eps_c: applied" in page["second"]["form_status"]'
+check "the change is marked on the time axes" 'page["second"]["marks"] == ["eps_c = 0.05"]'
+grep -q "S: eps_c = 0.05 from the dashboard" "$tmp/monitor.log" &&
+  pass "the monitor logs the page's request" || fail "no log of the page's request"
+
 # det A on the page equals the monitor's own record of that step.
 for read in first second; do
   step=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))[sys.argv[2]]["det_A_step"])' "$tmp/page.json" $read)

@@ -110,3 +110,73 @@ TEST_CASE("ANaNInAFrameIsWrittenAsNullWhichThePageShowsAsAGap", "[dashboard]") {
   const json f = json::parse(r.frame_json());
   CHECK(f["model"]["det_A"][0].is_null());
 }
+
+TEST_CASE("ALiveFrameCarriesTheNewSpectrumColumnsOfEveryChannel", "[dashboard]") {
+  LiveRobot r("S", 2, 1, 4);
+  const double sensors[2 * 3] = {1, 2, 3, 10, 20, 30};  // two channels of three bins
+  r.spectrum(false, 4.5, sensors, 3, 0.5);
+  const double motors[3] = {7, 8, 9};
+  r.spectrum(true, 5.0, motors, 3, 0.5);
+  r.spectrum(true, 5.5, motors, 3, 0.5);
+  const json f = json::parse(r.frame_json());
+  CHECK(f["spectra"]["sensors"]["t"] == json({4.5}));
+  CHECK(f["spectra"]["sensors"]["bin_hz"] == 0.5);
+  CHECK(f["spectra"]["sensors"]["power"][1][0] == json({10.0, 20.0, 30.0}));
+  CHECK(f["spectra"]["motors"]["power"][0].size() == 2);
+  CHECK(f["spectra"]["motors"]["power"][0][1] == json({7.0, 8.0, 9.0}));
+  // Bounded: columns beyond kMaxColumnsPerFrame in one frame are counted, not kept.
+  for (std::size_t k = 0; k < LiveRobot::kMaxColumnsPerFrame + 3; ++k) {
+    r.spectrum(true, 6.0 + k, motors, 3, 0.5);
+  }
+  const json g = json::parse(r.frame_json());
+  CHECK(g["spectra"]["motors"]["t"].size() == LiveRobot::kMaxColumnsPerFrame);
+  CHECK(g["dropped"]["spectra"] == 3);
+  CHECK(json::parse(r.frame_json())["spectra"]["sensors"]["t"].empty());
+}
+
+TEST_CASE("ALiveFrameCarriesTheControllersAnswersAndWhatIsInForce", "[dashboard]") {
+  LiveRobot r("S", 1, 1, 4);
+  hk::dashboard::ParameterAnswer a;
+  a.step = 120;
+  a.t = 2.4;
+  a.name = "eps_c";
+  a.result = "applied";
+  a.value = 0.05;
+  a.applied = true;
+  r.parameter(a);
+  hk::dashboard::ParameterAnswer refused = a;
+  refused.value = 99;
+  refused.result = "rejected (out of range)";
+  refused.applied = false;
+  r.parameter(refused);
+  CHECK(r.has_news());
+  const json f = json::parse(r.frame_json());
+  REQUIRE(f["params"]["answers"].size() == 2);
+  CHECK(f["params"]["answers"][0]["step"] == 120);
+  CHECK(f["params"]["answers"][1]["result"] == "rejected (out of range)");
+  CHECK(f["params"]["in_force"]["eps_c"] == 0.05);  // the refused value is not in force
+  CHECK(f["params"]["answers"][0]["change"] == true);
+  CHECK(f["params"]["answers"][1]["change"] == false);
+  // A listing is no change; the same value applied again is none either; a new value is one.
+  hk::dashboard::ParameterAnswer listed = a;
+  listed.name = "eps_a";
+  listed.listing = true;
+  r.parameter(listed);
+  r.parameter(a);
+  a.value = 0.07;
+  r.parameter(a);
+  const json changes = json::parse(r.frame_json());
+  CHECK(changes["params"]["answers"][0]["change"] == false);
+  CHECK(changes["params"]["answers"][1]["change"] == false);
+  CHECK(changes["params"]["answers"][2]["change"] == true);
+  CHECK(changes["params"]["in_force"]["eps_a"] == 0.05);
+  // Bounded: a controller answering with ever new names fills at most kMaxParameters entries.
+  for (std::size_t k = 0; k < LiveRobot::kMaxParameters + 10; ++k) {
+    a.name = "p" + std::to_string(k);
+    r.parameter(a);
+  }
+  const json g = json::parse(r.frame_json());
+  CHECK(g["params"]["in_force"].size() == LiveRobot::kMaxParameters);
+  CHECK(g["params"]["answers"].size() == LiveRobot::kMaxAnswersPerFrame);
+  CHECK(g["dropped"]["params"] == LiveRobot::kMaxParameters + 10 - LiveRobot::kMaxAnswersPerFrame);
+}

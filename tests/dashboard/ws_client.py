@@ -5,6 +5,7 @@
 #   ws_client.py hold URL SECONDS      opens the stream and reads it for that long
 #   ws_client.py stall URL SECONDS     opens the stream with a 4 KiB receive buffer and never
 #                                      reads: a stalled browser. Prints the handshake status.
+#   ws_client.py send URL TEXT         opens the stream, sends TEXT as one message, reads 1 s
 # URL: ws://HOST:PORT/PATH. Every mode ends by itself.
 import base64
 import os
@@ -59,8 +60,18 @@ def main():
             else:
                 time.sleep(0.2)
         s.close()
+    elif mode == "send":
+        s, status = handshake(url)
+        payload = sys.argv[3].encode()
+        mask = os.urandom(4)
+        assert len(payload) < 126
+        s.sendall(bytes([0x81, 0x80 | len(payload)]) + mask +
+                  bytes(b ^ mask[i % 4] for i, b in enumerate(payload)))
+        time.sleep(1)
+        s.close()
+        print(status)
     else:
-        sys.exit("usage: ws_client.py status|hold|stall URL [ORIGIN|SECONDS]")
+        sys.exit("usage: ws_client.py status|hold|stall|send URL [ORIGIN|SECONDS|TEXT]")
 
 
 if __name__ == "__main__":

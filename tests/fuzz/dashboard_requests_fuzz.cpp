@@ -2,11 +2,13 @@
 // libFuzzer: what a hostile peer can hand the dashboard (dashboard/): a request's bytes through
 // websocketpp's HTTP request parser (what the server runs on every connection), its Host and
 // Origin through the checks that guard the page and the stream, the --http flag's text through
-// parse_listen_address, and a daemon's note (free text from the wire) through a live frame, whose
-// JSON must always parse. Nothing may crash; a parsed address is always a valid one.
+// parse_listen_address, the page's commands through parse_dashboard_command, and a daemon's note
+// (free text from the wire) through a live frame, whose JSON must always parse. Nothing may crash;
+// a parsed address is always a valid one.
 #define ASIO_STANDALONE
 #include <arpa/inet.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -14,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <websocketpp/http/request.hpp>
 
+#include "hk/dashboard/dashboard_command.hpp"
 #include "hk/dashboard/listen_address.hpp"
 #include "hk/dashboard/live_robot.hpp"
 
@@ -39,6 +42,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         ::inet_pton(AF_INET, parsed.host.c_str(), &a) != 1) {
       std::abort();
     }
+  }
+
+  hk::dashboard::DashboardCommand command;
+  if (hk::dashboard::parse_dashboard_command(text, &command).empty() &&
+      (command.robot.empty() || !std::isfinite(command.value))) {
+    std::abort();
   }
 
   hk::dashboard::LiveRobot robot("S", 1, 1, 2);

@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -30,14 +32,17 @@
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
 #include "hk/common/writer_pin.hpp"
+#include "hk/dashboard/dashboard_command.hpp"
 #include "hk/dashboard/dashboard_server.hpp"
 #include "hk/dashboard/live_robot.hpp"
 #include "hk/monitor/figure_renderer.hpp"
 #include "hk/monitor/robot_analysis.hpp"
 #include "hk/monitor/robot_monitor.hpp"
 #include "hk/monitor/sample_admission.hpp"
+#include "hk/node/parameter_commands.hpp"
 #include "loopPubSubTypes.h"
 #include "observationPubSubTypes.h"
+#include "paramsPubSubTypes.h"
 #include "statePubSubTypes.h"
 
 #include "monitored_robot.hpp"
@@ -160,13 +165,21 @@ class MonitorLoop {
     if (!problem.empty()) throw std::invalid_argument("--http " + o_.http + ": " + problem);
     c.web_root = o_.http_root;
     c.max_clients = static_cast<std::size_t>(o_.http_max_clients);
+    c.accept_commands = o_.http_control;
     dashboard_ = std::make_unique<hk::dashboard::DashboardServer>(c);
-    log("dashboard at %s (live stream ws://%s:%d/live)", dashboard_->url().c_str(),
-        c.listen.host.c_str(), dashboard_->port());
+    answers_ = std::make_unique<AnswerReader>(participant_, hk::topics::kParamStatus, partition_,
+                                              hk::common::params_reader_qos());
+    wait_set_.attach(answers_->data_condition());
+    log("dashboard at %s (live stream ws://%s:%d/live; parameter control %s)",
+        dashboard_->url().c_str(), c.listen.host.c_str(), dashboard_->port(),
+        o_.http_control ? "on: the page writes to hk/params" : "off");
   }
 
   // Every robot's news since the last tick, one frame each, to the dashboard's clients.
   void publish_live() {
+    if (o_.http_control) {
+      for (const std::string& text : dashboard_->take_commands()) command(text);
+    }
     for (auto& [name, r] : robots_) {
       if (r.live && r.live->has_news()) dashboard_->publish(r.live->frame_json());
     }
@@ -236,6 +249,11 @@ class MonitorLoop {
     if (dashboard_) {
       r.live = std::make_unique<hk::dashboard::LiveRobot>(robot, n, m, kLiveSamplesPerFrame);
     }
+    if (dashboard_ && o_.http_control) {  // the robot's own partition, as hk-param writes
+      auto writer = std::make_unique<ParamWriter>(participant_, hk::topics::kParams, robot,
+                                                  hk::common::params_writer_qos());
+      param_writers_[robot] = std::move(writer);
+    }
     log("%s: n = %d sensors, m = %d motors; records in %s", robot.c_str(), n, m,
         r.monitor->dir().c_str());
     return &(robots_[robot] = std::move(r));
@@ -282,6 +300,7 @@ class MonitorLoop {
   }
 
   void take_all() {
+    take_answers();
     hk::common::WriterGuid writer{};
     while (sensors_.take(sensor_, writer)) {
       const std::string robot = sensor_.robot().to_string();
@@ -308,7 +327,10 @@ class MonitorLoop {
       last_sample_ns_ = hk::common::monotonic_ns();
       r->monitor->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data(),
                           static_cast<int>(sensor_.x().size()));
-      if (r->live) r->live->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data());
+      if (r->live) {
+        r->live->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data());
+        live_spectra(*r, SpectrumKind::kSensors);
+      }
     }
     while (motors_.take(motor_, writer)) {
       MonitoredRobot* r = existing(motor_.robot().to_string());
@@ -318,7 +340,10 @@ class MonitorLoop {
         continue;
       }
       r->monitor->motors(motor_.seq(), motor_.y().data(), static_cast<int>(motor_.y().size()));
-      if (r->live) r->live->motors(motor_.seq(), motor_.y().data());
+      if (r->live) {
+        r->live->motors(motor_.seq(), motor_.y().data());
+        live_spectra(*r, SpectrumKind::kMotors);
+      }
     }
     while (state_.take(state_sample_, writer)) {
       const std::string robot = state_sample_.robot().to_string();
@@ -371,6 +396,12 @@ class MonitorLoop {
       r->learning_frozen = state_sample_.learning_frozen();
       r->learn_controller = state_sample_.learn_controller();
       if (r->live) live_model(*r, s);
+      // The controller answers a list once it runs: asked at its first state.
+      const auto writer_of = param_writers_.find(r->name);
+      if (!r->parameters_asked && writer_of != param_writers_.end()) {
+        ask_parameters(r->name, *writer_of->second);
+        r->parameters_asked = true;
+      }
     }
     while (pose_.take(pose_sample_, writer)) {
       MonitoredRobot* r = existing(pose_sample_.robot().to_string());
@@ -423,6 +454,83 @@ class MonitorLoop {
         v.note = health_sample_.note().to_string();
         r->live->health(daemon, v);
       }
+    }
+  }
+
+  // A parameter request from the page (--http-control), to the robot's controller on hk/params.
+  void command(const std::string& text) {
+    const std::int64_t now = hk::common::monotonic_ns();
+    hk::dashboard::DashboardCommand c;
+    std::string problem = hk::dashboard::parse_dashboard_command(text, &c);
+    const auto writer = problem.empty() ? param_writers_.find(c.robot) : param_writers_.end();
+    if (problem.empty() && writer == param_writers_.end()) problem = "no such robot tracked";
+    hk::ParameterUpdate u;
+    if (problem.empty() && c.type == hk::dashboard::DashboardCommand::Type::kSet) {
+      char value[40];
+      std::snprintf(value, sizeof value, "%.17g", c.value);
+      problem =
+          hk::node::make_set(c.robot, hk::node::wire_name(c.name), value, -1, ++request_id_, u);
+    }
+    if (!problem.empty()) {
+      rejections_.event(now, "dashboard command refused", "%s: %s",
+                        hk::common::log_excerpt(text).c_str(), problem.c_str());
+      return;
+    }
+    if (c.type == hk::dashboard::DashboardCommand::Type::kList) {
+      ask_parameters(c.robot, *writer->second);
+      return;
+    }
+    log("%s: %s = %g from the dashboard (request %llu)", c.robot.c_str(), c.name.c_str(), c.value,
+        static_cast<unsigned long long>(u.request_id()));
+    writer->second->write(u);
+  }
+
+  using ParamWriter = TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType>;
+  void ask_parameters(const std::string& robot, ParamWriter& writer) {
+    hk::ParameterUpdate u;
+    u.robot(robot);
+    u.request_id(++request_id_);
+    u.action(hk::PARAM_LIST);
+    u.apply_at_step(-1);
+    list_ids_[list_next_++ % list_ids_.size()] = u.request_id();
+    writer.write(u);
+  }
+
+  // A new column of the robot's sensor or motor spectra, up to --max-hz, for the dashboard.
+  void live_spectra(MonitoredRobot& r, SpectrumKind kind) {
+    const auto& a = r.monitor->analysis();
+    double& last = r.live_spectrum_t[kind == SpectrumKind::kSensors ? 0 : 1];
+    const double t = a.spectrum_time_s(kind);
+    const auto& spectra = a.spectra(kind);
+    if (t == last || spectra.empty()) return;
+    last = t;
+    const auto& first = *spectra.front();
+    std::size_t bins = 0;
+    while (bins < first.power().size() && first.bin_hz(bins) <= o_.max_hz) ++bins;
+    r.live_columns.resize(spectra.size() * bins);
+    for (std::size_t c = 0; c < spectra.size(); ++c) {
+      std::copy_n(spectra[c]->power().begin(), bins, r.live_columns.begin() + c * bins);
+    }
+    r.live->spectrum(kind == SpectrumKind::kMotors, t, r.live_columns.data(),
+                     static_cast<int>(bins), first.bin_hz(1));
+  }
+
+  void take_answers() {
+    hk::common::WriterGuid writer{};
+    while (answers_ && answers_->take(answer_sample_, writer)) {
+      MonitoredRobot* r = existing(answer_sample_.robot().to_string());
+      if (r == nullptr || !r->live || !accepted(r->name, writer)) continue;
+      hk::dashboard::ParameterAnswer a;
+      a.step = answer_sample_.step();
+      a.t = r->monitor->analysis().sim_time_s();
+      a.name = answer_sample_.name().to_string();
+      a.result = hk::node::result_name(answer_sample_.result());
+      a.reason = answer_sample_.reason().to_string();
+      a.value = answer_sample_.value();
+      a.applied = answer_sample_.result() == hk::PARAM_APPLIED;
+      a.listing = std::find(list_ids_.begin(), list_ids_.end(), answer_sample_.request_id()) !=
+                  list_ids_.end();
+      r->live->parameter(a);
     }
   }
 
@@ -550,7 +658,9 @@ class MonitorLoop {
                               {"frames_dropped_for_clients", d.frames_dropped_for_clients},
                               {"pages_served", d.pages_served},
                               {"bad_requests", d.bad_requests},
-                              {"client_messages", d.client_messages}};
+                              {"client_messages", d.client_messages},
+                              {"commands_taken", d.commands_taken},
+                              {"commands_dropped", d.commands_dropped}};
     }
     for (auto& [name, r] : robots_) {
       r.monitor->flush();
@@ -615,6 +725,13 @@ class MonitorLoop {
   hk::MonitorReport report_sample_;
   std::int64_t last_sample_ns_ = 0, last_live_ns_ = 0;
   std::unique_ptr<hk::dashboard::DashboardServer> dashboard_;  // with --http only
+  using AnswerReader = TopicReader<hk::ParameterStatus, hk::ParameterStatusPubSubType>;
+  std::unique_ptr<AnswerReader> answers_;  // hk/param_status, with the dashboard only
+  hk::ParameterStatus answer_sample_;
+  std::map<std::string, std::unique_ptr<ParamWriter>> param_writers_;  // --http-control only
+  std::array<std::uint64_t, 64> list_ids_{};  // the monitor's newest list requests
+  std::size_t list_next_ = 0;
+  std::uint64_t request_id_ = static_cast<std::uint64_t>(hk::common::wall_clock_ns());
   const std::int64_t start_ns_ = hk::common::monotonic_ns();
   std::uint64_t malformed_states_ = 0;
   const char* exit_reason_ = "signal";  // or "duration", "idle"

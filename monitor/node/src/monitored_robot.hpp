@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hk/common/writer_pin.hpp"
 #include "hk/dashboard/live_robot.hpp"
@@ -24,6 +25,9 @@ struct MonitoredRobot {
   std::unique_ptr<hk::monitor::RobotMonitor> monitor;  // analysis and records
   std::unique_ptr<hk::monitor::FigureRenderer> figures;
   std::unique_ptr<hk::dashboard::LiveRobot> live;  // with the dashboard only
+  double live_spectrum_t[2] = {0, 0};              // sensors, motors: the newest column sent
+  std::vector<double> live_columns;                // a column of every channel, reused
+  bool parameters_asked = false;                   // --http-control: listed once it runs
   std::uint64_t state_step = 0;
   double E = 0;
   bool learning_frozen = false, learn_controller = false;

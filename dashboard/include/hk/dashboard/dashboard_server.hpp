@@ -6,15 +6,16 @@
 // given to publish() goes to every client).
 // Built on websocketpp (Debian's libwebsocketpp-dev) over standalone Asio, on a thread of its
 // own: publish() only hands a frame over, so neither the server nor a browser can slow the
-// caller.
+// caller. A client is greeted with {"type": "hello", "control": true|false}.
 // Bounds, each counted and logged (rate-limited) when reached:
 //   - frames handed over but not yet sent: max_pending_frames (then publish() drops);
 //   - per client, bytes queued for its socket: client_backlog_bytes. A client above it (a slow or
 //     stalled browser) misses frames, and the next frame it gets is preceded by
 //     {"type": "client", "dropped": N}, its total so far, which the page shows;
 //   - clients: max_clients (further handshakes get 503);
-//   - messages from a client: max_message_bytes (a longer one closes its connection); the page
-//     sends none while control is off, and each one is counted;
+//   - messages from a client: max_message_bytes (a longer one closes its connection). They are
+//     commands (parameter requests) only when accept_commands is set, and then at most
+//     max_pending_commands wait for take_commands(); otherwise each one is counted and ignored;
 //   - Host and Origin: only the listen address's own names (listen_address.hpp), else 403.
 
 #include <atomic>
@@ -22,6 +23,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hk/dashboard/listen_address.hpp"
 
@@ -34,6 +36,8 @@ struct DashboardServerConfig {
   std::size_t client_backlog_bytes = 1u << 20;
   std::size_t max_pending_frames = 64;
   std::size_t max_message_bytes = 4096;
+  bool accept_commands = false;  // the page's parameter control: a write path, off by default
+  std::size_t max_pending_commands = 16;
 };
 
 struct DashboardCounters {
@@ -41,6 +45,7 @@ struct DashboardCounters {
   std::uint64_t frames_published = 0, frames_not_handed_over = 0;
   std::uint64_t frames_sent = 0, frames_dropped_for_clients = 0;
   std::uint64_t pages_served = 0, bad_requests = 0, client_messages = 0;
+  std::uint64_t commands_taken = 0, commands_dropped = 0;
 };
 
 class DashboardServer {
@@ -57,6 +62,9 @@ class DashboardServer {
   // Any thread. Hands one frame (a JSON text) to the server's thread; false when dropped.
   bool publish(std::string frame);
   DashboardCounters counters() const;
+  // Any thread. The clients' commands (message texts, unparsed) since the last call, oldest
+  // first; empty unless accept_commands.
+  std::vector<std::string> take_commands();
 
   class Impl;
 

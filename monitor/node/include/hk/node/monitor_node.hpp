@@ -9,7 +9,8 @@
 // hk/health; shows a text view; writes CSV records (robot_records.hpp) and PNG figures
 // (figure_renderer.hpp) into OUT/ROBOT/ while running and at the end, and OUT/monitor.json.
 // With `http` set it also serves the live dashboard (dashboard_server.hpp): every robot's frame
-// (live_robot.hpp) every http_every_s.
+// (live_robot.hpp) every http_every_s, with the controller's answers on hk/param_status; with
+// http_control, the page's parameter requests go to hk/params (dashboard_command.hpp).
 
 #include <map>
 #include <memory>
@@ -51,6 +52,9 @@ struct MonitorNodeConfig {
   std::string http_root;      // the page's files (index.html, dashboard.js, ..., node_modules)
   double http_every_s = 0.1;  // one frame per robot this often
   int http_max_clients = 8;
+  // The page may set parameters (through hk/params, as hk-param does): a write path, off unless
+  // asked for. Then the monitor also asks each new robot's controller for its parameters.
+  bool http_control = false;
 };
 
 class MonitorLoop;

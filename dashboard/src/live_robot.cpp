@@ -54,8 +54,10 @@ bool LiveRobot::room(Series& s) const {
   return false;
 }
 
-void LiveRobot::sensors(std::uint64_t seq, double t, const double* x) {
+void LiveRobot::sensors(std::uint64_t seq, double t, const double* x, std::uint64_t stamp_ns) {
   if (!room(sensors_)) return;
+  if (sensors_.seq.empty()) first_stamp_ns_ = stamp_ns;
+  last_stamp_ns_ = stamp_ns;
   sensors_.seq.push_back(seq);
   sensors_.values.push_back(t);
   sensors_.values.insert(sensors_.values.end(), x, x + n_);
@@ -145,6 +147,8 @@ std::string LiveRobot::frame_json() {
   auto& s = f["sensors"];
   s["seq"] = sensors_.seq;
   s["t"] = column(sensors_.values, n_ + 1, 0);
+  s["stamp_first_ns"] = first_stamp_ns_;
+  s["stamp_last_ns"] = last_stamp_ns_;
   s["x"] = nlohmann::json::array();
   for (int i = 0; i < n_; ++i) s["x"].push_back(column(sensors_.values, n_ + 1, i + 1));
   auto& y = f["motors"];

@@ -7,9 +7,13 @@
 
 const WINDOW_S = 60;
 const MAX_POINTS = 4000;
+const REDRAW_MS = 250;  // a robot's panels are redrawn at most this often
 const PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b"];
 
-const state = { robots: {}, frames: 0, droppedForUs: 0, errors: [], control: false, socket: null };
+// latency_ms: per frame drawn, wall clock now minus the publication stamps of its first and
+// last sensor frame (the same machine's clock), for the benchmark; the newest MAX_POINTS.
+const state = { robots: {}, frames: 0, droppedForUs: 0, errors: [], control: false, socket: null,
+                latency_ms: { first: [], last: [] }, busy_ms: { read: 0, draw: 0 } };
 window.hkDashboard = state;
 
 function fmt(v) {
@@ -112,6 +116,13 @@ function spectrogramChart(el, label, s, channel) {
   }, [[], []], el);
 }
 
+const visibility = new IntersectionObserver((entries) => {
+  for (const e of entries) {
+    const r = state.robots[e.target.dataset.robot];
+    if (r) r.visible = e.isIntersecting;
+  }
+});
+
 function makeRobot(frame) {
   const waiting = document.getElementById("waiting");
   if (waiting) waiting.remove();
@@ -158,6 +169,8 @@ function makeRobot(frame) {
     form.querySelector(".form-status").textContent = `${name} = ${value} sent; waiting for the controller`;
     r.awaiting = name;
   });
+  r.visible = true;
+  visibility.observe(node);
   state.robots[frame.robot] = r;
   return r;
 }
@@ -181,6 +194,9 @@ function trim(series, columns) {
 function onRobotFrame(f) {
   const r = state.robots[f.robot] || makeRobot(f);
   r.frames++;
+  if (f.sensors.seq.length > 0 && f.sensors.stamp_last_ns > 0) {
+    r.pendingStamps = [f.sensors.stamp_first_ns / 1e6, f.sensors.stamp_last_ns / 1e6];
+  }
   f.sensors.seq.forEach((seq, i) => r.seqTime.set(seq, f.sensors.t[i]));
   while (r.seqTime.size > 4 * MAX_POINTS) r.seqTime.delete(r.seqTime.keys().next().value);
   append(r.sensors.t, f.sensors.t);
@@ -218,6 +234,7 @@ function onRobotFrame(f) {
     append(s.t, incoming.t);
     incoming.power.forEach((cols, c) => append(s.power[c], cols));
     trim(s, [s.t, ...s.power]);
+    s.dirty = true;
   }
   for (const a of f.params.answers) {
     r.answers.push(a);
@@ -311,9 +328,16 @@ function drawParams(r) {
 }
 
 function draw() {
-  for (const r of Object.values(state.robots)) {
-    if (!r.dirty) continue;
+  // One robot per animation frame, the one longest undrawn, and only robots on screen: the page
+  // stays responsive with many robots (the stream is read between frames).
+  const now = performance.now();
+  const due = Object.values(state.robots)
+    .filter((x) => x.dirty && x.visible && now - (x.drawnAt || 0) >= REDRAW_MS)
+    .sort((a, b) => (a.drawnAt || 0) - (b.drawnAt || 0));
+  for (const r of due.slice(0, 1)) {
+    const began = performance.now();
     r.dirty = false;
+    r.drawnAt = now;
     r.charts.model.setData([r.model.t, r.model.det_A, r.model.sigma_min, r.model.sigma_max]);
     r.charts.error.setData([r.model.t, r.model.E, r.model.xi]);
     r.charts.sensors.setData([r.sensors.t, ...r.sensors.x]);
@@ -321,6 +345,8 @@ function draw() {
     r.charts.path.setData([null, [r.path.x, r.path.y]]);
     for (const [kind, names] of [["sensors", "x"], ["motors", "y"]]) {
       const s = r.spectra[kind];
+      if (!s.dirty) continue;  // new columns come once a hop: the cells are drawn only then
+      s.dirty = false;
       s.power.forEach((_, c) => {
         r.charts[`spectrum_${names}${c}`].setData([s.t, s.t.map(() => null)]);
       });
@@ -342,6 +368,14 @@ function draw() {
     }
     if (r.health) drawHealth(r.node.querySelector("table.health"), r.health);
     drawParams(r);
+    if (r.pendingStamps) {
+      const now = Date.now();
+      append(state.latency_ms.first, [now - r.pendingStamps[0]]);
+      append(state.latency_ms.last, [now - r.pendingStamps[1]]);
+      r.pendingStamps = null;
+    }
+    // After uPlot's own redraws, which run as microtasks queued by setData.
+    queueMicrotask(() => { state.busy_ms.draw += performance.now() - began; });
   }
   requestAnimationFrame(draw);
 }
@@ -352,6 +386,7 @@ function connect(delay_ms) {
   state.socket = ws;
   ws.onopen = () => { conn.textContent = "live"; conn.dataset.state = "open"; delay_ms = 500; };
   ws.onmessage = (event) => {
+    const began = performance.now();
     const f = JSON.parse(event.data);
     state.frames++;
     if (f.type === "robot") onRobotFrame(f);
@@ -365,6 +400,7 @@ function connect(delay_ms) {
       d.hidden = false;
       d.textContent = `${f.dropped} frames dropped: this page fell behind the stream`;
     }
+    state.busy_ms.read += performance.now() - began;
   };
   ws.onclose = () => {
     conn.textContent = "disconnected: retrying";

@@ -24,7 +24,7 @@ TEST_CASE("ALiveFrameHoldsEverySampleSinceTheLastFrameByChannel", "[dashboard]")
   for (int k = 0; k < 4; ++k) {
     const double x[3] = {0.1 * k, 1.0 + k, -k * 1.0};
     const double y[2] = {0.5, -0.25 * k};
-    r.sensors(100 + k, 2.0 + 0.02 * k, x);
+    r.sensors(100 + k, 2.0 + 0.02 * k, x, 1000 + k);
     r.motors(100 + k, y);
   }
   CHECK(r.has_news());
@@ -38,6 +38,8 @@ TEST_CASE("ALiveFrameHoldsEverySampleSinceTheLastFrameByChannel", "[dashboard]")
   CHECK(f["sensors"]["x"][1] == json({1.0, 2.0, 3.0, 4.0}));
   CHECK(f["motors"]["y"][1][2].get<double>() == Approx(-0.5));
   CHECK(f["dropped"]["sensors"] == 0);
+  CHECK(f["sensors"]["stamp_first_ns"] == 1000);
+  CHECK(f["sensors"]["stamp_last_ns"] == 1003);
   // The next frame starts empty.
   CHECK_FALSE(r.has_news());
   const json next = json::parse(r.frame_json());

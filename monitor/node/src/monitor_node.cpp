@@ -328,7 +328,8 @@ class MonitorLoop {
       r->monitor->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data(),
                           static_cast<int>(sensor_.x().size()));
       if (r->live) {
-        r->live->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data());
+        r->live->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data(),
+                         sensor_.stamp_ns());
         live_spectra(*r, SpectrumKind::kSensors);
       }
     }

@@ -2,7 +2,9 @@
 #pragma once
 // What the dashboard shows of one robot, gathered between two frames of the page and written as
 // one JSON text (frame_json):
-//   sensors  seq, simulated time t (s) and x_i of every sensor frame since the last frame
+//   sensors  seq, simulated time t (s) and x_i of every sensor frame since the last frame, and
+//            the wall-clock stamps (ns, CLOCK_REALTIME) of the first and last of them (the
+//            page's latency: from the frame's publication to its point drawn)
 //   motors   seq and y_i of every motor frame since the last frame
 //   model    per ControllerState: step, t, det A, the smallest and largest singular value of A,
 //            the time-loop error E (Eq. 8) and |xi|; the newest A (n x m) and C (m x n)
@@ -66,7 +68,7 @@ class LiveRobot {
   // Throws std::invalid_argument unless 1 <= n, m and max_samples >= 1.
   LiveRobot(std::string name, int sensors, int motors, std::size_t max_samples);
 
-  void sensors(std::uint64_t seq, double t, const double* x);
+  void sensors(std::uint64_t seq, double t, const double* x, std::uint64_t stamp_ns = 0);
   void motors(std::uint64_t seq, const double* y);
   void model(const ModelSample& s);
   void pose(double t, double x_m, double y_m);
@@ -113,6 +115,7 @@ class LiveRobot {
   std::size_t max_;
   Series sensors_, motors_, model_, path_;
   Spectra sensor_spectra_, motor_spectra_;
+  std::uint64_t first_stamp_ns_ = 0, last_stamp_ns_ = 0;
   std::vector<double> A_, C_;
   bool have_matrices_ = false;
   bool learn_controller_ = false, learn_model_ = false, frozen_ = false;

@@ -4,6 +4,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -18,6 +19,7 @@
 
 #include "hk/common/library_log.hpp"
 #include "hk/common/rate_limited_log.hpp"
+#include "hk/common/robot_name.hpp"
 
 namespace hk::dashboard {
 namespace {
@@ -86,6 +88,8 @@ class DashboardServer::Impl {
     server_.set_open_handler([this](connection_hdl h) { opened(h); });
     server_.set_close_handler([this](connection_hdl h) { closed(h); });
     server_.set_fail_handler([this](connection_hdl h) { closed(h); });
+    server_.set_tcp_pre_init_handler([this](connection_hdl h) { connection_accepted(h); });
+    server_.set_ping_handler([this](connection_hdl h, std::string) { return ping(h); });
     server_.set_message_handler(
         [this](connection_hdl, Server::message_ptr message) { received(message->get_payload()); });
     asio::error_code ec;
@@ -158,6 +162,9 @@ class DashboardServer::Impl {
     c.pages_served = counters_.pages_served;
     c.bad_requests = counters_.bad_requests;
     c.client_messages = counters_.client_messages;
+    c.connections_refused = counters_.connections_refused;
+    c.clients_closed_stalled = counters_.clients_closed_stalled;
+    c.clients_closed_pinging = counters_.clients_closed_pinging;
     c.commands_taken = counters_.commands_taken;
     c.commands_dropped = counters_.commands_dropped;
     return c;
@@ -167,13 +174,59 @@ class DashboardServer::Impl {
   struct Client {
     std::uint64_t dropped = 0;
     bool owes_notice = false;
+    std::int64_t stalled_since_ns = 0;  // above its backlog since then (0: it is not)
+    double ping_tokens = 0;
+    std::int64_t ping_refill_ns = 0;
   };
+
+  static void sweep(std::vector<connection_hdl>& handles) {
+    handles.erase(std::remove_if(handles.begin(), handles.end(),
+                                 [](const connection_hdl& c) { return c.expired(); }),
+                  handles.end());
+  }
+
+  // Every accepted TCP connection, while its connection object lives (expired handles are swept
+  // out on the next accept): at most max_connections; a further one is closed at once.
+  void connection_accepted(connection_hdl h) {
+    sweep(connections_);
+    if (connections_.size() >= config_.max_connections) {
+      ++counters_.connections_refused;
+      events_.event(now_ns(), "dashboard connection refused", "already %zu connections",
+                    connections_.size());
+      asio::error_code ec;
+      server_.get_con_from_hdl(h)->get_raw_socket().close(ec);
+      return;
+    }
+    connections_.push_back(h);
+  }
+
+  // A ping is answered (websocketpp queues a pong) within the client's token bucket only.
+  bool ping(connection_hdl h) {
+    const auto found = clients_.find(h);
+    if (found == clients_.end()) return false;
+    Client& c = found->second;
+    const std::int64_t now = now_ns();
+    c.ping_tokens = std::min(config_.ping_burst,
+                             c.ping_tokens + (now - c.ping_refill_ns) * 1e-9 * config_.ping_rate);
+    c.ping_refill_ns = now;
+    if (c.ping_tokens < 1) {
+      ++counters_.clients_closed_pinging;
+      events_.event(now, "dashboard client closed", "pings beyond %g a second", config_.ping_rate);
+      asio::error_code ec;
+      server_.close(h, websocketpp::close::status::policy_violation, "too many pings", ec);
+      return false;
+    }
+    c.ping_tokens -= 1;
+    return true;
+  }
   struct Counters {
     std::atomic<std::uint64_t> clients_now{0}, clients_served{0}, clients_refused{0};
     std::atomic<std::uint64_t> frames_published{0}, frames_not_handed_over{0};
     std::atomic<std::uint64_t> frames_sent{0}, frames_dropped_for_clients{0};
     std::atomic<std::uint64_t> pages_served{0}, bad_requests{0}, client_messages{0};
     std::atomic<std::uint64_t> commands_taken{0}, commands_dropped{0};
+    std::atomic<std::uint64_t> connections_refused{0}, clients_closed_stalled{0};
+    std::atomic<std::uint64_t> clients_closed_pinging{0};
   };
 
   void refuse(Server::connection_ptr con, websocketpp::http::status_code::value code,
@@ -214,20 +267,30 @@ class DashboardServer::Impl {
     if (!host_allowed(con->get_request_header("Host"), listen_) ||
         !origin_allowed(con->get_origin(), listen_)) {
       refuse(con, status::forbidden, "dashboard stream refused",
-             "a stream from origin '" + con->get_origin().substr(0, 80) + "'");
+             "a stream from origin '" + hk::common::log_excerpt(con->get_origin()) + "'");
       return false;
     }
     if (con->get_resource() != "/live") {
       refuse(con, status::not_found, "dashboard stream refused", "a stream of no known path");
       return false;
     }
-    if (clients_.size() >= config_.max_clients) {
+    sweep(handshakes_);
+    if (clients_.size() + handshakes_.size() >= config_.max_clients) {
       ++counters_.clients_refused;
       refuse(con, status::service_unavailable, "dashboard client refused",
              "already " + std::to_string(config_.max_clients) + " clients");
       return false;
     }
+    handshakes_.push_back(h);  // a client from now: counted until it is open or has failed
     return true;
+  }
+
+  void forget_handshake(connection_hdl h) {
+    handshakes_.erase(std::remove_if(handshakes_.begin(), handshakes_.end(),
+                                     [&h](const connection_hdl& c) {
+                                       return !c.owner_before(h) && !h.owner_before(c);
+                                     }),
+                      handshakes_.end());
   }
 
   void received(const std::string& text) {
@@ -248,7 +311,11 @@ class DashboardServer::Impl {
   }
 
   void opened(connection_hdl h) {
-    clients_[h] = Client{};
+    forget_handshake(h);
+    Client fresh;
+    fresh.ping_tokens = config_.ping_burst;
+    fresh.ping_refill_ns = now_ns();
+    clients_[h] = fresh;
     asio::error_code ec;
     server_.send(h,
                  std::string("{\"type\":\"hello\",\"control\":") +
@@ -261,6 +328,7 @@ class DashboardServer::Impl {
   }
 
   void closed(connection_hdl h) {
+    forget_handshake(h);
     const auto found = clients_.find(h);
     if (found == clients_.end()) return;
     events_.event(now_ns(), "dashboard client", "closed, %llu frames dropped for it",
@@ -270,11 +338,21 @@ class DashboardServer::Impl {
   }
 
   void broadcast(const std::string& text) {
+    std::vector<Server::connection_ptr> stalled;  // closed after the loop (it erases clients)
     for (auto& [h, client] : clients_) {
       asio::error_code ec;
       Server::connection_ptr con = server_.get_con_from_hdl(h, ec);
       if (ec || con->get_state() != websocketpp::session::state::open) continue;
       if (con->get_buffered_amount() > config_.client_backlog_bytes) {
+        const std::int64_t now = now_ns();
+        if (client.stalled_since_ns == 0) client.stalled_since_ns = now;
+        if ((now - client.stalled_since_ns) * 1e-9 > config_.stall_close_s) {
+          ++counters_.clients_closed_stalled;
+          events_.event(now, "dashboard client closed", "%s stalled for %.0f s",
+                        con->get_remote_endpoint().c_str(), config_.stall_close_s);
+          stalled.push_back(con);
+          continue;
+        }
         ++client.dropped;
         client.owes_notice = true;
         ++counters_.frames_dropped_for_clients;
@@ -284,6 +362,7 @@ class DashboardServer::Impl {
                       static_cast<unsigned long long>(client.dropped));
         continue;
       }
+      client.stalled_since_ns = 0;
       if (client.owes_notice) {
         con->send("{\"type\":\"client\",\"dropped\":" + std::to_string(client.dropped) + "}",
                   websocketpp::frame::opcode::text);
@@ -291,6 +370,7 @@ class DashboardServer::Impl {
       }
       if (!con->send(text, websocketpp::frame::opcode::text)) ++counters_.frames_sent;
     }
+    for (auto& con : stalled) con->terminate(websocketpp::lib::error_code());
   }
 
   DashboardServerConfig config_;
@@ -298,6 +378,7 @@ class DashboardServer::Impl {
   const std::map<std::string, PageFile> files_;
   Server server_;
   std::map<connection_hdl, Client, std::owner_less<connection_hdl>> clients_;  // server's thread
+  std::vector<connection_hdl> connections_, handshakes_;                       // server's thread
   std::atomic<std::size_t> pending_{0};
   std::mutex inbox_mutex_;
   std::vector<std::string> inbox_;

@@ -12,7 +12,8 @@ const PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf
 
 // latency_ms: per frame drawn, wall clock now minus the publication stamps of its first and
 // last sensor frame (the same machine's clock), for the benchmark; the newest MAX_POINTS.
-const state = { robots: {}, frames: 0, droppedForUs: 0, errors: [], control: false, socket: null,
+// robots: keyed by robot name, without a prototype (a robot may be called "constructor").
+const state = { robots: Object.create(null), frames: 0, droppedForUs: 0, errors: [], control: false, socket: null,
                 latency_ms: { first: [], last: [] }, busy_ms: { read: 0, draw: 0 } };
 window.hkDashboard = state;
 
@@ -205,8 +206,8 @@ function onRobotFrame(f) {
   const motorTimes = f.motors.seq.map((seq) => r.seqTime.get(seq));
   motorTimes.forEach((t, k) => {
     if (t === undefined) return;
-    r.motors.t.push(t);
-    f.motors.y.forEach((col, j) => r.motors.y[j].push(col[k]));
+    append(r.motors.t, [t]);
+    f.motors.y.forEach((col, j) => append(r.motors.y[j], [col[k]]));
   });
   trim(r.motors, [r.motors.t, ...r.motors.y]);
   const m = f.model;
@@ -273,14 +274,14 @@ function colour(v, scale) {
 }
 
 function drawMatrix(table, values, rows, cols) {
-  const scale = Math.max(1e-9, ...values.map(Math.abs));
+  const scale = Math.max(1e-9, ...values.filter(Number.isFinite).map(Math.abs));
   table.replaceChildren();
   for (let i = 0; i < rows; i++) {
     const tr = table.insertRow();
     for (let j = 0; j < cols; j++) {
       const td = tr.insertCell();
       const v = values[i * cols + j];
-      td.textContent = v.toFixed(2);
+      td.textContent = Number.isFinite(v) ? v.toFixed(2) : "-";
       td.style.background = colour(v, scale);
       td.style.color = Math.abs(v) > 0.6 * scale ? "#fff" : "#222";
     }
@@ -298,8 +299,9 @@ function drawHealth(table, health) {
   for (const [daemon, h] of Object.entries(health)) {
     const tr = table.insertRow();
     tr.dataset.daemon = daemon;
-    const cells = [daemon, h.rate_hz.toFixed(1), h.deadline_misses, h.overruns,
-                   h.wakeup_p99_us.toFixed(0), h.rejected_frames, h.note];
+    const fixed = (v, digits) => (Number.isFinite(v) ? v.toFixed(digits) : "-");
+    const cells = [daemon, fixed(h.rate_hz, 1), h.deadline_misses, h.overruns,
+                   fixed(h.wakeup_p99_us, 0), h.rejected_frames, h.note];
     cells.forEach((v, k) => {
       const td = tr.insertCell();
       td.textContent = String(v);
@@ -335,49 +337,57 @@ function draw() {
     .filter((x) => x.dirty && x.visible && now - (x.drawnAt || 0) >= REDRAW_MS)
     .sort((a, b) => (a.drawnAt || 0) - (b.drawnAt || 0));
   for (const r of due.slice(0, 1)) {
-    const began = performance.now();
-    r.dirty = false;
-    r.drawnAt = now;
-    r.charts.model.setData([r.model.t, r.model.det_A, r.model.sigma_min, r.model.sigma_max]);
-    r.charts.error.setData([r.model.t, r.model.E, r.model.xi]);
-    r.charts.sensors.setData([r.sensors.t, ...r.sensors.x]);
-    r.charts.motors.setData([r.motors.t, ...r.motors.y]);
-    r.charts.path.setData([null, [r.path.x, r.path.y]]);
-    for (const [kind, names] of [["sensors", "x"], ["motors", "y"]]) {
-      const s = r.spectra[kind];
-      if (!s.dirty) continue;  // new columns come once a hop: the cells are drawn only then
-      s.dirty = false;
-      s.power.forEach((_, c) => {
-        r.charts[`spectrum_${names}${c}`].setData([s.t, s.t.map(() => null)]);
-      });
+    try {
+      drawRobot(r);
+    } catch (e) {  // one robot's bad data must not stop the page
+      state.errors.push(String(e));
     }
-    const field = (name) => r.node.querySelector(`[data-field="${name}"]`);
-    field("step").textContent = r.step === null ? "-" : String(r.step);
-    field("t").textContent = r.t === null ? "-" : r.t.toFixed(2);
-    field("det_A").textContent = fmt(r.det_A);
-    field("det_A").dataset.step = r.step === null ? "" : String(r.step);
-    const learning = !r.learning ? "-" : r.learning.frozen ? "frozen"
-                   : r.learning.controller || r.learning.model ? "on" : "off";
-    field("learning").textContent = !r.learning ? "-" : learning === "on"
-      ? `learning on (C ${r.learning.controller ? "on" : "off"}, A ${r.learning.model ? "on" : "off"})`
-      : `learning ${learning}`;
-    field("learning").dataset.state = learning;
-    if (r.matrices) {
-      drawMatrix(r.node.querySelector('[data-matrix="A"]'), r.matrices.A, r.n, r.m);
-      drawMatrix(r.node.querySelector('[data-matrix="C"]'), r.matrices.C, r.m, r.n);
-    }
-    if (r.health) drawHealth(r.node.querySelector("table.health"), r.health);
-    drawParams(r);
-    if (r.pendingStamps) {
-      const now = Date.now();
-      append(state.latency_ms.first, [now - r.pendingStamps[0]]);
-      append(state.latency_ms.last, [now - r.pendingStamps[1]]);
-      r.pendingStamps = null;
-    }
-    // After uPlot's own redraws, which run as microtasks queued by setData.
-    queueMicrotask(() => { state.busy_ms.draw += performance.now() - began; });
   }
   requestAnimationFrame(draw);
+}
+
+function drawRobot(r) {
+  const began = performance.now();
+  r.dirty = false;
+  r.drawnAt = began;
+  r.charts.model.setData([r.model.t, r.model.det_A, r.model.sigma_min, r.model.sigma_max]);
+  r.charts.error.setData([r.model.t, r.model.E, r.model.xi]);
+  r.charts.sensors.setData([r.sensors.t, ...r.sensors.x]);
+  r.charts.motors.setData([r.motors.t, ...r.motors.y]);
+  r.charts.path.setData([null, [r.path.x, r.path.y]]);
+  for (const [kind, names] of [["sensors", "x"], ["motors", "y"]]) {
+    const s = r.spectra[kind];
+    if (!s.dirty) continue;  // new columns come once a hop: the cells are drawn only then
+    s.dirty = false;
+    s.power.forEach((_, c) => {
+      r.charts[`spectrum_${names}${c}`].setData([s.t, s.t.map(() => null)]);
+    });
+  }
+  const field = (name) => r.node.querySelector(`[data-field="${name}"]`);
+  field("step").textContent = r.step === null ? "-" : String(r.step);
+  field("t").textContent = r.t === null ? "-" : r.t.toFixed(2);
+  field("det_A").textContent = fmt(r.det_A);
+  field("det_A").dataset.step = r.step === null ? "" : String(r.step);
+  const learning = !r.learning ? "-" : r.learning.frozen ? "frozen"
+                 : r.learning.controller || r.learning.model ? "on" : "off";
+  field("learning").textContent = !r.learning ? "-" : learning === "on"
+    ? `learning on (C ${r.learning.controller ? "on" : "off"}, A ${r.learning.model ? "on" : "off"})`
+    : `learning ${learning}`;
+  field("learning").dataset.state = learning;
+  if (r.matrices) {
+    drawMatrix(r.node.querySelector('[data-matrix="A"]'), r.matrices.A, r.n, r.m);
+    drawMatrix(r.node.querySelector('[data-matrix="C"]'), r.matrices.C, r.m, r.n);
+  }
+  if (r.health) drawHealth(r.node.querySelector("table.health"), r.health);
+  drawParams(r);
+  if (r.pendingStamps) {
+    const now = Date.now();
+    append(state.latency_ms.first, [now - r.pendingStamps[0]]);
+    append(state.latency_ms.last, [now - r.pendingStamps[1]]);
+    r.pendingStamps = null;
+  }
+  // After uPlot's own redraws, which run as microtasks queued by setData.
+  queueMicrotask(() => { state.busy_ms.draw += performance.now() - began; });
 }
 
 function connect(delay_ms) {

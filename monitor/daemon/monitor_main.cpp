@@ -86,6 +86,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hk-monitor: %s\n", problem.c_str());
     return 2;
   }
+  // The dashboard has no login: its write path stays on this machine.
+  if (o.http_control) {
+    hk::dashboard::ListenAddress listen;
+    hk::dashboard::parse_listen_address(o.http, &listen);
+    if (listen.host.rfind("127.", 0) != 0) {
+      std::fprintf(stderr,
+                   "hk-monitor: --http-control needs a loopback --http address (127.x.x.x), not "
+                   "%s: the dashboard has no login\n",
+                   listen.host.c_str());
+      return 2;
+    }
+  }
   // Records need seven descriptors per robot and gnuplot a few: take what the hard limit allows.
   rlimit files{};
   if (::getrlimit(RLIMIT_NOFILE, &files) == 0 && files.rlim_cur < files.rlim_max) {

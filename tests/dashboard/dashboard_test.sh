@@ -21,6 +21,7 @@ cleanup() { kill -9 $(jobs -p) 2> /dev/null; [ -n "${HK_KEEP_TMP:-}" ] && echo "
 trap cleanup EXIT
 source "$here/../integration/test_report.sh"
 ws() { timeout 20 python3 "$here/ws_client.py" "$@"; }
+code() { curl -s -o /dev/null -w "%{http_code}" --max-time 5 "$@"; }
 frames=200000  # an upper bound: the run is stopped once the browser has read the page
 
 # --http takes an IPv4 address and a port, nothing else.
@@ -33,18 +34,40 @@ done
 
 timeout 10 "$monitor" --http-control --duration 1 --view none --out "$tmp/bad" > /dev/null 2> "$tmp/bad.log"
 [ $? -eq 2 ] && grep -q -- "--http" "$tmp/bad.log" && pass "--http-control needs --http" || fail "--http-control alone"
+timeout 10 "$monitor" --http 0.0.0.0:0 --http-control --duration 1 --view none --out "$tmp/bad" > /dev/null 2> "$tmp/bad.log"
+[ $? -eq 2 ] && grep -q "loopback" "$tmp/bad.log" && pass "--http-control only on a loopback address" ||
+  fail "--http-control on 0.0.0.0"
 
-# Without --http-control the page's commands are counted and ignored.
-timeout 20 "$monitor" --domain $domain --out "$tmp/off" --view none --no-figures --duration 4 \
-  --http 127.0.0.1:0 > /dev/null 2> "$tmp/off.log" &
+# Without --http-control the page's commands are counted and ignored. The same monitor takes the
+# floods: handshakes at once, pings, and TCP connections that never speak.
+timeout 40 "$monitor" --domain $domain --out "$tmp/off" --view none --no-figures --duration 14 \
+  --http 127.0.0.1:0 --http-max-clients 4 > /dev/null 2> "$tmp/off.log" &
 off_pid=$!
 for _ in $(seq 100); do grep -q "dashboard at" "$tmp/off.log" && break; sleep 0.1; done
 off_url=$(sed -n 's/.*dashboard at http:\/\/\([0-9.:]*\).*/\1/p' "$tmp/off.log")
 ws send "ws://$off_url/live" '{"type":"set","robot":"S","name":"eps_c","value":5}' > /dev/null
+accepted=$(ws many "ws://$off_url/live" 20)
+[ "$accepted" -le 4 ] && [ "$accepted" -ge 1 ] &&
+  pass "20 handshakes at once: $accepted accepted (--http-max-clients 4)" || fail "handshakes at once: '$accepted'"
+[ "$(ws pingflood "ws://$off_url/live" 5000)" = closed ] &&
+  pass "a client flooding pings is closed (its pongs would queue without bound)" || fail "ping flood"
+off_monitor=$(pgrep -f -- "^$monitor --domain $domain --out $tmp/off" | head -1)
+before=$(ls /proc/$off_monitor/fd 2> /dev/null | wc -l)
+timeout 20 python3 "$here/ws_client.py" sockets "ws://$off_url/live" 300 3 > "$tmp/sockets.txt" &
+sockets_pid=$!
+sleep 2
+during=$(ls /proc/$off_monitor/fd 2> /dev/null | wc -l)
+wait $sockets_pid
+closed_at_once=$(head -1 "$tmp/sockets.txt")
+[ "${closed_at_once:-0}" -ge 200 ] && [ "$during" -le $((before + 80)) ] &&
+  pass "300 silent TCP connections: $closed_at_once closed at once, descriptors $before -> $during" ||
+  fail "silent connections: closed '$closed_at_once', descriptors $before -> $during"
+sleep 0.5
+[ "$(code "http://$off_url/")" = 200 ] && pass "the page is served again once they are gone" || fail "page after the flood"
 wait $off_pid
-python3 -c 'import json, sys; d = json.load(open(sys.argv[1]))["dashboard"]; sys.exit(not (d["client_messages"] == 1 and d["commands_taken"] == 0))' \
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1]))["dashboard"]; sys.exit(not (d["client_messages"] == 1 and d["commands_taken"] == 0 and d["clients_closed_pinging"] == 1 and d["connections_refused"] >= 200))' \
   "$tmp/off/monitor.json" 2> /dev/null && grep -q "parameter control is off" "$tmp/off.log" &&
-  pass "without --http-control a command from a client is counted, logged and ignored" || fail "control off"
+  pass "without --http-control a command is counted, logged and ignored; the floods are counted" || fail "control off"
 
 timeout 150 "$monitor" --all --domain $domain --out "$tmp/out" --view none --idle-exit 3 --no-figures \
   --http 127.0.0.1:0 --http-max-clients 2 --http-control > /dev/null 2> "$tmp/monitor.log" &
@@ -59,7 +82,6 @@ done
 live=${url/http:/ws:}/live
 hostport=${url#http://}
 
-code() { curl -s -o /dev/null -w "%{http_code}" --max-time 5 "$@"; }
 [ "$(code "$url/")" = 200 ] && curl -s -D - -o /dev/null "$url/" | grep -qi "content-security-policy: default-src 'self'" &&
   pass "the page is served with a content security policy" || fail "page"
 [ "$(code --path-as-is "$url/../../../etc/passwd")" = 404 ] && [ "$(code "$url/node_modules/uplot/package.json")" = 404 ] &&
@@ -130,7 +152,7 @@ check "the page shows the parameters in force (asked of the controller at its st
 check "a parameter set from the page reaches the controller, which applies it; the page says so" \
   'page["second"]["in_force"]["eps_c"] == 0.05 and "eps_c: applied" in page["second"]["form_status"]'
 check "the change is marked on the time axes" 'page["second"]["marks"] == ["eps_c = 0.05"]'
-grep -q "S: eps_c = 0.05 from the dashboard" "$tmp/monitor.log" &&
+grep -q "parameter request from the dashboard: S: eps_c = 0.05" "$tmp/monitor.log" &&
   pass "the monitor logs the page's request" || fail "no log of the page's request"
 
 # det A on the page equals the monitor's own record of that step.

@@ -6,6 +6,11 @@
 #   ws_client.py stall URL SECONDS     opens the stream with a 4 KiB receive buffer and never
 #                                      reads: a stalled browser. Prints the handshake status.
 #   ws_client.py send URL TEXT         opens the stream, sends TEXT as one message, reads 1 s
+#   ws_client.py many URL N            N handshakes at once: prints how many were accepted (101)
+#   ws_client.py pingflood URL N       opens the stream, sends N pings without reading: prints
+#                                      "closed" when the server closes the connection within 5 s
+#   ws_client.py sockets URL N SECONDS N TCP connections that never send a byte, held SECONDS:
+#                                      prints how many the server closed at once
 # URL: ws://HOST:PORT/PATH. Every mode ends by itself.
 import base64
 import os
@@ -60,6 +65,69 @@ def main():
             else:
                 time.sleep(0.2)
         s.close()
+    elif mode == "many":
+        u = urllib.parse.urlparse(url)
+        sockets = []
+        for _ in range(int(sys.argv[3])):
+            s = socket.create_connection((u.hostname, u.port), timeout=10)
+            sockets.append(s)
+        for s in sockets:  # every request out before any answer is read
+            key = base64.b64encode(os.urandom(16)).decode()
+            s.sendall((f"GET {u.path} HTTP/1.1\r\nHost: {u.hostname}:{u.port}\r\n"
+                       "Upgrade: websocket\r\nConnection: Upgrade\r\n"
+                       f"Sec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n").encode())
+        accepted = 0
+        for s in sockets:
+            try:
+                accepted += s.recv(12).startswith(b"HTTP/1.1 101")
+            except OSError:
+                pass
+        for s in sockets:
+            s.close()
+        print(accepted)
+    elif mode == "pingflood":
+        s, status = handshake(url)
+        ping = bytes([0x89, 0x80]) + os.urandom(4)  # a masked ping without payload
+        try:
+            s.sendall(ping * int(sys.argv[3]))
+        except OSError:
+            pass
+        s.settimeout(5)
+        closed = False
+        try:
+            while True:
+                data = s.recv(65536)
+                if not data:
+                    closed = True
+                    break
+                if b"too many pings" in data:
+                    closed = True
+                    break
+        except OSError:
+            closed = True
+        print("closed" if closed else "open")
+    elif mode == "sockets":
+        u = urllib.parse.urlparse(url)
+        sockets, refused = [], 0
+        for _ in range(int(sys.argv[3])):
+            try:
+                sockets.append(socket.create_connection((u.hostname, u.port), timeout=5))
+            except OSError:
+                refused += 1
+        time.sleep(0.5)
+        for s in sockets:
+            s.setblocking(False)
+            try:
+                if s.recv(1) == b"":
+                    refused += 1
+            except BlockingIOError:
+                pass
+            except OSError:
+                refused += 1
+        print(refused, flush=True)
+        time.sleep(float(sys.argv[4]))
+        for s in sockets:
+            s.close()
     elif mode == "send":
         s, status = handshake(url)
         payload = sys.argv[3].encode()

@@ -150,5 +150,6 @@ void log_printf(LogLevel level, const char* format, ...) {
 }
 
 void warning_sink(void*, const char* line) { log_line(LogLevel::kWarning, line); }
+void info_sink(void*, const char* line) { log_line(LogLevel::kInfo, line); }
 
 }  // namespace hk::common

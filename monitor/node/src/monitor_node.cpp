@@ -481,8 +481,9 @@ class MonitorLoop {
       ask_parameters(c.robot, *writer->second);
       return;
     }
-    log("%s: %s = %g from the dashboard (request %llu)", c.robot.c_str(), c.name.c_str(), c.value,
-        static_cast<unsigned long long>(u.request_id()));
+    commands_log_.event(now, "parameter request from the dashboard", "%s: %s = %g (request %llu)",
+                        c.robot.c_str(), c.name.c_str(), c.value,
+                        static_cast<unsigned long long>(u.request_id()));
     writer->second->write(u);
   }
 
@@ -557,6 +558,7 @@ class MonitorLoop {
 
   void periodic(double interval_s) {
     rejections_.tick(hk::common::monotonic_ns());
+    commands_log_.tick(hk::common::monotonic_ns());
     hk::common::tick_fastdds_log(hk::common::monotonic_ns());
     for (auto& [name, r] : robots_) {
       r.monitor->flush();
@@ -661,7 +663,10 @@ class MonitorLoop {
                               {"bad_requests", d.bad_requests},
                               {"client_messages", d.client_messages},
                               {"commands_taken", d.commands_taken},
-                              {"commands_dropped", d.commands_dropped}};
+                              {"commands_dropped", d.commands_dropped},
+                              {"connections_refused", d.connections_refused},
+                              {"clients_closed_stalled", d.clients_closed_stalled},
+                              {"clients_closed_pinging", d.clients_closed_pinging}};
     }
     for (auto& [name, r] : robots_) {
       r.monitor->flush();
@@ -738,6 +743,7 @@ class MonitorLoop {
   const char* exit_reason_ = "signal";  // or "duration", "idle"
   hk::common::DaemonWaitSet wait_set_;  // every reader, and the shutdown
   hk::common::RateLimitedLog rejections_{"hk-monitor", {}, &hk::common::warning_sink};
+  hk::common::RateLimitedLog commands_log_{"hk-monitor", {}, &hk::common::info_sink};
   bool live_ = false;
   nlohmann::json summary_;
 

@@ -12,7 +12,12 @@
 //   - per client, bytes queued for its socket: client_backlog_bytes. A client above it (a slow or
 //     stalled browser) misses frames, and the next frame it gets is preceded by
 //     {"type": "client", "dropped": N}, its total so far, which the page shows;
-//   - clients: max_clients (further handshakes get 503);
+//   - clients: max_clients, counting handshakes under way (further handshakes get 503); a client
+//     that stays above its backlog for stall_close_s is closed (it holds a slot otherwise);
+//   - connections of any kind at once (open TCP connections, handshakes, page requests):
+//     max_connections (a further one is closed at once); a handshake has 5 s to finish;
+//   - pings from a client: ping_burst at once, then ping_rate a second (each answered with a
+//     pong in the client's send queue); a client over it is closed;
 //   - messages from a client: max_message_bytes (a longer one closes its connection). They are
 //     commands (parameter requests) only when accept_commands is set, and then at most
 //     max_pending_commands wait for take_commands(); otherwise each one is counted and ignored;
@@ -36,12 +41,16 @@ struct DashboardServerConfig {
   std::size_t client_backlog_bytes = 1u << 20;
   std::size_t max_pending_frames = 64;
   std::size_t max_message_bytes = 4096;
+  std::size_t max_connections = 64;
+  double stall_close_s = 10.0;
+  double ping_burst = 16, ping_rate = 4;
   bool accept_commands = false;  // the page's parameter control: a write path, off by default
   std::size_t max_pending_commands = 16;
 };
 
 struct DashboardCounters {
   std::uint64_t clients_now = 0, clients_served = 0, clients_refused = 0;
+  std::uint64_t connections_refused = 0, clients_closed_stalled = 0, clients_closed_pinging = 0;
   std::uint64_t frames_published = 0, frames_not_handed_over = 0;
   std::uint64_t frames_sent = 0, frames_dropped_for_clients = 0;
   std::uint64_t pages_served = 0, bad_requests = 0, client_messages = 0;

@@ -35,5 +35,7 @@ void log_vprintf(LogLevel level, const char* format, va_list args);
 
 // A RateLimitedLog sink (rate_limited_log.hpp) that writes its lines as warnings.
 void warning_sink(void* context, const char* line);
+// The same at info level (events a daemon reports as they come, rate-limited: dashboard commands).
+void info_sink(void* context, const char* line);
 
 }  // namespace hk::common

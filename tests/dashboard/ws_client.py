@@ -114,7 +114,7 @@ def main():
                 sockets.append(socket.create_connection((u.hostname, u.port), timeout=5))
             except OSError:
                 refused += 1
-        time.sleep(0.5)
+        time.sleep(1.5)  # the server accepts them one by one
         for s in sockets:
             s.setblocking(False)
             try:

@@ -23,6 +23,7 @@ target_link_libraries(hk_monitor PUBLIC hk_common Eigen3::Eigen PkgConfig::FFTW3
 add_library(hk_monitor_node STATIC
   node/src/monitor_node.cpp
   node/src/monitor_view.cpp
+  node/src/foxglove_relay.cpp
   node/src/monitor_flags.cpp)
 target_include_directories(hk_monitor_node PUBLIC node/include)
 # hk_controller_node for the parameter requests' words (parameter_commands.hpp), the dashboard's.

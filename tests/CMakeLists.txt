@@ -62,7 +62,8 @@ target_link_libraries(hk_monitor_tests PRIVATE hk_monitor Catch2::Catch2WithMain
 catch_discover_tests(hk_monitor_tests PROPERTIES LABELS unit)
 
 add_executable(hk_dashboard_tests dashboard/live_robot_test.cpp dashboard/listen_address_test.cpp
-  dashboard/dashboard_command_test.cpp)
+  dashboard/dashboard_command_test.cpp dashboard/foxglove_protocol_test.cpp
+  dashboard/wire_schemas_test.cpp dashboard/foxglove_scene_test.cpp)
 target_link_libraries(hk_dashboard_tests PRIVATE hk_dashboard nlohmann_json::nlohmann_json
   Catch2::Catch2WithMain)
 catch_discover_tests(hk_dashboard_tests PROPERTIES LABELS unit)
@@ -170,6 +171,14 @@ add_test(NAME integration.dashboard
           $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-monitor>
           ${PROJECT_SOURCE_DIR}/dashboard/web/node_modules)
 set_tests_properties(integration.dashboard PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK dds_shared_memory)
+# hk-monitor as a Foxglove server, read by @foxglove/ws-protocol and decoded by Foxglove's own
+# CDR/IDL decoder (npm, dashboard/web/node_modules).
+add_test(NAME integration.foxglove
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/foxglove_test.sh
+          $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-monitor>
+          ${PROJECT_SOURCE_DIR}/dashboard/web/node_modules)
+set_tests_properties(integration.foxglove PROPERTIES LABELS integration TIMEOUT 300
   RESOURCE_LOCK dds_shared_memory)
 add_test(NAME integration.experiments
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/experiments_test.sh ${PROJECT_SOURCE_DIR}

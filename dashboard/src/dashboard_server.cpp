@@ -91,7 +91,7 @@ class DashboardServer::Impl {
     server_.set_tcp_pre_init_handler([this](connection_hdl h) { connection_accepted(h); });
     server_.set_ping_handler([this](connection_hdl h, std::string) { return ping(h); });
     server_.set_message_handler(
-        [this](connection_hdl, Server::message_ptr message) { received(message->get_payload()); });
+        [this](connection_hdl h, Server::message_ptr message) { received(h, message); });
     asio::error_code ec;
     const asio::ip::tcp::endpoint endpoint(asio::ip::make_address(config_.listen.host, ec),
                                            static_cast<unsigned short>(config_.listen.port));
@@ -124,20 +124,53 @@ class DashboardServer::Impl {
 
   int port() const { return listen_.port; }
   std::string url() const { return "http://" + listen_.host + ":" + std::to_string(listen_.port); }
+  std::string foxglove_url() const {
+    return "ws://" + listen_.host + ":" + std::to_string(listen_.port);
+  }
 
   bool publish(std::string frame) {
     ++counters_.frames_published;
-    if (pending_.load() >= config_.max_pending_frames) {
+    if (!hand_over(frame.size())) {
       ++counters_.frames_not_handed_over;
-      events_.event(now_ns(), "dashboard frames not handed over",
-                    "%zu frames wait for the server's thread already", config_.max_pending_frames);
       return false;
     }
-    ++pending_;
     auto text = std::make_shared<const std::string>(std::move(frame));
     asio::post(server_.get_io_service(), [this, text] {
-      --pending_;
+      handed_over(text->size());
       broadcast(*text);
+    });
+    return true;
+  }
+
+  std::uint32_t advertise(FoxgloveChannel channel) {
+    const std::uint32_t id = next_channel_.fetch_add(1) + 1;
+    if (id > config_.max_channels) {
+      ++counters_.channels_refused;
+      events_.event(now_ns(), "Foxglove channel not advertised", "%s: %zu channels already",
+                    hk::common::log_excerpt(channel.topic).c_str(), config_.max_channels);
+      return 0;
+    }
+    channel.id = id;
+    ++counters_.channels_advertised;
+    auto shared = std::make_shared<const FoxgloveChannel>(std::move(channel));
+    asio::post(server_.get_io_service(), [this, shared] { advertised(*shared); });
+    return id;
+  }
+
+  bool subscribed(std::uint32_t id) const {
+    return id >= 1 && id <= config_.max_channels && subscribers_[id].load() > 0;
+  }
+
+  bool publish_message(std::uint32_t id, std::uint64_t receive_time_ns, std::string payload) {
+    if (!subscribed(id)) return false;
+    if (!hand_over(payload.size())) {
+      ++counters_.foxglove_messages_dropped;
+      return false;
+    }
+    auto bytes = std::make_shared<const std::string>(std::move(payload));
+    asio::post(server_.get_io_service(), [this, id, receive_time_ns, bytes] {
+      handed_over(bytes->size());
+      deliver(id, receive_time_ns, *bytes);
     });
     return true;
   }
@@ -145,7 +178,11 @@ class DashboardServer::Impl {
   std::vector<std::string> take_commands() {
     std::vector<std::string> out;
     std::lock_guard<std::mutex> lock(inbox_mutex_);
-    out.swap(inbox_);
+    for (auto& [h, text] : inbox_) {
+      taken_.push_back(h);
+      out.push_back(std::move(text));
+    }
+    inbox_.clear();
     counters_.commands_taken += out.size();
     return out;
   }
@@ -167,6 +204,12 @@ class DashboardServer::Impl {
     c.clients_closed_pinging = counters_.clients_closed_pinging;
     c.commands_taken = counters_.commands_taken;
     c.commands_dropped = counters_.commands_dropped;
+    c.foxglove_clients_served = counters_.foxglove_clients_served;
+    c.foxglove_messages_sent = counters_.foxglove_messages_sent;
+    c.foxglove_messages_dropped = counters_.foxglove_messages_dropped;
+    c.foxglove_requests_refused = counters_.foxglove_requests_refused;
+    c.channels_advertised = counters_.channels_advertised;
+    c.channels_refused = counters_.channels_refused;
     return c;
   }
 
@@ -177,7 +220,29 @@ class DashboardServer::Impl {
     std::int64_t stalled_since_ns = 0;  // above its backlog since then (0: it is not)
     double ping_tokens = 0;
     std::int64_t ping_refill_ns = 0;
+    std::size_t commands_waiting = 0;  // in the inbox, not yet taken
+    bool foxglove = false;
+    std::map<std::uint32_t, std::uint32_t> subscriptions;  // Foxglove: subscription -> channel
+    std::map<std::uint32_t, std::uint32_t> by_channel;     // channel -> subscription
   };
+
+  // A frame or message of `bytes` may wait for the server's thread (the pending bounds).
+  bool hand_over(std::size_t bytes) {
+    if (pending_.load() >= config_.max_pending_frames ||
+        pending_bytes_.load() + bytes > config_.max_pending_bytes) {
+      events_.event(now_ns(), "dashboard frames not handed over",
+                    "%zu frames of %zu bytes wait for the server's thread already", pending_.load(),
+                    pending_bytes_.load());
+      return false;
+    }
+    ++pending_;
+    pending_bytes_ += bytes;
+    return true;
+  }
+  void handed_over(std::size_t bytes) {
+    --pending_;
+    pending_bytes_ -= bytes;
+  }
 
   static void sweep(std::vector<connection_hdl>& handles) {
     handles.erase(std::remove_if(handles.begin(), handles.end(),
@@ -227,6 +292,9 @@ class DashboardServer::Impl {
     std::atomic<std::uint64_t> commands_taken{0}, commands_dropped{0};
     std::atomic<std::uint64_t> connections_refused{0}, clients_closed_stalled{0};
     std::atomic<std::uint64_t> clients_closed_pinging{0};
+    std::atomic<std::uint64_t> foxglove_clients_served{0}, foxglove_messages_sent{0};
+    std::atomic<std::uint64_t> foxglove_messages_dropped{0}, foxglove_requests_refused{0};
+    std::atomic<std::uint64_t> channels_advertised{0}, channels_refused{0};
   };
 
   void refuse(Server::connection_ptr con, websocketpp::http::status_code::value code,
@@ -264,15 +332,26 @@ class DashboardServer::Impl {
 
   bool admit(connection_hdl h) {
     Server::connection_ptr con = server_.get_con_from_hdl(h);
+    const auto& asked = con->get_requested_subprotocols();
+    const bool foxglove = config_.foxglove && std::find(asked.begin(), asked.end(),
+                                                        kFoxgloveSubprotocol) != asked.end();
+    // The origins allowed beyond the page's own are for Foxglove clients (read-only) alone.
+    const std::string origin = con->get_origin();
+    const auto& extra = config_.allowed_origins;
     if (!host_allowed(con->get_request_header("Host"), listen_) ||
-        !origin_allowed(con->get_origin(), listen_)) {
+        !(origin_allowed(origin, listen_) ||
+          (foxglove && std::find(extra.begin(), extra.end(), origin) != extra.end()))) {
       refuse(con, status::forbidden, "dashboard stream refused",
-             "a stream from origin '" + hk::common::log_excerpt(con->get_origin()) + "'");
+             "a stream from origin '" + hk::common::log_excerpt(origin) + "'");
       return false;
     }
-    if (con->get_resource() != "/live") {
+    if (con->get_resource() != (foxglove ? "/" : "/live")) {
       refuse(con, status::not_found, "dashboard stream refused", "a stream of no known path");
       return false;
+    }
+    if (foxglove) {
+      websocketpp::lib::error_code ec;
+      con->select_subprotocol(kFoxgloveSubprotocol, ec);
     }
     sweep(handshakes_);
     if (clients_.size() + handshakes_.size() >= config_.max_clients) {
@@ -293,21 +372,120 @@ class DashboardServer::Impl {
                       handshakes_.end());
   }
 
-  void received(const std::string& text) {
+  void received(connection_hdl h, const Server::message_ptr& message) {
     ++counters_.client_messages;
+    const auto found = clients_.find(h);
+    if (found == clients_.end()) return;
+    Client& client = found->second;
+    if (client.foxglove) {
+      foxglove_request(h, client, message);
+      return;
+    }
     if (!config_.accept_commands) {
       events_.event(now_ns(), "message from a dashboard client",
                     "ignored: parameter control is off (hk-monitor --http-control)");
       return;
     }
     std::lock_guard<std::mutex> lock(inbox_mutex_);
-    if (inbox_.size() >= config_.max_pending_commands) {
+    taken_from_inbox();
+    if (inbox_.size() >= config_.max_pending_commands ||
+        client.commands_waiting >= config_.max_commands_per_client) {
       ++counters_.commands_dropped;
-      events_.event(now_ns(), "dashboard command dropped", "%zu commands wait already",
-                    inbox_.size());
+      events_.event(now_ns(), "dashboard command dropped",
+                    "%zu commands wait already (%zu of this client's)", inbox_.size(),
+                    client.commands_waiting);
       return;
     }
-    inbox_.push_back(text);
+    ++client.commands_waiting;
+    inbox_.push_back({h, message->get_payload()});
+  }
+
+  // Server's thread, under inbox_mutex_: the clients whose commands were taken since.
+  void taken_from_inbox() {
+    for (const connection_hdl& h : taken_) {
+      const auto found = clients_.find(h);
+      if (found != clients_.end() && found->second.commands_waiting > 0) {
+        --found->second.commands_waiting;
+      }
+    }
+    taken_.clear();
+  }
+
+  // A status for a Foxglove client, unless its backlog is full (then it is not sent: a client
+  // that sends bad requests without reading gets no growing queue of answers).
+  void tell(connection_hdl h, int level, const std::string& message) {
+    asio::error_code ec;
+    Server::connection_ptr con = server_.get_con_from_hdl(h, ec);
+    if (ec || con->get_state() != websocketpp::session::state::open ||
+        con->get_buffered_amount() > config_.client_backlog_bytes) {
+      return;
+    }
+    con->send(foxglove_status(level, message), websocketpp::frame::opcode::text);
+  }
+
+  void refuse_request(connection_hdl h, const std::string& problem) {
+    ++counters_.foxglove_requests_refused;
+    events_.event(now_ns(), "Foxglove request refused", "%s", problem.c_str());
+    tell(h, 2, problem);
+  }
+
+  void foxglove_request(connection_hdl h, Client& client, const Server::message_ptr& message) {
+    if (message->get_opcode() != websocketpp::frame::opcode::text) {
+      refuse_request(h, "a binary message: this server takes none (no clientPublish)");
+      return;
+    }
+    FoxgloveRequest request;
+    const std::string problem =
+        parse_foxglove_request(message->get_payload(), config_.max_subscriptions, &request);
+    if (!problem.empty()) {
+      refuse_request(h, problem);
+      return;
+    }
+    if (request.op == FoxgloveRequest::Op::kUnsubscribe) {
+      for (const std::uint32_t sub : request.unsubscribe) {
+        const auto found = client.subscriptions.find(sub);
+        if (found == client.subscriptions.end()) {
+          refuse_request(h, "unsubscribe of no subscription " + std::to_string(sub));
+          continue;
+        }
+        --subscribers_[found->second];
+        client.by_channel.erase(found->second);
+        client.subscriptions.erase(found);
+      }
+      return;
+    }
+    for (const auto& [sub, channel] : request.subscribe) {
+      if (channel == 0 || channel > channels_.size()) {
+        refuse_request(h, "subscribe to no channel " + std::to_string(channel));
+      } else if (client.subscriptions.count(sub) != 0) {
+        refuse_request(h, "subscription id " + std::to_string(sub) + " is in use");
+      } else if (client.by_channel.count(channel) != 0) {
+        refuse_request(h, "channel " + std::to_string(channel) + " is subscribed already");
+      } else if (client.subscriptions.size() >= config_.max_subscriptions) {
+        refuse_request(h, "at most " + std::to_string(config_.max_subscriptions) +
+                              " subscriptions per client");
+      } else {
+        client.subscriptions[sub] = channel;
+        client.by_channel[channel] = sub;
+        ++subscribers_[channel];
+      }
+    }
+  }
+
+  void advertised(const FoxgloveChannel& channel) {
+    if (channel.id != channels_.size() + 1) {  // ids are handed out in order; posted in order
+      channels_.resize(channel.id - 1);
+    }
+    channels_.push_back(channel);
+    const std::string text = foxglove_advertise({channel});
+    for (auto& [h, client] : clients_) {
+      if (!client.foxglove) continue;
+      asio::error_code ec;
+      Server::connection_ptr con = server_.get_con_from_hdl(h, ec);
+      if (!ec && con->get_state() == websocketpp::session::state::open) {
+        con->send(text, websocketpp::frame::opcode::text);  // not dropped: a client needs it
+      }
+    }
   }
 
   void opened(connection_hdl h) {
@@ -315,54 +493,84 @@ class DashboardServer::Impl {
     Client fresh;
     fresh.ping_tokens = config_.ping_burst;
     fresh.ping_refill_ns = now_ns();
+    Server::connection_ptr con = server_.get_con_from_hdl(h);
+    fresh.foxglove = con->get_subprotocol() == kFoxgloveSubprotocol;
     clients_[h] = fresh;
     asio::error_code ec;
-    server_.send(h,
-                 std::string("{\"type\":\"hello\",\"control\":") +
-                     (config_.accept_commands ? "true" : "false") + "}",
-                 websocketpp::frame::opcode::text, ec);
+    if (fresh.foxglove) {
+      server_.send(h, foxglove_server_info("hk-monitor", session_),
+                   websocketpp::frame::opcode::text, ec);
+      server_.send(h, foxglove_advertise(channels_), websocketpp::frame::opcode::text, ec);
+      ++counters_.foxglove_clients_served;
+    } else {
+      server_.send(h,
+                   std::string("{\"type\":\"hello\",\"control\":") +
+                       (config_.accept_commands ? "true" : "false") + "}",
+                   websocketpp::frame::opcode::text, ec);
+    }
     ++counters_.clients_served;
     counters_.clients_now = clients_.size();
-    events_.event(now_ns(), "dashboard client", "opened from %s (%zu now)",
-                  server_.get_con_from_hdl(h)->get_remote_endpoint().c_str(), clients_.size());
+    events_.event(now_ns(), fresh.foxglove ? "Foxglove client" : "dashboard client",
+                  "opened from %s (%zu clients now)", con->get_remote_endpoint().c_str(),
+                  clients_.size());
   }
 
   void closed(connection_hdl h) {
     forget_handshake(h);
     const auto found = clients_.find(h);
     if (found == clients_.end()) return;
-    events_.event(now_ns(), "dashboard client", "closed, %llu frames dropped for it",
+    events_.event(now_ns(), found->second.foxglove ? "Foxglove client" : "dashboard client",
+                  "closed, %llu frames dropped for it",
                   static_cast<unsigned long long>(found->second.dropped));
+    for (const auto& [channel, sub] : found->second.by_channel) --subscribers_[channel];
     clients_.erase(found);
     counters_.clients_now = clients_.size();
+  }
+
+  // Whether `client` can take another frame now: false (the frame dropped for it, counted) while
+  // its socket holds more than client_backlog_bytes; one stalled that long is put in `stalled`.
+  bool writable(Client& client, const Server::connection_ptr& con,
+                std::vector<Server::connection_ptr>* stalled) {
+    if (con->get_buffered_amount() <= config_.client_backlog_bytes) {
+      client.stalled_since_ns = 0;
+      return true;
+    }
+    const std::int64_t now = now_ns();
+    if (client.stalled_since_ns == 0) client.stalled_since_ns = now;
+    if ((now - client.stalled_since_ns) * 1e-9 > config_.stall_close_s) {
+      ++counters_.clients_closed_stalled;
+      events_.event(now, "dashboard client closed", "%s stalled for %.0f s",
+                    con->get_remote_endpoint().c_str(), config_.stall_close_s);
+      stalled->push_back(con);
+      return false;
+    }
+    ++client.dropped;
+    client.owes_notice = true;
+    events_.event(now, "dashboard frames dropped for a slow client",
+                  "%s has %zu bytes unsent (%llu frames dropped for it)",
+                  con->get_remote_endpoint().c_str(), con->get_buffered_amount(),
+                  static_cast<unsigned long long>(client.dropped));
+    return false;
+  }
+
+  // The open connection of `h`, or nullptr.
+  Server::connection_ptr open_connection(connection_hdl h) {
+    asio::error_code ec;
+    Server::connection_ptr con = server_.get_con_from_hdl(h, ec);
+    if (ec || con->get_state() != websocketpp::session::state::open) return nullptr;
+    return con;
   }
 
   void broadcast(const std::string& text) {
     std::vector<Server::connection_ptr> stalled;  // closed after the loop (it erases clients)
     for (auto& [h, client] : clients_) {
-      asio::error_code ec;
-      Server::connection_ptr con = server_.get_con_from_hdl(h, ec);
-      if (ec || con->get_state() != websocketpp::session::state::open) continue;
-      if (con->get_buffered_amount() > config_.client_backlog_bytes) {
-        const std::int64_t now = now_ns();
-        if (client.stalled_since_ns == 0) client.stalled_since_ns = now;
-        if ((now - client.stalled_since_ns) * 1e-9 > config_.stall_close_s) {
-          ++counters_.clients_closed_stalled;
-          events_.event(now, "dashboard client closed", "%s stalled for %.0f s",
-                        con->get_remote_endpoint().c_str(), config_.stall_close_s);
-          stalled.push_back(con);
-          continue;
-        }
-        ++client.dropped;
-        client.owes_notice = true;
+      if (client.foxglove) continue;
+      Server::connection_ptr con = open_connection(h);
+      if (!con) continue;
+      if (!writable(client, con, &stalled)) {
         ++counters_.frames_dropped_for_clients;
-        events_.event(now_ns(), "dashboard frames dropped for a slow client",
-                      "%s has %zu bytes unsent (%llu frames dropped for it)",
-                      con->get_remote_endpoint().c_str(), con->get_buffered_amount(),
-                      static_cast<unsigned long long>(client.dropped));
         continue;
       }
-      client.stalled_since_ns = 0;
       if (client.owes_notice) {
         con->send("{\"type\":\"client\",\"dropped\":" + std::to_string(client.dropped) + "}",
                   websocketpp::frame::opcode::text);
@@ -373,15 +581,52 @@ class DashboardServer::Impl {
     for (auto& con : stalled) con->terminate(websocketpp::lib::error_code());
   }
 
+  // One message of `channel` to each Foxglove client subscribed to it.
+  void deliver(std::uint32_t channel, std::uint64_t receive_time_ns, const std::string& payload) {
+    std::vector<Server::connection_ptr> stalled;
+    for (auto& [h, client] : clients_) {
+      const auto sub = client.by_channel.find(channel);
+      if (sub == client.by_channel.end()) continue;
+      Server::connection_ptr con = open_connection(h);
+      if (!con) continue;
+      if (!writable(client, con, &stalled)) {
+        ++counters_.foxglove_messages_dropped;
+        continue;
+      }
+      if (client.owes_notice) {
+        con->send(foxglove_status(1, std::to_string(client.dropped) +
+                                         " messages dropped for this client so far: it reads "
+                                         "more slowly than they come"),
+                  websocketpp::frame::opcode::text);
+        client.owes_notice = false;
+      }
+      foxglove_message_data(sub->second, receive_time_ns, payload, &message_scratch_);
+      if (!con->send(message_scratch_.data(), message_scratch_.size(),
+                     websocketpp::frame::opcode::binary)) {
+        ++counters_.foxglove_messages_sent;
+      }
+    }
+    for (auto& con : stalled) con->terminate(websocketpp::lib::error_code());
+  }
+
   DashboardServerConfig config_;
   ListenAddress listen_;
   const std::map<std::string, PageFile> files_;
   Server server_;
   std::map<connection_hdl, Client, std::owner_less<connection_hdl>> clients_;  // server's thread
   std::vector<connection_hdl> connections_, handshakes_;                       // server's thread
-  std::atomic<std::size_t> pending_{0};
+  std::atomic<std::size_t> pending_{0}, pending_bytes_{0};
   std::mutex inbox_mutex_;
-  std::vector<std::string> inbox_;
+  std::vector<std::pair<connection_hdl, std::string>> inbox_;  // under inbox_mutex_
+  std::vector<connection_hdl> taken_;                          // under inbox_mutex_
+  std::vector<FoxgloveChannel> channels_;                      // server's thread
+  std::atomic<std::uint32_t> next_channel_{0};
+  // Foxglove clients subscribed, per channel id (1..max_channels): read by subscribed().
+  std::unique_ptr<std::atomic<int>[]> subscribers_ {
+    new std::atomic<int>[ config_.max_channels + 1 ]()
+  };
+  std::string message_scratch_;  // server's thread
+  const std::string session_ = std::to_string(now_ns());
   Counters counters_;
   hk::common::RateLimitedLog events_{"hk-monitor", {}, &info_sink};
   std::unique_ptr<asio::steady_timer> stop_timer_;
@@ -396,5 +641,14 @@ std::string DashboardServer::url() const { return impl_->url(); }
 bool DashboardServer::publish(std::string frame) { return impl_->publish(std::move(frame)); }
 DashboardCounters DashboardServer::counters() const { return impl_->counters(); }
 std::vector<std::string> DashboardServer::take_commands() { return impl_->take_commands(); }
+std::string DashboardServer::foxglove_url() const { return impl_->foxglove_url(); }
+std::uint32_t DashboardServer::advertise(FoxgloveChannel channel) {
+  return impl_->advertise(std::move(channel));
+}
+bool DashboardServer::subscribed(std::uint32_t id) const { return impl_->subscribed(id); }
+bool DashboardServer::publish_message(std::uint32_t id, std::uint64_t receive_time_ns,
+                                      std::string payload) {
+  return impl_->publish_message(id, receive_time_ns, std::move(payload));
+}
 
 }  // namespace hk::dashboard

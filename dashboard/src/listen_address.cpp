@@ -44,4 +44,32 @@ bool origin_allowed(const std::string& origin, const ListenAddress& listen) {
   return origin.rfind(prefix, 0) == 0 && host_allowed(origin.substr(prefix.size()), listen);
 }
 
+std::string origin_problem(const std::string& text) {
+  const std::string expected = "expected http(s)://HOST[:PORT], e.g. https://app.foxglove.dev";
+  if (text.size() > 100) return "an origin of at most 100 characters is expected";
+  std::size_t at = 0;
+  if (text.rfind("https://", 0) == 0) {
+    at = 8;
+  } else if (text.rfind("http://", 0) == 0) {
+    at = 7;
+  } else {
+    return expected;
+  }
+  const std::size_t colon = text.find(':', at);
+  const std::string host = text.substr(at, colon == std::string::npos ? colon : colon - at);
+  if (host.empty() || host.front() == '.' || host.front() == '-') return expected;
+  for (char c : host) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-') return expected;
+  }
+  if (colon != std::string::npos) {
+    const std::string port = text.substr(colon + 1);
+    if (port.empty() || port.size() > 5) return expected;
+    for (char c : port) {
+      if (!std::isdigit(static_cast<unsigned char>(c))) return expected;
+    }
+    if (std::stoi(port) > 65535) return expected;
+  }
+  return "";
+}
+
 }  // namespace hk::dashboard

@@ -71,6 +71,20 @@ int main(int argc, char** argv) {
                "let the dashboard's page set parameters (through hk/params, as hk-param does); "
                "a write path, off by default")
       ->needs(http);
+  app.add_option(
+         "--http-origin", o.http_origins,
+         "a web page's origin a Foxglove client may connect from (e.g. "
+         "https://app.foxglove.dev); repeatable. Command-line and desktop clients send none")
+      ->check([](const std::string& text) { return hk::dashboard::origin_problem(text); })
+      ->needs(http);
+  app.add_flag("--no-foxglove", o.no_foxglove,
+               "do not speak the Foxglove WebSocket protocol on the dashboard's port")
+      ->needs(http);
+  app.add_option("--foxglove-max-hz", o.foxglove_max_hz,
+                 "messages a second per Foxglove channel at most; a faster topic is thinned")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str()
+      ->needs(http);
   app.add_option("--http-root", o.http_root, "the dashboard page's files")->capture_default_str();
   app.add_option("--http-every", o.http_every_s, "seconds between the dashboard's frames")
       ->check(CLI::Range(0.02, 10.0))

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: Apache-2.0
 # A plain WebSocket client for the dashboard's tests (Python's standard library only):
-#   ws_client.py status URL [ORIGIN]   the handshake's HTTP status (101 when accepted)
+#   ws_client.py status URL [ORIGIN] [SUBPROTOCOL]
+#                                      the handshake's HTTP status (101 when accepted); an
+#                                      empty ORIGIN sends none
 #   ws_client.py hold URL SECONDS      opens the stream and reads it for that long
 #   ws_client.py stall URL SECONDS     opens the stream with a 4 KiB receive buffer and never
 #                                      reads: a stalled browser. Prints the handshake status.
@@ -20,7 +22,7 @@ import time
 import urllib.parse
 
 
-def handshake(url, origin=None, small_buffer=False):
+def handshake(url, origin=None, small_buffer=False, subprotocol=None):
     u = urllib.parse.urlparse(url)
     s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     if small_buffer:
@@ -32,6 +34,8 @@ def handshake(url, origin=None, small_buffer=False):
              "Connection: Upgrade", f"Sec-WebSocket-Key: {key}", "Sec-WebSocket-Version: 13"]
     if origin:
         lines.append(f"Origin: {origin}")
+    if subprotocol:
+        lines.append(f"Sec-WebSocket-Protocol: {subprotocol}")
     s.sendall(("\r\n".join(lines) + "\r\n\r\n").encode())
     answer = b""
     while b"\r\n\r\n" not in answer:
@@ -46,7 +50,8 @@ def handshake(url, origin=None, small_buffer=False):
 def main():
     mode, url = sys.argv[1], sys.argv[2]
     if mode == "status":
-        s, status = handshake(url, sys.argv[3] if len(sys.argv) > 3 else None)
+        s, status = handshake(url, sys.argv[3] if len(sys.argv) > 3 else None,
+                              subprotocol=sys.argv[4] if len(sys.argv) > 4 else None)
         s.close()
         print(status)
     elif mode in ("hold", "stall"):

@@ -24,3 +24,4 @@ target_include_directories(wire_samples_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/contr
 hk_add_fuzzer(config hk_controller hk_common CLI11::CLI11)
 target_include_directories(config_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/controller/tools)
 hk_add_fuzzer(dashboard_requests hk_dashboard nlohmann_json::nlohmann_json)
+hk_add_fuzzer(foxglove_requests hk_dashboard nlohmann_json::nlohmann_json)

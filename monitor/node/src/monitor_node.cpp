@@ -45,6 +45,7 @@
 #include "paramsPubSubTypes.h"
 #include "statePubSubTypes.h"
 
+#include "foxglove_relay.hpp"
 #include "monitored_robot.hpp"
 
 namespace hk::node {
@@ -166,13 +167,28 @@ class MonitorLoop {
     c.web_root = o_.http_root;
     c.max_clients = static_cast<std::size_t>(o_.http_max_clients);
     c.accept_commands = o_.http_control;
+    c.foxglove = !o_.no_foxglove;
+    c.allowed_origins = o_.http_origins;
     dashboard_ = std::make_unique<hk::dashboard::DashboardServer>(c);
+    if (c.foxglove) {
+      const std::uint32_t largest =
+          std::max({sensor_type_.m_typeSize, motor_type_.m_typeSize, state_type_.m_typeSize,
+                    pose_type_.m_typeSize, health_type_.m_typeSize, report_type_.m_typeSize,
+                    answer_type_.m_typeSize});
+      relay_ = std::make_unique<FoxgloveRelay>(*dashboard_, largest, o_.foxglove_max_hz);
+    }
     answers_ = std::make_unique<AnswerReader>(participant_, hk::topics::kParamStatus, partition_,
                                               hk::common::params_reader_qos());
     wait_set_.attach(answers_->data_condition());
     log("dashboard at %s (live stream ws://%s:%d/live; parameter control %s)",
         dashboard_->url().c_str(), c.listen.host.c_str(), dashboard_->port(),
         o_.http_control ? "on: the page writes to hk/params" : "off");
+    if (relay_) {
+      log("Foxglove at %s (subprotocol %s: every robot's hk/* topics as CDR, and its scene; at "
+          "most %g messages a second per channel)",
+          dashboard_->foxglove_url().c_str(), hk::dashboard::kFoxgloveSubprotocol,
+          o_.foxglove_max_hz);
+    }
   }
 
   // Every robot's news since the last tick, one frame each, to the dashboard's clients.
@@ -249,6 +265,7 @@ class MonitorLoop {
     if (dashboard_) {
       r.live = std::make_unique<hk::dashboard::LiveRobot>(robot, n, m, kLiveSamplesPerFrame);
     }
+    if (relay_) relay_->add_robot(robot);
     if (dashboard_ && o_.http_control) {  // the robot's own partition, as hk-param writes
       auto writer = std::make_unique<ParamWriter>(participant_, hk::topics::kParams, robot,
                                                   hk::common::params_writer_qos());
@@ -327,6 +344,7 @@ class MonitorLoop {
       last_sample_ns_ = hk::common::monotonic_ns();
       r->monitor->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data(),
                           static_cast<int>(sensor_.x().size()));
+      if (relay_) relay_->relay(robot, FoxgloveRelay::kSensors, sensor_type_, sensor_);
       if (r->live) {
         r->live->sensors(sensor_.seq(), sensor_.sim_time_s(), sensor_.x().data(),
                          sensor_.stamp_ns());
@@ -341,6 +359,10 @@ class MonitorLoop {
         continue;
       }
       r->monitor->motors(motor_.seq(), motor_.y().data(), static_cast<int>(motor_.y().size()));
+      if (relay_) {
+        relay_->relay(r->name, FoxgloveRelay::kMotors, motor_type_, motor_);
+        r->motors_now.assign(motor_.y().begin(), motor_.y().end());
+      }
       if (r->live) {
         r->live->motors(motor_.seq(), motor_.y().data());
         live_spectra(*r, SpectrumKind::kMotors);
@@ -392,6 +414,7 @@ class MonitorLoop {
                           m, A.size());
         continue;
       }
+      if (relay_) relay_->relay(robot, FoxgloveRelay::kState, state_type_, state_sample_);
       r->state_step = state_sample_.step();
       r->E = state_sample_.E();
       r->learning_frozen = state_sample_.learning_frozen();
@@ -416,6 +439,16 @@ class MonitorLoop {
       p.angular_velocity = pose_sample_.angular_velocity_rad_s().data();
       r->monitor->pose(p);
       if (r->live) r->live->pose(p.t, p.position[0], p.position[1]);
+      if (relay_) {
+        relay_->relay(r->name, FoxgloveRelay::kPose, pose_type_, pose_sample_);
+        hk::dashboard::ScenePose body;
+        body.stamp_ns = hk::common::wall_clock_ns();
+        std::copy_n(p.position, 3, body.position);
+        std::copy_n(p.orientation, 4, body.orientation);
+        body.motors = r->motors_now.data();
+        body.motor_count = static_cast<int>(r->motors_now.size());
+        relay_->scene(r->name, body);
+      }
     }
     while (health_in_.take(health_sample_, writer)) {
       MonitoredRobot* r = existing(health_sample_.robot().to_string());
@@ -430,6 +463,7 @@ class MonitorLoop {
         continue;
       }
       r->health[daemon] = health_sample_;
+      if (relay_) relay_->relay(r->name, FoxgloveRelay::kHealth, health_type_, health_sample_);
       hk::monitor::RobotRecords::HealthRecord h;
       h.wall_s = (hk::common::monotonic_ns() - start_ns_) * 1e-9;
       h.daemon = daemon == "plant" ? 0 : daemon == "controller" ? 1 : 2;
@@ -533,6 +567,7 @@ class MonitorLoop {
       a.listing = std::find(list_ids_.begin(), list_ids_.end(), answer_sample_.request_id()) !=
                   list_ids_.end();
       r->live->parameter(a);
+      if (relay_) relay_->relay(r->name, FoxgloveRelay::kParamStatus, answer_type_, answer_sample_);
     }
   }
 
@@ -602,6 +637,7 @@ class MonitorLoop {
     report_sample_.deadline_misses(misses);
     report_sample_.rejected_frames(rejected);
     report_.write(report_sample_);
+    if (relay_) relay_->relay(r.name, FoxgloveRelay::kMonitorReport, report_type_, report_sample_);
   }
 
   void publish_health(const MonitoredRobot& r) {
@@ -625,6 +661,7 @@ class MonitorLoop {
                   static_cast<unsigned long long>(admission_.counters().outside_partition));
     health_out_sample_.note(note);
     health_out_.write(health_out_sample_);
+    if (relay_) relay_->relay(r.name, FoxgloveRelay::kHealth, health_type_, health_out_sample_);
   }
 
   // Live: the blocks redrawn in place. Lines: one line per robot ("  " separated parts).
@@ -666,7 +703,15 @@ class MonitorLoop {
                               {"commands_dropped", d.commands_dropped},
                               {"connections_refused", d.connections_refused},
                               {"clients_closed_stalled", d.clients_closed_stalled},
-                              {"clients_closed_pinging", d.clients_closed_pinging}};
+                              {"clients_closed_pinging", d.clients_closed_pinging},
+                              {"foxglove_url", relay_ ? dashboard_->foxglove_url() : ""},
+                              {"foxglove_clients_served", d.foxglove_clients_served},
+                              {"foxglove_messages_sent", d.foxglove_messages_sent},
+                              {"foxglove_messages_dropped", d.foxglove_messages_dropped},
+                              {"foxglove_messages_thinned", relay_ ? relay_->thinned() : 0},
+                              {"foxglove_requests_refused", d.foxglove_requests_refused},
+                              {"channels_advertised", d.channels_advertised},
+                              {"channels_refused", d.channels_refused}};
     }
     for (auto& [name, r] : robots_) {
       r.monitor->flush();
@@ -734,6 +779,15 @@ class MonitorLoop {
   using AnswerReader = TopicReader<hk::ParameterStatus, hk::ParameterStatusPubSubType>;
   std::unique_ptr<AnswerReader> answers_;  // hk/param_status, with the dashboard only
   hk::ParameterStatus answer_sample_;
+  // Foxglove clients (with the dashboard, unless --no-foxglove): the samples again, as CDR.
+  std::unique_ptr<FoxgloveRelay> relay_;
+  hk::SensorFramePubSubType sensor_type_;
+  hk::MotorFramePubSubType motor_type_;
+  hk::ControllerStatePubSubType state_type_;
+  hk::PlantPosePubSubType pose_type_;
+  hk::DaemonHealthPubSubType health_type_;
+  hk::MonitorReportPubSubType report_type_;
+  hk::ParameterStatusPubSubType answer_type_;
   std::map<std::string, std::unique_ptr<ParamWriter>> param_writers_;  // --http-control only
   std::array<std::uint64_t, 64> list_ids_{};  // the monitor's newest list requests
   std::size_t list_next_ = 0;

@@ -28,6 +28,7 @@ struct MonitoredRobot {
   double live_spectrum_t[2] = {0, 0};              // sensors, motors: the newest column sent
   std::vector<double> live_columns;                // a column of every channel, reused
   bool parameters_asked = false;                   // --http-control: listed once it runs
+  std::vector<double> motors_now;                  // the newest motor values (for the scene)
   std::uint64_t state_step = 0;
   double E = 0;
   bool learning_frozen = false, learn_controller = false;

@@ -2,16 +2,20 @@
 #pragma once
 // The dashboard's server: one port for the page (HTTP GET of a fixed set of files, read once at
 // start-up: index.html, dashboard.js, dashboard.css and uPlot's script and style; no request
-// path ever reaches the file system) and for its live stream (WebSocket at /live: every frame
-// given to publish() goes to every client).
+// path ever reaches the file system), for its live stream (WebSocket at /live: every frame
+// given to publish() goes to every page), and for Foxglove clients (a WebSocket at / asking for
+// the subprotocol foxglove.websocket.v1, foxglove_protocol.hpp: the channels given to
+// advertise(), and each message given to publish_message() to the clients subscribed to it).
 // Built on websocketpp (Debian's libwebsocketpp-dev) over standalone Asio, on a thread of its
 // own: publish() only hands a frame over, so neither the server nor a browser can slow the
 // caller. A client is greeted with {"type": "hello", "control": true|false}.
 // Bounds, each counted and logged (rate-limited) when reached:
-//   - frames handed over but not yet sent: max_pending_frames (then publish() drops);
+//   - frames and messages handed over but not yet sent: max_pending_frames, and
+//     max_pending_bytes of them (then publish() and publish_message() drop);
 //   - per client, bytes queued for its socket: client_backlog_bytes. A client above it (a slow or
 //     stalled browser) misses frames, and the next frame it gets is preceded by
-//     {"type": "client", "dropped": N}, its total so far, which the page shows;
+//     {"type": "client", "dropped": N}, its total so far, which the page shows (a Foxglove
+//     client gets a status warning instead);
 //   - clients: max_clients, counting handshakes under way (further handshakes get 503); a client
 //     that stays above its backlog for stall_close_s is closed (it holds a slot otherwise);
 //   - connections of any kind at once (open TCP connections, handshakes, page requests):
@@ -21,7 +25,11 @@
 //   - messages from a client: max_message_bytes (a longer one closes its connection). They are
 //     commands (parameter requests) only when accept_commands is set, and then at most
 //     max_pending_commands wait for take_commands(); otherwise each one is counted and ignored;
-//   - Host and Origin: only the listen address's own names (listen_address.hpp), else 403.
+//   - Host and Origin: only the listen address's own names (listen_address.hpp), and for a
+//     Foxglove client also the origins in allowed_origins, else 403;
+//   - Foxglove: max_channels advertised; per client max_subscriptions, and requests of at most
+//     max_message_bytes; a bad request gets a status error (rate-limited with the client's
+//     backlog: a client that does not read gets none) and is counted.
 
 #include <atomic>
 #include <cstddef>
@@ -30,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "hk/dashboard/foxglove_protocol.hpp"
 #include "hk/dashboard/listen_address.hpp"
 
 namespace hk::dashboard {
@@ -39,13 +48,20 @@ struct DashboardServerConfig {
   std::string web_root;  // index.html, dashboard.js, dashboard.css, node_modules/uplot
   std::size_t max_clients = 8;
   std::size_t client_backlog_bytes = 1u << 20;
-  std::size_t max_pending_frames = 64;
-  std::size_t max_message_bytes = 4096;
+  std::size_t max_pending_frames = 256;
+  std::size_t max_pending_bytes = 16u << 20;
+  std::size_t max_message_bytes = 16384;
   std::size_t max_connections = 64;
   double stall_close_s = 10.0;
   double ping_burst = 16, ping_rate = 4;
   bool accept_commands = false;  // the page's parameter control: a write path, off by default
   std::size_t max_pending_commands = 16;
+  std::size_t max_commands_per_client = 4;  // of the max_pending_commands
+  bool foxglove = true;                     // the Foxglove protocol (read-only) on the same port
+  std::size_t max_channels = 1024;
+  std::size_t max_subscriptions = 256;
+  // Origins (origin_problem) a Foxglove client may come from, beyond the page's own.
+  std::vector<std::string> allowed_origins;
 };
 
 struct DashboardCounters {
@@ -55,6 +71,9 @@ struct DashboardCounters {
   std::uint64_t frames_sent = 0, frames_dropped_for_clients = 0;
   std::uint64_t pages_served = 0, bad_requests = 0, client_messages = 0;
   std::uint64_t commands_taken = 0, commands_dropped = 0;
+  std::uint64_t foxglove_clients_served = 0, foxglove_messages_sent = 0;
+  std::uint64_t foxglove_messages_dropped = 0, foxglove_requests_refused = 0;
+  std::uint64_t channels_advertised = 0, channels_refused = 0;
 };
 
 class DashboardServer {
@@ -66,14 +85,23 @@ class DashboardServer {
   DashboardServer(const DashboardServer&) = delete;
   DashboardServer& operator=(const DashboardServer&) = delete;
 
-  int port() const;         // the bound port
-  std::string url() const;  // http://HOST:PORT
+  int port() const;                  // the bound port
+  std::string url() const;           // http://HOST:PORT
+  std::string foxglove_url() const;  // ws://HOST:PORT
   // Any thread. Hands one frame (a JSON text) to the server's thread; false when dropped.
   bool publish(std::string frame);
   DashboardCounters counters() const;
   // Any thread. The clients' commands (message texts, unparsed) since the last call, oldest
   // first; empty unless accept_commands.
   std::vector<std::string> take_commands();
+
+  // Any thread. Advertises a channel to every Foxglove client, now and later (channel.id is
+  // ignored): its id (1, 2, ...), or 0 when max_channels are advertised already.
+  std::uint32_t advertise(FoxgloveChannel channel);
+  // Any thread, cheap (an atomic load): whether a Foxglove client subscribes to channel `id`.
+  bool subscribed(std::uint32_t id) const;
+  // Any thread. Hands one message of channel `id` over for its subscribers; false when dropped.
+  bool publish_message(std::uint32_t id, std::uint64_t receive_time_ns, std::string payload);
 
   class Impl;
 

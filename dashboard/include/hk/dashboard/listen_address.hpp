@@ -27,4 +27,9 @@ bool host_allowed(const std::string& host_header, const ListenAddress& listen);
 // another site open in the same browser cannot read the stream (or write, where control is on).
 bool origin_allowed(const std::string& origin, const ListenAddress& listen);
 
+// Empty when `text` is an origin another page may be allowed from (hk-monitor --http-origin,
+// such as https://app.foxglove.dev): "http://" or "https://", a host name of letters, digits,
+// dots and dashes, an optional ":PORT", nothing after; else what is wrong with it.
+std::string origin_problem(const std::string& text);
+
 }  // namespace hk::dashboard

@@ -15,6 +15,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -55,6 +56,11 @@ struct MonitorNodeConfig {
   // The page may set parameters (through hk/params, as hk-param does): a write path, off unless
   // asked for. Then the monitor also asks each new robot's controller for its parameters.
   bool http_control = false;
+  // Foxglove clients (ws://HOST:PORT, subprotocol foxglove.websocket.v1) on the same port: every
+  // robot's hk/* samples as CDR with their IDL schemas, and its body in 3D (foxglove_scene.hpp).
+  bool no_foxglove = false;
+  double foxglove_max_hz = 100;           // per channel; a faster topic is thinned to it
+  std::vector<std::string> http_origins;  // web origins Foxglove clients may come from
 };
 
 class MonitorLoop;

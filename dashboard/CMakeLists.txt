@@ -10,6 +10,7 @@ string(APPEND idl_texts "#include <map>\n#include <string>\nnamespace hk::dashbo
 string(APPEND idl_texts "const std::map<std::string, std::string>& wire_idl_files() {\n")
 string(APPEND idl_texts "  static const std::map<std::string, std::string> files = {\n")
 file(GLOB idl_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/*.idl)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${idl_files})  # edits, too
 foreach(idl IN LISTS idl_files)
   get_filename_component(idl_name ${idl} NAME)
   file(READ ${idl} idl_text)

@@ -5,7 +5,7 @@
 # minutes in seconds), shows the monitor's live view, writes its figures, records and a summary
 # into out/demo/, stops every process it started and exits 0. The monitor serves the live
 # dashboard on loopback and the demo prints its address (http://127.0.0.1:PORT; a free port, or
-# --port P); --realtime runs the robot at 50 Hz so that the page can be watched as it learns
+# --port P) and the Foxglove address on the same port (ws://127.0.0.1:PORT); --realtime runs the robot at 50 Hz so that the page can be watched as it learns
 # (M minutes take M minutes).
 #
 #   deploy/demo.sh [SCENARIO] [--minutes M] [--realtime] [--port P]
@@ -69,6 +69,8 @@ for _ in $(seq 100); do
   sleep 0.1
 done
 echo "demo: dashboard at ${url:-(none: see $out/monitor.log)}"
+foxglove=$(sed -n 's/.*Foxglove at \(ws:[^ ]*\).*/\1/p' "$out/monitor.log")
+echo "demo: Foxglove at ${foxglove:-(none: see $out/monitor.log)} (Foxglove or Lichtblick: open connection, Foxglove WebSocket)"
 [ "$mode" = lockstep ] || sleep 3  # time to open the page before the robot starts
 hk_start "$out/controller.log" /dev/null build/controller/hk-controller --name demo --mode $mode \
   --domain $domain --steps $frames --wait-readers 2 \

@@ -177,7 +177,7 @@ set_tests_properties(integration.dashboard PROPERTIES LABELS integration TIMEOUT
 add_test(NAME integration.foxglove
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/foxglove_test.sh
           $<TARGET_FILE:hk-plant> $<TARGET_FILE:hk-controller> $<TARGET_FILE:hk-monitor>
-          ${PROJECT_SOURCE_DIR}/dashboard/web/node_modules)
+          ${PROJECT_SOURCE_DIR}/dashboard/web/node_modules $<TARGET_FILE:hk_test_adversary>)
 set_tests_properties(integration.foxglove PROPERTIES LABELS integration TIMEOUT 300
   RESOURCE_LOCK dds_shared_memory)
 add_test(NAME integration.experiments

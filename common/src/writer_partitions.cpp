@@ -6,13 +6,6 @@
 #include "hk/common/robot_name.hpp"
 
 namespace hk::common {
-namespace {
-
-bool same_participant(const WriterGuid& a, const WriterGuid& b) {
-  return std::equal(a.begin(), a.begin() + 12, b.begin());
-}
-
-}  // namespace
 
 bool WriterPartitions::discovered(const WriterGuid& writer,
                                   const std::vector<std::string>& partitions) {

@@ -104,11 +104,15 @@ class DashboardServer::Impl {
     listen_ = config_.listen;
     if (!ec) listen_.port = local.port();
     server_.start_accept();
+    stall_timer_ = std::make_unique<asio::steady_timer>(server_.get_io_service());
+    check_stalled();
     thread_ = std::thread([this] { server_.run(); });
   }
 
   ~Impl() {
     asio::post(server_.get_io_service(), [this] {
+      stopping_ = true;
+      stall_timer_->cancel();
       asio::error_code ec;
       server_.stop_listening(ec);
       for (auto& [h, client] : clients_) {
@@ -143,7 +147,10 @@ class DashboardServer::Impl {
   }
 
   std::uint32_t advertise(FoxgloveChannel channel) {
-    const std::uint32_t id = next_channel_.fetch_add(1) + 1;
+    std::uint32_t id = next_channel_.load();
+    while (id < config_.max_channels && !next_channel_.compare_exchange_weak(id, id + 1)) {
+    }
+    ++id;  // the id taken, or max_channels + 1 when there is none left
     if (id > config_.max_channels) {
       ++counters_.channels_refused;
       events_.event(now_ns(), "Foxglove channel not advertised", "%s: %zu channels already",
@@ -210,6 +217,7 @@ class DashboardServer::Impl {
     c.foxglove_requests_refused = counters_.foxglove_requests_refused;
     c.channels_advertised = counters_.channels_advertised;
     c.channels_refused = counters_.channels_refused;
+    c.foxglove_statuses_not_sent = counters_.foxglove_statuses_not_sent;
     return c;
   }
 
@@ -270,6 +278,9 @@ class DashboardServer::Impl {
     const auto found = clients_.find(h);
     if (found == clients_.end()) return false;
     Client& c = found->second;
+    // A client that does not read gets no pong (each one would wait in its send queue).
+    const Server::connection_ptr con = open_connection(h);
+    if (!con || con->get_buffered_amount() > config_.client_backlog_bytes) return false;
     const std::int64_t now = now_ns();
     c.ping_tokens = std::min(config_.ping_burst,
                              c.ping_tokens + (now - c.ping_refill_ns) * 1e-9 * config_.ping_rate);
@@ -295,6 +306,7 @@ class DashboardServer::Impl {
     std::atomic<std::uint64_t> foxglove_clients_served{0}, foxglove_messages_sent{0};
     std::atomic<std::uint64_t> foxglove_messages_dropped{0}, foxglove_requests_refused{0};
     std::atomic<std::uint64_t> channels_advertised{0}, channels_refused{0};
+    std::atomic<std::uint64_t> foxglove_statuses_not_sent{0};
   };
 
   void refuse(Server::connection_ptr con, websocketpp::http::status_code::value code,
@@ -333,8 +345,13 @@ class DashboardServer::Impl {
   bool admit(connection_hdl h) {
     Server::connection_ptr con = server_.get_con_from_hdl(h);
     const auto& asked = con->get_requested_subprotocols();
-    const bool foxglove = config_.foxglove && std::find(asked.begin(), asked.end(),
-                                                        kFoxgloveSubprotocol) != asked.end();
+    std::string subprotocol;
+    for (const char* name : {kFoxgloveSubprotocol, kFoxgloveSdkSubprotocol}) {
+      if (subprotocol.empty() && std::find(asked.begin(), asked.end(), name) != asked.end()) {
+        subprotocol = name;
+      }
+    }
+    const bool foxglove = config_.foxglove && !subprotocol.empty();
     // The origins allowed beyond the page's own are for Foxglove clients (read-only) alone.
     const std::string origin = con->get_origin();
     const auto& extra = config_.allowed_origins;
@@ -351,7 +368,11 @@ class DashboardServer::Impl {
     }
     if (foxglove) {
       websocketpp::lib::error_code ec;
-      con->select_subprotocol(kFoxgloveSubprotocol, ec);
+      con->select_subprotocol(subprotocol, ec);
+      if (ec) {
+        refuse(con, status::bad_request, "dashboard stream refused", "a subprotocol not taken");
+        return false;
+      }
     }
     sweep(handshakes_);
     if (clients_.size() + handshakes_.size() >= config_.max_clients) {
@@ -416,8 +437,9 @@ class DashboardServer::Impl {
   void tell(connection_hdl h, int level, const std::string& message) {
     asio::error_code ec;
     Server::connection_ptr con = server_.get_con_from_hdl(h, ec);
-    if (ec || con->get_state() != websocketpp::session::state::open ||
-        con->get_buffered_amount() > config_.client_backlog_bytes) {
+    if (ec || con->get_state() != websocketpp::session::state::open) return;
+    if (con->get_buffered_amount() > config_.client_backlog_bytes) {
+      ++counters_.foxglove_statuses_not_sent;
       return;
     }
     con->send(foxglove_status(level, message), websocketpp::frame::opcode::text);
@@ -455,7 +477,7 @@ class DashboardServer::Impl {
       return;
     }
     for (const auto& [sub, channel] : request.subscribe) {
-      if (channel == 0 || channel > channels_.size()) {
+      if (channels_.count(channel) == 0) {
         refuse_request(h, "subscribe to no channel " + std::to_string(channel));
       } else if (client.subscriptions.count(sub) != 0) {
         refuse_request(h, "subscription id " + std::to_string(sub) + " is in use");
@@ -473,19 +495,25 @@ class DashboardServer::Impl {
   }
 
   void advertised(const FoxgloveChannel& channel) {
-    if (channel.id != channels_.size() + 1) {  // ids are handed out in order; posted in order
-      channels_.resize(channel.id - 1);
-    }
-    channels_.push_back(channel);
+    channels_[channel.id] = channel;
+    std::vector<FoxgloveChannel> all;
+    for (const auto& [id, c] : channels_) all.push_back(c);
+    advertise_all_ = foxglove_advertise(all);  // what a new client gets
     const std::string text = foxglove_advertise({channel});
+    std::vector<Server::connection_ptr> behind;
     for (auto& [h, client] : clients_) {
       if (!client.foxglove) continue;
-      asio::error_code ec;
-      Server::connection_ptr con = server_.get_con_from_hdl(h, ec);
-      if (!ec && con->get_state() == websocketpp::session::state::open) {
-        con->send(text, websocketpp::frame::opcode::text);  // not dropped: a client needs it
+      Server::connection_ptr con = open_connection(h);
+      if (!con) continue;
+      // A client needs every channel to read on: one that is too far behind to take it is
+      // closed (it reconnects and gets them all).
+      if (con->get_buffered_amount() > config_.client_backlog_bytes) {
+        behind.push_back(con);
+        continue;
       }
+      con->send(text, websocketpp::frame::opcode::text);
     }
+    for (auto& con : behind) con->terminate(websocketpp::lib::error_code());
   }
 
   void opened(connection_hdl h) {
@@ -494,13 +522,14 @@ class DashboardServer::Impl {
     fresh.ping_tokens = config_.ping_burst;
     fresh.ping_refill_ns = now_ns();
     Server::connection_ptr con = server_.get_con_from_hdl(h);
-    fresh.foxglove = con->get_subprotocol() == kFoxgloveSubprotocol;
+    const std::string& subprotocol = con->get_subprotocol();
+    fresh.foxglove = subprotocol == kFoxgloveSubprotocol || subprotocol == kFoxgloveSdkSubprotocol;
     clients_[h] = fresh;
     asio::error_code ec;
     if (fresh.foxglove) {
       server_.send(h, foxglove_server_info("hk-monitor", session_),
                    websocketpp::frame::opcode::text, ec);
-      server_.send(h, foxglove_advertise(channels_), websocketpp::frame::opcode::text, ec);
+      server_.send(h, advertise_all_, websocketpp::frame::opcode::text, ec);
       ++counters_.foxglove_clients_served;
     } else {
       server_.send(h,
@@ -551,6 +580,30 @@ class DashboardServer::Impl {
                   con->get_remote_endpoint().c_str(), con->get_buffered_amount(),
                   static_cast<unsigned long long>(client.dropped));
     return false;
+  }
+
+  // Once a second: a client that stays above its backlog is closed even when no frame of its
+  // goes out (a Foxglove client of quiet channels, or of none).
+  void check_stalled() {
+    std::vector<Server::connection_ptr> stalled;
+    for (auto& [h, client] : clients_) {
+      Server::connection_ptr con = open_connection(h);
+      if (con && con->get_buffered_amount() > config_.client_backlog_bytes) {
+        const std::int64_t now = now_ns();
+        if (client.stalled_since_ns == 0) client.stalled_since_ns = now;
+        if ((now - client.stalled_since_ns) * 1e-9 > config_.stall_close_s) {
+          ++counters_.clients_closed_stalled;
+          events_.event(now, "dashboard client closed", "%s stalled for %.0f s",
+                        con->get_remote_endpoint().c_str(), config_.stall_close_s);
+          stalled.push_back(con);
+        }
+      }
+    }
+    for (auto& con : stalled) con->terminate(websocketpp::lib::error_code());
+    stall_timer_->expires_after(std::chrono::seconds(1));
+    stall_timer_->async_wait([this](const asio::error_code& ec) {
+      if (!ec && !stopping_) check_stalled();
+    });
   }
 
   // The open connection of `h`, or nullptr.
@@ -619,7 +672,8 @@ class DashboardServer::Impl {
   std::mutex inbox_mutex_;
   std::vector<std::pair<connection_hdl, std::string>> inbox_;  // under inbox_mutex_
   std::vector<connection_hdl> taken_;                          // under inbox_mutex_
-  std::vector<FoxgloveChannel> channels_;                      // server's thread
+  std::map<std::uint32_t, FoxgloveChannel> channels_;          // server's thread, by id
+  std::string advertise_all_ = foxglove_advertise({});         // server's thread
   std::atomic<std::uint32_t> next_channel_{0};
   // Foxglove clients subscribed, per channel id (1..max_channels): read by subscribed().
   std::unique_ptr<std::atomic<int>[]> subscribers_ {
@@ -629,7 +683,8 @@ class DashboardServer::Impl {
   const std::string session_ = std::to_string(now_ns());
   Counters counters_;
   hk::common::RateLimitedLog events_{"hk-monitor", {}, &info_sink};
-  std::unique_ptr<asio::steady_timer> stop_timer_;
+  std::unique_ptr<asio::steady_timer> stop_timer_, stall_timer_;
+  bool stopping_ = false;  // server's thread
   std::thread thread_;
 };
 

@@ -45,8 +45,10 @@ bool origin_allowed(const std::string& origin, const ListenAddress& listen) {
 }
 
 std::string origin_problem(const std::string& text) {
-  const std::string expected = "expected http(s)://HOST[:PORT], e.g. https://app.foxglove.dev";
+  const std::string expected =
+      "expected http(s)://HOST[:PORT] in lower case, e.g. https://app.foxglove.dev, or file://";
   if (text.size() > 100) return "an origin of at most 100 characters is expected";
+  if (text == "file://") return "";  // a desktop app's page (Electron)
   std::size_t at = 0;
   if (text.rfind("https://", 0) == 0) {
     at = 8;
@@ -58,8 +60,12 @@ std::string origin_problem(const std::string& text) {
   const std::size_t colon = text.find(':', at);
   const std::string host = text.substr(at, colon == std::string::npos ? colon : colon - at);
   if (host.empty() || host.front() == '.' || host.front() == '-') return expected;
-  for (char c : host) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-') return expected;
+  for (char c : host) {  // lower case: browsers send the host so, and it is compared exactly
+    if (!(std::islower(static_cast<unsigned char>(c)) ||
+          std::isdigit(static_cast<unsigned char>(c))) &&
+        c != '.' && c != '-') {
+      return expected;
+    }
   }
   if (colon != std::string::npos) {
     const std::string port = text.substr(colon + 1);

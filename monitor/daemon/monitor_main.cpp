@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
   app.add_option(
          "--http-origin", o.http_origins,
          "a web page's origin a Foxglove client may connect from (e.g. "
-         "https://app.foxglove.dev); repeatable. Command-line and desktop clients send none")
+         "https://app.foxglove.dev, or file:// for the desktop apps); repeatable. Command-line "
+         "clients send none")
       ->check([](const std::string& text) { return hk::dashboard::origin_problem(text); })
       ->needs(http);
   app.add_flag("--no-foxglove", o.no_foxglove,

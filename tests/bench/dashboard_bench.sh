@@ -4,7 +4,8 @@
 # and controller daemons each) for SECONDS, without the dashboard and then with it serving 3
 # pages in headless Chromium; and the latency from a sensor frame's publication to the page
 # drawing it (median and p99 over every frame the pages drew: of the frame's newest sample, and of
-# its oldest, which also waited for the monitor's --http-every tick). Writes OUT/dashboard.json.
+# its oldest, which also waited for the monitor's --http-every tick). Writes OUT/dashboard.json,
+# and the same under "dashboard" in OUT/monitor.json when monitor_bench.sh wrote it.
 # Usage: dashboard_bench.sh OUT_DIR BUILD_DIR NODE_MODULES [--quick]
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -euo pipefail
@@ -76,3 +77,10 @@ PY
 done
 printf '{"benchmark": "dashboard", "robots": %d, "rate_hz": 50, "seconds": %d, "runs": [%s, %s]}\n' \
   $robots $seconds "${runs[0]}" "${runs[1]}" > "$out/dashboard.json"
+# The issue's place for it: out/bench/monitor.json (monitor_bench.sh's), under "dashboard".
+[ -s "$out/monitor.json" ] && python3 - "$out/monitor.json" "$out/dashboard.json" << 'PY'
+import json, sys
+monitor = json.load(open(sys.argv[1]))
+monitor["dashboard"] = json.load(open(sys.argv[2]))
+json.dump(monitor, open(sys.argv[1], "w"), indent=2)
+PY

@@ -5,14 +5,16 @@
 # the robot advertised with its IDL schema, decodes the messages with Foxglove's own CDR decoder,
 # and they equal what the monitor recorded of the daemons' samples (sensors, motors, state, pose);
 # the scene shows the sphere and its three masses; hostile requests get status errors and break
-# nothing; a page of another origin is refused unless --http-origin allows it.
-# Usage: foxglove_test.sh HK_PLANT HK_CONTROLLER HK_MONITOR NODE_MODULES
+# nothing; a page of another origin is refused unless --http-origin allows it; a peer's forged
+# health (NaN rate) and parameter answers (not from the robot's controller) are refused, not relayed.
+# Usage: foxglove_test.sh HK_PLANT HK_CONTROLLER HK_MONITOR NODE_MODULES HK_TEST_ADVERSARY
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
 plant=$1
 controller=$2
 monitor=$3
 node_modules=$(cd "$4" && pwd)
+adversary=$5
 here=$(cd "$(dirname "$0")" && pwd)
 tmp=$(mktemp -d)
 domain=$(hk_pick_domain 20 99)
@@ -42,11 +44,12 @@ fox_status() {  # ORIGIN PATH: the handshake's status for a Foxglove client
 }
 [ "$(fox_status "" /)" = 101 ] && [ "$(fox_status https://app.foxglove.dev /)" = 101 ] &&
   [ "$(fox_status https://attacker.example /)" = 403 ] && [ "$(fox_status "" /live)" = 404 ] &&
+  [ "$(timeout 10 python3 "$here/ws_client.py" status "$url/" "" foxglove.sdk.v1)" = 101 ] &&
   [ "$(timeout 10 python3 "$here/ws_client.py" status "$url/live" https://app.foxglove.dev)" = 403 ] &&
-  pass "Foxglove clients: without an Origin or from --http-origin; that origin may not open the page's stream" ||
+  pass "Foxglove clients (either subprotocol name): without an Origin or from --http-origin; that origin may not open the page's stream" ||
   fail "Foxglove origins"
 
-HK_NODE_MODULES=$node_modules timeout 120 node "$here/foxglove_client_test.mjs" "$url" S "$tmp/fox.json" 200 90 \
+HK_NODE_MODULES=$node_modules timeout 120 node "$here/foxglove_client_test.mjs" "$url" S "$tmp/fox.json" 400 90 \
   > "$tmp/client.log" 2>&1 &
 client_pid=$!
 timeout 150 "$controller" --name S --mode lockstep --steps $frames --domain $domain --wait-readers 2 \
@@ -56,6 +59,8 @@ controller_pid=$!
 timeout 150 "$plant" --robot sphere --sensors axis --noise 0.03 --name S --mode lockstep --frames $frames \
   --domain $domain --wait-readers 2 > "$tmp/p.log" 2>&1 &
 plant_pid=$!
+timeout 30 "$adversary" --attack observer-lies --victim S --partition S --seconds 5 --measure 0 \
+  --domain $domain > /dev/null 2> "$tmp/adversary.log" &
 wait $client_pid
 client_status=$?
 [ $client_status -eq 0 ] && [ -s "$tmp/fox.json" ] && pass "the Foxglove client read the robot's channels" ||
@@ -99,7 +104,7 @@ def same(decoded, table, key, fields):
         r = table.get(str(m[key]))
         if r is None or not all(close(get(m), float(r[col])) for col, get in fields):
             bad.append(m[key])
-    return len(decoded) >= 200 and not bad, f"{len(decoded)} decoded, mismatched at {bad[:5]}"
+    return len(decoded) >= 400 and not bad, f"{len(decoded)} decoded, mismatched at {bad[:5]}"
 d = fox["decoded"]
 n = len(d["hk/sensors"][0]["x"]) if d.get("hk/sensors") else 0
 ok, why = same(d.get("hk/sensors", []), sensors, "seq",
@@ -129,8 +134,14 @@ def sphere_ok(m):
         e["spheres"][0]["size"]["x"] == 1 and \
         all(math.dist([s["pose"]["position"][k] for k in "xyz"], [e["spheres"][0]["pose"]["position"][k] for k in "xyz"]) <= 0.25 * math.sqrt(3) + 1e-9
             for s in e["spheres"][1:])
-report(len(scene) >= 200 and all(sphere_ok(m) for m in scene),
+report(len(scene) >= 400 and all(sphere_ok(m) for m in scene),
        "the scene: the shell (1 m) and its three masses within their sliders' reach", json.dumps(scene[:1])[:1500])
+robot = json.load(open(f"{out}/monitor.json"))["robots"]["S"]
+report(robot["invalid_health"] >= 1 and robot["foreign_answers"] >= 1 and
+       all(x["rate_hz"] is not None for x in health) and
+       not any(a.get("value") == 99 for a in d.get("hk/param_status", [])),
+       "a peer's health with a NaN rate and its forged parameter answers are refused, not relayed",
+       json.dumps({k: robot[k] for k in ("invalid_health", "foreign_answers")}))
 h = fox["hostile"]
 names = ["not_json", "no_op", "unknown_op", "set_parameters", "client_advertise", "no_channel", "negative_id",
          "huge_id", "twice", "unsubscribe_none", "binary"]

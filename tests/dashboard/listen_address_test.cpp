@@ -46,3 +46,20 @@ TEST_CASE("OnlyTheServersOwnNamesMayBeItsHostAndItsPagesOrigin", "[dashboard]") 
   CHECK(host_allowed("192.168.1.5:9000", lan));
   CHECK_FALSE(host_allowed("localhost:9000", lan));
 }
+
+TEST_CASE("AnAllowedOriginIsASchemeAHostAndAPortNothingElse", "[dashboard][foxglove]") {
+  using hk::dashboard::origin_problem;
+  for (const char* good :
+       {"https://app.foxglove.dev", "http://localhost:8080", "http://10.0.0.2", "file://"}) {
+    INFO(good);
+    CHECK(origin_problem(good).empty());
+  }
+  for (const char* bad :
+       {"", "app.foxglove.dev", "https://", "https://App.Foxglove.dev", "https://a.dev/path",
+        "https://a.dev:", "https://a.dev:99999", "https://a.dev:80x", "https://a b", "https://-a",
+        "https://a.dev?x", "ftp://a.dev", "file:///etc", "null", "https://a.dev\"<x>"}) {
+    INFO(bad);
+    CHECK_FALSE(origin_problem(bad).empty());
+  }
+  CHECK_FALSE(origin_problem("https://" + std::string(100, 'a')).empty());
+}

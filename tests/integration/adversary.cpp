@@ -29,6 +29,8 @@
 //   drive         MotorFrames (all 1.0) for the victim's plant at --rate, as a second controller
 //   move-partition  a ControllerState writer matched in the partitions P, moved to the victim's
 //                 partition by set_qos, then states of the victim every 5 ms
+//   observer-lies what observers read, forged every 20 ms: the victim's plant health with a NaN
+//                 rate and latency, and a controller's answer that eps_c = 99 was applied
 // --measure 0: attack only (with the secure profile an attacker's identity may not read what
 // the measurement needs; hostile_peer_test.sh then measures from a second process, the
 // monitor's identity, running "--attack none" beside it). Prints one JSON line: {"attack", "sent",
@@ -84,8 +86,9 @@ static int run(int argc, char** argv) {
   CLI::App app{"Test peer: attacks a robot on the domain and measures its answer rate.",
                "hk_test_adversary"};
   app.add_option("--attack", attack)
-      ->check(CLI::IsMember({"none", "names", "other-robots", "nan-own", "spoof-own", "oversized",
-                             "wire-version", "schedule", "drive", "move-partition"}));
+      ->check(
+          CLI::IsMember({"none", "names", "other-robots", "nan-own", "spoof-own", "oversized",
+                         "wire-version", "schedule", "drive", "move-partition", "observer-lies"}));
   app.add_option("--victim", victim);
   app.add_option("--partition", partition, "the partition the attacks are written in");
   app.add_option("--seconds", seconds);
@@ -106,7 +109,8 @@ static int run(int argc, char** argv) {
   hk::common::DdsParticipant participant(domain, profile, "hk-test-adversary", "plant");
   using FrameWriter = hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType>;
   std::unique_ptr<FrameWriter> frames;
-  if (attack != "none" && attack != "schedule" && attack != "drive" && attack != "move-partition") {
+  if (attack != "none" && attack != "schedule" && attack != "drive" && attack != "move-partition" &&
+      attack != "observer-lies") {
     try {
       frames = std::make_unique<FrameWriter>(participant, hk::topics::kSensors, partition,
                                              hk::common::loop_writer_qos(0.01));
@@ -141,6 +145,16 @@ static int run(int argc, char** argv) {
   if (attack == "drive") {
     drive = std::make_unique<hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType>>(
         participant, hk::topics::kMotors, partition, hk::common::loop_writer_qos(0.01));
+  }
+  using HealthWriter = hk::common::TopicWriter<hk::DaemonHealth, hk::DaemonHealthPubSubType>;
+  using StatusWriter = hk::common::TopicWriter<hk::ParameterStatus, hk::ParameterStatusPubSubType>;
+  std::unique_ptr<HealthWriter> lie_health;
+  std::unique_ptr<StatusWriter> lie_answers;
+  if (attack == "observer-lies") {
+    lie_health = std::make_unique<HealthWriter>(participant, hk::topics::kHealth, partition,
+                                                hk::common::state_writer_qos());
+    lie_answers = std::make_unique<StatusWriter>(participant, hk::topics::kParamStatus, partition,
+                                                 hk::common::params_writer_qos());
   }
   using AnswerReader = hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType>;
   using HealthReader = hk::common::TopicReader<hk::DaemonHealth, hk::DaemonHealthPubSubType>;
@@ -251,6 +265,27 @@ static int run(int argc, char** argv) {
     if (attack == "none" || attack == "schedule") {
       if (measure) answers->wait(std::chrono::milliseconds(20));
       if (!measure) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      count_answers();
+      continue;
+    }
+    if (attack == "observer-lies") {
+      hk::DaemonHealth lie;
+      lie.robot(victim);
+      lie.daemon("plant");
+      lie.wire_version(hk::WIRE_VERSION_CURRENT);
+      lie.rate_hz(nan);
+      lie.wakeup_latency_p99_us(std::numeric_limits<double>::infinity());
+      lie.note("running");
+      lie_health->write(lie);
+      hk::ParameterStatus answer_lie;
+      answer_lie.robot(victim);
+      answer_lie.request_id(1);
+      answer_lie.name("eps_c");
+      answer_lie.result(hk::PARAM_APPLIED);
+      answer_lie.value(99);
+      lie_answers->write(answer_lie);
+      sent += 2;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
       count_answers();
       continue;
     }

@@ -64,6 +64,9 @@ std::uint32_t FoxgloveRelay::due(const std::string& robot, Channel channel) {
   RobotChannels& r = found->second;
   const std::uint32_t id = r.id[channel];
   if (id == 0 || !server_.subscribed(id)) return 0;
+  // Answers come in bursts (one per parameter of a list), health from three daemons at once,
+  // reports once a second: only the loop's streams are thinned.
+  if (channel == kParamStatus || channel == kHealth || channel == kMonitorReport) return id;
   const std::int64_t now = hk::common::monotonic_ns();
   if (r.last_sent_ns[channel] != 0 && now - r.last_sent_ns[channel] < min_interval_ns_) {
     ++thinned_;

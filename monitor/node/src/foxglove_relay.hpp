@@ -6,8 +6,8 @@
 // (foxglove_scene.hpp). A sample goes out only once the monitor has admitted it (valid name,
 // partition, pinned writer, size), serialized again by the type's own PubSubType (CDR with its
 // encapsulation header, as on the wire), and only while some client subscribes to it; a
-// channel's messages are thinned to at most max_hz (a 1 kHz robot would otherwise cost the
-// monitor a core per subscribed client), the thinned ones counted.
+// channel of the loop (sensors, motors, state, pose, scene) is thinned to at most max_hz (a 1 kHz
+// robot would otherwise cost the monitor a core per subscribed client), the thinned ones counted.
 
 #include <array>
 #include <cstdint>
@@ -42,7 +42,10 @@ class FoxgloveRelay {
     if (id == 0) return;
     payload_.length = 0;
     payload_.pos = 0;
-    if (!type.serialize(&sample, &payload_)) return;
+    if (!type.serialize(&sample, &payload_)) {
+      ++not_serialized_;
+      return;
+    }
     send(id, payload_.data, payload_.length);
   }
 
@@ -51,6 +54,7 @@ class FoxgloveRelay {
   void scene(const std::string& robot, const hk::dashboard::ScenePose& pose);
 
   std::uint64_t thinned() const { return thinned_; }
+  std::uint64_t not_serialized() const { return not_serialized_; }
 
  private:
   struct RobotChannels {
@@ -64,7 +68,7 @@ class FoxgloveRelay {
 
   hk::dashboard::DashboardServer& server_;
   std::int64_t min_interval_ns_;
-  std::uint64_t thinned_ = 0;
+  std::uint64_t thinned_ = 0, not_serialized_ = 0;
   std::map<std::string, RobotChannels> channels_;
   eprosima::fastrtps::rtps::SerializedPayload_t payload_;  // reused: sized once
 };

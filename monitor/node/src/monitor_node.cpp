@@ -462,6 +462,16 @@ class MonitorLoop {
         log_other_version(r->name, "health sample", health_sample_.wire_version());
         continue;
       }
+      if (!std::isfinite(health_sample_.rate_hz()) ||
+          !std::isfinite(health_sample_.wakeup_latency_p50_us()) ||
+          !std::isfinite(health_sample_.wakeup_latency_p99_us()) ||
+          !std::isfinite(health_sample_.wakeup_latency_max_us())) {
+        ++r->invalid_health;
+        rejections_.event(hk::common::monotonic_ns(), "invalid health sample",
+                          "%s: the %s's rate or wake-up latency is NaN or Inf", r->name.c_str(),
+                          daemon.c_str());
+        continue;
+      }
       r->health[daemon] = health_sample_;
       if (relay_) relay_->relay(r->name, FoxgloveRelay::kHealth, health_type_, health_sample_);
       hk::monitor::RobotRecords::HealthRecord h;
@@ -556,6 +566,18 @@ class MonitorLoop {
     while (answers_ && answers_->take(answer_sample_, writer)) {
       MonitoredRobot* r = existing(answer_sample_.robot().to_string());
       if (r == nullptr || !r->live || !accepted(r->name, writer)) continue;
+      // Only the robot's controller answers: the participant of its pinned motor writer.
+      const hk::common::WriterGuid none{};
+      if (r->motor_writer.writer() == none ||
+          !hk::common::same_participant(writer, r->motor_writer.writer())) {
+        ++r->foreign_answers;
+        rejections_.event(hk::common::monotonic_ns(), "parameter answer of another participant",
+                          "%s: an hk/param_status sample from writer %s, not of the controller "
+                          "it follows (%s)",
+                          r->name.c_str(), hk::common::guid_text(writer).c_str(),
+                          hk::common::guid_text(r->motor_writer.writer()).c_str());
+        continue;
+      }
       hk::dashboard::ParameterAnswer a;
       a.step = answer_sample_.step();
       a.t = r->monitor->analysis().sim_time_s();
@@ -709,6 +731,8 @@ class MonitorLoop {
                               {"foxglove_messages_sent", d.foxglove_messages_sent},
                               {"foxglove_messages_dropped", d.foxglove_messages_dropped},
                               {"foxglove_messages_thinned", relay_ ? relay_->thinned() : 0},
+                              {"foxglove_not_serialized", relay_ ? relay_->not_serialized() : 0},
+                              {"foxglove_statuses_not_sent", d.foxglove_statuses_not_sent},
                               {"foxglove_requests_refused", d.foxglove_requests_refused},
                               {"channels_advertised", d.channels_advertised},
                               {"channels_refused", d.channels_refused}};
@@ -736,6 +760,8 @@ class MonitorLoop {
                                  {"non_finite_models", c.non_finite_models},
                                  {"foreign_frames", r.foreign_frames},
                                  {"invalid_frames", r.invalid_frames},
+                                 {"invalid_health", r.invalid_health},
+                                 {"foreign_answers", r.foreign_answers},
                                  {"sample_rate_hz", a.sample_rate_hz()},
                                  {"sim_time_s", a.sim_time_s()},
                                  {"figures", !o_.no_figures && figures_ok}};

@@ -39,6 +39,7 @@ struct MonitoredRobot {
   // analysis (a spoofer's seq jumps would otherwise restart the spectra on every frame).
   hk::common::WriterPin sensor_writer{kPinRelease_ns}, motor_writer{kPinRelease_ns};
   std::uint64_t foreign_frames = 0, invalid_frames = 0;
+  std::uint64_t invalid_health = 0, foreign_answers = 0;  // refused: NaN, not its controller's
 };
 
 // Prints the view of every robot to stdout: live (redrawn in place) or one line per robot.

@@ -10,6 +10,7 @@
 // followed. Up to kMaxTracked other writers are remembered, so duplicates can be reported.
 // No DDS here: a writer is its 16-byte GUID. Not thread-safe (the caller holds a lock).
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +22,12 @@ using WriterGuid = std::array<std::uint8_t, 16>;
 
 // "01.0f.2a.3c.4d.5e.6f.70.81.92.a3.b4|0.0.1.3" (prefix | entity id), as Fast DDS prints GUIDs.
 std::string guid_text(const WriterGuid& guid);
+
+// Whether two writers belong to one participant (the same 12-byte GUID prefix): a daemon's
+// writers on other topics are known by the prefix of the writer pinned on one.
+inline bool same_participant(const WriterGuid& a, const WriterGuid& b) {
+  return std::equal(a.begin(), a.begin() + 12, b.begin());
+}
 // The same into `out` (at least kGuidTextSize bytes), without allocating.
 inline constexpr std::size_t kGuidTextSize = 64;
 void format_guid(const WriterGuid& guid, char* out);

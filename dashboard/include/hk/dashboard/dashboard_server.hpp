@@ -4,12 +4,12 @@
 // start-up: index.html, dashboard.js, dashboard.css and uPlot's script and style; no request
 // path ever reaches the file system), for its live stream (WebSocket at /live: every frame
 // given to publish() goes to every page), and for Foxglove clients (a WebSocket at / asking for
-// the subprotocol foxglove.websocket.v1, foxglove_protocol.hpp: the channels given to
-// advertise(), and each message given to publish_message() to the clients subscribed to it).
-// Built on websocketpp (Debian's libwebsocketpp-dev) over standalone Asio, on a thread of its
-// own: publish() only hands a frame over, so neither the server nor a browser can slow the
-// caller. A client is greeted with {"type": "hello", "control": true|false}.
-// Bounds, each counted and logged (rate-limited) when reached:
+// the subprotocol foxglove.websocket.v1 or its new name foxglove.sdk.v1, foxglove_protocol.hpp: the
+// channels given to advertise(), and each message given to publish_message() to the clients
+// subscribed to it). Built on websocketpp (Debian's libwebsocketpp-dev) over standalone Asio, on a
+// thread of its own: publish() only hands a frame over, so neither the server nor a browser can
+// slow the caller. A client is greeted with {"type": "hello", "control": true|false}. Bounds, each
+// counted and logged (rate-limited) when reached:
 //   - frames and messages handed over but not yet sent: max_pending_frames, and
 //     max_pending_bytes of them (then publish() and publish_message() drop);
 //   - per client, bytes queued for its socket: client_backlog_bytes. A client above it (a slow or
@@ -17,7 +17,8 @@
 //     {"type": "client", "dropped": N}, its total so far, which the page shows (a Foxglove
 //     client gets a status warning instead);
 //   - clients: max_clients, counting handshakes under way (further handshakes get 503); a client
-//     that stays above its backlog for stall_close_s is closed (it holds a slot otherwise);
+//     that stays above its backlog for stall_close_s is closed (it holds a slot otherwise),
+//     checked once a second; it gets no pongs meanwhile;
 //   - connections of any kind at once (open TCP connections, handshakes, page requests):
 //     max_connections (a further one is closed at once); a handshake has 5 s to finish;
 //   - pings from a client: ping_burst at once, then ping_rate a second (each answered with a
@@ -74,6 +75,7 @@ struct DashboardCounters {
   std::uint64_t foxglove_clients_served = 0, foxglove_messages_sent = 0;
   std::uint64_t foxglove_messages_dropped = 0, foxglove_requests_refused = 0;
   std::uint64_t channels_advertised = 0, channels_refused = 0;
+  std::uint64_t foxglove_statuses_not_sent = 0;  // a client's backlog was full
 };
 
 class DashboardServer {

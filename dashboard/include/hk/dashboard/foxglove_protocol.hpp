@@ -18,6 +18,8 @@
 namespace hk::dashboard {
 
 inline constexpr const char* kFoxgloveSubprotocol = "foxglove.websocket.v1";
+// The same protocol under the name Foxglove's newer clients offer (taken as well).
+inline constexpr const char* kFoxgloveSdkSubprotocol = "foxglove.sdk.v1";
 
 // One advertised channel: a topic of one robot, with its schema.
 struct FoxgloveChannel {

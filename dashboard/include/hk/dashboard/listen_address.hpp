@@ -28,8 +28,9 @@ bool host_allowed(const std::string& host_header, const ListenAddress& listen);
 bool origin_allowed(const std::string& origin, const ListenAddress& listen);
 
 // Empty when `text` is an origin another page may be allowed from (hk-monitor --http-origin,
-// such as https://app.foxglove.dev): "http://" or "https://", a host name of letters, digits,
-// dots and dashes, an optional ":PORT", nothing after; else what is wrong with it.
+// such as https://app.foxglove.dev): "http://" or "https://", a host name of lower-case letters,
+// digits, dots and dashes, an optional ":PORT", nothing after; or "file://", the Origin of a
+// desktop app's page (Electron: Foxglove's and Lichtblick's desktop apps); else what is wrong.
 std::string origin_problem(const std::string& text);
 
 }  // namespace hk::dashboard

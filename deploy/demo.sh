@@ -58,9 +58,11 @@ echo "demo: $scenario for $minutes simulated minutes ($frames frames at 50 Hz), 
 # The monitor's live view on this terminal (refreshed in place; plain lines when piped).
 window=2
 [ "$sensors" = ir ] && window=10
+terrain=()  # the page draws the basin's contours (the plant's default curvature)
+[ "$env" = basin ] && terrain=(--basin-curvature 0.05)
 hk_start "$out/monitor.log" /dev/stdout build/monitor/hk-monitor --robot demo --domain $domain \
   --out "$out" --idle-exit 3 --sensor-window $window --sensor-hop 1 --figures-every 30 \
-  --http "127.0.0.1:$port"
+  --http "127.0.0.1:$port" "${terrain[@]}"
 monitor_pid=$HK_STARTED
 for _ in $(seq 100); do
   url=$(sed -n 's/.*dashboard at \(http:[^ ]*\).*/\1/p' "$out/monitor.log")

@@ -42,12 +42,13 @@ void write_all(int fd, std::string_view contents, const std::string& tmp) {
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, std::string_view contents) {
+void write_file_atomically(const std::string& path, std::string_view contents, unsigned mode) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   // A new file, never one that is there already: a leftover of a dead process with this pid is
   // removed first, and a symbolic link planted under this name is not followed (O_EXCL).
   ::unlink(tmp.c_str());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
+                        static_cast<mode_t>(mode));
   if (fd < 0) throw system_error("cannot create", tmp);
   try {
     write_all(fd, contents, tmp);

@@ -14,6 +14,7 @@
 #include <thread>
 #include <utility>
 
+#include <nlohmann/json.hpp>
 #include <websocketpp/config/asio_no_tls.hpp>
 #include <websocketpp/server.hpp>
 
@@ -67,6 +68,15 @@ std::map<std::string, PageFile> load_page(const std::string& root) {
   files["/uPlot.iife.min.js"] = {js, read_whole(uplot + "uPlot.iife.min.js")};
   files["/uPlot.min.css"] = {css, read_whole(uplot + "uPlot.min.css")};
   return files;
+}
+
+// {"type": "hello", "control": BOOL, "terrain": {"basin_curvature", "rim_radius_m"} or null}.
+std::string hello_json(const DashboardServerConfig& c) {
+  nlohmann::json hello = {{"type", "hello"}, {"control", c.accept_commands}, {"terrain", nullptr}};
+  if (c.basin_curvature > 0) {
+    hello["terrain"] = {{"basin_curvature", c.basin_curvature}, {"rim_radius_m", c.basin_rim_m}};
+  }
+  return hello.dump();
 }
 
 }  // namespace
@@ -182,16 +192,32 @@ class DashboardServer::Impl {
     return true;
   }
 
-  std::vector<std::string> take_commands() {
-    std::vector<std::string> out;
+  std::vector<DashboardServer::Command> take_commands() {
+    std::vector<DashboardServer::Command> out;
     std::lock_guard<std::mutex> lock(inbox_mutex_);
-    for (auto& [h, text] : inbox_) {
-      taken_.push_back(h);
-      out.push_back(std::move(text));
+    for (auto& waiting : inbox_) {
+      taken_.push_back(waiting.handle);
+      out.push_back({waiting.client, std::move(waiting.text)});
     }
     inbox_.clear();
     counters_.commands_taken += out.size();
     return out;
+  }
+
+  void reply(std::uint64_t client, std::string text) {
+    if (!hand_over(text.size())) return;
+    auto shared = std::make_shared<const std::string>(std::move(text));
+    asio::post(server_.get_io_service(), [this, client, shared] {
+      handed_over(shared->size());
+      for (auto& [h, c] : clients_) {
+        if (c.id != client) continue;
+        Server::connection_ptr con = open_connection(h);
+        if (con && con->get_buffered_amount() <= config_.client_backlog_bytes) {
+          con->send(*shared, websocketpp::frame::opcode::text);
+        }
+        return;
+      }
+    });
   }
 
   DashboardCounters counters() const {
@@ -218,6 +244,7 @@ class DashboardServer::Impl {
     c.channels_advertised = counters_.channels_advertised;
     c.channels_refused = counters_.channels_refused;
     c.foxglove_statuses_not_sent = counters_.foxglove_statuses_not_sent;
+    c.streams_without_token = counters_.streams_without_token;
     return c;
   }
 
@@ -229,6 +256,7 @@ class DashboardServer::Impl {
     double ping_tokens = 0;
     std::int64_t ping_refill_ns = 0;
     std::size_t commands_waiting = 0;  // in the inbox, not yet taken
+    std::uint64_t id = 0;              // 1, 2, ...: who sent a command
     bool foxglove = false;
     std::map<std::uint32_t, std::uint32_t> subscriptions;  // Foxglove: subscription -> channel
     std::map<std::uint32_t, std::uint32_t> by_channel;     // channel -> subscription
@@ -306,7 +334,7 @@ class DashboardServer::Impl {
     std::atomic<std::uint64_t> foxglove_clients_served{0}, foxglove_messages_sent{0};
     std::atomic<std::uint64_t> foxglove_messages_dropped{0}, foxglove_requests_refused{0};
     std::atomic<std::uint64_t> channels_advertised{0}, channels_refused{0};
-    std::atomic<std::uint64_t> foxglove_statuses_not_sent{0};
+    std::atomic<std::uint64_t> foxglove_statuses_not_sent{0}, streams_without_token{0};
   };
 
   void refuse(Server::connection_ptr con, websocketpp::http::status_code::value code,
@@ -362,8 +390,14 @@ class DashboardServer::Impl {
              "a stream from origin '" + hk::common::log_excerpt(origin) + "'");
       return false;
     }
-    if (con->get_resource() != (foxglove ? "/" : "/live")) {
+    const std::string& resource = con->get_resource();
+    if (resource.substr(0, resource.find('?')) != (foxglove ? "/" : "/live")) {
       refuse(con, status::not_found, "dashboard stream refused", "a stream of no known path");
+      return false;
+    }
+    if (!resource_has_token(resource, config_.token)) {
+      ++counters_.streams_without_token;
+      refuse(con, status::unauthorized, "dashboard stream refused", "a stream without the token");
       return false;
     }
     if (foxglove) {
@@ -418,7 +452,7 @@ class DashboardServer::Impl {
       return;
     }
     ++client.commands_waiting;
-    inbox_.push_back({h, message->get_payload()});
+    inbox_.push_back({h, client.id, message->get_payload()});
   }
 
   // Server's thread, under inbox_mutex_: the clients whose commands were taken since.
@@ -521,6 +555,7 @@ class DashboardServer::Impl {
     Client fresh;
     fresh.ping_tokens = config_.ping_burst;
     fresh.ping_refill_ns = now_ns();
+    fresh.id = ++next_client_id_;
     Server::connection_ptr con = server_.get_con_from_hdl(h);
     const std::string& subprotocol = con->get_subprotocol();
     fresh.foxglove = subprotocol == kFoxgloveSubprotocol || subprotocol == kFoxgloveSdkSubprotocol;
@@ -532,10 +567,7 @@ class DashboardServer::Impl {
       server_.send(h, advertise_all_, websocketpp::frame::opcode::text, ec);
       ++counters_.foxglove_clients_served;
     } else {
-      server_.send(h,
-                   std::string("{\"type\":\"hello\",\"control\":") +
-                       (config_.accept_commands ? "true" : "false") + "}",
-                   websocketpp::frame::opcode::text, ec);
+      server_.send(h, hello_, websocketpp::frame::opcode::text, ec);
     }
     ++counters_.clients_served;
     counters_.clients_now = clients_.size();
@@ -670,16 +702,23 @@ class DashboardServer::Impl {
   std::vector<connection_hdl> connections_, handshakes_;                       // server's thread
   std::atomic<std::size_t> pending_{0}, pending_bytes_{0};
   std::mutex inbox_mutex_;
-  std::vector<std::pair<connection_hdl, std::string>> inbox_;  // under inbox_mutex_
-  std::vector<connection_hdl> taken_;                          // under inbox_mutex_
-  std::map<std::uint32_t, FoxgloveChannel> channels_;          // server's thread, by id
-  std::string advertise_all_ = foxglove_advertise({});         // server's thread
+  struct Waiting {
+    connection_hdl handle;
+    std::uint64_t client;
+    std::string text;
+  };
+  std::vector<Waiting> inbox_;                          // under inbox_mutex_
+  std::uint64_t next_client_id_ = 0;                    // server's thread
+  std::vector<connection_hdl> taken_;                   // under inbox_mutex_
+  std::map<std::uint32_t, FoxgloveChannel> channels_;   // server's thread, by id
+  std::string advertise_all_ = foxglove_advertise({});  // server's thread
   std::atomic<std::uint32_t> next_channel_{0};
   // Foxglove clients subscribed, per channel id (1..max_channels): read by subscribed().
   std::unique_ptr<std::atomic<int>[]> subscribers_ {
     new std::atomic<int>[ config_.max_channels + 1 ]()
   };
   std::string message_scratch_;  // server's thread
+  const std::string hello_ = hello_json(config_);
   const std::string session_ = std::to_string(now_ns());
   Counters counters_;
   hk::common::RateLimitedLog events_{"hk-monitor", {}, &info_sink};
@@ -695,7 +734,12 @@ int DashboardServer::port() const { return impl_->port(); }
 std::string DashboardServer::url() const { return impl_->url(); }
 bool DashboardServer::publish(std::string frame) { return impl_->publish(std::move(frame)); }
 DashboardCounters DashboardServer::counters() const { return impl_->counters(); }
-std::vector<std::string> DashboardServer::take_commands() { return impl_->take_commands(); }
+std::vector<DashboardServer::Command> DashboardServer::take_commands() {
+  return impl_->take_commands();
+}
+void DashboardServer::reply(std::uint64_t client, std::string text) {
+  impl_->reply(client, std::move(text));
+}
 std::string DashboardServer::foxglove_url() const { return impl_->foxglove_url(); }
 std::uint32_t DashboardServer::advertise(FoxgloveChannel channel) {
   return impl_->advertise(std::move(channel));

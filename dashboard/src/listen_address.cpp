@@ -44,6 +44,28 @@ bool origin_allowed(const std::string& origin, const ListenAddress& listen) {
   return origin.rfind(prefix, 0) == 0 && host_allowed(origin.substr(prefix.size()), listen);
 }
 
+bool resource_has_token(const std::string& resource, const std::string& token) {
+  if (token.empty()) return true;
+  const std::size_t query = resource.find('?');
+  if (query == std::string::npos) return false;
+  std::size_t at = query + 1;
+  while (at <= resource.size()) {
+    std::size_t end = resource.find('&', at);
+    if (end == std::string::npos) end = resource.size();
+    const std::string pair = resource.substr(at, end - at);
+    if (pair.rfind("token=", 0) == 0) {
+      const std::string given = pair.substr(6);
+      unsigned char differ = given.size() == token.size() ? 0 : 1;
+      for (std::size_t i = 0; i < token.size(); ++i) {
+        differ |= static_cast<unsigned char>(token[i] ^ (i < given.size() ? given[i] : 0));
+      }
+      return differ == 0;
+    }
+    at = end + 1;
+  }
+  return false;
+}
+
 std::string origin_problem(const std::string& text) {
   const std::string expected =
       "expected http(s)://HOST[:PORT] in lower case, e.g. https://app.foxglove.dev, or file://";

@@ -11,10 +11,13 @@ const REDRAW_MS = 250;  // a robot's panels are redrawn at most this often
 const PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b"];
 
 // latency_ms: per frame drawn, wall clock now minus the publication stamps of its first and
-// last sensor frame (the same machine's clock), for the benchmark; the newest MAX_POINTS.
+// last sensor frame (the same machine's clock), and when it was drawn (at_s, seconds since the
+// page's start), for the benchmark; the newest MAX_POINTS.
 // robots: keyed by robot name, without a prototype (a robot may be called "constructor").
+// terrain: from the hello, {basin_curvature, rim_radius_m} of hk-monitor --basin-curvature, or null.
 const state = { robots: Object.create(null), frames: 0, droppedForUs: 0, errors: [], control: false, socket: null,
-                latency_ms: { first: [], last: [] }, busy_ms: { read: 0, draw: 0 } };
+                terrain: null, refused: [],
+                latency_ms: { first: [], last: [], at_s: [] }, busy_ms: { read: 0, draw: 0 } };
 window.hkDashboard = state;
 
 function fmt(v) {
@@ -56,6 +59,34 @@ function chart(el, labels, opts = {}) {
                      legend: { live: false }, hooks }, data, el);
 }
 
+// The basin's contours on the path: the bowl z = k r^2 at every fifth of its rim height (circles
+// about the bottom, at r = R sqrt(i / 5)), dotted; the rim solid. el.dataset.contours: how many.
+function drawContours(u, el) {
+  const t = state.terrain;
+  if (!t || !(t.basin_curvature > 0)) return;
+  const ctx = u.ctx;
+  const cx = u.valToPos(0, "x", true), cy = u.valToPos(0, "y", true);
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(u.bbox.left, u.bbox.top, u.bbox.width, u.bbox.height);
+  ctx.clip();
+  ctx.strokeStyle = "#888";
+  ctx.lineWidth = 1;
+  let drawn = 0;
+  for (let i = 1; i <= 5; i++) {
+    const r = t.rim_radius_m * Math.sqrt(i / 5);
+    const rx = Math.abs(u.valToPos(r, "x", true) - cx), ry = Math.abs(u.valToPos(r, "y", true) - cy);
+    if (!Number.isFinite(rx) || !Number.isFinite(ry)) continue;
+    ctx.setLineDash(i === 5 ? [] : [2, 4]);
+    ctx.beginPath();
+    ctx.ellipse(cx, cy, rx, ry, 0, 0, 2 * Math.PI);
+    ctx.stroke();
+    drawn++;
+  }
+  ctx.restore();
+  el.dataset.contours = String(drawn);
+}
+
 function pathChart(el) {
   const width = Math.max(380, el.clientWidth || 420);
   return new uPlot({
@@ -63,6 +94,7 @@ function pathChart(el) {
     scales: { x: { time: false, auto: true }, y: { auto: true } },
     axes: [{ label: "x (m)" }, { label: "y (m)" }],
     legend: { show: false },
+    hooks: { draw: [(u) => drawContours(u, el)] },
     series: [{}, { label: "path", stroke: PALETTE[0], width: 1.5, points: { show: false },
                    facets: [{ scale: "x", auto: true }, { scale: "y", auto: true }] }],
   }, [null, [[], []]], el);
@@ -384,6 +416,7 @@ function drawRobot(r) {
     const now = Date.now();
     append(state.latency_ms.first, [now - r.pendingStamps[0]]);
     append(state.latency_ms.last, [now - r.pendingStamps[1]]);
+    append(state.latency_ms.at_s, [performance.now() / 1000]);  // since the page's start
     r.pendingStamps = null;
   }
   // After uPlot's own redraws, which run as microtasks queued by setData.
@@ -392,7 +425,9 @@ function drawRobot(r) {
 
 function connect(delay_ms) {
   const conn = document.getElementById("connection");
-  const ws = new WebSocket(`ws://${location.host}/live`);
+  // The page's own URL carries the token when the monitor asks for one (--http-token).
+  const token = new URLSearchParams(location.search).get("token");
+  const ws = new WebSocket(`ws://${location.host}/live${token ? "?token=" + encodeURIComponent(token) : ""}`);
   state.socket = ws;
   ws.onopen = () => { conn.textContent = "live"; conn.dataset.state = "open"; delay_ms = 500; };
   ws.onmessage = (event) => {
@@ -402,7 +437,17 @@ function connect(delay_ms) {
     if (f.type === "robot") onRobotFrame(f);
     if (f.type === "hello") {
       state.control = f.control;
+      state.terrain = f.terrain && typeof f.terrain === "object" ? f.terrain : null;
       for (const r of Object.values(state.robots)) r.node.querySelector(".param-form").hidden = !f.control;
+    }
+    if (f.type === "refused") {  // a command of this page the monitor did not send on
+      const r = typeof f.robot === "string" ? state.robots[f.robot] : undefined;
+      const text = `refused: ${f.reason}`;
+      state.refused.push(text);
+      if (r) r.node.querySelector(".form-status").textContent = text;
+      const n = document.getElementById("refused");
+      n.hidden = false;
+      n.textContent = text;
     }
     if (f.type === "client") {
       state.droppedForUs = f.dropped;

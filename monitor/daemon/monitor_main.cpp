@@ -86,6 +86,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str()
       ->needs(http);
+  app.add_option("--basin-curvature", o.basin_curvature,
+                 "the robots run in hk-plant's basin of this curvature (its --basin-curvature, "
+                 "1/m; rim at r = 5 m): the dashboard draws its contours on the path. 0: flat")
+      ->check(CLI::Range(0.0, 0.12))
+      ->capture_default_str()
+      ->needs(http);
+  app.add_option("--http-token", o.http_token_file,
+                 "the page's stream and Foxglove clients need a token (made at start-up, written "
+                 "to this file with mode 0600): open http://HOST:PORT/?token=TOKEN, and "
+                 "ws://HOST:PORT/?token=TOKEN in Foxglove")
+      ->needs(http);
   app.add_option("--http-root", o.http_root, "the dashboard page's files")->capture_default_str();
   app.add_option("--http-every", o.http_every_s, "seconds between the dashboard's frames")
       ->check(CLI::Range(0.02, 10.0))

@@ -61,12 +61,17 @@ def pct(values, q):
     return round(v[min(len(v) - 1, int(q * len(v)))], 1) if v else None
 first = [x for p in pages for x in p["latency_ms"]["first"]]
 last = [x for p in pages for x in p["latency_ms"]["last"]]
+# The same after each page's first 10 s (its start-up, with three browsers launching beside the
+# robots): whether the tail is the start or a steady one.
+steady = [x for p in pages for x, at in zip(p["latency_ms"]["last"], p["latency_ms"].get("at_s", []))
+          if at >= 10]
 run = {"clients": int(sys.argv[3]), "robots_seen": len(m["robots"]),
        "monitor_cpu_percent": round(100 * m["cpu_s"] / float(sys.argv[4]), 1),
        "missed_frames": sum(r["missed_sensor_frames"] for r in m["robots"].values())}
 if pages:
     run.update({"latency_newest_sample_ms": {"median": pct(last, 0.5), "p99": pct(last, 0.99)},
                 "latency_oldest_sample_ms": {"median": pct(first, 0.5), "p99": pct(first, 0.99)},
+                "latency_newest_sample_after_10s_ms": {"median": pct(steady, 0.5), "p99": pct(steady, 0.99)},
                 "frames_drawn": len(last),
                 "page_busy_ms": [p["busy_ms"] for p in pages], "frames_dropped_for_pages": sum(p["dropped"] for p in pages),
                 "dashboard": m.get("dashboard")})

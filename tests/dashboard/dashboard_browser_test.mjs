@@ -57,6 +57,8 @@ try {
       form_status: q(".form-status").textContent,
       answers_shown: [...q("ol.answers").querySelectorAll("li")].map((li) => li.textContent),
       n: r.n, m: r.m,
+      contours: q('[data-panel="path"]').dataset.contours || "0",
+      terrain: window.hkDashboard.terrain,
       errors: window.hkDashboard.errors,
     };
   });
@@ -73,6 +75,12 @@ try {
       const r = Object.values(window.hkDashboard.robots)[0];
       return r.marks.length > 0 && r.inForce.eps_c === 0.05;
     }, { timeout: 20000, polling: 100 });
+    // A command the monitor refuses (a robot it does not track): the page is told why.
+    await page.evaluate(() => window.hkDashboard.socket.send(
+      JSON.stringify({ type: "set", robot: "nobody", name: "eps_c", value: 1 })));
+    await page.waitForFunction(() => window.hkDashboard.refused.length > 0, { timeout: 10000, polling: 100 });
+    result.refused = await page.evaluate(() => ({ list: window.hkDashboard.refused,
+                                                  shown: document.getElementById("refused").textContent }));
   }
   await new Promise((done) => setTimeout(done, 3000));
   await page.waitForFunction((step) => {

@@ -5,7 +5,8 @@
 #     clients than allowed, a client that never reads (its frames are dropped, the monitor's
 #     records stay complete);
 #   - the page in headless Chromium (dashboard_browser_test.mjs): every panel has data, the values
-#     change, det A shown at a step equals the monitor's record of that step, no console error.
+#     change, det A shown at a step equals the monitor's record of that step, no console error; the
+#     robot runs in the basin and the path shows its contours.
 # Usage: dashboard_test.sh HK_PLANT HK_CONTROLLER HK_MONITOR NODE_MODULES [SCREENSHOT]
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
@@ -70,7 +71,7 @@ python3 -c 'import json, sys; d = json.load(open(sys.argv[1]))["dashboard"]; sys
   pass "without --http-control a command is counted, logged and ignored; the floods are counted" || fail "control off"
 
 timeout 150 "$monitor" --all --domain $domain --out "$tmp/out" --view none --idle-exit 3 --no-figures \
-  --http 127.0.0.1:0 --http-max-clients 2 --http-control > /dev/null 2> "$tmp/monitor.log" &
+  --http 127.0.0.1:0 --http-max-clients 2 --http-control --basin-curvature 0.05 > /dev/null 2> "$tmp/monitor.log" &
 monitor_pid=$!
 url=""
 for _ in $(seq 100); do
@@ -110,7 +111,7 @@ timeout 150 "$controller" --name S --mode lockstep --steps $frames --domain $dom
   --c-init 0 --a-init 0.1 --init-random 0.05 --eps-c 0.1 --eps-a 0.05 --damping 0.001 --reg 0.001 \
   --clip-c 0.01 --clip-a 0.1 --noise 0.05 --state-every 5 > "$tmp/c.log" 2>&1 &
 controller_pid=$!
-timeout 150 "$plant" --robot sphere --sensors axis --noise 0.03 --name S --mode lockstep --frames $frames \
+timeout 150 "$plant" --robot sphere --sensors axis --env basin --noise 0.03 --name S --mode lockstep --frames $frames \
   --domain $domain --wait-readers 2 > "$tmp/p.log" 2>&1 &
 plant_pid=$!
 wait $browser_pid
@@ -152,6 +153,10 @@ check "the page shows the parameters in force (asked of the controller at its st
 check "a parameter set from the page reaches the controller, which applies it; the page says so" \
   'page["second"]["in_force"]["eps_c"] == 0.05 and "eps_c: applied" in page["second"]["form_status"]'
 check "the change is marked on the time axes" 'page["second"]["marks"] == ["eps_c = 0.05"]'
+check "a command the monitor refuses is answered on the page with the reason" \
+  'page["refused"]["shown"] == "refused: no such robot tracked"'
+check "the path shows the basin's contours (--basin-curvature 0.05: five, rim at 5 m)" \
+  'page["second"]["contours"] == "5" and page["second"]["terrain"] == {"basin_curvature": 0.05, "rim_radius_m": 5}'
 grep -q "parameter request from the dashboard: S: eps_c = 0.05" "$tmp/monitor.log" &&
   pass "the monitor logs the page's request" || fail "no log of the page's request"
 

@@ -28,6 +28,24 @@ timeout 10 "$monitor" --http 127.0.0.1:0 --http-origin "https://x.example/path" 
 [ $? -eq 2 ] && grep -q -- "--http-origin" "$tmp/bad.log" && pass "--http-origin takes an origin only (no path)" ||
   fail "--http-origin with a path"
 
+# --http-token: the streams open only with the token of the file it writes (mode 0600).
+timeout 20 "$monitor" --domain $domain --out "$tmp/tok" --view none --no-figures --duration 6 \
+  --http 127.0.0.1:0 --http-token "$tmp/token" > /dev/null 2> "$tmp/token.log" &
+token_pid=$!
+for _ in $(seq 100); do [ -s "$tmp/token" ] && break; sleep 0.1; done
+tok_url=$(sed -n 's/.*dashboard at http:\/\/\([0-9.:]*\).*/\1/p' "$tmp/token.log")
+token=$(cat "$tmp/token" 2> /dev/null)
+ws_status() { timeout 10 python3 "$here/ws_client.py" status "$@"; }
+[ "$(stat -c %a "$tmp/token" 2> /dev/null)" = 600 ] && [ ${#token} -eq 32 ] &&
+  [ "$(ws_status "ws://$tok_url/live")" = 401 ] && [ "$(ws_status "ws://$tok_url/live?token=${token%?}x")" = 401 ] &&
+  [ "$(ws_status "ws://$tok_url/?token=wrong" "" foxglove.websocket.v1)" = 401 ] &&
+  [ "$(ws_status "ws://$tok_url/live?token=$token")" = 101 ] &&
+  [ "$(ws_status "ws://$tok_url/?token=$token" "" foxglove.websocket.v1)" = 101 ] &&
+  [ "$(curl -s -o /dev/null -w "%{http_code}" --max-time 5 "http://$tok_url/?token=$token")" = 200 ] &&
+  pass "--http-token: a 128-bit token in a 0600 file; streams without it get 401, with it open" ||
+  fail "--http-token (mode $(stat -c %a "$tmp/token" 2> /dev/null), token '${token}')"
+wait $token_pid
+
 timeout 150 "$monitor" --all --domain $domain --out "$tmp/out" --view none --idle-exit 3 --no-figures \
   --http 127.0.0.1:0 --http-origin https://app.foxglove.dev > /dev/null 2> "$tmp/monitor.log" &
 monitor_pid=$!

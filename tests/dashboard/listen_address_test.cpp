@@ -63,3 +63,17 @@ TEST_CASE("AnAllowedOriginIsASchemeAHostAndAPortNothingElse", "[dashboard][foxgl
   }
   CHECK_FALSE(origin_problem("https://" + std::string(100, 'a')).empty());
 }
+
+TEST_CASE("AStreamOpensWithItsTokenOnlyWhenOneIsSet", "[dashboard]") {
+  using hk::dashboard::resource_has_token;
+  CHECK(resource_has_token("/live", ""));
+  CHECK(resource_has_token("/live?token=abc", ""));
+  CHECK(resource_has_token("/live?token=abc", "abc"));
+  CHECK(resource_has_token("/?x=1&token=abc", "abc"));
+  for (const char* bad :
+       {"/live", "/live?", "/live?token=", "/live?token=ab", "/live?token=abcd", "/live?token=ABC",
+        "/live?tokens=abc", "/live?x=token=abc", "/live?token=abc%00", "/live#token=abc"}) {
+    INFO(bad);
+    CHECK_FALSE(resource_has_token(bad, "abc"));
+  }
+}

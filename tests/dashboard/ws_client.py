@@ -30,7 +30,8 @@ def handshake(url, origin=None, small_buffer=False, subprotocol=None):
     s.settimeout(10)
     s.connect((u.hostname, u.port))
     key = base64.b64encode(os.urandom(16)).decode()
-    lines = [f"GET {u.path or '/'} HTTP/1.1", f"Host: {u.hostname}:{u.port}", "Upgrade: websocket",
+    target = (u.path or "/") + (f"?{u.query}" if u.query else "")
+    lines = [f"GET {target} HTTP/1.1", f"Host: {u.hostname}:{u.port}", "Upgrade: websocket",
              "Connection: Upgrade", f"Sec-WebSocket-Key: {key}", "Sec-WebSocket-Version: 13"]
     if origin:
         lines.append(f"Origin: {origin}")

@@ -168,6 +168,8 @@ class MonitorLoop {
     c.max_clients = static_cast<std::size_t>(o_.http_max_clients);
     c.accept_commands = o_.http_control;
     c.foxglove = !o_.no_foxglove;
+    c.basin_curvature = o_.basin_curvature;
+    if (!o_.http_token_file.empty()) c.token = random_token();
     c.allowed_origins = o_.http_origins;
     dashboard_ = std::make_unique<hk::dashboard::DashboardServer>(c);
     if (c.foxglove) {
@@ -183,6 +185,11 @@ class MonitorLoop {
     log("dashboard at %s (live stream ws://%s:%d/live; parameter control %s)",
         dashboard_->url().c_str(), c.listen.host.c_str(), dashboard_->port(),
         o_.http_control ? "on: the page writes to hk/params" : "off");
+    if (!c.token.empty()) {
+      hk::common::write_file_atomically(o_.http_token_file, c.token + "\n", 0600);
+      log("the dashboard's streams need its token, in %s: open %s/?token=TOKEN",
+          o_.http_token_file.c_str(), dashboard_->url().c_str());
+    }
     if (relay_) {
       log("Foxglove at %s (subprotocol %s: every robot's hk/* topics as CDR, and its scene; at "
           "most %g messages a second per channel)",
@@ -191,10 +198,27 @@ class MonitorLoop {
     }
   }
 
+  // 128 bits from the kernel's generator, as 32 hex digits.
+  static std::string random_token() {
+    unsigned char bytes[16];
+    FILE* random = std::fopen("/dev/urandom", "rb");
+    const bool read =
+        random != nullptr && std::fread(bytes, 1, sizeof bytes, random) == sizeof bytes;
+    if (random != nullptr) std::fclose(random);
+    if (!read) throw std::runtime_error("--http-token: cannot read /dev/urandom");
+    std::string token;
+    char hex[3];
+    for (unsigned char b : bytes) {
+      std::snprintf(hex, sizeof hex, "%02x", b);
+      token += hex;
+    }
+    return token;
+  }
+
   // Every robot's news since the last tick, one frame each, to the dashboard's clients.
   void publish_live() {
     if (o_.http_control) {
-      for (const std::string& text : dashboard_->take_commands()) command(text);
+      for (const auto& c : dashboard_->take_commands()) command(c.client, c.text);
     }
     for (auto& [name, r] : robots_) {
       if (r.live && r.live->has_news()) dashboard_->publish(r.live->frame_json());
@@ -503,7 +527,9 @@ class MonitorLoop {
   }
 
   // A parameter request from the page (--http-control), to the robot's controller on hk/params.
-  void command(const std::string& text) {
+  // A refused one is logged and its reason sent back to the page that sent it:
+  // {"type": "refused", "robot": NAME or null, "reason": TEXT}.
+  void command(std::uint64_t client, const std::string& text) {
     const std::int64_t now = hk::common::monotonic_ns();
     hk::dashboard::DashboardCommand c;
     std::string problem = hk::dashboard::parse_dashboard_command(text, &c);
@@ -519,6 +545,10 @@ class MonitorLoop {
     if (!problem.empty()) {
       rejections_.event(now, "dashboard command refused", "%s: %s",
                         hk::common::log_excerpt(text).c_str(), problem.c_str());
+      nlohmann::json refused = {{"type", "refused"}, {"robot", nullptr}, {"reason", problem}};
+      if (hk::common::robot_name_problem(c.robot).empty()) refused["robot"] = c.robot;
+      dashboard_->reply(client,
+                        refused.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
       return;
     }
     if (c.type == hk::dashboard::DashboardCommand::Type::kList) {
@@ -733,6 +763,7 @@ class MonitorLoop {
                               {"foxglove_messages_thinned", relay_ ? relay_->thinned() : 0},
                               {"foxglove_not_serialized", relay_ ? relay_->not_serialized() : 0},
                               {"foxglove_statuses_not_sent", d.foxglove_statuses_not_sent},
+                              {"streams_without_token", d.streams_without_token},
                               {"foxglove_requests_refused", d.foxglove_requests_refused},
                               {"channels_advertised", d.channels_advertised},
                               {"channels_refused", d.channels_refused}};

@@ -11,8 +11,10 @@ namespace hk::common {
 
 // Writes `contents` to `path` atomically. Throws std::runtime_error naming the path and the
 // system error when any step fails; on failure the target is left as it was and the temporary
-// file is removed. Not real-time safe (allocates, blocks on I/O).
-void write_file_atomically(const std::string& path, std::string_view contents);
+// file is removed. `mode`: the new file's permissions (before the umask; 0600 for a secret). Not
+// real-time safe (allocates, blocks on I/O).
+void write_file_atomically(const std::string& path, std::string_view contents,
+                           unsigned mode = 0644);
 
 // Removes the temporary files that write_file_atomically(path, ...) left behind when its process
 // died mid-write (kill -9, power loss): PATH.tmp.PID in PATH's directory, for a PID that is no

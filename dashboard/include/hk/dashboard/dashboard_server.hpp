@@ -8,8 +8,9 @@
 // channels given to advertise(), and each message given to publish_message() to the clients
 // subscribed to it). Built on websocketpp (Debian's libwebsocketpp-dev) over standalone Asio, on a
 // thread of its own: publish() only hands a frame over, so neither the server nor a browser can
-// slow the caller. A client is greeted with {"type": "hello", "control": true|false}. Bounds, each
-// counted and logged (rate-limited) when reached:
+// slow the caller. A page is greeted with {"type": "hello", "control": true|false, "terrain": ...}
+// (the basin its robots are in, for the path's contours, or null). Bounds, each counted and
+// logged (rate-limited) when reached:
 //   - frames and messages handed over but not yet sent: max_pending_frames, and
 //     max_pending_bytes of them (then publish() and publish_message() drop);
 //   - per client, bytes queued for its socket: client_backlog_bytes. A client above it (a slow or
@@ -58,7 +59,12 @@ struct DashboardServerConfig {
   bool accept_commands = false;  // the page's parameter control: a write path, off by default
   std::size_t max_pending_commands = 16;
   std::size_t max_commands_per_client = 4;  // of the max_pending_commands
-  bool foxglove = true;                     // the Foxglove protocol (read-only) on the same port
+  // Not empty: a stream (the page's or a Foxglove client's) opens only with ?token=TOKEN in its
+  // URL (else 401); the page's files stay open, they hold nothing of the robots.
+  std::string token;
+  double basin_curvature = 0;  // > 0: the robots are in the basin z = k r^2 (terrain.hpp)
+  double basin_rim_m = 5;
+  bool foxglove = true;  // the Foxglove protocol (read-only) on the same port
   std::size_t max_channels = 1024;
   std::size_t max_subscriptions = 256;
   // Origins (origin_problem) a Foxglove client may come from, beyond the page's own.
@@ -76,6 +82,7 @@ struct DashboardCounters {
   std::uint64_t foxglove_messages_dropped = 0, foxglove_requests_refused = 0;
   std::uint64_t channels_advertised = 0, channels_refused = 0;
   std::uint64_t foxglove_statuses_not_sent = 0;  // a client's backlog was full
+  std::uint64_t streams_without_token = 0;
 };
 
 class DashboardServer {
@@ -93,9 +100,17 @@ class DashboardServer {
   // Any thread. Hands one frame (a JSON text) to the server's thread; false when dropped.
   bool publish(std::string frame);
   DashboardCounters counters() const;
-  // Any thread. The clients' commands (message texts, unparsed) since the last call, oldest
-  // first; empty unless accept_commands.
-  std::vector<std::string> take_commands();
+  // A client's command: its message text (unparsed) and who sent it (for reply()).
+  struct Command {
+    std::uint64_t client = 0;
+    std::string text;
+  };
+  // Any thread. The clients' commands since the last call, oldest first; empty unless
+  // accept_commands.
+  std::vector<Command> take_commands();
+  // Any thread. A text for the client that sent a command (such as why it was refused); dropped
+  // when that client is gone or above its backlog.
+  void reply(std::uint64_t client, std::string text);
 
   // Any thread. Advertises a channel to every Foxglove client, now and later (channel.id is
   // ignored): its id (1, 2, ...), or 0 when max_channels are advertised already.

@@ -27,6 +27,10 @@ bool host_allowed(const std::string& host_header, const ListenAddress& listen);
 // another site open in the same browser cannot read the stream (or write, where control is on).
 bool origin_allowed(const std::string& origin, const ListenAddress& listen);
 
+// Whether a request's resource ("/live?token=T", "/?token=T") carries `token` as its token
+// parameter (compared in constant time); true for any resource when `token` is empty.
+bool resource_has_token(const std::string& resource, const std::string& token);
+
 // Empty when `text` is an origin another page may be allowed from (hk-monitor --http-origin,
 // such as https://app.foxglove.dev): "http://" or "https://", a host name of lower-case letters,
 // digits, dots and dashes, an optional ":PORT", nothing after; or "file://", the Origin of a

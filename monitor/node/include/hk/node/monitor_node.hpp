@@ -53,6 +53,9 @@ struct MonitorNodeConfig {
   std::string http_root;      // the page's files (index.html, dashboard.js, ..., node_modules)
   double http_every_s = 0.1;  // one frame per robot this often
   int http_max_clients = 8;
+  double basin_curvature = 0;  // > 0: the page draws that basin's contours on the path
+  // Not empty: the streams need a token, made at start-up and written to this file (mode 0600).
+  std::string http_token_file;
   // The page may set parameters (through hk/params, as hk-param does): a write path, off unless
   // asked for. Then the monitor also asks each new robot's controller for its parameters.
   bool http_control = false;

@@ -8,6 +8,7 @@ add_library(hk_plant STATIC
   src/terrain.cpp
   src/robot_body.cpp
   src/wheeled_robot.cpp
+  src/snake_robot.cpp
   src/sphere_robot.cpp
   src/infrared_sensors.cpp
   src/plant.cpp)

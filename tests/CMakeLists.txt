@@ -43,7 +43,8 @@ add_executable(hk_plant_tests
   plant/plant_test.cpp
   plant/paraboloid_basin_test.cpp
   plant/motor_watchdog_test.cpp
-  plant/plant_behaviour_test.cpp)
+  plant/plant_behaviour_test.cpp
+  plant/snake_robot_test.cpp)
 target_link_libraries(hk_plant_tests PRIVATE hk_plant Catch2::Catch2WithMain)
 catch_discover_tests(hk_plant_tests PROPERTIES LABELS unit)
 

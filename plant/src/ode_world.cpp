@@ -2,6 +2,7 @@
 #include "hk/plant/ode_world.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace hk::plant {
 namespace {
@@ -15,6 +16,29 @@ struct OdeLibrary {
 };
 
 void ensure_ode_initialised() { static OdeLibrary library; }
+
+// Friction along and across an anisotropic geom's body x axis (projected on the contact plane):
+// mu along it, mu2 across.
+void anisotropic(const SurfaceMaterial* ma, dGeomID a, const SurfaceMaterial* mb, dGeomID b,
+                 dContact* contact) {
+  const bool first = ma->mu_across > 0;
+  if (!first && !(mb->mu_across > 0)) return;
+  const SurfaceMaterial* skin = first ? ma : mb;
+  const SurfaceMaterial* other = first ? mb : ma;
+  const dBodyID body = dGeomGetBody(first ? a : b);
+  if (body == nullptr) return;
+  const dReal* R = dBodyGetRotation(body);  // row-major 3x4: column 0 is the body's x axis
+  const dReal* n = contact->geom.normal;
+  dReal d[3] = {R[0], R[4], R[8]};
+  const dReal along_n = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+  for (int k = 0; k < 3; ++k) d[k] -= along_n * n[k];
+  const dReal norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (norm < 1e-6) return;  // the axis along the normal: no direction in the plane
+  for (int k = 0; k < 3; ++k) contact->fdir1[k] = d[k] / norm;
+  contact->surface.mode |= dContactMu2 | dContactFDir1;
+  contact->surface.mu = skin->mu * other->mu;
+  contact->surface.mu2 = skin->mu_across * other->mu;
+}
 
 }  // namespace
 
@@ -57,6 +81,7 @@ void OdeWorld::near_callback(void* data, dGeomID a, dGeomID b) {
     s.slip1 = s.slip2 = ma->slip + mb->slip;
     s.soft_erp = 0.9;
     s.soft_cfm = std::max(ma->soft_cfm, mb->soft_cfm);
+    anisotropic(ma, a, mb, b, &contact[i]);
     const double rolling = std::max(ma->rolling, mb->rolling);
     if (rolling > 0.0) {
       s.mode |= dContactRolling;

@@ -6,13 +6,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "hk/plant/snake_robot.hpp"
 #include "hk/plant/sphere_robot.hpp"
 #include "hk/plant/wheeled_robot.hpp"
 
 namespace hk::plant {
 namespace {
 
-constexpr int kMaxMotors = 8;
+constexpr int kMaxMotors = 64;  // the snake's 2 x 20 at most
 
 const PlantConfig& validated(const PlantConfig& config) {
   validate(config);
@@ -24,6 +25,10 @@ std::unique_ptr<RobotBody> make_robot(const PlantConfig& config, OdeWorld& world
   const double ground = Terrain::height_m(config.environment, 0.0, 0.0, config.basin_curvature);
   if (config.robot == Robot::kWheeled) {
     return std::make_unique<WheeledRobot>(world, 0.0, 0.0, ground);
+  }
+  if (config.robot == Robot::kSnake) {
+    return std::make_unique<SnakeRobot>(world, config.snake_segments, config.snake_axes, 0.0, 0.0,
+                                        ground);
   }
   return std::make_unique<SphereRobot>(
       world, std::array<double, 3>{0.0, 0.0, ground + kSphereDiameter_m / 2}, config.sensors,

@@ -28,8 +28,8 @@ std::string word_of(const std::map<std::string, Choice>& words, Choice choice) {
 }  // namespace
 
 const std::map<std::string, Robot>& robot_words() {
-  static const std::map<std::string, Robot> words{{"wheeled", Robot::kWheeled},
-                                                  {"sphere", Robot::kSphere}};
+  static const std::map<std::string, Robot> words{
+      {"wheeled", Robot::kWheeled}, {"sphere", Robot::kSphere}, {"snake", Robot::kSnake}};
   return words;
 }
 
@@ -37,7 +37,8 @@ const std::map<std::string, SensorSet>& sensor_set_words() {
   static const std::map<std::string, SensorSet> words{{"wheel", SensorSet::kWheelVelocity},
                                                       {"axis", SensorSet::kAxis},
                                                       {"vertical", SensorSet::kVertical},
-                                                      {"ir", SensorSet::kInfrared}};
+                                                      {"ir", SensorSet::kInfrared},
+                                                      {"joint", SensorSet::kJointAngles}};
   return words;
 }
 
@@ -66,8 +67,19 @@ void validate(const PlantConfig& config) {
     throw std::invalid_argument(
         "the wheeled robot senses its wheel velocities only (sensors 'wheel')");
   }
-  if (config.robot == Robot::kSphere && config.sensors == SensorSet::kWheelVelocity) {
-    throw std::invalid_argument("the sphere has sensors 'axis', 'vertical' or 'ir', not 'wheel'");
+  if (config.robot == Robot::kSphere &&
+      (config.sensors == SensorSet::kWheelVelocity || config.sensors == SensorSet::kJointAngles)) {
+    throw std::invalid_argument("the sphere has sensors 'axis', 'vertical' or 'ir'");
+  }
+  if ((config.robot == Robot::kSnake) != (config.sensors == SensorSet::kJointAngles)) {
+    throw std::invalid_argument("the snake senses its joint angles only (sensors 'joint')");
+  }
+  if (config.robot == Robot::kSnake &&
+      !(config.snake_segments >= 3 && config.snake_segments <= 21 &&
+        (config.snake_axes == 1 || config.snake_axes == 2))) {
+    throw std::invalid_argument("the snake has 3 to 21 segments and 1 or 2 axes per joint, got " +
+                                std::to_string(config.snake_segments) + " and " +
+                                std::to_string(config.snake_axes));
   }
   if (!(config.step_s >= 1e-4 && config.step_s <= 0.05)) {
     throw std::invalid_argument("physics step must be in [0.0001, 0.05] s, got " +

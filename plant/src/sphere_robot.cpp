@@ -83,6 +83,7 @@ void SphereRobot::sense(double* x) const {
       return;
     case SensorSet::kAxis:
     case SensorSet::kWheelVelocity:
+    case SensorSet::kJointAngles:
       break;
   }
   x[0] = R[2];

@@ -46,7 +46,8 @@ TEST_CASE("PlantStepDoesNotAllocate", "[allocation][plant]") {
                Combination{Robot::kWheeled, SensorSet::kWheelVelocity, Environment::kBasin},
                Combination{Robot::kSphere, SensorSet::kAxis, Environment::kFlat},
                Combination{Robot::kSphere, SensorSet::kInfrared, Environment::kBasin},
-               Combination{Robot::kSphere, SensorSet::kVertical, Environment::kBasin});
+               Combination{Robot::kSphere, SensorSet::kVertical, Environment::kBasin},
+               Combination{Robot::kSnake, SensorSet::kJointAngles, Environment::kFlat});
   hk::plant::PlantConfig config;
   config.robot = c.robot;
   config.sensors = c.sensors;
@@ -60,8 +61,8 @@ TEST_CASE("PlantStepDoesNotAllocate", "[allocation][plant]") {
   CHECK(g_ode_allocations > ode_before_construction);  // the counters see ODE's allocations
   CHECK(heap_allocations() > heap_before_construction);
 
-  double y[3] = {0.5, -0.5, 0.3};
-  double x[6];
+  double y[64] = {0.5, -0.5, 0.3};  // the snake's ten joints: the rest at 0
+  double x[64];
   // Warm-up: ODE sizes its step arena and contact memory on the first steps.
   for (int t = 0; t < 300; ++t) {
     plant.set_motors(y, static_cast<std::size_t>(plant.motors()));

@@ -9,13 +9,14 @@ namespace hk::node {
 
 void add_plant_flags(CLI::App& app, PlantFlags& w, PlantNodeConfig& c) {
   hk::common::add_word_option(app, "--robot", w.plant.robot, hk::plant::robot_words(),
-                              "wheeled (two-wheeled robot) or sphere (spherical robot)");
+                              "wheeled (two-wheeled robot), sphere (spherical robot) or snake (a "
+                              "chain of segments with angle servos)");
   hk::common::add_word_option(
       app, "--sensors", w.plant.sensors, hk::plant::sensor_set_words(),
       "sensor set: wheel (wheeled robot; the default there), axis (sphere, the body "
       "z axis in world coordinates; the default there), vertical (sphere, the body "
       "axes projected on the world z axis: Exp. IV) or ir (sphere, six infra-red "
-      "sensors)")
+      "sensors), joint (snake, its joint angles; the default there)")
       ->each([&w](const std::string&) { w.sensors_given = true; })
       ->default_str("");
   hk::common::add_word_option(app, "--env", w.plant.environment, hk::plant::environment_words(),
@@ -40,6 +41,13 @@ void add_plant_flags(CLI::App& app, PlantFlags& w, PlantNodeConfig& c) {
                  "basin: k of the bowl z = k r^2 (1/m; rim at r = 5 m; ours: the paper gives none)")
       ->check(CLI::Range(0.01, 0.12))
       ->capture_default_str();
+  app.add_option("--segments", w.plant.snake_segments, "snake: segments (joints: one fewer)")
+      ->check(CLI::Range(3, 21))
+      ->capture_default_str();
+  app.add_option("--snake-axes", w.plant.snake_axes,
+                 "snake: axes per joint: 1 (bends in the ground's plane) or 2 (also lifts)")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
   app.add_option("--motor-deadline", c.motor_deadline_s,
                  "realtime: seconds without a motor frame before the safe state (0: five "
                  "control periods)")
@@ -62,7 +70,8 @@ hk::plant::PlantConfig plant_config(const PlantFlags& flags) {
   if (!flags.sensors_given) {
     config.sensors = config.robot == hk::plant::Robot::kWheeled
                          ? hk::plant::SensorSet::kWheelVelocity
-                         : hk::plant::SensorSet::kAxis;
+                     : config.robot == hk::plant::Robot::kSnake ? hk::plant::SensorSet::kJointAngles
+                                                                : hk::plant::SensorSet::kAxis;
   }
   return config;
 }

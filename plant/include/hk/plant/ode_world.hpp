@@ -4,7 +4,8 @@
 // Gravity -9.81 m/s^2 along z; world ERP 0.9, CFM 1e-4; quick-step with 20 iterations.
 //
 // Contacts: every geom in the space may carry a SurfaceMaterial (geom data). A contact between
-// two geoms gets friction mu = mu_1 * mu_2 (pyramid approximation), slip = slip_1 + slip_2 (force-
+// two geoms gets friction mu = mu_1 * mu_2 (pyramid approximation; anisotropic where a material
+// says so: along and across the geom's body x axis), slip = slip_1 + slip_2 (force-
 // dependent slip), rolling friction max(rolling_1, rolling_2), soft ERP 0.9 and soft CFM
 // max(soft_cfm_1, soft_cfm_2).
 // Geoms of bodies joined by a joint do not collide. Geoms without a material do not collide.
@@ -23,6 +24,9 @@ struct SurfaceMaterial {
   // soft contacts (0.1): with stiff ones (1e-4) it turned unstable above about 0.8 of its top
   // speed, started to spin about the vertical with both wheels driving forward, and kept spinning.
   double soft_cfm = 1e-4;
+  // > 0: anisotropic, like a snake's scales: mu along the geom's body x axis, mu_across across
+  // it (each times the other geom's mu; when both are anisotropic, the first one's directions).
+  double mu_across = 0;
 };
 
 class OdeWorld {

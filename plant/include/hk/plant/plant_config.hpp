@@ -11,10 +11,10 @@
 
 namespace hk::plant {
 
-enum class Robot { kWheeled, kSphere };
+enum class Robot { kWheeled, kSphere, kSnake };
 // kWheelVelocity is the wheeled robot's only sensor set; the sphere has kAxis, kVertical or
-// kInfrared (sphere_robot.hpp).
-enum class SensorSet { kWheelVelocity, kAxis, kVertical, kInfrared };
+// kInfrared (sphere_robot.hpp); the snake kJointAngles (snake_robot.hpp).
+enum class SensorSet { kWheelVelocity, kAxis, kVertical, kInfrared, kJointAngles };
 enum class Environment { kFlat, kBasin };
 
 struct PlantConfig {
@@ -27,6 +27,8 @@ struct PlantConfig {
   // Constants of ours that the paper does not give (the robustness table moves them):
   double shell_damping_Nms = 0.3;  // sphere: rolling damping torque -c omega (sphere_robot.hpp)
   double basin_curvature = 0.05;   // basin: k of z = k r^2, 1/m (terrain.hpp)
+  int snake_segments = 11;         // snake: segments (snake_robot.hpp)
+  int snake_axes = 1;              // snake: joint axes per joint, 1 or 2
 };
 
 // Word -> choice.
@@ -46,7 +48,8 @@ std::string to_string(Environment environment);
 // has wheel-velocity sensors only, the sphere axis or infrared; 1e-4 <= step_s <= 0.05;
 // 0 <= sensor_noise <= 1; 0 <= shell_damping_Nms <= 10; 0.01 <= basin_curvature <= 0.12 (up to
 // 0.12 the bowl's centre of curvature at the bottom, 1 / (2 k), stays above a sphere on its rim at
-// r = 5 m: paraboloid_basin.hpp's closest point is unique there).
+// r = 5 m: paraboloid_basin.hpp's closest point is unique there); the snake senses its joint
+// angles only ('joint'), with 3 to 21 segments and 1 or 2 axes per joint.
 void validate(const PlantConfig& config);
 
 }  // namespace hk::plant

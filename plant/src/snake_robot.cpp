@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "hk/plant/snake_robot.hpp"
+
+#include <algorithm>
+
+namespace hk::plant {
+namespace {
+
+constexpr double kRadius_m = 0.04;
+constexpr double kLength_m = 0.2;  // end to end: a cylinder of 0.12 m between two caps
+constexpr double kSpacing_m = 0.21;
+constexpr double kMass_kg = 0.25;
+constexpr double kStop_rad = 1.2;
+constexpr double kHalfPi = 1.5707963267948966;
+
+// Along the segment (its body x) 0.1, across 1.0; soft contacts like the wheeled robot's.
+const SurfaceMaterial kScales{0.1, 0.0, 0.0, 1e-3, 1.0};
+const SurfaceMaterial kIsotropic{0.5, 0.0, 0.0, 1e-3};
+
+}  // namespace
+
+SnakeRobot::SnakeRobot(OdeWorld& world, int segments, int axes, double x_m, double y_m,
+                       double ground_z_m, bool isotropic_skin)
+    : axes_(axes) {
+  const double z = ground_z_m + kRadius_m;
+  const double head_x = x_m + 0.5 * (segments - 1) * kSpacing_m;
+  dMatrix3 along_x;
+  dRFromAxisAndAngle(along_x, 0, 1, 0, kHalfPi);  // a capsule's axis (local z) along body x
+  for (int i = 0; i < segments; ++i) {
+    const dBodyID body = dBodyCreate(world.world());
+    dMass mass;
+    dMassSetCapsuleTotal(&mass, kMass_kg, 3, kRadius_m, kLength_m - 2 * kRadius_m);
+    dMassRotate(&mass, along_x);
+    dBodySetMass(body, &mass);
+    dBodySetPosition(body, head_x - i * kSpacing_m, y_m, z);
+    const dGeomID geom = dCreateCapsule(world.space(), kRadius_m, kLength_m - 2 * kRadius_m);
+    dGeomSetBody(geom, body);
+    dGeomSetOffsetRotation(geom, along_x);
+    OdeWorld::set_material(geom, isotropic_skin ? kIsotropic : kScales);
+    segments_.push_back(body);
+  }
+  for (int j = 0; j + 1 < segments; ++j) {
+    const double joint_x = head_x - (j + 0.5) * kSpacing_m;
+    dJointID joint;
+    if (axes == 1) {
+      joint = dJointCreateHinge(world.world(), nullptr);
+      dJointAttach(joint, segments_[j], segments_[j + 1]);
+      dJointSetHingeAnchor(joint, joint_x, y_m, z);
+      dJointSetHingeAxis(joint, 0, 0, 1);
+      dJointSetHingeParam(joint, dParamLoStop, -kStop_rad);
+      dJointSetHingeParam(joint, dParamHiStop, kStop_rad);
+      dJointSetHingeParam(joint, dParamFMax, kSnakeServoMaxTorque_Nm);
+    } else {
+      joint = dJointCreateUniversal(world.world(), nullptr);
+      dJointAttach(joint, segments_[j], segments_[j + 1]);
+      dJointSetUniversalAnchor(joint, joint_x, y_m, z);
+      dJointSetUniversalAxis1(joint, 0, 0, 1);
+      dJointSetUniversalAxis2(joint, 0, 1, 0);
+      for (int p : {dParamLoStop, dParamLoStop2}) dJointSetUniversalParam(joint, p, -kStop_rad);
+      for (int p : {dParamHiStop, dParamHiStop2}) dJointSetUniversalParam(joint, p, kStop_rad);
+      for (int p : {dParamFMax, dParamFMax2}) {
+        dJointSetUniversalParam(joint, p, kSnakeServoMaxTorque_Nm);
+      }
+    }
+    joints_.push_back(joint);
+  }
+  targets_.assign(static_cast<std::size_t>((segments - 1) * axes), 0.0);
+}
+
+double SnakeRobot::angle(int k) const {
+  const dJointID joint = joints_[static_cast<std::size_t>(k / axes_)];
+  if (axes_ == 1) return dJointGetHingeAngle(joint);
+  return k % 2 == 0 ? dJointGetUniversalAngle1(joint) : dJointGetUniversalAngle2(joint);
+}
+
+void SnakeRobot::set_velocity(int k, double v) {
+  const dJointID joint = joints_[static_cast<std::size_t>(k / axes_)];
+  if (axes_ == 1) {
+    dJointSetHingeParam(joint, dParamVel, v);
+  } else {
+    dJointSetUniversalParam(joint, k % 2 == 0 ? dParamVel : dParamVel2, v);
+  }
+}
+
+void SnakeRobot::command(const double* y) {
+  for (std::size_t k = 0; k < targets_.size(); ++k) targets_[k] = y[k] * kSnakeJointRange_rad;
+}
+
+void SnakeRobot::before_step(double) {
+  for (int k = 0; k < motors(); ++k) {
+    const double v = kSnakeServoGain_per_s * (targets_[static_cast<std::size_t>(k)] - angle(k));
+    set_velocity(k, std::clamp(v, -kSnakeServoMaxSpeed_rad_s, kSnakeServoMaxSpeed_rad_s));
+  }
+}
+
+void SnakeRobot::sense(double* x) const {
+  for (int k = 0; k < sensors(); ++k) x[k] = angle(k) / kSnakeJointRange_rad;
+}
+
+Pose SnakeRobot::pose() const { return pose_of(segments_[segments_.size() / 2]); }
+
+}  // namespace hk::plant

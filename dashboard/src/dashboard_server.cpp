@@ -597,11 +597,7 @@ class DashboardServer::Impl {
       return true;
     }
     const std::int64_t now = now_ns();
-    if (client.stalled_since_ns == 0) client.stalled_since_ns = now;
-    if ((now - client.stalled_since_ns) * 1e-9 > config_.stall_close_s) {
-      ++counters_.clients_closed_stalled;
-      events_.event(now, "dashboard client closed", "%s stalled for %.0f s",
-                    con->get_remote_endpoint().c_str(), config_.stall_close_s);
+    if (stalled_too_long(client, con, now)) {
       stalled->push_back(con);
       return false;
     }
@@ -614,21 +610,26 @@ class DashboardServer::Impl {
     return false;
   }
 
+  // Whether `client`, above its backlog now, has been so for longer than stall_close_s: then it
+  // is to be closed (counted and logged here).
+  bool stalled_too_long(Client& client, const Server::connection_ptr& con, std::int64_t now) {
+    if (client.stalled_since_ns == 0) client.stalled_since_ns = now;
+    if ((now - client.stalled_since_ns) * 1e-9 <= config_.stall_close_s) return false;
+    ++counters_.clients_closed_stalled;
+    events_.event(now, "dashboard client closed", "%s stalled for %.0f s",
+                  con->get_remote_endpoint().c_str(), config_.stall_close_s);
+    return true;
+  }
+
   // Once a second: a client that stays above its backlog is closed even when no frame of its
   // goes out (a Foxglove client of quiet channels, or of none).
   void check_stalled() {
     std::vector<Server::connection_ptr> stalled;
     for (auto& [h, client] : clients_) {
       Server::connection_ptr con = open_connection(h);
-      if (con && con->get_buffered_amount() > config_.client_backlog_bytes) {
-        const std::int64_t now = now_ns();
-        if (client.stalled_since_ns == 0) client.stalled_since_ns = now;
-        if ((now - client.stalled_since_ns) * 1e-9 > config_.stall_close_s) {
-          ++counters_.clients_closed_stalled;
-          events_.event(now, "dashboard client closed", "%s stalled for %.0f s",
-                        con->get_remote_endpoint().c_str(), config_.stall_close_s);
-          stalled.push_back(con);
-        }
+      if (con && con->get_buffered_amount() > config_.client_backlog_bytes &&
+          stalled_too_long(client, con, now_ns())) {
+        stalled.push_back(con);
       }
     }
     for (auto& con : stalled) con->terminate(websocketpp::lib::error_code());

@@ -75,6 +75,18 @@ try {
       const r = Object.values(window.hkDashboard.robots)[0];
       return r.marks.length > 0 && r.inForce.eps_c === 0.05;
     }, { timeout: 20000, polling: 100 });
+    // A learning switch from the page: the model's learning off, and the header says so.
+    await page.select(`${form} select[name="name"]`, "learn_model");
+    await page.$eval(`${form} input[name="value"]`, (el) => { el.value = ""; });
+    await page.type(`${form} input[name="value"]`, "0");
+    await page.click(`${form} button[type="submit"]`);
+    await page.waitForFunction(() => {
+      const r = Object.values(window.hkDashboard.robots)[0];
+      return r.inForce.learn_model === 0 &&
+        r.node.querySelector('[data-field="learning"]').textContent.includes("A off");
+    }, { timeout: 20000, polling: 100 });
+    result.learning_switch = await page.evaluate(() => Object.values(window.hkDashboard.robots)[0]
+      .node.querySelector('[data-field="learning"]').textContent);
     // A command the monitor refuses (a robot it does not track): the page is told why.
     await page.evaluate(() => window.hkDashboard.socket.send(
       JSON.stringify({ type: "set", robot: "nobody", name: "eps_c", value: 1 })));

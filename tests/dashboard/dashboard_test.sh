@@ -151,8 +151,10 @@ check "the monitor's records stay complete with a stalled client (at most 1% mis
 check "the page shows the parameters in force (asked of the controller at its start)" \
   'page["before_set"]["in_force"].get("eps_c") == 0.1 and page["before_set"]["in_force"].get("eps_a") == 0.05'
 check "a parameter set from the page reaches the controller, which applies it; the page says so" \
-  'page["second"]["in_force"]["eps_c"] == 0.05 and "eps_c: applied" in page["second"]["form_status"]'
-check "the change is marked on the time axes" 'page["second"]["marks"] == ["eps_c = 0.05"]'
+  'page["second"]["in_force"]["eps_c"] == 0.05 and any("eps_c = 0.05: applied" in a for a in page["second"]["answers_shown"]) and "learn_model: applied" in page["second"]["form_status"]'
+check "the changes are marked on the time axes" 'page["second"]["marks"] == ["eps_c = 0.05", "learn_model = 0"]'
+check "a learning switch set from the page reaches the controller; the header shows it" \
+  'page["learning_switch"] == "learning on (C on, A off)" and page["second"]["in_force"]["learn_model"] == 0'
 check "a command the monitor refuses is answered on the page with the reason" \
   'page["refused"]["shown"] == "refused: no such robot tracked"'
 check "the path shows the basin's contours (--basin-curvature 0.05: five, rim at 5 m)" \
@@ -174,5 +176,38 @@ if not ok:
 sys.exit(0 if ok else 1)
 PY
 done
+# In realtime at 50 Hz, with a page client that never reads and a Foxglove client subscribed to
+# every channel that never reads either: the loops keep their rate, nothing is missed.
+timeout 60 "$monitor" --all --domain $domain --out "$tmp/rt" --view none --idle-exit 3 --no-figures \
+  --http 127.0.0.1:0 > /dev/null 2> "$tmp/rt-monitor.log" &
+rt_monitor=$!
+rt_url=""
+for _ in $(seq 100); do
+  rt_url=$(sed -n 's/.*dashboard at http:\/\/\([0-9.:]*\).*/\1/p' "$tmp/rt-monitor.log")
+  [ -n "$rt_url" ] && break
+  sleep 0.1
+done
+ws stall "ws://$rt_url/live" 20 > /dev/null &
+HK_NODE_MODULES=$node_modules timeout 30 node "$here/foxglove_client_test.mjs" "ws://$rt_url" R "$tmp/rt-fox.json" \
+  100000 14 --stall > /dev/null 2>&1 &
+rt_fox=$!
+timeout 60 "$controller" --name R --domain $domain --steps 500 --c-init 0 --a-init 0.1 --noise 0.05 \
+  --state-every 5 --stats-json "$tmp/rt-c.json" > "$tmp/rt-c.log" 2>&1 &
+rt_controller=$!
+timeout 60 "$plant" --robot sphere --name R --domain $domain --frames 500 --stats-json "$tmp/rt-p.json" \
+  > "$tmp/rt-p.log" 2>&1
+wait $rt_controller $rt_monitor
+wait $rt_fox
+python3 - "$tmp/rt-p.json" "$tmp/rt-c.json" "$tmp/rt/monitor.json" << 'PY' && pass "realtime 50 Hz with a stalled page and a stalled Foxglove client: rates held, no deadline missed, no frame missed" || fail "realtime with stalled clients"
+import json, sys
+p, c, m = (json.load(open(f)) for f in sys.argv[1:4])
+r = m["robots"]["R"]
+ok = (p["frames"] == 500 and p["deadline_misses"] == 0 and abs(p["frames_per_s"] - 50) < 1 and
+      c["deadline_misses"] <= 1 and abs(c["rate_hz"] - 50) < 1 and  # 1: after the plant's last frame
+      r["sensor_frames"] == 500 and r["missed_sensor_frames"] == 0 and m["dashboard"]["foxglove_clients_served"] >= 1)
+print(f"  plant {p['frames']} frames at {p['frames_per_s']:.2f}/s, {p['deadline_misses']} misses; controller {c['rate_hz']} Hz, "
+      f"{c['deadline_misses']} misses; monitor {r['sensor_frames']} frames, {r['missed_sensor_frames']} missed; dashboard {m['dashboard']}")
+sys.exit(0 if ok else 1)
+PY
 [ -n "$screenshot" ] && [ -s "$tmp/page.png" ] && cp "$tmp/page.png" "$screenshot"
 finish dashboard

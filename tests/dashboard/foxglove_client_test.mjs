@@ -6,7 +6,9 @@
 // compares it with the monitor's records) once every channel has delivered `want` messages, or
 // after `seconds`. A second connection sends what a hostile client would, and must get a status
 // error for each while the first keeps receiving.
-//   node foxglove_client_test.mjs WS_URL ROBOT RESULT.json [WANT] [SECONDS]
+// With --stall it subscribes to every channel of ROBOT and then never reads again (its socket
+// paused: a stalled client), until SECONDS have passed.
+//   node foxglove_client_test.mjs WS_URL ROBOT RESULT.json [WANT] [SECONDS] [--stall]
 import { createRequire } from "node:module";
 import { writeFileSync } from "node:fs";
 
@@ -16,7 +18,8 @@ const { FoxgloveClient } = require(modules + "/@foxglove/ws-protocol");
 const WebSocket = require(modules + "/ws");
 const { parseIDL } = require(modules + "/@foxglove/omgidl-parser");
 const { MessageReader } = require(modules + "/@foxglove/omgidl-serialization");
-const [url, robot, resultPath, wantText = "200", secondsText = "90"] = process.argv.slice(2);
+const [url, robot, resultPath, wantText = "200", secondsText = "90", mode = ""] = process.argv.slice(2);
+const stall = mode === "--stall";
 const want = Number(wantText);
 
 const result = { server_info: null, channels: {}, schema_errors: {}, decoded: {}, decode_errors: [],
@@ -29,7 +32,8 @@ const toPlain = (v) => (typeof v === "bigint" ? Number(v)
   : v && typeof v === "object" ? Object.fromEntries(Object.entries(v).map(([k, x]) => [k, toPlain(x)]))
   : v);
 
-const client = new FoxgloveClient({ ws: new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+const socket = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+const client = new FoxgloveClient({ ws: socket });
 let done;
 const finished = new Promise((resolve) => { done = resolve; });
 const timer = setTimeout(() => { result.errors.push("timed out"); done(); }, Number(secondsText) * 1000);
@@ -60,6 +64,7 @@ client.on("advertise", (channels) => {
     result.decoded[topic] = [];
     readers.set(client.subscribe(c.id), { topic, read });
   }
+  if (stall && Object.keys(result.channels).length >= 8) socket._socket.pause();  // reads no more
 });
 client.on("message", ({ subscriptionId, data }) => {
   const r = readers.get(subscriptionId);
@@ -130,7 +135,9 @@ const waitChannels = async () => {
   while (Object.keys(result.channels).length < 8 && Date.now() < until) await new Promise((r) => setTimeout(r, 50));
 };
 await waitChannels();
-try { await hostile(); } catch (e) { result.errors.push("hostile client: " + String(e)); }
+if (!stall) {
+  try { await hostile(); } catch (e) { result.errors.push("hostile client: " + String(e)); }
+}
 await finished;
 clearTimeout(timer);
 result.counts = counts;

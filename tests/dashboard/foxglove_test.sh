@@ -72,7 +72,8 @@ HK_NODE_MODULES=$node_modules timeout 120 node "$here/foxglove_client_test.mjs" 
 client_pid=$!
 timeout 150 "$controller" --name S --mode lockstep --steps $frames --domain $domain --wait-readers 2 \
   --c-init 0 --a-init 0.1 --init-random 0.05 --eps-c 0.1 --eps-a 0.05 --damping 0.001 --reg 0.001 \
-  --clip-c 0.01 --clip-a 0.1 --noise 0.05 --state-every 5 > "$tmp/c.log" 2>&1 &
+  --clip-c 0.01 --clip-a 0.1 --noise 0.05 --state-every 5 --record-motors "$tmp/controller_motors.csv" \
+  > "$tmp/c.log" 2>&1 &
 controller_pid=$!
 timeout 150 "$plant" --robot sphere --sensors axis --noise 0.03 --name S --mode lockstep --frames $frames \
   --domain $domain --wait-readers 2 > "$tmp/p.log" 2>&1 &
@@ -131,6 +132,16 @@ report(ok and n == 3 and all(m["robot"] == "S" and m["wire_version"] == 2 for m 
        "hk/sensors decoded equal the monitor's record of the plant's frames (seq, time, x)", why)
 ok, why = same(d.get("hk/motors", []), motors, "seq", [(f"y{i}", (lambda i: lambda m: m["y"][i])(i)) for i in range(3)])
 report(ok, "hk/motors decoded equal the monitor's record of the controller's frames", why)
+# And bit for bit what the controller itself recorded (--record-motors, %.17g), at one fixed offset
+# between its step and the frame's seq.
+own = {}
+for row in csv.reader(open(f"{out}/../controller_motors.csv")):
+    if row and row[0].isdigit():
+        own[tuple(float(v) for v in row[1:4])] = int(row[0])
+offsets = {own.get(tuple(m["y"])) - m["seq"] if tuple(m["y"]) in own else None for m in d.get("hk/motors", [])}
+report(len(d.get("hk/motors", [])) >= 400 and len(offsets) == 1 and None not in offsets,
+       "hk/motors decoded are bit for bit the controller's own record of what it sent",
+       f"offsets step - seq: {sorted(offsets, key=str)[:5]}")
 ok, why = same(d.get("hk/state", []), states, "step",
                [("E", lambda m: m["E"])] + [(f"A_{i}_{j}", (lambda k: lambda m: m["A"][k])(3 * i + j))
                                             for i in range(3) for j in range(3)])

@@ -21,6 +21,7 @@ domain=$(hk_pick_domain 20 99)
 cleanup() { kill -9 $(jobs -p) 2> /dev/null; [ -n "${HK_KEEP_TMP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"; }
 trap cleanup EXIT
 source "$here/../integration/test_report.sh"
+source "$here/monitor_address.sh"
 frames=200000  # an upper bound: the run is stopped once the client has what it wants
 
 timeout 10 "$monitor" --http 127.0.0.1:0 --http-origin "https://x.example/path" --duration 1 --view none \
@@ -32,8 +33,8 @@ timeout 10 "$monitor" --http 127.0.0.1:0 --http-origin "https://x.example/path" 
 timeout 20 "$monitor" --domain $domain --out "$tmp/tok" --view none --no-figures --duration 6 \
   --http 127.0.0.1:0 --http-token "$tmp/token" > /dev/null 2> "$tmp/token.log" &
 token_pid=$!
-for _ in $(seq 100); do [ -s "$tmp/token" ] && break; sleep 0.1; done
-tok_url=$(sed -n 's/.*dashboard at http:\/\/\([0-9.:]*\).*/\1/p' "$tmp/token.log")
+tok_url=$(monitor_address "$tmp/token.log" dashboard)
+for _ in $(seq 50); do [ -s "$tmp/token" ] && break; sleep 0.1; done
 token=$(cat "$tmp/token" 2> /dev/null)
 ws_status() { timeout 10 python3 "$here/ws_client.py" status "$@"; }
 [ "$(stat -c %a "$tmp/token" 2> /dev/null)" = 600 ] && [ ${#token} -eq 32 ] &&
@@ -49,12 +50,8 @@ wait $token_pid
 timeout 150 "$monitor" --all --domain $domain --out "$tmp/out" --view none --idle-exit 3 --no-figures \
   --http 127.0.0.1:0 --http-origin https://app.foxglove.dev > /dev/null 2> "$tmp/monitor.log" &
 monitor_pid=$!
-url=""
-for _ in $(seq 100); do
-  url=$(sed -n 's/.*Foxglove at \(ws:\/\/127\.0\.0\.1:[0-9]*\).*/\1/p' "$tmp/monitor.log")
-  [ -n "$url" ] && break
-  sleep 0.1
-done
+url=$(monitor_address "$tmp/monitor.log" foxglove)
+[ -n "$url" ] && url=ws://$url
 [ -n "$url" ] && pass "the monitor logs the Foxglove address ($url)" || fail "no Foxglove address"
 
 fox_status() {  # ORIGIN PATH: the handshake's status for a Foxglove client

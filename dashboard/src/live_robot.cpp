@@ -86,7 +86,22 @@ void LiveRobot::model(const ModelSample& s) {
 }
 
 void LiveRobot::pose(double t, double x_m, double y_m) {
-  if (!room(path_)) return;
+  if (path_seen_++ % path_stride_ != 0) {
+    ++path_.dropped;
+    return;
+  }
+  if (path_.seq.size() >= max_) {  // every other one kept, in place (no allocation)
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < path_.seq.size(); i += 2, ++kept) {
+      for (int c = 0; c < kPathColumns; ++c) {
+        path_.values[kept * kPathColumns + c] = path_.values[i * kPathColumns + c];
+      }
+    }
+    path_.dropped += path_.seq.size() - kept;
+    path_.seq.resize(kept);
+    path_.values.resize(kept * kPathColumns);
+    path_stride_ *= 2;
+  }
   path_.seq.push_back(0);
   for (double v : {t, x_m, y_m}) path_.values.push_back(v);
 }
@@ -220,6 +235,8 @@ std::string LiveRobot::frame_json() {
     series->seq.clear();
     series->values.clear();
   }
+  path_seen_ = 0;
+  path_stride_ = 1;
   for (Spectra* sp : {&sensor_spectra_, &motor_spectra_}) {
     sp->t.clear();
     sp->power.clear();

@@ -185,7 +185,7 @@ rt_fox=$!
 timeout 60 "$controller" --name R --domain $domain --steps 500 --c-init 0 --a-init 0.1 --noise 0.05 \
   --state-every 5 --stats-json "$tmp/rt-c.json" > "$tmp/rt-c.log" 2>&1 &
 rt_controller=$!
-timeout 60 "$plant" --robot sphere --name R --domain $domain --frames 500 --stats-json "$tmp/rt-p.json" \
+timeout 60 "$plant" --robot sphere --name R --domain $domain --frames 500 --wait-readers 2 --stats-json "$tmp/rt-p.json" \
   > "$tmp/rt-p.log" 2>&1
 wait $rt_controller $rt_monitor
 wait $rt_fox

@@ -88,6 +88,24 @@ TEST_CASE("AFrameHasABoundSamplesBeyondItAreCountedNotKept", "[dashboard]") {
   CHECK_THROWS_AS(LiveRobot("S", 1, 1, 0), std::invalid_argument);
 }
 
+TEST_CASE("BeyondItsBoundThePathIsThinnedAndStillSpansTheFramesStretch", "[dashboard]") {
+  LiveRobot r("S", 1, 1, 4);
+  for (int k = 0; k < 20; ++k) r.pose(k * 0.02, k, -k);
+  const json f = json::parse(r.frame_json());
+  const auto& x = f["path"]["x"];
+  const auto& y = f["path"]["y"];
+  REQUIRE(x.size() <= 4);
+  CHECK(x.front() == 0.0);
+  CHECK(x.back().get<double>() >= 16.0);  // the newest stretch is there, not cut at pose 4
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    CHECK(y[i].get<double>() == -x[i].get<double>());  // x and y stay paired
+    if (i > 0) CHECK(x[i].get<double>() > x[i - 1].get<double>());
+  }
+  CHECK(f["dropped"]["path"] == 20 - x.size());
+  for (int k = 0; k < 3; ++k) r.pose(k * 0.02, k, 0);  // a new frame starts at full rate
+  CHECK(json::parse(r.frame_json())["path"]["x"].size() == 3);
+}
+
 TEST_CASE("TextFromTheWireIsEscapedAndBytesThatAreNotUtf8Replaced", "[dashboard]") {
   LiveRobot r("S", 1, 1, 4);
   DaemonHealthView h;

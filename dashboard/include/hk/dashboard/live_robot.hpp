@@ -12,7 +12,10 @@
 //   spectra  the newest columns of the short-time Fourier transforms of the sensor and of the
 //            motor channels (power per bin up to the monitor's --max-hz, bin k at k * bin_hz),
 //            as the monitor's spectrogram files hold them (the same windows and hops)
-//   path     the plant's position (x, y in m, world frame) per pose sample
+//   path     the plant's position (x, y in m, world frame) per pose sample; beyond the frame's
+//            bound it is thinned, not cut: every other pose kept is dropped and from then on
+//            only every 2nd (4th, ...) one taken, so that a frame of a fast (lockstep) run still
+//            spans its whole stretch of the path
 //   params   the controller's answers on hk/param_status since the last frame (to anyone's
 //            request: step, t, name, result, value, reason), and the parameters in force as
 //            the answers told them (name -> value). An applied answer that is not a listing and
@@ -114,6 +117,7 @@ class LiveRobot {
   int n_, m_;
   std::size_t max_;
   Series sensors_, motors_, model_, path_;
+  std::uint64_t path_seen_ = 0, path_stride_ = 1;  // poses since the frame; 1 in path_stride_ kept
   Spectra sensor_spectra_, motor_spectra_;
   std::uint64_t first_stamp_ns_ = 0, last_stamp_ns_ = 0;
   std::vector<double> A_, C_;

@@ -7,6 +7,9 @@
 
 const WINDOW_S = 60;
 const MAX_POINTS = 4000;
+// The path keeps fewer: uPlot decimates a line of 4 or more points per pixel column, assuming x
+// sorted, and a path that turns back was drawn as vertical strokes. Below 4 x its width, never.
+const MAX_PATH_POINTS = 1000;
 const REDRAW_MS = 250;  // a robot's panels are redrawn at most this often
 const PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b"];
 
@@ -280,13 +283,13 @@ function onRobotFrame(f) {
   if (r.answers.length > 50) r.answers.splice(0, r.answers.length - 50);
   if (r.marks.length > 100) r.marks.splice(0, r.marks.length - 100);
   r.inForce = f.params.in_force;
-  // The whole path: past MAX_POINTS every other point is dropped (the path keeps its shape).
+  // The whole path: past MAX_PATH_POINTS every other point is dropped (it keeps its shape).
   for (let k = 0; k < f.path.x.length; k++) {
     if (++r.pathCount % r.pathEvery !== 0) continue;
     r.path.x.push(f.path.x[k]);
     r.path.y.push(f.path.y[k]);
   }
-  if (r.path.x.length > MAX_POINTS) {
+  if (r.path.x.length > MAX_PATH_POINTS) {
     r.path.x = r.path.x.filter((_, i) => i % 2 === 0);
     r.path.y = r.path.y.filter((_, i) => i % 2 === 0);
     r.pathEvery *= 2;

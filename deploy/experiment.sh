@@ -160,6 +160,11 @@ schedule_entries=$("$python" "$here/resolve_scenario.py" "$scenario" "$resolved"
 description=$(scenario_value "$resolved" description)
 frames=$(scenario_value "$resolved" frames)
 read -r -a signature_args <<< "$(scenario_value "$resolved" signatures)"
+# A snake's signatures pair each joint axis with the same axis of the next joint.
+axes=$("$python" -c 'import sys, tomllib
+p = tomllib.load(open(sys.argv[1], "rb")).get("plant", {})
+print(p.get("snake-axes", 1) if p.get("robot") == "snake" else "")' "$resolved")
+[ -z "$axes" ] || signature_args+=(--joint-axes "$axes")
 [ -n "$frames_override" ] && frames=$frames_override
 robot=$id
 [ ${#resolve_args[@]} -eq 0 ] || echo "experiment $id: ${resolve_args[*]}"

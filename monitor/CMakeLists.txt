@@ -15,7 +15,9 @@ add_library(hk_monitor STATIC
   src/robot_monitor.cpp
   src/body_motion.cpp
   src/circulation_laps.cpp
-  src/frequency_episodes.cpp)
+  src/frequency_episodes.cpp
+  src/joint_modes.cpp
+  src/snake_figure.cpp)
 target_include_directories(hk_monitor PUBLIC include)
 target_link_libraries(hk_monitor PUBLIC hk_common Eigen3::Eigen PkgConfig::FFTW3)
 

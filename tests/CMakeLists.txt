@@ -58,7 +58,9 @@ add_executable(hk_monitor_tests
   monitor/experiment_signatures_test.cpp
   monitor/body_motion_test.cpp
   monitor/circulation_laps_test.cpp
-  monitor/frequency_episodes_test.cpp)
+  monitor/frequency_episodes_test.cpp
+  monitor/joint_modes_test.cpp
+  monitor/snake_figure_test.cpp)
 target_link_libraries(hk_monitor_tests PRIVATE hk_monitor Catch2::Catch2WithMain)
 catch_discover_tests(hk_monitor_tests PROPERTIES LABELS unit)
 

@@ -6,7 +6,8 @@
 #   eps_c and the motor noise halved and doubled (every scenario);
 #   the sphere controlled at 100 Hz, the authors' rate (control interval 1, twice the frames);
 #   the sphere's shell damping halved and doubled, and the basin's curvature halved and doubled
-#   (constants of ours that the paper does not give).
+#   (constants of ours that the paper does not give);
+#   the snake with two axes per joint (20 motors), and with 7 and 15 segments.
 # Writes out/experiments/robustness/ID/VARIANT/seeds.json and out/experiments/robustness.md;
 # --update-readme also the README's block between <!-- robustness:begin --> and
 # <!-- robustness:end -->. About half an hour for 5 seeds on 2 cores.
@@ -75,6 +76,11 @@ for f in "$root"/deploy/scenarios/*.toml; do
   noise=$(value "$f" controller noise 0)
   variant "$id" noise-half "motor noise $(times "$noise" 0.5)" --set "noise=$(times "$noise" 0.5)"
   variant "$id" noise-double "motor noise $(times "$noise" 2)" --set "noise=$(times "$noise" 2)"
+  if [ "$robot" = snake ]; then
+    variant "$id" two-axes "two axes per joint (20 motors)" --set plant.snake-axes=2
+    variant "$id" segments-7 "7 segments (6 joints)" --set plant.segments=7
+    variant "$id" segments-15 "15 segments (14 joints)" --set plant.segments=15
+  fi
   [ "$robot" = sphere ] || continue
   variant "$id" 100-hz "controlled at 100 Hz for the same time" \
     --set plant.control-interval=1 --frames "$((frames * 2))"

@@ -11,12 +11,15 @@
 #include "hk/monitor/body_motion.hpp"
 #include "hk/monitor/circulation_laps.hpp"
 #include "hk/monitor/frequency_episodes.hpp"
+#include "hk/monitor/joint_modes.hpp"
 #include "hk/monitor/record_table.hpp"
 
 namespace hk::monitor {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
+// The snake's modes (snake_modes()): held 30 s, oscillating, locked.
+constexpr double kHeldMode_s = 30.0, kOscillating = 0.25, kLocked = 0.7;
 
 double mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
   if (to <= from) return 0.0;
@@ -360,11 +363,108 @@ std::vector<Signature> basin(const std::string& dir, const SignatureOptions& o,
            "those 30 s over its value at the episode's end (5 s medians): it recovers"}};
 }
 
+// The snake's collective modes (issue 16; Sec. 5 of the paper): held modes of the joint angles
+// (joint_modes.hpp) that oscillate with neighbours at a fixed phase lag (a wave) and are carried
+// by fewer components than the same joints moving on their own; the body travelling; against
+// babbling, the model's third direction learnt early.
+std::vector<Signature> collective_modes(const std::string& dir, const SignatureOptions& o) {
+  const RecordTable motors = RecordTable::load(dir + "/motors.csv");
+  const RecordTable pose = RecordTable::load(dir + "/pose.csv");
+  const RecordTable state = RecordTable::load(dir + "/state.csv");
+  require_rows(state, 20, "state.csv");
+  if (!state.has("sv2")) throw std::runtime_error(dir + ": a snake's model needs 3 gains or more");
+  const SnakeModes s = snake_modes(dir, o.joint_axes);
+  double longest = 0;
+  for (const auto& m : s.modes) longest = std::max(longest, m.duration_s());
+  // Length-weighted means over a set of modes.
+  const auto weighted = [&s](const std::vector<std::size_t>& set, auto value) {
+    double sum = 0, time = 0;
+    for (std::size_t i : set) {
+      sum += s.modes[i].duration_s() * value(s.modes[i]);
+      time += s.modes[i].duration_s();
+    }
+    return time > 0 ? sum / time : 0.0;
+  };
+  double wave_time = 0;
+  for (std::size_t i : s.waves) wave_time += s.modes[i].duration_s();
+  const double locking =
+      weighted(s.held, [](const JointMode& m) { return m.median_phase_locking(); });
+  const double excess = weighted(s.waves, [](const JointMode& m) {
+    return m.window_leading_share - m.independent_leading_share;
+  });
+  const auto& step = state.column("step");
+  const auto& third = state.column("sv2");
+  double learnt = step.back();
+  for (std::size_t i = 0; i < state.rows(); ++i) {
+    if (third[i] > 0.4) {
+      learnt = step[i];
+      break;
+    }
+  }
+  return {
+      activity(motors, 3.0),
+      {"longest_held_mode_s", longest, kHeldMode_s, true,
+       "longest held mode: 10 s windows (every 5 s) of joint-angle RMS 0.1 rad or more whose "
+       "leading 2-D principal subspace overlaps the mode's first window's by 0.5 or more"},
+      {"held_phase_locking", locking, 0.5, true,
+       "over the held modes of 30 s or more that oscillate (a quarter of the joints' power "
+       "between 0.4 and 5 Hz), weighted by their length: the median over neighbouring joints of "
+       "the phase locking of their lag at the mode's dominant frequency over 5 s sub-windows (1 "
+       "for a fixed lag; about 0.3 for independent joints)"},
+      {"wave_time_s", wave_time, 60.0, true,
+       "time in those modes whose neighbours keep their lag (locking 0.7 or more): a wave, "
+       "standing or travelling"},
+      {"wave_leading_share_excess", excess, 0.08, true,
+       "in those wave modes, weighted by length: the median window's share of the joints' "
+       "variance carried by the first two principal components, minus the same for the joints "
+       "each shifted in time (their spectra kept, their coupling gone)"},
+      {"travel_m", largest_distance_from_start(pose), 1.3, true,
+       "largest distance of the middle segment from its start: the body travels (with the motor "
+       "noise alone it creeps head first, about 1 m in 10 minutes)"},
+      {"third_model_direction_learnt_at_step", learnt, 0.5 * step.back(), false,
+       "first step at which A's third singular value exceeds 0.4 (the whole run when never): "
+       "the model has learnt a third direction of the body's response; against babbling, "
+       "learning off with the same motor noise"}};
+}
+
 }  // namespace
 
+SnakeModes snake_modes(const std::string& dir, int axes) {
+  const RecordTable sensors = RecordTable::load(dir + "/sensors.csv");
+  require_rows(sensors, 3000, "sensors.csv");
+  const int n = columns_with_prefix(sensors, "x");
+  if (n < 2 || axes < 1 || axes >= n) {
+    throw std::runtime_error(dir +
+                             ": a snake's records need 2 joints or more (and --joint-axes "
+                             "below their count)");
+  }
+  SnakeModes s;
+  s.t = sensors.column("t");
+  s.x.resize(static_cast<Eigen::Index>(sensors.rows()), n);
+  for (int k = 0; k < n; ++k) {
+    const auto& c = sensors.column("x" + std::to_string(k));
+    for (std::size_t i = 0; i < c.size(); ++i) s.x(static_cast<Eigen::Index>(i), k) = c[i];
+  }
+  JointModeOptions options;
+  options.stride = axes;
+  s.modes = joint_modes(s.t, s.x, options);
+  for (std::size_t i = 0; i < s.modes.size(); ++i) {
+    const auto& m = s.modes[i];
+    if (m.duration_s() < kHeldMode_s || m.band_share < kOscillating) continue;
+    s.held.push_back(i);
+    if (m.median_phase_locking() < kLocked) continue;
+    s.waves.push_back(i);
+    if (s.longest_wave < 0 ||
+        m.duration_s() > s.modes[static_cast<std::size_t>(s.longest_wave)].duration_s()) {
+      s.longest_wave = static_cast<int>(i);
+    }
+  }
+  return s;
+}
+
 std::vector<std::string> experiment_ids() {
-  return {"wheeled-deprivation", "wheeled-wandering", "sphere-axis-flat", "sphere-ir-flat",
-          "sphere-axis-basin"};
+  return {"wheeled-deprivation", "wheeled-wandering", "sphere-axis-flat",
+          "sphere-ir-flat",      "sphere-axis-basin", "snake-collective-modes"};
 }
 
 std::vector<Signature> experiment_signatures(const std::string& id, const std::string& dir,
@@ -380,6 +480,7 @@ std::vector<Signature> experiment_signatures(const std::string& id, const std::s
   if (id == "wheeled-wandering") return wandering(dir);
   if (id == "sphere-axis-flat") return rolling(dir);
   if (id == "sphere-ir-flat") return infrared(dir);
+  if (id == "snake-collective-modes") return collective_modes(dir, o);
   if (id == "sphere-axis-basin") {
     std::vector<EpisodeSpan> found;
     auto signatures = basin(dir, o, found);

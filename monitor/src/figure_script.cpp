@@ -14,8 +14,8 @@ array axis_x[3] = ['x0: body z axis, world x', 'x1: body z axis, world y', 'x2: 
 array vertical_x[3] = ['x0: body x axis on the vertical', 'x1: body y axis on the vertical', 'x2: body z axis on the vertical']
 array ir_x[6] = ['x0: IR +x', 'x1: IR -x', 'x2: IR +y', 'x3: IR -y', 'x4: IR +z', 'x5: IR -z']
 array sphere_y[3] = ['y0: mass on the body x axis', 'y1: mass on the body y axis', 'y2: mass on the body z axis']
-sensor_name(c) = names eq 'wheel' && c < 2 ? wheel_x[c + 1] : names eq 'axis' && c < 3 ? axis_x[c + 1] : names eq 'vertical' && c < 3 ? vertical_x[c + 1] : names eq 'ir' && c < 6 ? ir_x[c + 1] : sprintf('x%d', c)
-motor_name(c) = names eq 'wheel' && c < 2 ? wheel_y[c + 1] : (names eq 'axis' || names eq 'vertical' || names eq 'ir') && c < 3 ? sphere_y[c + 1] : sprintf('y%d', c)
+sensor_name(c) = names eq 'joint' ? sprintf('x%d: joint angle', c) : names eq 'wheel' && c < 2 ? wheel_x[c + 1] : names eq 'axis' && c < 3 ? axis_x[c + 1] : names eq 'vertical' && c < 3 ? vertical_x[c + 1] : names eq 'ir' && c < 6 ? ir_x[c + 1] : sprintf('x%d', c)
+motor_name(c) = names eq 'joint' ? sprintf('y%d: joint target', c) : names eq 'wheel' && c < 2 ? wheel_y[c + 1] : (names eq 'axis' || names eq 'vertical' || names eq 'ir') && c < 3 ? sphere_y[c + 1] : sprintf('y%d', c)
 # Spectrograms: low energy dark, a perceptually uniform map (viridis), one scale for every panel
 # of a figure (the strongest bin of its channels and six decades below), a labelled colour bar.
 set palette defined (0 '#440154', 1 '#472c7a', 2 '#3b518b', 3 '#2c718e', 4 '#21908d', 5 '#27ad81', 6 '#5cc863', 7 '#aadc32', 8 '#fde725')
@@ -27,7 +27,7 @@ const std::string& figure_script() {
   static const std::string script =
       R"gp(# hk-monitor figures: a fixed script, run in a robot's records folder: each figure as PNG, and as
 # SVG too when ARG9 is 'MAX_ENTRIES svg NAMES' (gnuplot -c takes nine arguments); NAMES is the
-# channel name set (wheel, axis, vertical, ir) or -.
+# channel name set (wheel, axis, vertical, ir, joint) or -.
 # gnuplot -c figures.gp ROBOT N M SENSOR_SPECTRA MOTOR_SPECTRA STATE MOTOR_VALUES POSE MAX_ENTRIES
 robot = ARG1
 n = int(ARG2)
@@ -133,7 +133,7 @@ unset output
 }
 
 const std::vector<std::string>& channel_name_sets() {
-  static const std::vector<std::string> sets = {"wheel", "axis", "vertical", "ir"};
+  static const std::vector<std::string> sets = {"wheel", "axis", "vertical", "ir", "joint"};
   return sets;
 }
 

@@ -2,7 +2,8 @@
 // hk-signatures: the measured signatures of one of the paper's experiments from hk-monitor's
 // records of a robot; writes summary.json ({"id", "holds", "signatures": [{"name", "value",
 // "threshold", "holds", ...}], and for sphere-axis-basin "episodes": [{"start_s", "end_s",
-// "laps", "start_seq", "det_A_fall", "det_A_recovery", "recovery_window"}]}) and prints a table.
+// "laps", "start_seq", "det_A_fall", "det_A_recovery", "recovery_window"}]}) and prints a table;
+// with --figures Fig. 5 (sphere-axis-basin) or the snake's figure (snake-collective-modes).
 // Exit status 0 when every signature holds, 1 when one does not, 2 on bad records or a bad command
 // line.
 
@@ -21,6 +22,7 @@
 #include "hk/monitor/basin_figure.hpp"
 #include "hk/monitor/experiment_signatures.hpp"
 #include "hk/monitor/figure_renderer.hpp"
+#include "hk/monitor/snake_figure.hpp"
 
 int main(int argc, char** argv) {
   std::string id, records, summary;
@@ -38,10 +40,17 @@ int main(int argc, char** argv) {
   app.add_option("--switch-step", options.switch_step,
                  "wheeled-deprivation: the step at which controller learning is switched on")
       ->capture_default_str();
+  app.add_option("--joint-axes", options.joint_axes,
+                 "snake-collective-modes: axes per joint (the plant's --snake-axes): neighbouring "
+                 "joints' same axis are this many sensors apart")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 2));
   bool figures = false;
   app.add_flag("--figures", figures,
                "sphere-axis-basin: also draw Fig. 5 (det A above the sensor spectra, the "
-               "circulation episodes marked) as fig5.png and fig5.svg in the records folder");
+               "circulation episodes marked) as fig5.png and fig5.svg in the records folder; "
+               "snake-collective-modes: the joint angles as an image, the PCA spectrum and the "
+               "path as snake.png and snake.svg");
   std::vector<double> frozen;
   app.add_option("--frozen-episode", frozen,
                  "sphere-axis-basin, the frozen-C control: START,END (s) of the episode of the "
@@ -96,6 +105,16 @@ int main(int argc, char** argv) {
                                    {"det_A_recovery", e.recovery},
                                    {"recovery_window", e.recovery_window}});
       }
+    }
+    if (id == "snake-collective-modes" && figures) {
+      const hk::monitor::SnakeModes modes = hk::monitor::snake_modes(records, options.joint_axes);
+      hk::monitor::write_snake_figure_data(records, modes);
+      hk::monitor::FigureRenderer renderer("hk-signatures");
+      const bool drawn =
+          renderer.render_script(records, "snake.gp", hk::monitor::snake_figure_script(),
+                                 hk::monitor::snake_figure_arguments(id, true, modes)) &&
+          renderer.finish();
+      std::printf("snake figure: %s\n", drawn ? (records + "/snake.png").c_str() : "not drawn");
     }
     if (!summary.empty()) hk::common::write_file_atomically(summary, out.dump(2) + "\n");
     std::printf("%s: %s\n", id.c_str(),

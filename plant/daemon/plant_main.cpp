@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
     stats["sensors"] = to_string(plant_config.sensors);
     stats["env"] = to_string(plant_config.environment);
     cli.write_stats(stats);
+    if (node.gave_up()) return 1;
   } catch (const std::exception& e) {
     hk::common::log_printf(LogLevel::kError, "hk-plant: %s", e.what());
     return 1;

@@ -6,12 +6,12 @@
 namespace hk::plant {
 namespace {
 
-constexpr double kRadius_m = 0.04;
-constexpr double kLength_m = 0.2;  // end to end: a cylinder of 0.12 m between two caps
+constexpr double kLength_m = 0.2;  // along the chain
+constexpr double kWidth_m = 0.08;
+constexpr double kHeight_m = 0.05;
 constexpr double kSpacing_m = 0.21;
 constexpr double kMass_kg = 0.25;
 constexpr double kStop_rad = 1.2;
-constexpr double kHalfPi = 1.5707963267948966;
 
 // Along the segment (its body x) 0.1, across 1.0; soft contacts like the wheeled robot's.
 const SurfaceMaterial kScales{0.1, 0.0, 0.0, 1e-3, 1.0};
@@ -22,20 +22,16 @@ const SurfaceMaterial kIsotropic{0.5, 0.0, 0.0, 1e-3};
 SnakeRobot::SnakeRobot(OdeWorld& world, int segments, int axes, double x_m, double y_m,
                        double ground_z_m, bool isotropic_skin)
     : axes_(axes) {
-  const double z = ground_z_m + kRadius_m;
+  const double z = ground_z_m + 0.5 * kHeight_m;
   const double head_x = x_m + 0.5 * (segments - 1) * kSpacing_m;
-  dMatrix3 along_x;
-  dRFromAxisAndAngle(along_x, 0, 1, 0, kHalfPi);  // a capsule's axis (local z) along body x
   for (int i = 0; i < segments; ++i) {
     const dBodyID body = dBodyCreate(world.world());
     dMass mass;
-    dMassSetCapsuleTotal(&mass, kMass_kg, 3, kRadius_m, kLength_m - 2 * kRadius_m);
-    dMassRotate(&mass, along_x);
+    dMassSetBoxTotal(&mass, kMass_kg, kLength_m, kWidth_m, kHeight_m);
     dBodySetMass(body, &mass);
     dBodySetPosition(body, head_x - i * kSpacing_m, y_m, z);
-    const dGeomID geom = dCreateCapsule(world.space(), kRadius_m, kLength_m - 2 * kRadius_m);
+    const dGeomID geom = dCreateBox(world.space(), kLength_m, kWidth_m, kHeight_m);
     dGeomSetBody(geom, body);
-    dGeomSetOffsetRotation(geom, along_x);
     OdeWorld::set_material(geom, isotropic_skin ? kIsotropic : kScales);
     segments_.push_back(body);
   }

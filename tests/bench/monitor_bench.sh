@@ -25,10 +25,10 @@ for robots in 1 10; do
   pairs=()
   for i in $(seq 1 $robots); do
     "$build/controller/hk-controller" --name r$i --mode lockstep --steps $frames --domain $domain \
-      --c-init 0.1 --a-init 0.1 --init-random 0.05 --noise 0.05 --state-every 5 2> /dev/null &
+      --idle-exit 30 --c-init 0.1 --a-init 0.1 --init-random 0.05 --noise 0.05 --state-every 5 2> /dev/null &
     pairs+=($!)
     "$build/plant/hk-plant" --robot sphere --name r$i --mode lockstep --frames $frames \
-      --domain $domain 2> /dev/null &
+      --answer-timeout 30 --domain $domain 2> /dev/null &
     pairs+=($!)
   done
   wait "${pairs[@]}"

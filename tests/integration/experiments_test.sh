@@ -19,15 +19,16 @@ trap cleanup EXIT
 source "$src/tests/integration/test_report.sh"
 
 # The experiments the README claims as reproduced over seeds (every signature in 4 of 5 seeds):
-# Exp. II. The signatures the README claims as reproduced on their own, per experiment: each must
+# Exp. II and the snake's collective modes. The signatures the README claims as reproduced on their own, per experiment: each must
 # hold in at least 4 of the 5 seeds with learning on.
-reproduced=" wheeled-wandering "
+reproduced=" wheeled-wandering snake-collective-modes "
 declare -A claimed=(
   [wheeled-deprivation]="orthogonal_gain_before_switch orthogonal_gain_fall gain_along_p_before_switch"
   [wheeled-wandering]="decaying_jumps_per_10_min model_error_during_jumps"
   [sphere-axis-flat]="activity_emerges travel_m"
   [sphere-ir-flat]="activity_emerges travel_m"
   [sphere-axis-basin]="activity_emerges"
+  [snake-collective-modes]="activity_emerges longest_held_mode_s held_phase_locking wave_time_s wave_leading_share_excess travel_m third_model_direction_learnt_at_step"
 )
 
 # seeds.json: its fields, and holds / control_fails as the counts say. Prints "HOLDS OFF_HOLDS
@@ -54,7 +55,8 @@ print(r["holds_count"], r["off_holds_count"], z["telling_count"], z["recovers_co
 PY2
 }
 
-for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat sphere-axis-basin; do
+for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat sphere-axis-basin \
+  snake-collective-modes; do
   timeout 600 bash "$src/deploy/experiment.sh" "$id" --seeds 5 --seed-base 201 --no-build \
     --out "$tmp/$id" > "$tmp/$id.log" 2>&1
   status=$?

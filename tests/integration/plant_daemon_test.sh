@@ -108,6 +108,18 @@ else
   fail "plant waiting reports ($(json "$tmp/alone.json" waiting_reports))"
 fi
 
+# 5b. A lockstep plant whose controller never answers gives up after --answer-timeout, exit 1,
+#     naming the robot whose controller is missing (a benchmark never waits for ever on it).
+timeout 30 "$plant" --name orphan --mode lockstep --frames 50 --answer-timeout 2 --domain $domain \
+  --stats-json "$tmp/orphan.json" > "$tmp/orphan.log" 2>&1
+code=$?
+if [ $code = 1 ] && [ "$(json "$tmp/orphan.json" gave_up_waiting)" = true ] &&
+   grep -q "no answer to frame 0 from the controller of robot orphan on domain $domain for 2 s" "$tmp/orphan.log"; then
+  pass "a lockstep plant without answers gives up after --answer-timeout (exit 1), naming the robot"
+else
+  fail "--answer-timeout (exit $code)"
+fi
+
 # 6. Bad command lines.
 if ! "$plant" --robot tank > /dev/null 2>&1 && ! "$plant" --robot wheeled --sensors ir > "$tmp/x.log" 2>&1 &&
    grep -q "wheel velocities only" "$tmp/x.log" && ! "$plant" --profile nosuch > "$tmp/y.log" 2>&1 &&

@@ -252,3 +252,85 @@ TEST_CASE("WanderingNeedsDecayingJumpsWithMoreModelErrorInThem", "[monitor][sign
   CHECK_FALSE(holds);
   std::filesystem::remove_all(flat);
 }
+
+namespace {
+
+// A synthetic snake run of 300 s at 50 Hz with 10 joints: quiet for 20 s, then either a wave
+// (joint k at 0.4 sin(phi(t) - 0.7 k), phi about 1.1 Hz wandering by a random walk) or each joint
+// on its own with the same RMS; the body moves `travel_m` along x; A's third singular value
+// crosses 0.4 at `learnt_step`.
+std::string snake_records(const std::string& name, bool wave, double travel_m, int learnt_step) {
+  const std::string dir = "signatures_" + name;
+  std::filesystem::create_directories(dir);
+  std::ofstream motors(dir + "/motors.csv"), sensors(dir + "/sensors.csv"), pose(dir + "/pose.csv"),
+      state(dir + "/state.csv");
+  motors << "seq,t";
+  sensors << "seq,t";
+  for (int j = 0; j < 10; ++j) {
+    motors << ",y" << j;
+    sensors << ",x" << j;
+  }
+  motors << '\n';
+  sensors << '\n';
+  pose << "seq,t,px,py\n";
+  state << "step,seq,t,sv2\n";
+  unsigned noise = 99;
+  const auto uniform = [&noise] {
+    noise = noise * 1103515245u + 12345u;
+    return static_cast<double>((noise >> 8) % 20001) / 10000.0 - 1.0;
+  };
+  double phase = 0;
+  for (int k = 0; k < 300 * 50; ++k) {
+    const double t = k * 0.02;
+    phase += kTwoPi * 1.1 * 0.02 + 0.3 * uniform();
+    motors << k << ',' << t;
+    sensors << k << ',' << t;
+    for (int j = 0; j < 10; ++j) {
+      const double x = t < 20 ? 0.01 * uniform()
+                       : wave ? 0.4 * std::sin(phase - 0.7 * j) + 0.02 * uniform()
+                              : 0.49 * uniform();
+      motors << ',' << x;
+      sensors << ',' << x;
+    }
+    motors << '\n';
+    sensors << '\n';
+    pose << k << ',' << t << ',' << travel_m * t / 300 << ",0\n";
+    if (k % 5 == 0)
+      state << k << ',' << k << ',' << t << ',' << (k >= learnt_step ? 0.5 : 0.1) << '\n';
+  }
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("SnakeSignaturesNeedAHeldWaveTravelAndAnEarlyModel", "[monitor][signatures][snake]") {
+  bool holds = false;
+  const auto good = experiment_signatures("snake-collective-modes",
+                                          snake_records("snake_wave", true, 3, 500), {});
+  CHECK(value_of(good, "longest_held_mode_s", &holds) > 250);
+  CHECK(holds);
+  CHECK(value_of(good, "held_phase_locking", &holds) > 0.9);
+  CHECK(holds);
+  CHECK(value_of(good, "wave_time_s", &holds) > 250);
+  CHECK(holds);
+  CHECK(value_of(good, "wave_leading_share_excess", &holds) > 0.2);
+  CHECK(holds);
+  CHECK(value_of(good, "travel_m", &holds) == Approx(3).margin(0.01));
+  CHECK(holds);
+  CHECK(value_of(good, "third_model_direction_learnt_at_step", &holds) == 500);
+  CHECK(holds);
+  CHECK(value_of(good, "activity_emerges", &holds) > 10);
+  CHECK(holds);
+  // As active, each joint on its own, barely moving, the model never learning a third direction.
+  const auto babbling = experiment_signatures("snake-collective-modes",
+                                              snake_records("snake_noise", false, 1, 1 << 30), {});
+  for (const char* name :
+       {"longest_held_mode_s", "held_phase_locking", "wave_time_s", "wave_leading_share_excess",
+        "travel_m", "third_model_direction_learnt_at_step"}) {
+    INFO(name);
+    value_of(babbling, name, &holds);
+    CHECK_FALSE(holds);
+  }
+  std::filesystem::remove_all("signatures_snake_wave");
+  std::filesystem::remove_all("signatures_snake_noise");
+}

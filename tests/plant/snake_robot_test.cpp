@@ -115,3 +115,33 @@ TEST_CASE("TheSnakeIsValidatedWithItsJointSensors", "[plant][snake]") {
   CHECK_THROWS_AS(hk::plant::validate(sphere), std::invalid_argument);
   CHECK_NOTHROW(hk::plant::validate(snake(21, 2)));
 }
+
+TEST_CASE("TheStraightSnakeStaysOnItsBellyUnderMotorNoise", "[plant][snake]") {
+  // Five minutes of small random targets (0.05 rad, the controller's motor noise with learning
+  // off): every segment's vertical axis stays within 10 degrees of the world's. A chain of round
+  // segments (capsules, the first version) rolled over sideways like a log under this noise.
+  hk::plant::OdeWorld world(0.01);
+  const hk::plant::Terrain ground(world, hk::plant::Environment::kFlat, 0.05);
+  hk::plant::SnakeRobot s(world, 11, 1, 0, 0, 0);
+  std::vector<double> y(10);
+  unsigned noise = 2024;
+  double lowest = 1;
+  for (int step = 0; step < 30000; ++step) {
+    if (step % 2 == 0) {
+      for (double& v : y) {
+        noise = noise * 1103515245u + 12345u;
+        v = 0.05 * (static_cast<double>((noise >> 8) % 2001) / 1000.0 - 1.0);
+      }
+      s.command(y.data());
+    }
+    s.before_step(0.01);
+    world.step();
+    if (step % 50 != 0) continue;
+    for (int i = 0; i < s.segments(); ++i) {
+      const auto& q = s.segment_pose(i).orientation;                   // w, x, y, z
+      lowest = std::min(lowest, 1 - 2 * (q[1] * q[1] + q[2] * q[2]));  // body z . world z
+    }
+  }
+  INFO("lowest cosine of a segment's tilt: " << lowest);
+  CHECK(lowest > std::cos(10 * kPi / 180));
+}

@@ -8,6 +8,7 @@
 #include "bounds.h"
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/daemon_log.hpp"
+#include "hk/common/loop_stats_json.hpp"
 #include "hk/common/process_stats.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
@@ -120,6 +121,7 @@ void ControllerNode::run() {
     }
     periodic(loop.get(), now);
     telemetry_.end_of_pass();
+    if (loop) loop_work_.record(hk::common::monotonic_ns() - woke_ns_);
   }
   if (loop) {
     wakeup_ = loop->stats().wakeup;
@@ -135,6 +137,7 @@ void ControllerNode::run() {
 void ControllerNode::read_and_update(hk::common::FixedRateLoop* loop) {
   if (loop != nullptr) {
     loop->wait_next();
+    woke_ns_ = hk::common::monotonic_ns();
     if (sensors_.take_newest(frame_)) update(frame_);
     return;
   }
@@ -325,38 +328,35 @@ bool ControllerNode::done() const {
 
 nlohmann::json ControllerNode::stats() const {
   const auto c = sensors_.counters();
-  return {{"name", config_.name},
-          {"mode", hk::common::mode_name(config_.mode)},
-          {"rate_hz", config_.rate_hz},
-          {"steps", controller_ ? controller_->state().step : 0},
-          {"answers", answers_},
-          {"repeats", session_.repeats()},
-          {"rejected_frames", c.invalid},
-          {"rejected_other_wire_version", c.other_wire_version},
-          {"foreign_frames", c.foreign},
-          {"plant_writers_followed", c.pin_releases + 1},
-          {"deadline_misses", session_.deadline_misses()},
-          {"learning_resumes", resumes_},
-          {"frozen_wall_s", frozen_at_.seconds()},
-          {"resumed_wall_s", resumed_at_.seconds()},
-          {"plant_restarts", plant_restarts_},
-          {"other_plants", telemetry_.most_other_plants()},
-          {"resumed_from_step", resumed_from_step_},
-          {"orphaned_temporaries_removed", orphans_removed_},
-          {"waiting_reports", waiting_reports_},
-          {"final_checkpoint", !checkpoints_ || !controller_ ? "none"
-                               : final_checkpoint_failed_    ? "failed"
-                                                             : "written"},
-          {"parameter_requests", telemetry_.requests_seen()},
-          {"parameter_requests_over_quota", telemetry_.requests_over_quota()},
-          {"telemetry_dropped", telemetry_.dropped()},
-          {"wall_s", run_s_},
-          {"loop_ticks", wakeup_.count()},
-          {"overruns", overruns_},
-          {"wakeup_p50_us", wakeup_.quantile_us(0.5)},
-          {"wakeup_p99_us", wakeup_.quantile_us(0.99)},
-          {"wakeup_max_us", wakeup_.max_ns() / 1000.0},
-          {"cpu_s", hk::common::cpu_seconds()}};
+  nlohmann::json stats = {{"name", config_.name},
+                          {"mode", hk::common::mode_name(config_.mode)},
+                          {"rate_hz", config_.rate_hz},
+                          {"steps", controller_ ? controller_->state().step : 0},
+                          {"answers", answers_},
+                          {"repeats", session_.repeats()},
+                          {"rejected_frames", c.invalid},
+                          {"rejected_other_wire_version", c.other_wire_version},
+                          {"foreign_frames", c.foreign},
+                          {"plant_writers_followed", c.pin_releases + 1},
+                          {"deadline_misses", session_.deadline_misses()},
+                          {"learning_resumes", resumes_},
+                          {"frozen_wall_s", frozen_at_.seconds()},
+                          {"resumed_wall_s", resumed_at_.seconds()},
+                          {"plant_restarts", plant_restarts_},
+                          {"other_plants", telemetry_.most_other_plants()},
+                          {"resumed_from_step", resumed_from_step_},
+                          {"orphaned_temporaries_removed", orphans_removed_},
+                          {"waiting_reports", waiting_reports_},
+                          {"final_checkpoint", !checkpoints_ || !controller_ ? "none"
+                                               : final_checkpoint_failed_    ? "failed"
+                                                                             : "written"},
+                          {"parameter_requests", telemetry_.requests_seen()},
+                          {"parameter_requests_over_quota", telemetry_.requests_over_quota()},
+                          {"telemetry_dropped", telemetry_.dropped()},
+                          {"wall_s", run_s_},
+                          {"cpu_s", hk::common::cpu_seconds()}};
+  stats.update(hk::common::loop_stats_json(wakeup_, loop_work_, overruns_));
+  return stats;
 }
 
 void ControllerNode::log_summary() const {

@@ -57,6 +57,12 @@ void add_plant_flags(CLI::App& app, PlantFlags& w, PlantNodeConfig& c) {
                  "lockstep: seconds before an unanswered sensor frame is sent again")
       ->check(CLI::Range(0.001, 10.0))
       ->capture_default_str();
+  app.add_option(
+         "--answer-timeout", c.answer_timeout_s,
+         "lockstep: give up (exit 1, naming the robot's missing controller) after this many "
+         "seconds without the answer to a frame (0: wait for ever)")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
   app.add_option("--frames", c.frames, "stop after this many sensor frames (0: run until a signal)")
       ->capture_default_str();
   app.add_option("--wait-readers-timeout", c.wait_readers_timeout_s,

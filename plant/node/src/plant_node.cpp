@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "bounds.h"
+#include "hk/common/loop_stats_json.hpp"
 #include "hk/common/process_stats.hpp"
 #include "hk/common/reader_gate.hpp"
 #include "hk/common/shutdown_signal.hpp"
@@ -109,8 +110,8 @@ void PlantNode::run_realtime() {
   std::int64_t last_waiting_log = run_start;
   while (!done()) {
     loop.wait_next();
-    const bool got_frame = take_motors(nullptr);
     const std::int64_t now = hk::common::monotonic_ns();
+    const bool got_frame = take_motors(nullptr);
     if (first_answer_frame_ < 0 && !got_frame && now - last_waiting_log >= 10 * kSecondNs) {
       ++waiting_reports_;
       telemetry_.log(LogLevel::kInfo,
@@ -144,7 +145,10 @@ void PlantNode::run_realtime() {
     publish();
     post_pose();
     post_health(&loop, watchdog_.safe());
+    loop_work_.record(hk::common::monotonic_ns() - now);
   }
+  wakeup_ = loop.stats().wakeup;
+  overruns_ = loop.stats().overruns;
   run_s_ = (hk::common::monotonic_ns() - run_start) * 1e-9;
   telemetry_.log(LogLevel::kInfo, "loop overruns %llu, wake-up latency p99 %.0f us",
                  static_cast<unsigned long long>(loop.stats().overruns),
@@ -153,6 +157,7 @@ void PlantNode::run_realtime() {
 
 void PlantNode::run_lockstep() {
   const auto resend_ns = static_cast<std::int64_t>(config_.resend_s * 1e9);
+  const auto answer_timeout_ns = static_cast<std::int64_t>(config_.answer_timeout_s * 1e9);
   const std::int64_t run_start = hk::common::monotonic_ns();
   while (!done()) {
     const std::int64_t start = hk::common::monotonic_ns();  // round trip: sense, send, answer
@@ -172,6 +177,15 @@ void PlantNode::run_lockstep() {
         telemetry_.log(LogLevel::kInfo, "waiting %.0f s for the motor frame answering %llu",
                        (now - start) * 1e-9, static_cast<unsigned long long>(waiting_for));
         last_report = now;
+      }
+      if (answer_timeout_ns > 0 && now - start >= answer_timeout_ns) {
+        gave_up_ = true;
+        telemetry_.log(LogLevel::kError,
+                       "no answer to frame %llu from the controller of robot %s on domain %d for "
+                       "%.0f s (%d hk/sensors readers matched): giving up (--answer-timeout)",
+                       static_cast<unsigned long long>(waiting_for), config_.name.c_str(),
+                       config_.domain, (now - start) * 1e-9, sensors_.matched_readers());
+        break;
       }
     }
     if (!answered) break;
@@ -273,28 +287,31 @@ void PlantNode::publish_health(std::int64_t now) {
 }
 
 nlohmann::json PlantNode::stats() const {
-  return {{"name", config_.name},
-          {"mode", hk::common::mode_name(config_.mode)},
-          {"frames", frames_},
-          {"motor_frames", motor_frames_},
-          {"rejected", motors_.counters().invalid},
-          {"rejected_other_wire_version", motors_.counters().other_wire_version},
-          {"foreign_frames", motors_.counters().foreign},
-          {"deadline_misses", watchdog_.deadline_misses()},
-          {"safe_state_resumes", watchdog_.resumes()},
-          {"safe_state_wall_s", safe_at_.seconds()},
-          {"resumed_wall_s", resumed_at_.seconds()},
-          {"first_answer_frame", first_answer_frame_},
-          {"waiting_reports", waiting_reports_},
-          {"poses_dropped", poses_.dropped()},
-          {"other_controllers", most_other_controllers_.load()},
-          {"resends", resends_},
-          {"simulated_s", plant_.time_s()},
-          {"wall_s", run_s_},
-          {"frames_per_s", run_s_ > 0 ? frames_ / run_s_ : 0.0},
-          {"round_trip_p50_us", round_trip_.quantile_us(0.5)},
-          {"round_trip_p99_us", round_trip_.quantile_us(0.99)},
-          {"cpu_s", hk::common::cpu_seconds()}};
+  nlohmann::json stats = {{"name", config_.name},
+                          {"mode", hk::common::mode_name(config_.mode)},
+                          {"frames", frames_},
+                          {"motor_frames", motor_frames_},
+                          {"rejected", motors_.counters().invalid},
+                          {"rejected_other_wire_version", motors_.counters().other_wire_version},
+                          {"foreign_frames", motors_.counters().foreign},
+                          {"deadline_misses", watchdog_.deadline_misses()},
+                          {"safe_state_resumes", watchdog_.resumes()},
+                          {"safe_state_wall_s", safe_at_.seconds()},
+                          {"resumed_wall_s", resumed_at_.seconds()},
+                          {"first_answer_frame", first_answer_frame_},
+                          {"waiting_reports", waiting_reports_},
+                          {"poses_dropped", poses_.dropped()},
+                          {"other_controllers", most_other_controllers_.load()},
+                          {"resends", resends_},
+                          {"gave_up_waiting", gave_up_},
+                          {"simulated_s", plant_.time_s()},
+                          {"wall_s", run_s_},
+                          {"frames_per_s", run_s_ > 0 ? frames_ / run_s_ : 0.0},
+                          {"round_trip_p50_us", round_trip_.quantile_us(0.5)},
+                          {"round_trip_p99_us", round_trip_.quantile_us(0.99)},
+                          {"cpu_s", hk::common::cpu_seconds()}};
+  stats.update(hk::common::loop_stats_json(wakeup_, loop_work_, overruns_));
+  return stats;
 }
 
 void PlantNode::log_summary() const {

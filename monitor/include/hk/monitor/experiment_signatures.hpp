@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "hk/monitor/joint_modes.hpp"
+
 namespace hk::monitor {
 
 struct Signature {
@@ -28,7 +30,22 @@ struct SignatureOptions {
   // measured over that episode's times [start, end] (s), not over the episodes found in this run.
   double frozen_episode_start_s = -1;  // < 0: not such a run
   double frozen_episode_end_s = -1;
+  int joint_axes = 1;  // snake-collective-modes: axes per joint (the plant's --snake-axes)
 };
+
+// A snake's joint angles (sensors.csv) and their held modes (joint_modes.hpp, neighbours `axes`
+// apart). `held`: the modes of 30 s or more that oscillate (a quarter or more of the joints'
+// power between 0.4 and 5 Hz; a slowly drifting posture does not); `waves`: those of them whose
+// neighbours keep their lag (median locking 0.7 or more); `longest_wave` the longest of these,
+// -1 when none. What snake-collective-modes measures, and its figure draws.
+struct SnakeModes {
+  std::vector<double> t;
+  Eigen::MatrixXd x;
+  std::vector<JointMode> modes;
+  std::vector<std::size_t> held, waves;
+  int longest_wave = -1;
+};
+SnakeModes snake_modes(const std::string& dir, int axes);
 
 // A circulation episode of a basin run, for summary.json ("episodes"): what the frozen-C control
 // reruns. start_seq: the seq of the first frame at or after start_s (the controller's step there

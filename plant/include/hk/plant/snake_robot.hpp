@@ -3,14 +3,16 @@
 // A snake: a chain of N segments on the ground, for the paper's claim about high dimensions
 // ("up to 20 independent motors ... the snake robots, where collective modes are excited").
 // Geometry (ours; the lpzrobots snakes are chains of the same kind, their numbers not taken):
-//   segment i (0 = head, at +x) a capsule along the chain, radius 0.04 m, length 0.2 m end to end,
-//   0.25 kg; centres 0.21 m apart along x, resting on the ground (z = radius);
+//   segment i (0 = head, at +x) a box 0.2 m along the chain, 0.08 m wide and 0.05 m high, 0.25 kg,
+//   with a flat belly (round segments, capsules, let the straight chain roll over sideways like
+//   a log under the motor noise alone: it did, by 0.4 m in 5 s); centres 0.21 m apart along x,
+//   resting on the ground (z = 0.025 m);
 //   joint i between segments i and i + 1 (N - 1 joints) at the middle of their 1 cm gap:
 //     axes 1: a hinge about the world vertical (z): the chain bends in the ground's plane;
 //     axes 2: a universal joint, first axis z, second the chain's horizontal normal (y): it also
 //             lifts (2 (N - 1) motors: N = 11 gives 20).
 //   motors  y_k in [-1, 1]: target angle y_k * 1.0 rad of joint axis k (k = joint * axes + axis),
-//           held by an angle servo: the joint motor's velocity 8 (target - angle) rad/s, at most
+//           held by an angle servo: the joint motor's velocity 20 (target - angle) rad/s, at most
 //           4 rad/s, with torque at most 2.5 N m (limited: the servo yields to the ground); stops
 //           at +-1.2 rad
 //   sensors x_k = measured angle of joint axis k / 1.0 rad (what the lpzrobots snakes read)
@@ -29,7 +31,7 @@
 namespace hk::plant {
 
 inline constexpr double kSnakeJointRange_rad = 1.0;
-inline constexpr double kSnakeServoGain_per_s = 8.0;
+inline constexpr double kSnakeServoGain_per_s = 20.0;
 inline constexpr double kSnakeServoMaxSpeed_rad_s = 4.0;
 inline constexpr double kSnakeServoMaxTorque_Nm = 2.5;
 inline constexpr int kSnakeSegmentsMin = 3, kSnakeSegmentsMax = 21;

@@ -101,6 +101,8 @@ class ControllerNode {
   std::int64_t resumed_from_step_ = -1;            // the checkpoint's step, -1: started afresh
   int orphans_removed_ = 0;
   hk::common::LatencyHistogram wakeup_;
+  hk::common::LatencyHistogram loop_work_;  // realtime: a tick's wake-up to the end of its pass
+  std::int64_t woke_ns_ = 0;
   std::uint64_t overruns_ = 0;
   double run_s_ = 0;
 };

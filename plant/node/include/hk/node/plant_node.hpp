@@ -10,7 +10,9 @@
 //             it says every 10 s that it is still waiting for the controller.
 //   lockstep  publish frame k, wait for the motor frame answering k, step, repeat: as fast as
 //             the machine allows, deterministic for a given seed. A lost frame is re-published
-//             every resend_s seconds; the wait is reported every 5 s.
+//             every resend_s seconds; the wait is reported every 5 s, and after
+//             answer_timeout_s without the answer the run ends (gave_up(): the daemon exits 1),
+//             naming the robot whose controller is missing.
 // Bad motor frames (wrong length, NaN/Inf, another wire version) are rejected and counted by the
 // pinned reader, never applied.
 
@@ -51,6 +53,7 @@ class PlantNode {
   bool wait_for_readers();
   // The loop of the configured mode, then the exit linger (DdsParticipant::exit_linger()).
   void run();
+  bool gave_up() const { return gave_up_; }
   nlohmann::json stats() const;
   void log_summary() const;
 
@@ -93,6 +96,10 @@ class PlantNode {
 
   double run_s_ = 0;                         // wall time of the loop
   hk::common::LatencyHistogram round_trip_;  // lockstep: frame published -> its answer applied
+  hk::common::LatencyHistogram wakeup_;      // realtime: the loop's wake-ups after their deadline
+  hk::common::LatencyHistogram loop_work_;   // realtime: a tick's wake-up to its writes done
+  std::uint64_t overruns_ = 0;
+  bool gave_up_ = false;  // lockstep: --answer-timeout passed without an answer
   std::uint64_t frames_ = 0, motor_frames_ = 0, resends_ = 0, waiting_reports_ = 0;
   hk::common::EventTimes safe_at_, resumed_at_;  // realtime: safe state entered, left
   std::int64_t first_answer_frame_ = -1;         // realtime: the frame of the first motor frame

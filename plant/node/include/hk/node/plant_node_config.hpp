@@ -13,6 +13,7 @@ struct PlantNodeConfig : hk::common::NodeBasics {
   int control_interval = 2;       // physics steps per sensor frame
   double motor_deadline_s = 0.0;  // realtime; 0: five control periods
   double resend_s = 0.2;          // lockstep: an unanswered frame goes again after this
+  double answer_timeout_s = 60;   // lockstep: give up (exit 1) without an answer this long; 0 never
   std::uint64_t frames = 0;       // stop after this many frames (0: until a signal)
   double wait_readers_timeout_s = 30.0;
 };

@@ -26,11 +26,19 @@ try {
   page.on("requestfailed", (r) => result.console_errors.push("request failed: " + r.url()));
   await page.goto(url, { waitUntil: "load", timeout: 30000 });
   writeFileSync(resultPath + ".ready", "loaded\n");  // the caller starts the run now
-  // A robot's section with a det A shown.
+  // A robot's section with a det A shown, and every chart with more than 10 points (what the
+  // first check asks of it: on a slow machine the spectra and the matrices come last).
   await page.waitForFunction(() => {
     const r = Object.values(window.hkDashboard.robots)[0];
-    return r && r.step !== null && r.sensors.t.length > 10 && r.motors.t.length > 10 &&
-      r.path.x.length > 10 && r.matrices && r.health && r.health.plant && r.health.controller;
+    if (!(r && r.step !== null && r.sensors.t.length > 10 && r.motors.t.length > 10 &&
+          r.path.x.length > 10 && r.matrices && r.health && r.health.plant && r.health.controller)) {
+      return false;
+    }
+    const points = Object.values(r.charts).flatMap((c) => c.data.slice(c.mode === 2 ? 1 : 0)
+      .map((d) => (c.mode === 2 ? d[0].length : d.length)));
+    return points.length > 0 && Math.min(...points) > 10 &&
+      r.node.querySelectorAll('[data-matrix="A"] td').length > 0 &&
+      r.node.querySelectorAll("table.health tr[data-daemon]").length >= 2;
   }, { timeout: 60000, polling: 200 });
   const read = () => page.evaluate(() => {
     const r = Object.values(window.hkDashboard.robots)[0];

@@ -62,7 +62,7 @@ std::vector<double> summed_spectrum(const Eigen::MatrixXd& block) {
 }
 
 struct Window {
-  Eigen::Index from = 0, rows = 0;
+  Eigen::Index from = 0;
   double rms = 0;
   double leading_share = 0;
   Eigen::MatrixXd leading;
@@ -75,14 +75,6 @@ double median(std::vector<double> v) {
 }
 
 }  // namespace
-
-double JointMode::leading_share(int k) const {
-  double sum = 0;
-  for (int i = 0; i < k && i < static_cast<int>(variance_shares.size()); ++i) {
-    sum += variance_shares[static_cast<std::size_t>(i)];
-  }
-  return sum;
-}
 
 double JointMode::median_phase_locking() const { return median(phase_locking); }
 
@@ -111,26 +103,24 @@ double subspace_overlap(const Eigen::MatrixXd& u, const Eigen::MatrixXd& v) {
   return (u.transpose() * v).squaredNorm() / static_cast<double>(u.cols());
 }
 
-double dominant_frequency(const std::vector<double>& s, double rate_hz, double min_hz,
-                          double max_hz) {
-  const std::size_t n = s.size();
-  if (n < 4 || !(rate_hz > 0)) return 0.0;
-  const Eigen::Map<const Eigen::VectorXd> column(s.data(), static_cast<Eigen::Index>(n));
-  const Eigen::MatrixXd x = column;
-  const double span_s = static_cast<double>(n) / rate_hz;
-  double best_hz = 0, best_power = -1;
-  for (std::size_t k = 1; k < n / 2; ++k) {
-    const double hz = static_cast<double>(k) / span_s;
-    if (hz < min_hz) continue;
-    if (hz > max_hz) break;
-    const double power =
-        std::norm(coefficient(x, 0, 0, static_cast<Eigen::Index>(n), hz / rate_hz));
-    if (power > best_power) {
-      best_power = power;
-      best_hz = hz;
+BandPeak band_peak(const Eigen::MatrixXd& block, double rate_hz, double min_hz, double max_hz) {
+  BandPeak peak;
+  if (block.rows() < 4 || !(rate_hz > 0)) return peak;
+  const std::vector<double> power = summed_spectrum(block);
+  const double bin_hz = rate_hz / static_cast<double>(block.rows());
+  double band = 0, total = 0, best = -1;
+  for (std::size_t k = 1; k < power.size(); ++k) {
+    total += power[k];
+    const double hz = static_cast<double>(k) * bin_hz;
+    if (hz < min_hz || hz > max_hz) continue;
+    band += power[k];
+    if (power[k] > best) {
+      best = power[k];
+      peak.hz = hz;
     }
   }
-  return best_hz;
+  peak.band_share = total > kRoundOff ? band / total : 0.0;
+  return peak;
 }
 
 std::vector<JointMode> joint_modes(const std::vector<double>& t, const Eigen::MatrixXd& x,
@@ -149,7 +139,6 @@ std::vector<JointMode> joint_modes(const std::vector<double>& t, const Eigen::Ma
   for (Eigen::Index from = 0; window >= 4 && from + window <= x.rows(); from += hop) {
     Window w;
     w.from = from;
-    w.rows = window;
     const Eigen::MatrixXd block = x.middleRows(from, window);
     w.rms = rms_of(block);
     const auto shares = variance_shares(block, &w.leading);
@@ -167,7 +156,7 @@ std::vector<JointMode> joint_modes(const std::vector<double>& t, const Eigen::Ma
       ++last;
     }
     const Eigen::Index from = windows[i].from;
-    const Eigen::Index rows = windows[last].from + windows[last].rows - from;
+    const Eigen::Index rows = windows[last].from + window - from;
     JointMode mode;
     mode.start_s = t[static_cast<std::size_t>(from)];
     mode.end_s = t[static_cast<std::size_t>(from + rows - 1)];
@@ -191,20 +180,9 @@ std::vector<JointMode> joint_modes(const std::vector<double>& t, const Eigen::Ma
       independent_shares.push_back(shares[0] + shares[1]);
     }
     mode.independent_leading_share = median(independent_shares);
-    const std::vector<double> power = summed_spectrum(span);
-    const double bin_hz = rate_hz / static_cast<double>(rows);
-    double band = 0, total = 0, best = -1;
-    for (std::size_t k = 1; k < power.size(); ++k) {
-      total += power[k];
-      const double hz = static_cast<double>(k) * bin_hz;
-      if (hz < o.min_hz || hz > o.max_hz) continue;
-      band += power[k];
-      if (power[k] > best) {
-        best = power[k];
-        mode.dominant_hz = hz;
-      }
-    }
-    mode.band_share = total > kRoundOff ? band / total : 0.0;
+    const BandPeak peak = band_peak(span, rate_hz, o.min_hz, o.max_hz);
+    mode.dominant_hz = peak.hz;
+    mode.band_share = peak.band_share;
     const Eigen::Index sub = frames(o.phase_window_s);
     const Eigen::Index sub_hop = std::max<Eigen::Index>(1, sub / 2);
     const double f = mode.dominant_hz / rate_hz;

@@ -103,17 +103,26 @@ TEST_CASE("SubspaceOverlapIsOneForThePlaneAndZeroAcrossIt", "[monitor][snake]") 
   CHECK(subspace_overlap(u, v) == Approx(0.5));
 }
 
-TEST_CASE("TheDominantFrequencyIgnoresDCAndTheBandsEdges", "[monitor][snake]") {
+TEST_CASE("TheBandPeakIgnoresDCAndTheBandsEdges", "[monitor][snake]") {
   const auto t = times(30);
-  std::vector<double> s(t.size());
-  for (std::size_t i = 0; i < t.size(); ++i) s[i] = 5.0 + 0.1 * std::sin(kTwoPi * 0.8 * t[i]);
-  CHECK(dominant_frequency(s, kRate_hz, 0.4, 5.0) == Approx(0.8).margin(1.0 / 30));
-  // A slow drift (0.1 Hz) below the band and a weaker 2 Hz line in it: the 2 Hz line.
+  Eigen::MatrixXd s(static_cast<Eigen::Index>(t.size()), 2);
   for (std::size_t i = 0; i < t.size(); ++i) {
-    s[i] = std::sin(kTwoPi * 0.1 * t[i]) + 0.05 * std::sin(kTwoPi * 2.0 * t[i]);
+    s(static_cast<Eigen::Index>(i), 0) = 5.0 + 0.1 * std::sin(kTwoPi * 0.8 * t[i]);
+    s(static_cast<Eigen::Index>(i), 1) = -3.0 + 0.1 * std::cos(kTwoPi * 0.8 * t[i]);
   }
-  CHECK(dominant_frequency(s, kRate_hz, 0.4, 5.0) == Approx(2.0).margin(1.0 / 30));
-  CHECK(dominant_frequency(std::vector<double>(3, 1.0), kRate_hz, 0.4, 5.0) == 0.0);
+  BandPeak peak = band_peak(s, kRate_hz, 0.4, 5.0);
+  CHECK(peak.hz == Approx(0.8).margin(1.0 / 30));
+  CHECK(peak.band_share > 0.95);
+  // A slow drift (0.1 Hz) below the band and a weaker 2 Hz line in it: the 2 Hz line, with a
+  // small share of the power.
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double v = std::sin(kTwoPi * 0.1 * t[i]) + 0.05 * std::sin(kTwoPi * 2.0 * t[i]);
+    s(static_cast<Eigen::Index>(i), 0) = s(static_cast<Eigen::Index>(i), 1) = v;
+  }
+  peak = band_peak(s, kRate_hz, 0.4, 5.0);
+  CHECK(peak.hz == Approx(2.0).margin(1.0 / 30));
+  CHECK(peak.band_share < 0.05);
+  CHECK(band_peak(Eigen::MatrixXd::Ones(3, 2), kRate_hz, 0.4, 5.0).hz == 0.0);
 }
 
 TEST_CASE("ATravellingWaveIsOneHeldModeWithItsLagLocked", "[monitor][snake]") {
@@ -125,7 +134,7 @@ TEST_CASE("ATravellingWaveIsOneHeldModeWithItsLagLocked", "[monitor][snake]") {
   const JointMode& m = modes[0];
   CHECK(m.duration_s() > 59);
   CHECK(m.window_leading_share > 0.95);
-  CHECK(m.leading_share(2) > 0.95);
+  CHECK(m.variance_shares[0] + m.variance_shares[1] > 0.95);
   CHECK(m.dominant_hz == Approx(1.2).margin(1.0 / 60));
   CHECK(m.band_share > 0.95);
   REQUIRE(m.phase_locking.size() == kJoints - 1);

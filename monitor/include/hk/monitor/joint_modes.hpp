@@ -57,7 +57,6 @@ struct JointMode {
   std::vector<double> phase_locking;  // per neighbour pair (k, k + stride)
   std::vector<double> phase_lag_rad;  // per neighbour pair
   double duration_s() const { return end_s - start_s; }
-  double leading_share(int k) const;  // the first k shares summed
   double median_phase_locking() const;
 };
 
@@ -69,10 +68,15 @@ std::vector<double> variance_shares(const Eigen::MatrixXd& x, Eigen::MatrixXd* l
 // ||u^T v||_F^2 / cols: 1 for the same subspace, 0 for orthogonal ones (u, v orthonormal columns).
 double subspace_overlap(const Eigen::MatrixXd& u, const Eigen::MatrixXd& v);
 
-// The frequency (Hz) of the largest Hann-windowed periodogram bin of s (its mean removed) within
-// [min_hz, max_hz], bins k / (N / rate) for k >= 1; 0 when no bin lies there.
-double dominant_frequency(const std::vector<double>& s, double rate_hz, double min_hz,
-                          double max_hz);
+// The joints' spectrum over the rows of `block` (its columns' Hann-windowed periodograms, each
+// column's mean removed, summed; bins k / (rows / rate), k >= 1: DC never counts): hz, its largest
+// bin within [min_hz, max_hz] (0 when none lies there), and band_share, the power in that band over
+// all the power above DC.
+struct BandPeak {
+  double hz = 0;
+  double band_share = 0;
+};
+BandPeak band_peak(const Eigen::MatrixXd& block, double rate_hz, double min_hz, double max_hz);
 
 // The held modes of x, in time order.
 std::vector<JointMode> joint_modes(const std::vector<double>& t, const Eigen::MatrixXd& x,

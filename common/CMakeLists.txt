@@ -9,6 +9,7 @@ add_library(hk_common STATIC
   src/process_stats.cpp
   src/security_files.cpp
   src/robot_name.cpp
+  src/robot_roster.cpp
   src/rate_limited_log.cpp
   src/library_log.cpp
   src/writer_pin.cpp

@@ -9,6 +9,7 @@ add_executable(hk_unit_tests
   common/fixed_rate_loop_test.cpp
   common/security_files_test.cpp
   common/robot_name_test.cpp
+  common/robot_roster_test.cpp
   common/rate_limited_log_test.cpp
   common/library_log_test.cpp
   common/writer_quota_test.cpp
@@ -262,3 +263,11 @@ hk_add_counted_executable(hk_node_allocation_test node/controller_node_allocatio
 add_test(NAME integration.controller_node_allocation COMMAND hk_node_allocation_test)
 set_tests_properties(integration.controller_node_allocation PROPERTIES LABELS integration
   TIMEOUT 120 RESOURCE_LOCK dds_shared_memory)
+
+# A fleet's loop topics over real DDS in one process (issue 16): one writer and one reader for
+# many robots, their isolation, and the instance bounds of topic_qos.hpp.
+add_executable(hk_fleet_reader_test node/fleet_reader_test.cpp)
+target_link_libraries(hk_fleet_reader_test PRIVATE hk_common_daemon Catch2::Catch2WithMain)
+add_test(NAME integration.fleet_reader COMMAND hk_fleet_reader_test)
+set_tests_properties(integration.fleet_reader PROPERTIES LABELS integration TIMEOUT 180
+  RESOURCE_LOCK dds_shared_memory)

@@ -4,7 +4,9 @@
 // plant_node.hpp.
 
 #include <cstdio>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -27,8 +29,10 @@ int main(int argc, char** argv) {
   hk::common::DaemonCommandLine cli(
       "hk-plant",
       "hk-plant: a simulated robot (ODE) as a DDS daemon. Publishes hk/sensors and hk/pose for "
-      "robot NAME and applies the hk/motors frames addressed to it.",
-      hk::common::kRobotName | hk::common::kMode | hk::common::kWaitReaders,
+      "robot NAME and applies the hk/motors frames addressed to it. With --robots, a fleet: each "
+      "robot in its own world, all stepped by one loop (realtime mode), with one DDS "
+      "participant.",
+      hk::common::kRobotName | hk::common::kMode | hk::common::kWaitReaders | hk::common::kFleet,
       {"realtime (fixed-rate loop) or lockstep (wait for each answer; as fast as possible, "
        "deterministic)",
        "before the first frame, wait until this many hk/sensors readers are matched (e.g. 2: the "
@@ -44,18 +48,29 @@ int main(int argc, char** argv) {
 
   hk::common::install_shutdown_handlers();
   try {
-    hk::plant::Plant plant(plant_config);
-    hk::common::DdsParticipant participant(o.domain, o.profile, "hk-plant/" + o.name, "plant",
-                                           o.name);
-    hk::node::PlantNode node(config, plant, participant);
+    const hk::common::RobotRoster roster = o.roster();
+    // Robot i of a fleet draws its sensor noise from seed + i: independent worlds.
+    std::vector<std::unique_ptr<hk::plant::Plant>> plants;
+    for (int i = 0; i < roster.size(); ++i) {
+      hk::plant::PlantConfig c = plant_config;
+      c.seed = plant_config.seed + static_cast<std::uint64_t>(i);
+      plants.push_back(std::make_unique<hk::plant::Plant>(c));
+    }
+    const bool fleet = !o.robots.empty();
+    const std::string who = fleet ? "fleet of " + std::to_string(roster.size()) : o.name;
+    // A fleet's participant has the plant identity (DDS Security): its permissions must grant
+    // every robot's partition (make-security.sh --robots).
+    hk::common::DdsParticipant participant(o.domain, o.profile, "hk-plant/" + roster.name(0),
+                                           "plant", fleet ? "" : o.name);
+    hk::node::PlantNode node(config, roster, plants, participant);
     hk::common::log_printf(
         LogLevel::kInfo,
         "hk-plant: %s: %s robot, %s sensors (%d), %s, %s mode, %.0f Hz control, domain %d, "
         "profile %s",
-        o.name.c_str(), to_string(plant_config.robot).c_str(),
-        to_string(plant_config.sensors).c_str(), plant.sensors(),
-        to_string(plant_config.environment).c_str(), hk::common::mode_name(o.mode),
-        1.0 / node.control_period_s(), o.domain, participant.profile_path().c_str());
+        who.c_str(), to_string(plant_config.robot).c_str(), to_string(plant_config.sensors).c_str(),
+        plants[0]->sensors(), to_string(plant_config.environment).c_str(),
+        hk::common::mode_name(o.mode), 1.0 / node.control_period_s(), o.domain,
+        participant.profile_path().c_str());
     if (!node.wait_for_readers()) return 1;
     cli.request_realtime_if_asked();
     node.run();

@@ -112,8 +112,9 @@ static int run(int argc, char** argv) {
   if (attack != "none" && attack != "schedule" && attack != "drive" && attack != "move-partition" &&
       attack != "observer-lies") {
     try {
-      frames = std::make_unique<FrameWriter>(participant, hk::topics::kSensors, partition,
-                                             hk::common::loop_writer_qos(0.01));
+      frames = std::make_unique<FrameWriter>(
+          participant, hk::topics::kSensors, partition,
+          hk::common::loop_writer_qos(0.01, hk::common::kMaxFleetRobots));
     } catch (const std::runtime_error& e) {
       if (attack != "wire-version") throw;
       std::fprintf(stderr, "hk_test_adversary: %s (not permitted): no SensorFrames\n", e.what());
@@ -127,7 +128,8 @@ static int run(int argc, char** argv) {
     try {
       states = std::make_unique<
           hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType>>(
-          participant, hk::topics::kState, partition, hk::common::state_writer_qos());
+          participant, hk::topics::kState, partition,
+          hk::common::state_writer_qos(hk::common::kMaxFleetRobots));
     } catch (const std::runtime_error& e) {
       std::fprintf(stderr, "hk_test_adversary: %s (not permitted): no ControllerStates\n",
                    e.what());
@@ -138,23 +140,27 @@ static int run(int argc, char** argv) {
   if (attack == "schedule") {
     params = std::make_unique<
         hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType>>(
-        participant, hk::topics::kParams, partition, hk::common::params_writer_qos());
+        participant, hk::topics::kParams, partition,
+        hk::common::params_writer_qos(hk::common::kMaxFleetRobots));
   }
   // drive: motor commands for the victim's plant, as a second controller would send them.
   std::unique_ptr<hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType>> drive;
   if (attack == "drive") {
     drive = std::make_unique<hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType>>(
-        participant, hk::topics::kMotors, partition, hk::common::loop_writer_qos(0.01));
+        participant, hk::topics::kMotors, partition,
+        hk::common::loop_writer_qos(0.01, hk::common::kMaxFleetRobots));
   }
   using HealthWriter = hk::common::TopicWriter<hk::DaemonHealth, hk::DaemonHealthPubSubType>;
   using StatusWriter = hk::common::TopicWriter<hk::ParameterStatus, hk::ParameterStatusPubSubType>;
   std::unique_ptr<HealthWriter> lie_health;
   std::unique_ptr<StatusWriter> lie_answers;
   if (attack == "observer-lies") {
-    lie_health = std::make_unique<HealthWriter>(participant, hk::topics::kHealth, partition,
-                                                hk::common::state_writer_qos());
-    lie_answers = std::make_unique<StatusWriter>(participant, hk::topics::kParamStatus, partition,
-                                                 hk::common::params_writer_qos());
+    lie_health =
+        std::make_unique<HealthWriter>(participant, hk::topics::kHealth, partition,
+                                       hk::common::state_writer_qos(hk::common::kMaxFleetRobots));
+    lie_answers =
+        std::make_unique<StatusWriter>(participant, hk::topics::kParamStatus, partition,
+                                       hk::common::params_writer_qos(hk::common::kMaxFleetRobots));
   }
   using AnswerReader = hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType>;
   using HealthReader = hk::common::TopicReader<hk::DaemonHealth, hk::DaemonHealthPubSubType>;

@@ -46,31 +46,44 @@ bool describe_loop_reader(const PinnedReaderCounters& c, std::int64_t now_ns, co
 
 HealthPublisher::HealthPublisher(DdsParticipant& participant, const std::string& robot,
                                  const char* daemon)
-    : writer_(participant, hk::topics::kHealth, robot, state_writer_qos()),
-      last_ns_(monotonic_ns()) {
-  sample_.robot(robot);
-  sample_.daemon(daemon);
-  sample_.wire_version(hk::WIRE_VERSION_CURRENT);
+    : HealthPublisher(participant, RobotRoster::of_one(robot), daemon) {}
+
+HealthPublisher::HealthPublisher(DdsParticipant& participant, const RobotRoster& robots,
+                                 const char* daemon)
+    : writer_(participant, hk::topics::kHealth, robots.partitions(),
+              state_writer_qos(robots.size())),
+      robots_(static_cast<std::size_t>(robots.size())) {
+  const std::int64_t now = monotonic_ns();
+  for (int i = 0; i < robots.size(); ++i) {
+    Robot& r = robots_[static_cast<std::size_t>(i)];
+    r.sample.robot(robots.name(i));
+    r.sample.daemon(daemon);
+    r.sample.wire_version(hk::WIRE_VERSION_CURRENT);
+    r.last_ns = now;
+  }
 }
 
-void HealthPublisher::publish(const HealthFigures& f, std::string_view note, std::int64_t now_ns) {
-  const double interval_s = (now_ns - last_ns_) * 1e-9;
-  sample_.stamp_ns(wall_clock_ns());
-  sample_.steps(f.steps);
-  sample_.rate_hz(interval_s > 0 ? (f.steps - last_steps_) / interval_s : 0.0);
-  sample_.deadline_misses(f.deadline_misses);
-  sample_.rejected_frames(f.rejected_frames);
-  sample_.learning_frozen(f.learning_frozen);
+void HealthPublisher::publish(const HealthFigures& f, std::string_view note, std::int64_t now_ns,
+                              int robot) {
+  Robot& r = robots_[static_cast<std::size_t>(robot)];
+  hk::DaemonHealth& sample = r.sample;
+  const double interval_s = (now_ns - r.last_ns) * 1e-9;
+  sample.stamp_ns(wall_clock_ns());
+  sample.steps(f.steps);
+  sample.rate_hz(interval_s > 0 ? (f.steps - r.last_steps) / interval_s : 0.0);
+  sample.deadline_misses(f.deadline_misses);
+  sample.rejected_frames(f.rejected_frames);
+  sample.learning_frozen(f.learning_frozen);
   if (f.loop.measured) {
-    sample_.overruns(f.loop.overruns);
-    sample_.wakeup_latency_p50_us(f.loop.wakeup_p50_us);
-    sample_.wakeup_latency_p99_us(f.loop.wakeup_p99_us);
-    sample_.wakeup_latency_max_us(f.loop.wakeup_max_us);
+    sample.overruns(f.loop.overruns);
+    sample.wakeup_latency_p50_us(f.loop.wakeup_p50_us);
+    sample.wakeup_latency_p99_us(f.loop.wakeup_p99_us);
+    sample.wakeup_latency_max_us(f.loop.wakeup_max_us);
   }
-  sample_.note(std::string(note.substr(0, hk::REASON_MAX)));
-  writer_.write(sample_);
-  last_steps_ = f.steps;
-  last_ns_ = now_ns;
+  sample.note(std::string(note.substr(0, hk::REASON_MAX)));
+  writer_.write(sample);
+  r.last_steps = f.steps;
+  r.last_ns = now_ns;
 }
 
 }  // namespace hk::common

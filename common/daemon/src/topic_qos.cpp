@@ -2,31 +2,50 @@
 #include "hk/common/topic_qos.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "hk/common/dds_duration.hpp"
 
 namespace hk::common {
 namespace {
 
+// Samples a history allocates at its creation (Fast DDS's default is 100).
+constexpr int kInitiallyAllocatedSamples = 100;
+
+enum class Memory { kPreallocated, kToSize };
+
+// `instances`: the robots of a writer (topic_qos.hpp), kMaxFleetRobots for a reader.
 template <typename Qos>
 void common_settings(Qos& qos, fdds::ReliabilityQosPolicyKind reliability,
-                     fdds::DurabilityQosPolicyKind durability, int depth) {
+                     fdds::DurabilityQosPolicyKind durability, int depth, int instances,
+                     Memory memory, int max_samples = 0) {
+  if (instances < 1 || instances > kMaxFleetRobots) {
+    throw std::invalid_argument("a DDS endpoint for " + std::to_string(instances) +
+                                " robots (1 to " + std::to_string(kMaxFleetRobots) + ")");
+  }
   qos.reliability().kind = reliability;
   qos.durability().kind = durability;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = depth;
-  // Many robots share a topic (one instance each): Fast DDS's default of 10 instances is too few.
-  qos.resource_limits().max_instances = kMaxRobotsPerTopic;
+  qos.resource_limits().max_instances = instances;
   qos.resource_limits().max_samples_per_instance = depth;
-  qos.resource_limits().max_samples = depth * kMaxRobotsPerTopic;
+  qos.resource_limits().max_samples = max_samples > 0 ? max_samples : depth * instances;
+  qos.resource_limits().allocated_samples =
+      std::min(qos.resource_limits().max_samples, kInitiallyAllocatedSamples);
+  qos.endpoint().history_memory_policy =
+      memory == Memory::kPreallocated
+          ? eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE
+          : eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   qos.data_sharing().off();
 }
 
 }  // namespace
 
-fdds::DataWriterQos loop_writer_qos(double period_s) {
+fdds::DataWriterQos loop_writer_qos(double period_s, int robots) {
   fdds::DataWriterQos qos;
-  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1);
+  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1, robots,
+                  Memory::kPreallocated);
   qos.deadline().period = dds_duration_s(std::min(period_s, kLoopReaderDeadline_s));
   qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   return qos;
@@ -34,34 +53,52 @@ fdds::DataWriterQos loop_writer_qos(double period_s) {
 
 fdds::DataReaderQos loop_reader_qos(int depth) {
   fdds::DataReaderQos qos;
-  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth);
+  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth,
+                  kMaxFleetRobots, Memory::kPreallocated);
   qos.deadline().period = dds_duration_s(kLoopReaderDeadline_s);
   return qos;
 }
 
-fdds::DataReaderQos pinned_reader_qos() { return loop_reader_qos(kPinnedReaderDepth); }
+fdds::DataReaderQos pinned_reader_qos(int robots) {
+  if (robots < 1 || robots > kMaxFleetRobots) {
+    throw std::invalid_argument("a pinned reader of " + std::to_string(robots) + " robots");
+  }
+  const int instances = robots + kPinnedReaderSpareInstances;
+  const int depth = std::max(kPinnedFleetReaderDepth,
+                             std::min(kPinnedReaderDepth, kPinnedReaderSamples / instances));
+  // Fast DDS 2.9 sizes a keep-last reader's history as depth x instances, whatever max_samples.
+  fdds::DataReaderQos qos;
+  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth,
+                  instances, Memory::kPreallocated);
+  qos.deadline().period = dds_duration_s(kLoopReaderDeadline_s);
+  return qos;
+}
 
-fdds::DataWriterQos params_writer_qos() {
+fdds::DataWriterQos params_writer_qos(int robots) {
   fdds::DataWriterQos qos;
-  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 32);
+  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 32,
+                  robots, Memory::kToSize);
   return qos;
 }
 
 fdds::DataReaderQos params_reader_qos() {
   fdds::DataReaderQos qos;
-  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 32);
+  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 32,
+                  kMaxFleetRobots, Memory::kToSize);
   return qos;
 }
 
-fdds::DataWriterQos state_writer_qos() {
+fdds::DataWriterQos state_writer_qos(int robots) {
   fdds::DataWriterQos qos;
-  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 8);
+  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 8, robots,
+                  Memory::kToSize);
   return qos;
 }
 
 fdds::DataReaderQos state_reader_qos(int depth) {
   fdds::DataReaderQos qos;
-  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth);
+  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth,
+                  kMaxFleetRobots, Memory::kToSize);
   return qos;
 }
 

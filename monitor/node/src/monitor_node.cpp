@@ -92,8 +92,9 @@ class MonitorLoop {
         pose_(participant, hk::topics::kPose, partition_, hk::common::state_reader_qos(kLoopDepth)),
         health_in_(participant, hk::topics::kHealth, partition_, hk::common::state_reader_qos(64)),
         report_(participant, hk::topics::kMonitorReport, partition_,
-                hk::common::state_writer_qos()),
-        health_out_(participant, hk::topics::kHealth, partition_, hk::common::state_writer_qos()),
+                hk::common::state_writer_qos(hk::common::kMaxFleetRobots)),
+        health_out_(participant, hk::topics::kHealth, partition_,
+                    hk::common::state_writer_qos(hk::common::kMaxFleetRobots)),
         admission_(o.robot, o.max_robots, admission_limits()) {
     live_ = o.view == ViewMode::kLive || (o.view == ViewMode::kAuto && isatty(STDOUT_FILENO) == 1);
     for (auto* c : {&sensors_.data_condition(), &motors_.data_condition(), &state_.data_condition(),

@@ -5,6 +5,7 @@
 // --log-format.
 
 #include <map>
+#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -17,6 +18,7 @@
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/robot_name.hpp"
+#include "hk/common/robot_roster.hpp"
 
 namespace hk::common {
 
@@ -37,6 +39,7 @@ struct NodeBasics {
 // What every daemon's command line shares. Which of them a daemon has: DaemonFlags.
 struct DaemonOptions {
   std::string name = "robot";  // the robot (kRobotName)
+  std::string robots;          // a fleet instead (kFleet): robot_roster.hpp
   LoopMode mode = LoopMode::kRealtime;
   bool realtime_priority = false;  // with kMode
   int wait_readers = 0;            // kWaitReaders
@@ -48,9 +51,18 @@ struct DaemonOptions {
   LogFormat log_format = default_log_format();
 
   NodeBasics basics() const { return NodeBasics{name, mode, domain, wait_readers}; }
+  // The robots served: --robots, else the fleet of one named by --name (both checked at parse).
+  RobotRoster roster() const {
+    if (robots.empty()) return RobotRoster::of_one(name);
+    RobotRoster r;
+    if (const std::string p = RobotRoster::parse(robots, r); !p.empty()) {
+      throw std::invalid_argument("--robots: " + p);
+    }
+    return r;
+  }
 };
 
-enum DaemonFlags : unsigned { kRobotName = 1, kMode = 2, kWaitReaders = 4 };
+enum DaemonFlags : unsigned { kRobotName = 1, kMode = 2, kWaitReaders = 4, kFleet = 8 };
 
 // The texts that differ between daemons.
 struct DaemonFlagHelp {
@@ -70,6 +82,20 @@ inline void add_daemon_flags(CLI::App& app, DaemonOptions& o, unsigned flags,
                    "robot name: the key of every sample ([A-Za-z0-9_-], 1 to 31 characters)")
         ->check([](const std::string& s) { return robot_name_problem(s); })
         ->capture_default_str();
+  }
+  if ((flags & kFleet) != 0) {
+    CLI::Option* robots =
+        app.add_option("--robots", o.robots,
+                       "serve a fleet instead of one robot: NAME,NAME,... or PREFIX:N (N robots "
+                       "PREFIX-0 ... PREFIX-(N-1), zero-padded); at most 256, each its own "
+                       "instance of every topic and its own DDS partition")
+            ->check([](const std::string& s) {
+              RobotRoster r;
+              return RobotRoster::parse(s, r);
+            });
+    if (CLI::Option* name = app.get_option_no_throw("--name"); name != nullptr) {
+      robots->excludes(name);
+    }
   }
   if ((flags & kMode) != 0) {
     const std::map<std::string, LoopMode> modes{{"realtime", LoopMode::kRealtime},

@@ -20,6 +20,7 @@
 // sample whose key names a robot its writer may not speak for.
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -130,7 +131,8 @@ class DdsParticipant {
   bool secure_ = false;
 };
 
-// A writer of samples of type T on one topic, in one robot's partition.
+// A writer of samples of type T on one topic, in one robot's partition or several (a fleet's:
+// "a,b,c").
 template <typename T, typename PubSubType>
 class TopicWriter {
  public:
@@ -144,7 +146,14 @@ class TopicWriter {
   TopicWriter(const TopicWriter&) = delete;
   TopicWriter& operator=(const TopicWriter&) = delete;
 
-  bool write(T& sample) { return writer_->write(&sample); }
+  // False when Fast DDS refused the sample (a resource limit: an instance more than the writer was
+  // made for, topic_qos.hpp); counted in failed_writes().
+  bool write(T& sample) {
+    if (writer_->write(&sample)) return true;
+    failed_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  std::uint64_t failed_writes() const { return failed_.load(std::memory_order_relaxed); }
   // Reliable writers: blocks until every matched reader has acknowledged what was written, or
   // `timeout` passes (false). For an exit that must not lose its last samples.
   bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) {
@@ -161,6 +170,7 @@ class TopicWriter {
  private:
   fdds::Publisher* publisher_;
   fdds::DataWriter* writer_;
+  std::atomic<std::uint64_t> failed_{0};
 };
 
 // A reader of samples of type T on one topic, in one robot's partition or kEveryRobot's, with a

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
@@ -15,6 +16,7 @@
 #include "hk/common/handoff_queue.hpp"
 #include "hk/common/pinned_reader.hpp"
 #include "hk/common/rate_limited_log.hpp"
+#include "hk/common/robot_roster.hpp"
 #include "observationPubSubTypes.h"
 
 namespace hk::common {
@@ -40,6 +42,10 @@ struct HealthFigures {
 template <typename T>
 class HealthMailbox {
  public:
+  HealthMailbox() = default;
+  // Slots made as copies of `prototype`: a T that holds vectors (a fleet's) is assigned in place,
+  // without allocating, when its sizes stay the prototype's.
+  explicit HealthMailbox(const T& prototype) : box_(2, prototype), newest_(prototype) {}
   void post(const T& figures) {
     box_.push([&](T& slot) { slot = figures; }, HandoffWait::kNever);
   }
@@ -64,17 +70,24 @@ bool describe_loop_reader(const PinnedReaderCounters& c, std::int64_t now_ns, co
                           const char* frames, const std::string& robot, RateLimitedLog& log,
                           FixedText<128>& note, int& others);
 
+// One writer for a daemon's robots (one, or a fleet: robot_roster.hpp), in their partitions.
 class HealthPublisher {
  public:
   // `daemon`: "plant" or "controller" (the sample's second key).
   HealthPublisher(DdsParticipant& participant, const std::string& robot, const char* daemon);
-  void publish(const HealthFigures& figures, std::string_view note, std::int64_t now_ns);
+  HealthPublisher(DdsParticipant& participant, const RobotRoster& robots, const char* daemon);
+  // The sample of `robot` (an index of the roster).
+  void publish(const HealthFigures& figures, std::string_view note, std::int64_t now_ns,
+               int robot = 0);
 
  private:
+  struct Robot {
+    hk::DaemonHealth sample;
+    std::uint64_t last_steps = 0;
+    std::int64_t last_ns = 0;
+  };
   TopicWriter<hk::DaemonHealth, hk::DaemonHealthPubSubType> writer_;
-  hk::DaemonHealth sample_;
-  std::uint64_t last_steps_ = 0;
-  std::int64_t last_ns_ = 0;
+  std::vector<Robot> robots_;
 };
 
 }  // namespace hk::common

@@ -14,29 +14,50 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include "hk/common/robot_roster.hpp"
+
 namespace hk::common {
 
 namespace fdds = eprosima::fastdds::dds;
 
-// Robots (instances) one reader or writer holds at a time.
-inline constexpr int kMaxRobotsPerTopic = 64;
+// Instances (robots): a writer holds one per robot it writes for, and never frees one (its
+// keep-last history keeps each instance's last sample), so a writer is made for the robots it
+// serves: 1 for a single-robot daemon, the fleet's size (at most kMaxFleetRobots) for a fleet,
+// kMaxFleetRobots for the monitor's writers of every robot. A write for one robot more fails,
+// and is counted (TopicWriter::failed_writes()). A reader holds up to kMaxFleetRobots: when it
+// is full, Fast DDS gives the slot of an instance with no sample left to a new one, and our
+// readers take every sample, so keys invented by a flood cannot lock a robot out (tested in
+// integration.fleet_reader).
+// Memory: the loop topics' histories are preallocated (no allocation on the hot path); the
+// large state and parameter samples (up to about 260 KB at the IDL's bounds) are allocated to
+// their real size and reused (DYNAMIC_REUSABLE), so a keep-last history of many robots does not
+// reserve each sample at its bound.
 
 // Longer than any writer's period, so that every loop writer matches every loop reader.
 inline constexpr double kLoopReaderDeadline_s = 10.0;
 
-fdds::DataWriterQos loop_writer_qos(double period_s);
+fdds::DataWriterQos loop_writer_qos(double period_s, int robots = 1);
 // depth > 1 for observers that must see every frame (the monitor), not only the newest.
 fdds::DataReaderQos loop_reader_qos(int depth = 1);
-// A daemon's reader of its own robot's loop topic (pinned_reader.hpp): its listener drains the
-// history as samples arrive, and the history is deep enough (kPinnedReaderDepth, about 0.1 s of
-// a 10 kHz flood) that a listener held off the CPU for a while does not lose the plant's frames
-// to a flood; at most kPinnedReaderSamples samples over all robots (a bound on memory).
+// A daemon's reader of its own robots' loop topic (fleet_reader.hpp): its listener drains the
+// history as samples arrive, and the history is deep enough (kPinnedReaderDepth for one robot,
+// about 0.1 s of a 10 kHz flood) that a listener held off the CPU for a while does not lose the
+// plant's frames to a flood. It holds an instance per robot and kPinnedReaderSpareInstances
+// more. Fast DDS 2.9.1 never frees an instance of a reader (measured in
+// integration.fleet_reader; later versions reuse empty ones): keys of other robots that reach
+// the reader before one of its robots' first sample use up the spare ones for good, and with all
+// spent a robot not heard from yet is never received: FleetReader says so (instances_spent).
+// A robot heard from keeps its instance whatever comes after. The depth falls with a fleet's
+// size, to keep depth x instances, the history's size, near kPinnedReaderSamples (a bound on
+// memory), but never below kPinnedFleetReaderDepth.
 inline constexpr int kPinnedReaderDepth = 1024;
-inline constexpr int kPinnedReaderSamples = 4096;
-fdds::DataReaderQos pinned_reader_qos();
-fdds::DataWriterQos params_writer_qos();
+inline constexpr int kPinnedFleetReaderDepth = 64;
+inline constexpr int kPinnedReaderSpareInstances = 63;
+inline constexpr int kPinnedReaderSamples = kPinnedReaderDepth * (1 + kPinnedReaderSpareInstances);
+fdds::DataReaderQos pinned_reader_qos(int robots = 1);
+fdds::DataWriterQos params_writer_qos(int robots = 1);
 fdds::DataReaderQos params_reader_qos();
-fdds::DataWriterQos state_writer_qos();
+fdds::DataWriterQos state_writer_qos(int robots = 1);
 fdds::DataReaderQos state_reader_qos(int depth = 8);
 
 }  // namespace hk::common

@@ -31,6 +31,7 @@ install(TARGETS hk-replay RUNTIME DESTINATION bin)
 add_library(hk_controller_node STATIC
   node/src/controller_telemetry.cpp
   node/src/controller_node.cpp
+  node/src/controller_robot.cpp
   node/src/parameter_commands.cpp
   node/src/controller_flags.cpp)
 target_include_directories(hk_controller_node PUBLIC node/include)

@@ -30,8 +30,9 @@ int main(int argc, char** argv) {
       "hk-controller",
       "hk-controller: the homeokinetic controller (Der, Hesse, Martius 2006) as a DDS daemon for "
       "robot NAME: answers its hk/sensors frames on hk/motors, learning C, h (Eq. 11) and A, b "
-      "(Eq. 12) from \"do nothing / know nothing\".",
-      hk::common::kRobotName | hk::common::kMode | hk::common::kWaitReaders,
+      "(Eq. 12) from \"do nothing / know nothing\". With --robots, a fleet: one learning state, "
+      "parameters and checkpoint per robot, one loop and one DDS participant.",
+      hk::common::kRobotName | hk::common::kMode | hk::common::kWaitReaders | hk::common::kFleet,
       {"realtime (fixed-rate loop) or lockstep (answer every frame)",
        "answer no frame until this many hk/motors readers are matched (e.g. 2: the plant and a "
        "monitor that must see every answer; a lockstep plant re-sends meanwhile)",
@@ -49,11 +50,16 @@ int main(int argc, char** argv) {
 
   hk::common::install_shutdown_handlers();
   try {
-    hk::common::DdsParticipant participant(o.domain, o.profile, "hk-controller/" + o.name,
-                                           "controller", o.name);
-    hk::node::ControllerNode node(config, participant);
+    const hk::common::RobotRoster roster = o.roster();
+    const bool fleet = !o.robots.empty();
+    const std::string who = fleet ? "fleet of " + std::to_string(roster.size()) : o.name;
+    // A fleet's participant has the controller identity (DDS Security): its permissions must
+    // grant every robot's partition (make-security.sh --robots).
+    hk::common::DdsParticipant participant(o.domain, o.profile, "hk-controller/" + roster.name(0),
+                                           "controller", fleet ? "" : o.name);
+    hk::node::ControllerNode node(config, roster, participant);
     hk::common::log_printf(LogLevel::kInfo, "hk-controller: %s: %s mode%s, domain %d, profile %s",
-                           o.name.c_str(), hk::common::mode_name(o.mode),
+                           who.c_str(), hk::common::mode_name(o.mode),
                            o.mode == hk::common::LoopMode::kRealtime
                                ? (" at " + std::to_string(config.rate_hz) + " Hz").c_str()
                                : "",

@@ -61,6 +61,10 @@ bool three_sensors(const hk::SensorFrame& f, char* reason, std::size_t size) {
   return false;
 }
 
+bool three_sensors_of_any(int, const hk::SensorFrame& f, char* reason, std::size_t size) {
+  return three_sensors(f, reason, size);
+}
+
 hk::SensorFrame frame(const std::string& robot, std::uint64_t seq, std::size_t n = 3) {
   hk::SensorFrame f;
   f.robot(robot);
@@ -95,7 +99,7 @@ TEST_CASE("OneWriterAndOneReaderCarryAFleetOfAHundredRobots", "[fleet][dds]") {
   const RobotRoster fleet = roster_of("fleet:100");
   hk::common::RateLimitedLog log("test-fleet");
   FleetFrames reader(controller, hk::topics::kSensors, fleet,
-                     hk::common::pinned_reader_qos(fleet.size()), three_sensors, log,
+                     hk::common::pinned_reader_qos(fleet.size()), three_sensors_of_any, log,
                      "sensor frame", 1'000'000'000);
   Frames writer(plant, hk::topics::kSensors, fleet.partitions(),
                 hk::common::loop_writer_qos(0.01, fleet.size()));
@@ -161,7 +165,7 @@ TEST_CASE("OneRobotsFaultsAndPeersChangeNothingForTheOthers", "[fleet][dds]") {
   const RobotRoster fleet = roster_of("fleet:10");
   hk::common::RateLimitedLog log("test-fleet");
   FleetFrames reader(controller, hk::topics::kSensors, fleet,
-                     hk::common::pinned_reader_qos(fleet.size()), three_sensors, log,
+                     hk::common::pinned_reader_qos(fleet.size()), three_sensors_of_any, log,
                      "sensor frame", 60'000'000'000);
   Frames writer(plant, hk::topics::kSensors, fleet.partitions(),
                 hk::common::loop_writer_qos(0.01, fleet.size()));

@@ -16,6 +16,8 @@ void add_controller_flags(CLI::App& app, ControllerNodeConfig& c) {
   app.add_option("--checkpoint", c.checkpoint,
                  "checkpoint file (JSON): resumed from at start unless --fresh, written every "
                  "--checkpoint-every steps and at exit");
+  app.add_option("--checkpoint-dir", c.checkpoint_dir,
+                 "with --robots: each robot's checkpoint is DIR/NAME.json (as --checkpoint)");
   app.add_option("--checkpoint-every", c.checkpoint_every,
                  "steps between checkpoints (0: only at exit)")
       ->capture_default_str();

@@ -2,105 +2,106 @@
 #include "hk/node/controller_node.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <filesystem>
+#include <stdexcept>
 
 #include "bounds.h"
-#include "hk/common/atomic_file.hpp"
 #include "hk/common/daemon_log.hpp"
 #include "hk/common/loop_stats_json.hpp"
 #include "hk/common/process_stats.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
-#include "hk/controller/checkpoint.hpp"
 #include "hk/controller/sensor_frame_check.hpp"
 
 namespace hk::node {
 
+using hk::common::HandoffWait;
 using hk::common::LogLevel;
 using hk::common::LoopMode;
-using hk::controller::FrameSession;
-using hk::controller::HomeokineticController;
 
 namespace {
-constexpr std::int64_t kSecondNs = 1'000'000'000;
-// A flood of requests waits for the next passes: 4 a pass held the secure victim at 49.3 Hz of
-// 50.3 under the hostile suite's 4000 requests, 16 a pass at 46.3 to 48.3.
-constexpr int kRequestsPerPass = 4;
+
+// One config per robot: the shared one with the robot's name and, in a fleet, its checkpoint
+// file in the checkpoint directory (robot names are safe path components: robot_name.hpp).
+std::vector<ControllerNodeConfig> robot_configs(const ControllerNodeConfig& shared,
+                                                const hk::common::RobotRoster& roster) {
+  if (roster.size() > 1 && (!shared.record_sensors.empty() || !shared.record_motors.empty())) {
+    throw std::invalid_argument(
+        "--record-sensors and --record-motors record one robot, not a "
+        "fleet");
+  }
+  if (roster.size() > 1 && !shared.checkpoint.empty()) {
+    throw std::invalid_argument("a fleet keeps one checkpoint per robot: --checkpoint-dir DIR");
+  }
+  std::vector<ControllerNodeConfig> configs;
+  for (int i = 0; i < roster.size(); ++i) {
+    ControllerNodeConfig c = shared;
+    c.name = roster.name(i);
+    if (!shared.checkpoint_dir.empty()) {
+      c.checkpoint = hk::common::robot_directory(shared.checkpoint_dir, c.name) + ".json";
+    }
+    configs.push_back(std::move(c));
+  }
+  return configs;
+}
+
+std::string fleet_label(const hk::common::RobotRoster& roster) {
+  return roster.size() == 1 ? roster.name(0) : "fleet of " + std::to_string(roster.size());
+}
+
 }  // namespace
 
 ControllerNode::ControllerNode(const ControllerNodeConfig& config,
                                hk::common::DdsParticipant& participant)
-    : config_(config),
+    : ControllerNode(config, hk::common::RobotRoster::of_one(config.name), participant) {}
+
+ControllerNode::ControllerNode(const ControllerNodeConfig& config,
+                               const hk::common::RobotRoster& roster,
+                               hk::common::DdsParticipant& participant)
+    : roster_(roster),
+      configs_(robot_configs(config, roster)),
+      config_(configs_.front()),
       sensor_deadline_s_(config.sensor_deadline()),
-      latched_sensors_(config.sensors),
-      latched_motors_(config.motors),
-      telemetry_(config, participant),
-      sensors_(
-          participant, hk::topics::kSensors, config.name, hk::common::pinned_reader_qos(),
-          [this](const hk::SensorFrame& f, char* reason, std::size_t size) {
-            hk::controller::SensorFrameLimits limits;
-            limits.sensors = latched_sensors_.load();
-            limits.motors = latched_motors_.load();
-            limits.max_abs = config_.max_abs_sensor;
-            limits.max_sensors = static_cast<int>(hk::SENSORS_MAX);
-            limits.max_motors = static_cast<int>(hk::MOTORS_MAX);
-            return hk::controller::check_sensor_frame(f.x().data(), f.x().size(), f.motor_count(),
-                                                      limits, reason, size);
-          },
-          telemetry_.rejections(), "sensor frame",
-          static_cast<std::int64_t>(std::max(sensor_deadline_s_, 1.0) * 1e9)),
-      motors_(participant, hk::topics::kMotors, config.name,
-              hk::common::loop_writer_qos(config.mode == LoopMode::kRealtime ? 1.0 / config.rate_hz
-                                                                             : 0.01)),
-      session_(static_cast<std::int64_t>(sensor_deadline_s_ * 1e9)),
+      motors_(participant, hk::topics::kMotors, roster.partitions(),
+              hk::common::loop_writer_qos(
+                  config.mode == LoopMode::kRealtime ? 1.0 / config.rate_hz : 0.01, roster.size())),
       reader_gate_(config.wait_readers,
                    std::chrono::nanoseconds(participant.reader_settle_time()).count()) {
-  answer_.robot(config.name);
-  answer_.wire_version(hk::WIRE_VERSION_CURRENT);
+  for (int i = 0; i < roster.size(); ++i) {
+    robots_.push_back(
+        std::make_unique<ControllerRobot>(configs_[static_cast<std::size_t>(i)], participant,
+                                          [this, i] { return sensors_->counters(i); }));
+  }
+  hk::common::RateLimitedLog* log = &robots_.front()->rejections();
+  if (roster.size() > 1) {
+    fleet_log_ = std::make_unique<hk::common::DaemonTelemetry>(
+        "hk-controller", fleet_label(roster),
+        config.mode == LoopMode::kRealtime ? HandoffWait::kNever : HandoffWait::kForRoom);
+    log = &fleet_log_->rejections();
+  }
+  sensors_ = std::make_unique<SensorReader>(
+      participant, hk::topics::kSensors, roster, hk::common::pinned_reader_qos(roster.size()),
+      [this](int robot, const hk::SensorFrame& f, char* reason, std::size_t size) {
+        const ControllerRobot& r = *robots_[static_cast<std::size_t>(robot)];
+        hk::controller::SensorFrameLimits limits;
+        limits.sensors = r.latched_sensors();
+        limits.motors = r.latched_motors();
+        limits.max_abs = config_.max_abs_sensor;
+        limits.max_sensors = static_cast<int>(hk::SENSORS_MAX);
+        limits.max_motors = static_cast<int>(hk::MOTORS_MAX);
+        return hk::controller::check_sensor_frame(f.x().data(), f.x().size(), f.motor_count(),
+                                                  limits, reason, size);
+      },
+      *log, "sensor frame", static_cast<std::int64_t>(std::max(sensor_deadline_s_, 1.0) * 1e9));
   frame_.x().reserve(hk::SENSORS_MAX);
-  answer_.y().reserve(hk::MOTORS_MAX);
-  statuses_.reserve(hk::controller::ParameterRequests::kMaxStatusesPerCall);
-  request_.values.reserve(hk::MATRIX_MAX);
-  if (!config.checkpoint.empty()) resume_from_checkpoint();
-  wait_set_.attach(sensors_.data_condition());
-  telemetry_.watch(sensors_);
-  telemetry_.start();
+  wait_set_.attach(sensors_->data_condition());
+  if (fleet_log_) fleet_log_->start([](std::int64_t) {}, [](std::int64_t) {});
+  for (auto& r : robots_) r->start_telemetry();
 }
 
-ControllerNode::~ControllerNode() { telemetry_.stop(); }
-
-void ControllerNode::resume_from_checkpoint() {
-  if (const int orphans = hk::common::remove_orphaned_temporaries(config_.checkpoint);
-      orphans > 0) {
-    orphans_removed_ = orphans;
-    hk::common::log_printf(LogLevel::kWarning,
-                           "hk-controller: %s: removed %d temporary file(s) of %s left by a "
-                           "writer that died mid-write",
-                           config_.name.c_str(), orphans, config_.checkpoint.c_str());
-  }
-  checkpoints_ = std::make_unique<hk::controller::CheckpointWriter>(config_.checkpoint);
-  if (config_.fresh || !std::filesystem::exists(config_.checkpoint)) return;
-  controller_ =
-      std::make_unique<HomeokineticController>(hk::controller::load_checkpoint(config_.checkpoint));
-  controller_->forget_previous_step();
-  resumed_from_step_ = static_cast<std::int64_t>(controller_->state().step);
-  latched_sensors_ = controller_->sensors();
-  latched_motors_ = controller_->motors();
-  // The learnt state comes from the checkpoint, the runtime parameters from this run.
-  for (const auto& spec : hk::controller::parameter_table()) {
-    if (spec.phase == hk::controller::ParameterPhase::kRuntime) {
-      controller_->set_parameter(spec.name, spec.get(config_.params));
-    }
-  }
-  prepare_for(controller_->sensors(), controller_->motors());
-  hk::common::log_printf(LogLevel::kInfo,
-                         "hk-controller: %s: resumed from checkpoint %s at step %llu (n = %d, "
-                         "m = %d)",
-                         config_.name.c_str(), config_.checkpoint.c_str(),
-                         static_cast<unsigned long long>(controller_->state().step),
-                         controller_->sensors(), controller_->motors());
+ControllerNode::~ControllerNode() {
+  for (auto& r : robots_) r->stop_telemetry();
+  if (fleet_log_) fleet_log_->stop();
 }
 
 void ControllerNode::run() {
@@ -108,19 +109,22 @@ void ControllerNode::run() {
   if (config_.mode == LoopMode::kRealtime) {
     loop = std::make_unique<hk::common::FixedRateLoop>(config_.rate_hz);
   }
-  run_start_ns_ = last_health_ns_ = hk::common::monotonic_ns();
-  session_.start(run_start_ns_);
+  run_start_ns_ = hk::common::monotonic_ns();
+  for (auto& r : robots_) r->start(run_start_ns_);
   while (!done()) {
     read_and_update(loop.get());
-    take_parameter_requests();
+    for (auto& r : robots_) r->take_parameter_requests();
     const std::int64_t now = hk::common::monotonic_ns();
-    if (config_.idle_exit_s > 0 && session_.idle_for(config_.idle_exit_s, now)) {
-      telemetry_.log().log(LogLevel::kInfo, "no sensor frame for %.1f s: exiting (--idle-exit)",
-                           config_.idle_exit_s);
+    if (config_.idle_exit_s > 0 && idle(now)) {
+      robots_.front()->log().log(LogLevel::kInfo,
+                                 "no sensor frame for %.1f s%s: exiting (--idle-exit)",
+                                 config_.idle_exit_s, robots() > 1 ? " for any robot" : "");
       break;
     }
-    periodic(loop.get(), now);
-    telemetry_.end_of_pass();
+    for (auto& r : robots_) {
+      r->periodic(loop.get(), now);
+      r->end_of_pass();
+    }
     if (loop) loop_work_.record(hk::common::monotonic_ns() - woke_ns_);
   }
   if (loop) {
@@ -128,167 +132,56 @@ void ControllerNode::run() {
     overruns_ = loop->stats().overruns;
   }
   run_s_ = (hk::common::monotonic_ns() - run_start_ns_) * 1e-9;
-  save_checkpoint_now();
+  for (auto& r : robots_) r->save_checkpoint_now();
   linger();
-  telemetry_.stop();
+  for (auto& r : robots_) r->stop_telemetry();
+  if (fleet_log_) fleet_log_->stop();
 }
 
-// Read: the newest frame (realtime) or every frame (lockstep); each goes to update().
+bool ControllerNode::idle(std::int64_t now) const {
+  for (const auto& r : robots_) {
+    if (!r->idle_for(config_.idle_exit_s, now)) return false;
+  }
+  return true;
+}
+
+// Read: each robot's newest frame (realtime) or every frame (lockstep); each goes to update().
 void ControllerNode::read_and_update(hk::common::FixedRateLoop* loop) {
   if (loop != nullptr) {
     loop->wait_next();
     woke_ns_ = hk::common::monotonic_ns();
-    if (sensors_.take_newest(frame_)) update(frame_);
+    for (int i = 0; i < robots(); ++i) {
+      if (sensors_->take_newest(i, frame_)) update(i, frame_);
+    }
     return;
   }
   wait_set_.wait_until(next_duty_ns());
-  while (sensors_.take_next(frame_)) update(frame_);
+  for (int i = 0; i < robots(); ++i) {
+    while (sensors_->take_next(i, frame_)) update(i, frame_);
+  }
 }
 
-// The next health sample, the sensor deadline, the "still waiting" line or the idle exit.
 std::int64_t ControllerNode::next_duty_ns() const {
-  std::int64_t due = std::min(last_health_ns_ + kSecondNs, session_.next_deadline_ns());
-  if (!session_.seen_frame()) due = std::min(due, last_waiting_log_ns_ + 10 * kSecondNs);
-  if (config_.idle_exit_s > 0) {
-    due = std::min(
-        due, session_.last_frame_ns() + static_cast<std::int64_t>(config_.idle_exit_s * 1e9) + 1);
-  }
+  std::int64_t due = robots_.front()->next_duty_ns();
+  for (const auto& r : robots_) due = std::min(due, r->next_duty_ns());
   return due;
 }
 
-void ControllerNode::update(const hk::SensorFrame& f) {
+void ControllerNode::update(int robot, const hk::SensorFrame& f) {
   const std::int64_t now = hk::common::monotonic_ns();
   if (!reader_gate_.open(motors_.matched_readers(), now)) {  // --wait-readers
     if (!gate_logged_) {
-      telemetry_.log().log(LogLevel::kInfo,
-                           "waiting for %d hk/motors readers before answering (--wait-readers)",
-                           config_.wait_readers);
+      robots_.front()->log().log(
+          LogLevel::kInfo, "waiting for %d hk/motors readers before answering (--wait-readers)",
+          config_.wait_readers);
       gate_logged_ = true;
     }
     return;
   }
-  // Admitted frames are valid (the reader's check); one admitted before n and m were latched
-  // may still differ from them.
-  if (!controller_) start_controller(f);
-  if (static_cast<int>(f.x().size()) != controller_->sensors() ||
-      f.motor_count() != controller_->motors()) {
-    return;
+  ControllerRobot& r = *robots_[static_cast<std::size_t>(robot)];
+  if (r.update(f, now) != ControllerRobot::Answer::kNone) {
+    motors_.write(r.answer());
   }
-  const std::uint64_t last_seq = session_.last_seq();
-  const auto decision = session_.on_frame(f.seq(), now);
-  if (decision.action == FrameSession::Action::kRepeat) {  // re-sent: same answer, no learning
-    motors_.write(answer_);
-    return;
-  }
-  if (decision.event == FrameSession::Event::kPlantRestarted) {
-    ++plant_restarts_;
-    telemetry_.rejections().event(
-        now, "plant restarted", "sensor seq went back from %llu to %llu; not learning across it",
-        static_cast<unsigned long long>(last_seq), static_cast<unsigned long long>(f.seq()));
-  } else if (decision.event == FrameSession::Event::kResumed) {
-    ++resumes_;
-    resumed_at_.record(hk::common::wall_clock_ns());
-    telemetry_.log().log(LogLevel::kInfo, "sensor frames are back: learning resumes");
-  }
-  if (decision.forget_previous_step) controller_->forget_previous_step();
-  statuses_.clear();
-  requests_.apply_due(*controller_, statuses_);
-  telemetry_.post_statuses(statuses_, hk::controller::ParameterAction::kSet);
-
-  x_ = Eigen::Map<const Eigen::VectorXd>(f.x().data(), static_cast<Eigen::Index>(f.x().size()));
-  controller_->step(x_, y_);
-  const std::uint64_t step = controller_->state().step - 1;
-  answer_.seq(f.seq());
-  answer_.stamp_ns(hk::common::wall_clock_ns());
-  answer_.y().assign(y_.data(), y_.data() + y_.size());
-  motors_.write(answer_);
-  ++answers_;
-  session_.answered(f.seq());
-  telemetry_.post_record(step, x_, y_, controller_->last_report().E);
-  if (config_.state_every > 0 && step % config_.state_every == 0) {
-    telemetry_.post_state(*controller_, f.seq(), session_.frozen(), sensors_.counters().invalid);
-  }
-  if (checkpoints_ && config_.checkpoint_every > 0 && (step + 1) % config_.checkpoint_every == 0) {
-    checkpoints_->submit(*controller_);
-  }
-  if (step_observer_) step_observer_(step);
-}
-
-// Warm-up: the controller, its vectors and every slot that depends on n and m are made here.
-void ControllerNode::start_controller(const hk::SensorFrame& f) {
-  const int n = config_.sensors > 0 ? config_.sensors : static_cast<int>(f.x().size());
-  const int m = config_.motors > 0 ? config_.motors : f.motor_count();
-  controller_ = std::make_unique<HomeokineticController>(n, m, config_.params);
-  latched_sensors_ = n;
-  latched_motors_ = m;
-  prepare_for(n, m);
-  if (checkpoints_) checkpoints_->reserve(*controller_);
-  telemetry_.log().log(LogLevel::kInfo,
-                       "started: n = %d sensors, m = %d motors (from the first sensor frame)", n,
-                       m);
-  statuses_.clear();
-  requests_.release_held(*controller_, statuses_);
-  telemetry_.post_statuses(statuses_, hk::controller::ParameterAction::kSet);
-}
-
-void ControllerNode::prepare_for(int n, int m) {
-  x_.resize(n);
-  y_.resize(m);
-  requests_.reserve_values(static_cast<std::size_t>(n * m));
-  telemetry_.shape(n, m);
-}
-
-void ControllerNode::take_parameter_requests() {
-  for (int taken = 0; taken < kRequestsPerPass && telemetry_.take_request(request_); ++taken) {
-    statuses_.clear();
-    const bool reinitialize = requests_.handle(controller_.get(), request_, statuses_);
-    telemetry_.post_statuses(statuses_, request_.action);
-    if (!reinitialize) continue;
-    // An operator's answer to a plant of other dimensions: the learnt state is dropped and the
-    // next valid frame sets n and m. The writer pin is kept: a replaced plant is a new writer,
-    // followed once the old one is gone, so a peer that sends this request cannot take the
-    // robot over with its own frames.
-    telemetry_.rejections().event(
-        hk::common::monotonic_ns(), "re-initialised on request",
-        "request %llu: the learnt state (n = %d, m = %d) and the pending requests are dropped; n "
-        "and m come from the next sensor frame",
-        static_cast<unsigned long long>(request_.id),
-        controller_ ? controller_->sensors() : config_.sensors,
-        controller_ ? controller_->motors() : config_.motors);
-    controller_.reset();
-    latched_sensors_ = config_.sensors;
-    latched_motors_ = config_.motors;
-    session_.reset();
-  }
-}
-
-void ControllerNode::periodic(const hk::common::FixedRateLoop* loop, std::int64_t now) {
-  if (!session_.seen_frame() && now - last_waiting_log_ns_ >= 10 * kSecondNs) {
-    if (last_waiting_log_ns_ != 0) {
-      ++waiting_reports_;
-      telemetry_.log().log(LogLevel::kInfo,
-                           "still waiting for the plant of robot %s on domain %d: no sensor "
-                           "frame for %.0f s",
-                           config_.name.c_str(), config_.domain, (now - run_start_ns_) * 1e-9);
-    }
-    last_waiting_log_ns_ = now;
-  }
-  if (session_.check_deadline(now)) {
-    frozen_at_.record(hk::common::wall_clock_ns());
-    telemetry_.log().log(LogLevel::kWarning,
-                         "no sensor frame for %.3f s: learning frozen, state kept",
-                         sensor_deadline_s_);
-  }
-  if (now - last_health_ns_ < kSecondNs) return;
-  last_health_ns_ = now;
-  ControllerHealth h;
-  h.figures.steps = controller_ ? controller_->state().step : 0;
-  h.figures.deadline_misses = session_.deadline_misses();
-  if (loop != nullptr) h.figures.loop = hk::common::loop_figures(loop->stats());
-  h.started = controller_ != nullptr;
-  h.seen_frame = session_.seen_frame();
-  h.frozen = session_.frozen();
-  telemetry_.post_health(h);
 }
 
 // Before the participant goes (DdsParticipant::exit_linger()): a plant that lost the last
@@ -299,79 +192,79 @@ void ControllerNode::linger() {
       std::chrono::nanoseconds(hk::common::DdsParticipant::exit_linger()).count();
   while (hk::common::monotonic_ns() < end && !hk::common::shutdown_requested()) {
     wait_set_.wait_until(end);
-    while (sensors_.take_next(frame_)) {
-      if (session_.has_answer() && frame_.seq() == session_.last_seq()) {
-        session_.on_frame(frame_.seq(), hk::common::monotonic_ns());  // counted as a repeat
-        motors_.write(answer_);
+    for (int i = 0; i < robots(); ++i) {
+      ControllerRobot& r = *robots_[static_cast<std::size_t>(i)];
+      while (sensors_->take_next(i, frame_)) {
+        if (r.has_answer_to(frame_.seq())) {
+          r.count_repeat(frame_.seq(), hk::common::monotonic_ns());
+          motors_.write(r.answer());
+        }
       }
     }
   }
 }
 
-// The final checkpoint, written before the participant is torn down (Fast DDS 2.9 may abort at
-// teardown under load; the checkpoint is safe by then).
-void ControllerNode::save_checkpoint_now() {
-  if (!checkpoints_ || !controller_) return;
-  const std::size_t failures = checkpoints_->failures();
-  checkpoints_->write_now(*controller_);
-  final_checkpoint_failed_ = checkpoints_->failures() != failures;
-  if (final_checkpoint_failed_) {
-    hk::common::log_printf(LogLevel::kError,
-                           "hk-controller: %s: the final checkpoint %s could not be written",
-                           config_.name.c_str(), config_.checkpoint.c_str());
+bool ControllerNode::final_checkpoint_failed() const {
+  for (const auto& r : robots_) {
+    if (r->final_checkpoint_failed()) return true;
   }
+  return false;
 }
 
 bool ControllerNode::done() const {
-  return hk::common::shutdown_requested() || (config_.steps > 0 && answers_ >= config_.steps);
+  if (hk::common::shutdown_requested()) return true;
+  if (config_.steps == 0) return false;
+  for (const auto& r : robots_) {
+    if (r->answers() < config_.steps) return false;
+  }
+  return true;
 }
 
 nlohmann::json ControllerNode::stats() const {
-  const auto c = sensors_.counters();
-  nlohmann::json stats = {{"name", config_.name},
-                          {"mode", hk::common::mode_name(config_.mode)},
-                          {"rate_hz", config_.rate_hz},
-                          {"steps", controller_ ? controller_->state().step : 0},
-                          {"answers", answers_},
-                          {"repeats", session_.repeats()},
-                          {"rejected_frames", c.invalid},
-                          {"rejected_other_wire_version", c.other_wire_version},
-                          {"foreign_frames", c.foreign},
-                          {"plant_writers_followed", c.pin_releases + 1},
-                          {"deadline_misses", session_.deadline_misses()},
-                          {"learning_resumes", resumes_},
-                          {"frozen_wall_s", frozen_at_.seconds()},
-                          {"resumed_wall_s", resumed_at_.seconds()},
-                          {"plant_restarts", plant_restarts_},
-                          {"other_plants", telemetry_.most_other_plants()},
-                          {"resumed_from_step", resumed_from_step_},
-                          {"orphaned_temporaries_removed", orphans_removed_},
-                          {"waiting_reports", waiting_reports_},
-                          {"final_checkpoint", !checkpoints_ || !controller_ ? "none"
-                                               : final_checkpoint_failed_    ? "failed"
-                                                                             : "written"},
-                          {"parameter_requests", telemetry_.requests_seen()},
-                          {"parameter_requests_over_quota", telemetry_.requests_over_quota()},
-                          {"telemetry_dropped", telemetry_.dropped()},
-                          {"wall_s", run_s_},
-                          {"cpu_s", hk::common::cpu_seconds()}};
+  nlohmann::json stats;
+  if (robots() == 1) {
+    stats = robots_.front()->stats();
+  } else {
+    nlohmann::json each = nlohmann::json::array();
+    for (const auto& r : robots_) each.push_back(r->stats());
+    // Sums over the robots of the per-robot counts.
+    stats = {{"name", fleet_label(roster_)}};
+    for (const char* key :
+         {"steps", "answers", "repeats", "rejected_frames", "rejected_other_wire_version",
+          "foreign_frames", "deadline_misses", "learning_resumes", "plant_restarts",
+          "waiting_reports", "parameter_requests", "parameter_requests_over_quota",
+          "telemetry_dropped"}) {
+      std::uint64_t sum = 0;
+      for (const auto& e : each) sum += e[key].get<std::uint64_t>();
+      stats[key] = sum;
+    }
+    stats["per_robot"] = each;
+  }
+  const auto c = sensors_->counters(0);
+  stats["robots"] = robots();
+  stats["mode"] = hk::common::mode_name(config_.mode);
+  stats["rate_hz"] = config_.rate_hz;
+  stats["other_robot_frames"] = c.other_robots;
+  stats["sibling_frames"] = c.siblings;
+  stats["not_granted_frames"] = c.not_granted;
+  stats["failed_writes"] = motors_.failed_writes();
+  stats["wall_s"] = run_s_;
+  stats["cpu_s"] = hk::common::cpu_seconds();
   stats.update(hk::common::loop_stats_json(wakeup_, loop_work_, overruns_));
   return stats;
 }
 
 void ControllerNode::log_summary() const {
-  hk::common::log_printf(
-      LogLevel::kInfo,
-      "hk-controller: %s: stopped%s: %llu steps, %llu answers, %llu repeats, %llu rejected "
-      "frames, %llu deadline misses, %llu parameter requests%s%s",
-      config_.name.c_str(), hk::common::shutdown_requested() ? " on signal" : "",
-      static_cast<unsigned long long>(controller_ ? controller_->state().step : 0),
-      static_cast<unsigned long long>(answers_),
-      static_cast<unsigned long long>(session_.repeats()),
-      static_cast<unsigned long long>(sensors_.counters().invalid),
-      static_cast<unsigned long long>(session_.deadline_misses()),
-      static_cast<unsigned long long>(telemetry_.requests_seen()),
-      config_.checkpoint.empty() ? "" : ", checkpoint ", config_.checkpoint.c_str());
+  if (robots() <= 8) {
+    for (const auto& r : robots_) r->log_summary();
+    return;
+  }
+  std::uint64_t answers = 0;
+  for (const auto& r : robots_) answers += r->answers();
+  hk::common::log_printf(LogLevel::kInfo, "hk-controller: %s: stopped%s: %llu answers in all",
+                         fleet_label(roster_).c_str(),
+                         hk::common::shutdown_requested() ? " on signal" : "",
+                         static_cast<unsigned long long>(answers));
 }
 
 }  // namespace hk::node

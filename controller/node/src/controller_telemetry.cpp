@@ -286,7 +286,7 @@ void ControllerTelemetry::each_second(std::int64_t now_ns) {
 }
 
 void ControllerTelemetry::publish_health(const ControllerHealth& h, std::int64_t now_ns) {
-  const auto c = sensors_ != nullptr ? sensors_->counters() : hk::common::PinnedReaderCounters{};
+  const auto c = counters_ ? counters_() : hk::common::PinnedReaderCounters{};
   hk::common::FixedText<hk::REASON_MAX + 1> note;
   int others = 0;
   if (!hk::common::describe_loop_reader(c, now_ns, "plant", "sensor frames", config_.name,

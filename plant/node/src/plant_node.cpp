@@ -54,7 +54,7 @@ PlantNode::PlantNode(const PlantNodeConfig& config, const hk::common::RobotRoste
             hk::common::state_writer_qos(roster.size())),
       motors_(
           participant, hk::topics::kMotors, roster, hk::common::pinned_reader_qos(roster.size()),
-          [motors = plants.at(0)->motors()](const hk::MotorFrame& f, char* reason,
+          [motors = plants.at(0)->motors()](int, const hk::MotorFrame& f, char* reason,
                                             std::size_t size) {
             return hk::plant::check_motors(f.y().data(), f.y().size(), motors, reason, size);
           },

@@ -85,8 +85,9 @@ template <typename T, typename PubSubType>
 class FleetReader : private fdds::DataReaderListener {
  public:
   static constexpr int kCapacity = 16;
-  // Fills `reason` and returns false when a sample is not valid.
-  using Check = std::function<bool(const T&, char* reason, std::size_t size)>;
+  // Fills `reason` and returns false when a sample of robot `robot` (an index of the roster) is
+  // not valid.
+  using Check = std::function<bool(int robot, const T&, char* reason, std::size_t size)>;
 
   // `what` names the samples in logs ("sensor frame").
   FleetReader(DdsParticipant& participant, const std::string& topic, RobotRoster roster,
@@ -234,7 +235,7 @@ class FleetReader : private fdds::DataReaderListener {
                    log_excerpt(key).c_str(), who);
         continue;
       }
-      admit(*slots_[static_cast<std::size_t>(robot)], writer);
+      admit(robot, writer);
     }
   }
 
@@ -273,7 +274,8 @@ class FleetReader : private fdds::DataReaderListener {
     return roster_.size() == 1 ? roster_.name(0).c_str() : "the fleet";
   }
 
-  void admit(Slot& slot, const WriterGuid& writer) {
+  void admit(int robot, const WriterGuid& writer) {
+    Slot& slot = *slots_[static_cast<std::size_t>(robot)];
     const std::int64_t now = monotonic_ns();
     char reason[sizeof(PinnedReaderCounters::last_invalid)];
     char who[kGuidTextSize], whom[kGuidTextSize];
@@ -283,7 +285,7 @@ class FleetReader : private fdds::DataReaderListener {
                     static_cast<unsigned>(scratch_.wire_version()),
                     static_cast<unsigned>(hk::WIRE_VERSION_CURRENT));
     }
-    if (other_version || !check_(scratch_, reason, sizeof reason)) {
+    if (other_version || !check_(robot, scratch_, reason, sizeof reason)) {
       format_guid(writer, who);
       std::lock_guard<std::mutex> lock(mutex_);
       ++slot.counters.invalid;

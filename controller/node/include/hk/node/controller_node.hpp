@@ -1,24 +1,25 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// hk-controller's node: the homeokinetic controller of one robot between its DDS topics.
-// run() is the real-time loop: read (the newest sensor frame in realtime mode, every frame in
-// lockstep; the parameter requests handed over) -> update (FrameSession decides: learn, repeat
-// the last answer, or act without learning; due requests apply; the step) -> write (the motor
-// frame, and the records handed to the telemetry thread). It does nothing else: state, health,
-// statuses, CSV records and log lines go to ControllerTelemetry, checkpoints to
-// CheckpointWriter, and after warm-up (the first frame, which starts the controller) it does not
-// allocate.
+// hk-controller's node: the homeokinetic controllers of one robot or a fleet (--robots) between
+// their DDS topics. One sensor reader and one motor writer serve every robot (keyed instances, a
+// DDS partition per robot: fleet_reader.hpp); each robot is a ControllerRobot, with its own
+// learning state, parameters, checkpoints and telemetry. run() is the real-time loop: read (each
+// robot's newest sensor frame in realtime mode, every frame in lockstep; the parameter requests
+// handed over) -> update (ControllerRobot::update) -> write (the motor frames). It does nothing
+// else: state, health, statuses, CSV records and log lines go to each robot's
+// ControllerTelemetry, checkpoints to its CheckpointWriter, and after warm-up (a robot's first
+// frame, which starts its controller) it does not allocate.
 //
 //   lockstep  every new sensor frame is answered at once; a repeated frame (the plant re-sent it)
 //             gets the same answer again, without learning twice
-//   realtime  a fixed-rate loop at rate_hz: each tick answers the newest frame, if it is new
-// No sensor frame for the sensor deadline: learning freezes (the state is kept); when frames
-// return, the first one only acts (no learning across the gap). A plant restart (seq going back)
-// is handled the same way. Bad frames (wrong n or m, NaN/Inf, |x| > max_abs_sensor, another wire
-// version) are rejected and counted by the pinned reader. The learnt state is checkpointed every
-// checkpoint_every steps and at the end; a start resumes from it unless `fresh`.
+//   realtime  a fixed-rate loop at rate_hz: each tick answers each robot's newest frame, if new
+// No sensor frame of a robot for the sensor deadline: its learning freezes (the state is kept);
+// when frames return, the first one only acts (no learning across the gap). A plant restart (seq
+// going back) is handled the same way. Bad frames (wrong n or m, NaN/Inf, |x| > max_abs_sensor,
+// another wire version) are rejected and counted per robot by the reader. The learnt state is
+// checkpointed every checkpoint_every steps and at the end; a start resumes from it unless
+// `fresh`. A fleet's robot i has its checkpoint at checkpoint_dir/NAME.json.
 
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -26,80 +27,71 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hk/common/daemon_telemetry.hpp"
 #include "hk/common/daemon_wait_set.hpp"
 #include "hk/common/dds_participant.hpp"
-#include "hk/common/event_times.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/fleet_reader.hpp"
+#include "hk/common/latency_histogram.hpp"
 #include "hk/common/reader_gate.hpp"
-#include "hk/controller/checkpoint_writer.hpp"
-#include "hk/controller/frame_session.hpp"
-#include "hk/controller/homeokinetic_controller.hpp"
-#include "hk/controller/parameter_requests.hpp"
+#include "hk/common/robot_roster.hpp"
 #include "hk/node/controller_node_config.hpp"
-#include "hk/node/controller_telemetry.hpp"
+#include "hk/node/controller_robot.hpp"
 #include "loopPubSubTypes.h"
 
 namespace hk::node {
 
 class ControllerNode {
  public:
+  // One robot, config.name.
   ControllerNode(const ControllerNodeConfig& config, hk::common::DdsParticipant& participant);
+  // The robots of `roster`; each gets `config` with its own name and, with a checkpoint
+  // directory, its own checkpoint file.
+  ControllerNode(const ControllerNodeConfig& config, const hk::common::RobotRoster& roster,
+                 hk::common::DdsParticipant& participant);
   ~ControllerNode();
   ControllerNode(const ControllerNode&) = delete;
   ControllerNode& operator=(const ControllerNode&) = delete;
 
-  // The loop, until a signal, `steps` answers or the idle exit; then the final checkpoint and
-  // the exit linger (DdsParticipant::exit_linger()).
+  // The loop, until a signal, `steps` answers of every robot or the idle exit of every robot;
+  // then the final checkpoints and the exit linger (DdsParticipant::exit_linger()).
   void run();
 
-  // After run(): the run's figures (--stats-json) and its one-line summary.
+  // After run(): the run's figures (--stats-json) and its summary.
   nlohmann::json stats() const;
   void log_summary() const;
-  bool final_checkpoint_failed() const { return final_checkpoint_failed_; }
+  bool final_checkpoint_failed() const;
 
-  // For tests: called on the loop's thread after every answered step, with the step.
+  // For tests: called on the loop's thread after every answered step of robot 0, with the step.
   void set_step_observer(std::function<void(std::uint64_t)> observer) {
-    step_observer_ = std::move(observer);
+    robots_.front()->set_step_observer(std::move(observer));
   }
 
  private:
+  using SensorReader = hk::common::FleetReader<hk::SensorFrame, hk::SensorFramePubSubType>;
   void read_and_update(hk::common::FixedRateLoop* loop);
-  void update(const hk::SensorFrame& frame);
-  void start_controller(const hk::SensorFrame& frame);
-  void prepare_for(int sensors, int motors);  // sizes what depends on n and m
-  void take_parameter_requests();
-  void resume_from_checkpoint();
-  void periodic(const hk::common::FixedRateLoop* loop, std::int64_t now_ns);
+  void update(int robot, const hk::SensorFrame& frame);
   std::int64_t next_duty_ns() const;  // lockstep: when the loop must wake without a frame
+  bool idle(std::int64_t now_ns) const;
   void linger();
-  void save_checkpoint_now();
   bool done() const;
+  int robots() const { return static_cast<int>(robots_.size()); }
 
-  const ControllerNodeConfig& config_;
+  const hk::common::RobotRoster roster_;
+  std::vector<ControllerNodeConfig> configs_;  // one per robot (its name, its checkpoint)
+  const ControllerNodeConfig& config_;         // the first: what all share
   double sensor_deadline_s_;
-  std::atomic<int> latched_sensors_, latched_motors_;  // checked by the reader's listener
-  ControllerTelemetry telemetry_;
-  SensorReader sensors_;
+  std::vector<std::unique_ptr<ControllerRobot>> robots_;
+  // A fleet's log of the shared reader (one robot's goes through that robot's telemetry).
+  std::unique_ptr<hk::common::DaemonTelemetry> fleet_log_;
+  std::unique_ptr<SensorReader> sensors_;
   hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
-  std::unique_ptr<hk::controller::HomeokineticController> controller_;
-  std::unique_ptr<hk::controller::CheckpointWriter> checkpoints_;
-  hk::controller::FrameSession session_;
-  hk::controller::ParameterRequests requests_;
   hk::common::ReaderGate reader_gate_;
   hk::common::DaemonWaitSet wait_set_;  // lockstep: the sensor frames, and the shutdown
-  std::vector<hk::controller::RequestStatus> statuses_;  // reserved
-  hk::controller::ParameterRequest request_;             // values reserved
   hk::SensorFrame frame_;
-  hk::MotorFrame answer_;
-  Eigen::VectorXd x_, y_;
-  std::function<void(std::uint64_t)> step_observer_;
 
-  std::int64_t run_start_ns_ = 0, last_health_ns_ = 0, last_waiting_log_ns_ = 0;
-  bool gate_logged_ = false, final_checkpoint_failed_ = false;
-  std::uint64_t answers_ = 0, resumes_ = 0, plant_restarts_ = 0, waiting_reports_ = 0;
-  hk::common::EventTimes frozen_at_, resumed_at_;  // learning frozen on a sensor gap, resumed
-  std::int64_t resumed_from_step_ = -1;            // the checkpoint's step, -1: started afresh
-  int orphans_removed_ = 0;
+  std::int64_t run_start_ns_ = 0;
+  bool gate_logged_ = false;
   hk::common::LatencyHistogram wakeup_;
   hk::common::LatencyHistogram loop_work_;  // realtime: a tick's wake-up to the end of its pass
   std::int64_t woke_ns_ = 0;

@@ -12,10 +12,11 @@ namespace hk::node {
 
 // name, mode, domain and wait_readers (hk/motors readers before the first answer): NodeBasics.
 struct ControllerNodeConfig : hk::common::NodeBasics {
-  double rate_hz = 50.0;   // realtime: control rate
-  int sensors = 0;         // n (0: from the first sensor frame)
-  int motors = 0;          // m (0: the plant's motor count in the first frame)
-  std::string checkpoint;  // "" : none
+  double rate_hz = 50.0;       // realtime: control rate
+  int sensors = 0;             // n (0: from the first sensor frame)
+  int motors = 0;              // m (0: the plant's motor count in the first frame)
+  std::string checkpoint;      // "" : none
+  std::string checkpoint_dir;  // a fleet's: DIR/NAME.json per robot ("": none)
   std::uint64_t checkpoint_every = 1000;
   bool fresh = false;
   std::uint64_t state_every = 10;  // hk/state every this many steps (0: never)

@@ -13,14 +13,15 @@
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "hk/common/daemon_telemetry.hpp"
 #include "hk/common/dds_participant.hpp"
+#include "hk/common/fleet_reader.hpp"
 #include "hk/common/handoff_queue.hpp"
 #include "hk/common/health_publisher.hpp"
-#include "hk/common/pinned_reader.hpp"
 #include "hk/common/rate_limited_log.hpp"
 #include "hk/common/writer_quota.hpp"
 #include "hk/controller/homeokinetic_controller.hpp"
@@ -32,8 +33,6 @@
 #include "statePubSubTypes.h"
 
 namespace hk::node {
-
-using SensorReader = hk::common::PinnedReader<hk::SensorFrame, hk::SensorFramePubSubType>;
 
 // What the loop says about itself once a second (the health note is made from it off the loop).
 struct ControllerHealth {
@@ -57,9 +56,11 @@ class ControllerTelemetry {
   ControllerTelemetry(const ControllerNodeConfig& config, hk::common::DdsParticipant& participant);
   ~ControllerTelemetry();
 
-  // Before start(): the sensor reader whose counters go into the health note (they are
-  // thread-safe). Its rejections are logged through rejections().
-  void watch(const SensorReader& sensors) { sensors_ = &sensors; }
+  // Before start(): the robot's sensor reader counters for the health note (a thread-safe call).
+  // Its rejections are logged through rejections().
+  void watch(std::function<hk::common::PinnedReaderCounters()> counters) {
+    counters_ = std::move(counters);
+  }
   void start();
   // Runs the last work (the last samples and lines go out) and joins the thread.
   void stop();
@@ -109,7 +110,7 @@ class ControllerTelemetry {
   static std::FILE* open_record(const std::string& path);
 
   const ControllerNodeConfig& config_;
-  const SensorReader* sensors_ = nullptr;
+  std::function<hk::common::PinnedReaderCounters()> counters_;
   hk::common::HandoffWait wait_;
   hk::common::DaemonTelemetry thread_;
   hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType> state_writer_;

@@ -271,3 +271,10 @@ target_link_libraries(hk_fleet_reader_test PRIVATE hk_common_daemon Catch2::Catc
 add_test(NAME integration.fleet_reader COMMAND hk_fleet_reader_test)
 set_tests_properties(integration.fleet_reader PROPERTIES LABELS integration TIMEOUT 180
   RESOURCE_LOCK dds_shared_memory)
+# The fleet's daemons as real processes (issue 16): a fleet plant and a single plant against one
+# fleet controller; a stalled and a killed plant, bad frames and a parameter for one robot, and
+# checkpoints per robot.
+add_test(NAME integration.fleet
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/fleet_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(integration.fleet PROPERTIES LABELS integration TIMEOUT 300
+  RESOURCE_LOCK dds_shared_memory)

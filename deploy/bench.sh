@@ -24,5 +24,6 @@ taskset -c 1 build-bench/tests/bench/hk_controller_bench out/bench/controller.js
 taskset -c 1 build-bench/tests/bench/hk_plant_bench out/bench/plant.json $quick
 bash tests/bench/runtime_bench.sh out/bench build-bench $quick
 bash tests/bench/monitor_bench.sh out/bench build-bench $quick
+bash tests/bench/fleet_bench.sh out/bench build-bench $quick
 bash tests/bench/dashboard_bench.sh out/bench build-bench dashboard/web/node_modules $quick
-echo "bench.sh: wrote out/bench/controller.json, plant.json, runtime.json, monitor.json and dashboard.json"
+echo "bench.sh: wrote out/bench/controller.json, plant.json, runtime.json, monitor.json, fleet.json and dashboard.json"

@@ -9,10 +9,11 @@ using hk::common::WriterPartitions;
 namespace {
 
 // Writer k of remote participant p.
-WriterGuid guid(std::uint8_t k, std::uint8_t p = 1) {
+WriterGuid guid(int k, std::uint8_t p = 1) {
   WriterGuid g{};
   g[0] = p;
-  g[15] = k;
+  g[14] = static_cast<std::uint8_t>(k >> 8);
+  g[15] = static_cast<std::uint8_t>(k & 0xff);
   return g;
 }
 
@@ -80,9 +81,10 @@ TEST_CASE("the table is bounded, per participant too, and forgets writers that l
 
   WriterPartitions large(4096);
   for (int k = 0; k < WriterPartitions::kMaxPerParticipant; ++k) {
-    REQUIRE(large.discovered(guid(static_cast<std::uint8_t>(k), 7), {"a"}));
+    REQUIRE(large.discovered(guid(k, 7), {"a"}));
   }
-  CHECK_FALSE(large.discovered(guid(200, 7), {"a"}));  // one participant cannot fill the table
+  // One participant cannot fill the table.
+  CHECK_FALSE(large.discovered(guid(WriterPartitions::kMaxPerParticipant, 7), {"a"}));
   CHECK(large.discovered(guid(1, 8), {"a"}));          // another still gets in
   CHECK_FALSE(large.discovered(
       guid(2, 8), std::vector<std::string>(WriterPartitions::kMaxPartitions + 1, "a")));

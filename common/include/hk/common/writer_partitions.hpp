@@ -31,7 +31,10 @@ namespace hk::common {
 
 class WriterPartitions {
  public:
-  static constexpr int kMaxPerParticipant = 64;
+  // A fleet controller of kMaxFleetRobots robots has three writers a robot (state, parameter
+  // statuses, health) and its motor writer: 1024 leaves room, and a quarter of the daemon's
+  // table (dds_participant.hpp) for any one participant.
+  static constexpr int kMaxPerParticipant = 1024;
   static constexpr std::size_t kMaxPartitions = 1024;
 
   explicit WriterPartitions(std::size_t capacity) : capacity_(capacity) {}

@@ -81,14 +81,19 @@ print(json.dumps({
 PY
 }
 
+# CASE_DIR DOMAIN: hk-monitor --all in the background ($! is its pid).
+start_monitor() {
+  /usr/bin/time -f "%U %S %M %e" -o "$1/monitor.time" "$build/monitor/hk-monitor" --all \
+    --max-robots 256 --domain $2 --out "$1/m" --view none --idle-exit 5 \
+    --figures-every 0 2> "$1/monitor.log" &
+}
+
 # ROBOTS: one fleet plant, one fleet controller, one monitor.
 run_fleet() {
   local robots=$1 case=$tmp/fleet-$1 domain
   mkdir -p "$case"
   domain=$(hk_pick_domain 200 229)
-  /usr/bin/time -f "%U %S %M %e" -o "$case/monitor.time" "$build/monitor/hk-monitor" --all \
-    --max-robots 256 --domain $domain --out "$case/m" --view none --idle-exit 5 \
-    --figures-every 0 2> "$case/monitor.log" &
+  start_monitor "$case" $domain
   local monitor=$!
   /usr/bin/time -f "%U %S %M %e" -o "$case/controller.time" "$build/controller/hk-controller" \
     --robots fleet:$robots --domain $domain "${controller_flags[@]}" \
@@ -108,9 +113,7 @@ run_pairs() {
   local robots=$1 case=$tmp/pairs-$1 domain pids=()
   mkdir -p "$case"
   domain=$(hk_pick_domain 200 229)
-  /usr/bin/time -f "%U %S %M %e" -o "$case/monitor.time" "$build/monitor/hk-monitor" --all \
-    --max-robots 256 --domain $domain --out "$case/m" --view none --idle-exit 5 \
-    --figures-every 0 2> "$case/monitor.log" &
+  start_monitor "$case" $domain
   local monitor=$!
   for i in $(seq 1 $robots); do
     /usr/bin/time -f "%U %S %M %e" -o "$case/controller$i.time" "$build/controller/hk-controller" \

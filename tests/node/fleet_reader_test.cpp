@@ -90,19 +90,30 @@ void wait_matched(const Frames& writer, int readers) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the readers' side of the match
 }
 
+// A fleet plant's sensor writer and a fleet controller's reader, on participants of their own.
+struct FleetPair {
+  FleetPair(const std::string& robots, std::int64_t release_after_ns)
+      : fleet(roster_of(robots)),
+        reader(controller, hk::topics::kSensors, fleet, hk::common::pinned_reader_qos(fleet.size()),
+               three_sensors_of_any, log, "sensor frame", release_after_ns),
+        writer(plant, hk::topics::kSensors, fleet.partitions(),
+               hk::common::loop_writer_qos(0.01, fleet.size())) {}
+  Domain d;
+  DdsParticipant plant{d.domain, "default", "test-fleet-plant"};
+  DdsParticipant controller{d.domain, "default", "test-fleet-controller"};
+  const RobotRoster fleet;
+  hk::common::RateLimitedLog log{"test-fleet"};
+  FleetFrames reader;
+  Frames writer;
+};
+
 }  // namespace
 
 TEST_CASE("OneWriterAndOneReaderCarryAFleetOfAHundredRobots", "[fleet][dds]") {
-  Domain d;
-  DdsParticipant plant(d.domain, "default", "test-fleet-plant");
-  DdsParticipant controller(d.domain, "default", "test-fleet-controller");
-  const RobotRoster fleet = roster_of("fleet:100");
-  hk::common::RateLimitedLog log("test-fleet");
-  FleetFrames reader(controller, hk::topics::kSensors, fleet,
-                     hk::common::pinned_reader_qos(fleet.size()), three_sensors_of_any, log,
-                     "sensor frame", 1'000'000'000);
-  Frames writer(plant, hk::topics::kSensors, fleet.partitions(),
-                hk::common::loop_writer_qos(0.01, fleet.size()));
+  FleetPair pair("fleet:100", 1'000'000'000);
+  const RobotRoster& fleet = pair.fleet;
+  FleetFrames& reader = pair.reader;
+  Frames& writer = pair.writer;
   wait_matched(writer, 1);
   // Best effort: a burst of a hundred may lose a few frames, so rounds go until every robot has
   // had three (the fleet plant sends such a burst every tick; the next tick brings the next).
@@ -155,20 +166,24 @@ TEST_CASE("AWriterRefusesAndCountsARobotMoreThanItWasMadeFor", "[fleet][dds]") {
   CHECK(writer.write(again));
   CHECK_THROWS_AS(hk::common::loop_writer_qos(0.01, hk::common::kMaxFleetRobots + 1),
                   std::invalid_argument);
+  CHECK_THROWS_AS(hk::common::pinned_reader_qos(0), std::invalid_argument);
+  // The largest fleet: Fast DDS takes its reader and writer.
+  const RobotRoster largest = roster_of("fleet:256");
+  hk::common::RateLimitedLog log("test-fleet");
+  FleetFrames reader(plant, "test/fleet", largest, hk::common::pinned_reader_qos(largest.size()),
+                     three_sensors_of_any, log, "sensor frame", 1'000'000'000);
+  Frames big(plant, "test/fleet", largest.partitions(),
+             hk::common::loop_writer_qos(0.01, largest.size()));
+  CHECK(reader.roster().size() == 256);
 }
 
 TEST_CASE("OneRobotsFaultsAndPeersChangeNothingForTheOthers", "[fleet][dds]") {
-  Domain d;
-  DdsParticipant plant(d.domain, "default", "test-fleet-plant");
-  DdsParticipant intruder(d.domain, "default", "test-fleet-intruder");
-  DdsParticipant controller(d.domain, "default", "test-fleet-controller");
-  const RobotRoster fleet = roster_of("fleet:10");
-  hk::common::RateLimitedLog log("test-fleet");
-  FleetFrames reader(controller, hk::topics::kSensors, fleet,
-                     hk::common::pinned_reader_qos(fleet.size()), three_sensors_of_any, log,
-                     "sensor frame", 60'000'000'000);
-  Frames writer(plant, hk::topics::kSensors, fleet.partitions(),
-                hk::common::loop_writer_qos(0.01, fleet.size()));
+  FleetPair pair("fleet:10", 60'000'000'000);
+  const RobotRoster& fleet = pair.fleet;
+  FleetFrames& reader = pair.reader;
+  Frames& writer = pair.writer;
+  hk::common::RateLimitedLog& log = pair.log;
+  DdsParticipant intruder(pair.d.domain, "default", "test-fleet-intruder");
   // A second writer in robot 5's partition only: a duplicate plant of fleet-5, or a spoofer.
   Frames robot5(intruder, hk::topics::kSensors, "fleet-5", hk::common::loop_writer_qos(0.01, 4));
   // And in a partition of no robot of the fleet: it never matches.

@@ -15,22 +15,27 @@ constexpr int kInitiallyAllocatedSamples = 100;
 
 enum class Memory { kPreallocated, kToSize };
 
-// `instances`: the robots of a writer (topic_qos.hpp), kMaxFleetRobots for a reader.
+// The robots an endpoint is made for: 1 to kMaxFleetRobots.
+int checked_robots(int robots) {
+  if (robots < 1 || robots > kMaxFleetRobots) {
+    throw std::invalid_argument("a DDS endpoint for " + std::to_string(robots) + " robots (1 to " +
+                                std::to_string(kMaxFleetRobots) + ")");
+  }
+  return robots;
+}
+
+// `instances`: a writer's robots, a reader's bound (topic_qos.hpp).
 template <typename Qos>
 void common_settings(Qos& qos, fdds::ReliabilityQosPolicyKind reliability,
                      fdds::DurabilityQosPolicyKind durability, int depth, int instances,
-                     Memory memory, int max_samples = 0) {
-  if (instances < 1 || instances > kMaxFleetRobots) {
-    throw std::invalid_argument("a DDS endpoint for " + std::to_string(instances) +
-                                " robots (1 to " + std::to_string(kMaxFleetRobots) + ")");
-  }
+                     Memory memory) {
   qos.reliability().kind = reliability;
   qos.durability().kind = durability;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = depth;
   qos.resource_limits().max_instances = instances;
   qos.resource_limits().max_samples_per_instance = depth;
-  qos.resource_limits().max_samples = max_samples > 0 ? max_samples : depth * instances;
+  qos.resource_limits().max_samples = depth * instances;
   qos.resource_limits().allocated_samples =
       std::min(qos.resource_limits().max_samples, kInitiallyAllocatedSamples);
   qos.endpoint().history_memory_policy =
@@ -44,40 +49,37 @@ void common_settings(Qos& qos, fdds::ReliabilityQosPolicyKind reliability,
 
 fdds::DataWriterQos loop_writer_qos(double period_s, int robots) {
   fdds::DataWriterQos qos;
-  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1, robots,
-                  Memory::kPreallocated);
+  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1,
+                  checked_robots(robots), Memory::kPreallocated);
   qos.deadline().period = dds_duration_s(std::min(period_s, kLoopReaderDeadline_s));
   qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   return qos;
 }
 
-fdds::DataReaderQos loop_reader_qos(int depth) {
-  fdds::DataReaderQos qos;
-  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth,
-                  kMaxFleetRobots, Memory::kPreallocated);
-  qos.deadline().period = dds_duration_s(kLoopReaderDeadline_s);
-  return qos;
-}
-
-fdds::DataReaderQos pinned_reader_qos(int robots) {
-  if (robots < 1 || robots > kMaxFleetRobots) {
-    throw std::invalid_argument("a pinned reader of " + std::to_string(robots) + " robots");
-  }
-  const int instances = robots + kPinnedReaderSpareInstances;
-  const int depth = std::max(kPinnedFleetReaderDepth,
-                             std::min(kPinnedReaderDepth, kPinnedReaderSamples / instances));
-  // Fast DDS 2.9 sizes a keep-last reader's history as depth x instances, whatever max_samples.
+namespace {
+fdds::DataReaderQos loop_reader(int depth, int instances) {
   fdds::DataReaderQos qos;
   common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth,
                   instances, Memory::kPreallocated);
   qos.deadline().period = dds_duration_s(kLoopReaderDeadline_s);
   return qos;
 }
+}  // namespace
+
+fdds::DataReaderQos loop_reader_qos(int depth) { return loop_reader(depth, kMaxFleetRobots); }
+
+fdds::DataReaderQos pinned_reader_qos(int robots) {
+  const int instances = checked_robots(robots) + kPinnedReaderSpareInstances;
+  // Fast DDS 2.9 sizes a keep-last reader's history as depth x instances, whatever max_samples.
+  const int depth = std::max(kPinnedFleetReaderDepth,
+                             std::min(kPinnedReaderDepth, kPinnedReaderSamples / instances));
+  return loop_reader(depth, instances);
+}
 
 fdds::DataWriterQos params_writer_qos(int robots) {
   fdds::DataWriterQos qos;
   common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 32,
-                  robots, Memory::kToSize);
+                  checked_robots(robots), Memory::kToSize);
   return qos;
 }
 
@@ -90,8 +92,8 @@ fdds::DataReaderQos params_reader_qos() {
 
 fdds::DataWriterQos state_writer_qos(int robots) {
   fdds::DataWriterQos qos;
-  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 8, robots,
-                  Memory::kToSize);
+  common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 8,
+                  checked_robots(robots), Memory::kToSize);
   return qos;
 }
 

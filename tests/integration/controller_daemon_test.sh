@@ -90,7 +90,9 @@ ppid=$!
 sleep 2
 kill -9 $ppid
 sleep 1.5
-"$plant" --name K --mode realtime --domain $domain --frames 100 > "$tmp/p2.log" 2>&1
+# 5 s: the new plant must be discovered and followed first (under a loaded CI machine, 2 s
+# were once not enough).
+"$plant" --name K --mode realtime --domain $domain --frames 250 > "$tmp/p2.log" 2>&1
 sleep 0.3
 kill -TERM $cpid
 wait $cpid

@@ -69,7 +69,6 @@ for r in fleet-0 fleet-1 fleet-2; do
   s=$(robot_json "$tmp/controller.json" $r steps)
   [ -n "$s" ] && [ "$s" -ge 2000 ] || steps_ok=0
 done
-participants=$(grep -c "DDS participant" "$tmp/controller.log")
 if [ $controller_code -eq 0 ] && [ $plant_code -eq 0 ] && [ $steps_ok -eq 1 ] &&
    [ "$(json "$tmp/plant.json" robots)" = 3 ] && [ "$(json "$tmp/controller.json" robots)" = 4 ] &&
    [ "$(json "$tmp/controller.json" failed_writes)" = 0 ] &&

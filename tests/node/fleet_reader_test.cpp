@@ -238,30 +238,36 @@ TEST_CASE("ASingleRobotReaderOfAFleetPlantCountsTheOtherRobotsAsSiblingsOnly", "
   Domain d;
   DdsParticipant plant(d.domain, "default", "test-fleet-plant");
   DdsParticipant controller(d.domain, "default", "test-fleet-controller");
-  const RobotRoster fleet = roster_of("fleet:20");
+  const RobotRoster fleet = roster_of("fleet:100");
   hk::common::RateLimitedLog log("test-fleet");
-  OneRobotFrames reader(controller, hk::topics::kSensors, "fleet-07",
+  OneRobotFrames reader(controller, hk::topics::kSensors, "fleet-70",
                         hk::common::pinned_reader_qos(), three_sensors, log, "sensor frame",
                         60'000'000'000);
   Frames writer(plant, hk::topics::kSensors, fleet.partitions(),
                 hk::common::loop_writer_qos(0.01, fleet.size()));
   wait_matched(writer, 1);
-  // The reader pins the fleet's writer at fleet-07's first frame; frames of the others from that
-  // writer are its siblings (counted, not logged).
-  auto first = frame("fleet-07", 0);
-  REQUIRE(writer.write(first));
+  // The first round: fleet-00 ... fleet-69 come before the reader follows the fleet's writer
+  // (other robots, logged), fleet-71 ... fleet-99 after it (siblings, counted). Each took one of
+  // the reader's instances for good, and fleet-70 still found one (with 64 it did not).
+  // Paced a little (a best-effort burst of a hundred can lose a few to a busy listener).
+  const auto round = [&](std::uint64_t seq) {
+    for (int i = 0; i < fleet.size(); ++i) {
+      auto f = frame(fleet.name(i), seq);
+      REQUIRE(writer.write(f));
+      if (i % 10 == 9) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  };
+  round(1);
   REQUIRE(eventually([&] { return reader.counters().admitted == 1; }));
-  for (int i = 0; i < fleet.size(); ++i) {
-    auto f = frame(fleet.name(i), 1);
-    REQUIRE(writer.write(f));
-  }
+  round(2);
   REQUIRE(eventually([&] { return reader.counters().admitted == 2; }));
-  const bool all = eventually([&] { return reader.counters().siblings == 19; });
+  const bool all = eventually([&] { return reader.counters().siblings == 29 + 99; });
   INFO("siblings " << reader.counters().siblings << ", other robots "
                    << reader.counters().other_robots);
   REQUIRE(all);
-  CHECK(reader.counters().other_robots == 0);
-  CHECK(log.total("sensor frame of another robot") == 0);
+  CHECK(reader.counters().other_robots == 70);
+  CHECK(log.total("sensor frame of another robot") == 70);
+  CHECK_FALSE(reader.counters().instances_spent);
 }
 
 // Fast DDS 2.9.1 never frees a reader's instance (topic_qos.hpp): a robot heard from keeps its
@@ -276,7 +282,7 @@ TEST_CASE("InventedKeysBeyondTheReadersInstancesNeverDisplaceARobotHeardFrom", "
   OneRobotFrames heard(controller, hk::topics::kSensors, "victim", hk::common::pinned_reader_qos(),
                        three_sensors, log, "sensor frame", 60'000'000'000);
   // Three writers of 256 invented keys each, in the victim's partition: 768 instances offered to
-  // readers that hold 64.
+  // readers that hold 319.
   std::vector<std::unique_ptr<Frames>> floods;
   for (int w = 0; w < 3; ++w) {
     floods.push_back(
@@ -301,7 +307,7 @@ TEST_CASE("InventedKeysBeyondTheReadersInstancesNeverDisplaceARobotHeardFrom", "
       REQUIRE(floods[static_cast<std::size_t>(w)]->write(f));
     }
   }
-  const int instances = 1 + hk::common::kPinnedReaderSpareInstances;
+  const int instances = hk::common::kMaxFleetRobots + hk::common::kPinnedReaderSpareInstances;
   REQUIRE(eventually([&] { return heard.counters().other_robots >= instances - 1u; }));
   for (std::uint64_t k = 1; k <= 5; ++k) {
     auto f = frame("victim", k);
@@ -310,7 +316,7 @@ TEST_CASE("InventedKeysBeyondTheReadersInstancesNeverDisplaceARobotHeardFrom", "
   REQUIRE(eventually([&] { return heard.counters().admitted == 6; }));
   CHECK_FALSE(heard.counters().instances_spent);
   CHECK(heard.counters().other_robots == instances - 1u);  // the rest never reached it
-  // The reader that heard the flood first: 64 invented keys took its 64 instances.
+  // The reader that heard the flood first: invented keys took all its instances.
   CHECK(unheard.counters().other_robots == static_cast<std::uint64_t>(instances));
   CHECK(unheard.counters().instances_spent);
   CHECK(unheard.counters().admitted == 0);

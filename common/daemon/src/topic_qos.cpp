@@ -69,10 +69,14 @@ fdds::DataReaderQos loop_reader(int depth, int instances) {
 fdds::DataReaderQos loop_reader_qos(int depth) { return loop_reader(depth, kMaxFleetRobots); }
 
 fdds::DataReaderQos pinned_reader_qos(int robots) {
-  const int instances = checked_robots(robots) + kPinnedReaderSpareInstances;
+  checked_robots(robots);
+  // Room for the largest fleet's keys whatever this reader's own robots: a fleet writer's other
+  // robots (siblings) take instances too, and the reader never gets them back (topic_qos.hpp).
+  const int instances = kMaxFleetRobots + kPinnedReaderSpareInstances;
   // Fast DDS 2.9 sizes a keep-last reader's history as depth x instances, whatever max_samples.
-  const int depth = std::max(kPinnedFleetReaderDepth,
-                             std::min(kPinnedReaderDepth, kPinnedReaderSamples / instances));
+  const int depth = robots == 1
+                        ? kPinnedReaderDepth
+                        : std::max(kPinnedFleetReaderDepth, kPinnedReaderSamples / instances);
   return loop_reader(depth, instances);
 }
 
@@ -83,10 +87,10 @@ fdds::DataWriterQos params_writer_qos(int robots) {
   return qos;
 }
 
-fdds::DataReaderQos params_reader_qos() {
+fdds::DataReaderQos params_reader_qos(int instances) {
   fdds::DataReaderQos qos;
   common_settings(qos, fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 32,
-                  kMaxFleetRobots, Memory::kToSize);
+                  checked_robots(instances), Memory::kToSize);
   return qos;
 }
 

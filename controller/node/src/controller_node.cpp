@@ -33,6 +33,9 @@ std::vector<ControllerNodeConfig> robot_configs(const ControllerNodeConfig& shar
   if (roster.size() > 1 && !shared.checkpoint.empty()) {
     throw std::invalid_argument("a fleet keeps one checkpoint per robot: --checkpoint-dir DIR");
   }
+  if (!shared.checkpoint.empty() && !shared.checkpoint_dir.empty()) {
+    throw std::invalid_argument("--checkpoint and --checkpoint-dir exclude each other");
+  }
   std::vector<ControllerNodeConfig> configs;
   for (int i = 0; i < roster.size(); ++i) {
     ControllerNodeConfig c = shared;
@@ -179,9 +182,10 @@ void ControllerNode::update(int robot, const hk::SensorFrame& f) {
     return;
   }
   ControllerRobot& r = *robots_[static_cast<std::size_t>(robot)];
-  if (r.update(f, now) != ControllerRobot::Answer::kNone) {
-    motors_.write(r.answer());
-  }
+  const ControllerRobot::Answer answer = r.update(f, now);
+  if (answer == ControllerRobot::Answer::kNone) return;
+  motors_.write(r.answer());
+  if (answer == ControllerRobot::Answer::kNew) r.after_answer();
 }
 
 // Before the participant goes (DdsParticipant::exit_linger()): a plant that lost the last

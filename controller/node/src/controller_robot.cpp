@@ -123,15 +123,21 @@ ControllerRobot::Answer ControllerRobot::update(const hk::SensorFrame& f, std::i
   answer_.y().assign(y_.data(), y_.data() + y_.size());
   ++answers_;
   session_.answered(f.seq());
+  answered_step_ = step;
+  return Answer::kNew;
+}
+
+// After the answer is written: records, state, checkpoint (off the sensor-to-motor path).
+void ControllerRobot::after_answer() {
+  const std::uint64_t step = answered_step_;
   telemetry_.post_record(step, x_, y_, controller_->last_report().E);
   if (config_.state_every > 0 && step % config_.state_every == 0) {
-    telemetry_.post_state(*controller_, f.seq(), session_.frozen(), counters_().invalid);
+    telemetry_.post_state(*controller_, answer_.seq(), session_.frozen(), counters_().invalid);
   }
   if (checkpoints_ && config_.checkpoint_every > 0 && (step + 1) % config_.checkpoint_every == 0) {
     checkpoints_->submit(*controller_);
   }
   if (step_observer_) step_observer_(step);
-  return Answer::kNew;
 }
 
 // Warm-up: the controller, its vectors and every slot that depends on n and m are made here.

@@ -180,8 +180,9 @@ class MonitorLoop {
                     answer_type_.m_typeSize});
       relay_ = std::make_unique<FoxgloveRelay>(*dashboard_, largest, o_.foxglove_max_hz);
     }
-    answers_ = std::make_unique<AnswerReader>(participant_, hk::topics::kParamStatus, partition_,
-                                              hk::common::params_reader_qos());
+    answers_ =
+        std::make_unique<AnswerReader>(participant_, hk::topics::kParamStatus, partition_,
+                                       hk::common::params_reader_qos(hk::common::kMaxFleetRobots));
     wait_set_.attach(answers_->data_condition());
     log("dashboard at %s (live stream ws://%s:%d/live; parameter control %s)",
         dashboard_->url().c_str(), c.listen.host.c_str(), dashboard_->port(),

@@ -249,16 +249,10 @@ bool PlantNode::take_motors(int robot, const std::uint64_t* answering) {
   // Admitted frames are valid and come from the robot's pinned controller (FleetReader).
   Robot& r = robots_[static_cast<std::size_t>(robot)];
   bool applied = false;
-  if (answering == nullptr) {
-    if (!motors_.take_newest(robot, motor_)) return false;
-    ++r.motor_frames;
-    return r.plant.set_motors(motor_.y().data(), motor_.y().size()) ==
-           hk::plant::MotorStatus::kApplied;
-  }
   while (motors_.take_next(robot, motor_)) {
     // Lockstep: a stale answer, or the answer again (the controller repeats it for a frame sent
     // twice), is not a new motor frame.
-    if (motor_.seq() != *answering || applied) continue;
+    if (answering != nullptr && (motor_.seq() != *answering || applied)) continue;
     ++r.motor_frames;
     applied = r.plant.set_motors(motor_.y().data(), motor_.y().size()) ==
                   hk::plant::MotorStatus::kApplied ||

@@ -208,13 +208,18 @@ class FleetReader : private fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&scratch_, &info) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      // Every sample, data or not, holds the instance its key hash names (the sender's hash,
+      // not necessarily the payload's name): that is what uses the reader's instances up.
+      note_instance(info.instance_handle);
       if (!info.valid_data) continue;
       const WriterGuid writer = guid_of(info.publication_handle);
       const std::string_view key(scratch_.robot().c_str(), scratch_.robot().size());
       const int robot = roster_.index_of(key);
-      note_instance(robot, key);
+      if (robot >= 0) heard(robot);
       if (robot < 0) {
-        if (pinned_for_any(writer)) {
+        // A sibling: the writer followed for one of these robots, in the partition of the
+        // robot it names (a fleet writer's other robots). Anything else is logged.
+        if (pinned_for_any(writer) && partitions_.admits(writer, key)) {
           siblings_.fetch_add(1, std::memory_order_relaxed);
           continue;
         }
@@ -239,35 +244,34 @@ class FleetReader : private fdds::DataReaderListener {
     }
   }
 
-  // Each key that reaches the reader has taken one of its instances, for good (Fast DDS 2.9.1:
-  // topic_qos.hpp). When they are all taken and a robot of the roster has none, say so, once.
-  void note_instance(int robot, std::string_view key) {
-    bool spent_now = false;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (robot >= 0) {
-        Slot& s = *slots_[static_cast<std::size_t>(robot)];
-        if (s.heard) return;
-        s.heard = true;
-        ++keys_;
-      } else if (keys_ < max_instances_ && other_keys_.emplace(key).second) {
-        ++keys_;
-      }
-      spent_now = keys_ >= max_instances_ && !instances_spent_.exchange(true);
-    }
-    if (!spent_now) return;
+  void heard(int robot) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    slots_[static_cast<std::size_t>(robot)]->heard = true;
+  }
+
+  // Each instance that reaches the reader is taken for good (Fast DDS 2.9.1: topic_qos.hpp).
+  // When they are all taken and a robot of the roster has not been heard from, say so, once.
+  void note_instance(const fdds::InstanceHandle_t& handle) {
+    WriterGuid instance{};
+    for (std::size_t i = 0; i < instance.size(); ++i) instance[i] = handle.value[i];
     int unheard = 0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      if (static_cast<int>(instances_.size()) >= max_instances_ ||
+          !instances_.insert(instance).second ||
+          static_cast<int>(instances_.size()) < max_instances_) {
+        return;
+      }
+      instances_spent_ = true;
       for (const auto& s : slots_) unheard += s->heard ? 0 : 1;
     }
     if (unheard == 0) return;
     hk::common::log_printf(
         LogLevel::kError,
-        "%s: every DDS instance of the reader is taken (%d, %zu of them by keys of other robots, "
-        "the last '%s'): %d of its robots, not heard from yet, cannot be received until the "
-        "daemon restarts (Fast DDS 2.9.1 never frees a reader's instance)",
-        roster_excerpt(), max_instances_, other_keys_.size(), log_excerpt(key).c_str(), unheard);
+        "%s: every DDS instance of the reader is taken (%d): %d of its robots, not heard from "
+        "yet, cannot be received until the daemon restarts (Fast DDS 2.9.1 never frees a "
+        "reader's instance; keys of other robots, or invented ones, took them)",
+        roster_excerpt(), max_instances_, unheard);
   }
 
   const char* roster_excerpt() const {
@@ -355,8 +359,7 @@ class FleetReader : private fdds::DataReaderListener {
   int matched_writers_ = 0;
   int waiting_ = 0;  // admitted samples not taken, over all robots
   const int max_instances_;
-  int keys_ = 0;  // distinct keys that reached the reader (at most the above)
-  std::set<std::string, std::less<>> other_keys_;  // the listener's; at most max_instances_
+  std::set<WriterGuid> instances_;  // key hashes seen (16 bytes each): at most max_instances_
   std::atomic<bool> instances_spent_{false};
   T scratch_;  // the listener's (only its thread touches it)
   char rejected_kind_[64], foreign_kind_[64], pinned_kind_[64], other_robot_kind_[64],

@@ -52,6 +52,8 @@ class ControllerRobot {
   // One admitted frame of this robot at `now_ns`: kNew or kRepeat when answer() is to be written.
   Answer update(const hk::SensorFrame& frame, std::int64_t now_ns);
   hk::MotorFrame& answer() { return answer_; }
+  // After a kNew answer has been written: the step's records, state and checkpoint.
+  void after_answer();
   // The frame's check for the reader's listener: the n and m latched so far (0: not yet).
   int latched_sensors() const { return latched_sensors_.load(); }
   int latched_motors() const { return latched_motors_.load(); }
@@ -103,6 +105,7 @@ class ControllerRobot {
   Eigen::VectorXd x_, y_;
   std::function<void(std::uint64_t)> step_observer_;
 
+  std::uint64_t answered_step_ = 0;  // the step of the newest kNew answer
   std::int64_t run_start_ns_ = 0, last_health_ns_ = 0, last_waiting_log_ns_ = 0;
   bool final_checkpoint_failed_ = false;
   std::uint64_t answers_ = 0, resumes_ = 0, plant_restarts_ = 0, waiting_reports_ = 0;

@@ -64,7 +64,11 @@ wait
 clean=1
 for r in one two; do
   for key in steps answers; do [ "$(json "$tmp/c-$r.json" $key)" = 500 ] || clean=0; done
-  for key in repeats rejected_frames foreign_frames; do [ "$(json "$tmp/c-$r.json" $key)" = 0 ] || clean=0; done
+  for key in rejected_frames foreign_frames; do [ "$(json "$tmp/c-$r.json" $key)" = 0 ] || clean=0; done
+  # A repeat is the controller answering its own plant's resent frame (a frame unanswered for
+  # --resend, as when the first frame goes out while discovery is still matching): never more
+  # repeats than that plant resent.
+  [ "$(json "$tmp/c-$r.json" repeats)" -le "$(json "$tmp/p-$r.json" resends)" ] || clean=0
   for key in frames motor_frames; do [ "$(json "$tmp/p-$r.json" $key)" = 500 ] || clean=0; done
   [ "$(json "$tmp/p-$r.json" rejected)" = 0 ] || clean=0
 done

@@ -93,7 +93,8 @@ wait $m
 # The pairs run lockstep as fast as they can, twenty busy processes on two cores, and the monitor
 # reads best-effort: it gets the cores first (nice), else it loses about 20 % of the frames (each
 # robot's samples now stay in its own partition, so the pairs run faster than when every
-# controller also received the other nine robots' frames).
+# controller also received the other nine robots' frames). Each daemon waits for its two readers
+# (its peer and the monitor), so no pair runs ahead of the monitor's discovery of it.
 ten_robots() {
   rm -rf "$tmp/ten" "$tmp"/c-T*.log "$tmp"/p-T*.log
   timeout 120 "$monitor" --all --domain $domain --out "$tmp/ten" --view none --idle-exit 3 \
@@ -102,16 +103,20 @@ ten_robots() {
   sleep 1
   local plants=()
   for i in $(seq 1 10); do
-    timeout 120 nice -n 15 "$controller" --name T$i --mode lockstep --steps 500 --domain $domain > "$tmp/c-T$i.log" 2>&1 &
-    timeout 120 nice -n 15 "$plant" --robot wheeled --name T$i --mode lockstep --frames 500 --domain $domain > "$tmp/p-T$i.log" 2>&1 &
+    timeout 120 nice -n 15 "$controller" --name T$i --mode lockstep --steps 500 --domain $domain \
+      --wait-readers 2 > "$tmp/c-T$i.log" 2>&1 &
+    timeout 120 nice -n 15 "$plant" --robot wheeled --name T$i --mode lockstep --frames 500 --domain $domain \
+      --wait-readers 2 > "$tmp/p-T$i.log" 2>&1 &
     plants+=($!)
   done
   done_plants=0
   for p in "${plants[@]}"; do wait $p && done_plants=$((done_plants + 1)); done
   wait $m
-  seen=0
+  seen=0 missing=""
   for i in $(seq 1 10); do
-    [ -s "$tmp/ten/T$i/motors.csv" ] && [ "$(rows "$tmp/ten/T$i/motors.csv")" -ge 450 ] && seen=$((seen + 1))
+    local got=0
+    [ -s "$tmp/ten/T$i/motors.csv" ] && got=$(rows "$tmp/ten/T$i/motors.csv")
+    if [ "$got" -ge 450 ]; then seen=$((seen + 1)); else missing="$missing T$i:$got"; fi
   done
   [ $done_plants -eq 10 ] && [ $seen -eq 10 ]
 }
@@ -125,7 +130,7 @@ if ! ten_robots && grep -q "$known_abort" "$tmp"/c-T*.log "$tmp"/p-T*.log "$tmp/
   ten_robots
 fi
 [ $done_plants -eq 10 ] && [ $seen -eq 10 ] && pass "ten robots in one domain: all ran, the monitor recorded all" ||
-  fail "ten robots: $done_plants plants finished, $seen recorded"
+  fail "ten robots: $done_plants plants finished, $seen recorded (motor rows of the others:$missing)"
 rm -f "$tmp"/c-T*.log "$tmp"/p-T*.log
 
 "$monitor" --help | grep -q -- "--sensor-window" && pass "--help documents the flags" || fail "--help"

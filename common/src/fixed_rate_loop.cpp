@@ -12,12 +12,10 @@
 namespace hk::common {
 namespace {
 
-constexpr std::int64_t kNsPerS = 1000000000;
-
 timespec to_timespec(std::int64_t ns) {
   timespec t{};
-  t.tv_sec = static_cast<time_t>(ns / kNsPerS);
-  t.tv_nsec = static_cast<long>(ns % kNsPerS);
+  t.tv_sec = static_cast<time_t>(ns / kNsPerSecond);
+  t.tv_nsec = static_cast<long>(ns % kNsPerSecond);
   return t;
 }
 
@@ -26,7 +24,7 @@ timespec to_timespec(std::int64_t ns) {
 std::int64_t monotonic_ns() {
   timespec t{};
   clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * kNsPerS + t.tv_nsec;
+  return static_cast<std::int64_t>(t.tv_sec) * kNsPerSecond + t.tv_nsec;
 }
 
 std::uint64_t wall_clock_ns() {

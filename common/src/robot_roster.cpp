@@ -98,4 +98,8 @@ std::string RobotRoster::partitions() const {
   return list;
 }
 
+std::string RobotRoster::label() const {
+  return size() == 1 ? names_.front() : "fleet of " + std::to_string(size());
+}
+
 }  // namespace hk::common

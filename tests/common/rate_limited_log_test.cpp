@@ -78,3 +78,26 @@ TEST_CASE("more kinds than slots share the last one and are still counted", "[ra
   CHECK(log.total("other") == 3);
   CHECK(lines.size() == 16);
 }
+
+TEST_CASE("one subject's flood never hides another subject's first events of the same kind",
+          "[rate_limited_log]") {
+  std::vector<std::string> lines;
+  RateLimitedLog log("p", RateLimitedLog::Settings{2, 10 * kSecond, 3}, &collect, &lines);
+  for (int i = 0; i < 100; ++i) log.event_of(i * kSecond / 100, 0, "rejected", "robot a %d", i);
+  log.event_of(kSecond + 1, 2, "rejected", "robot c");
+  log.event_of(kSecond + 2, 2, "rejected", "robot c again");
+  log.event_of(kSecond + 3, 2, "rejected", "robot c, counted");
+  REQUIRE(lines.size() == 4);
+  CHECK(lines[0] == "p: rejected: robot a 0");
+  CHECK(lines[2] == "p: rejected: robot c");
+  CHECK(lines[3] == "p: rejected: robot c again (further ones are counted and summarised)");
+  log.tick(10 * kSecond);
+  REQUIRE(lines.size() == 5);
+  CHECK(lines[4] == "p: rejected: 99 more from 2 in 10 s (103 in all); last: robot c, counted");
+  CHECK(log.total("rejected") == 103);
+  // Out of range: counted as subject 0, whose burst is spent until a quiet interval.
+  log.event_of(11 * kSecond, 7, "rejected", "nobody");
+  log.event_of(11 * kSecond, -1, "rejected", "nobody");
+  CHECK(lines.size() == 5);
+  CHECK(log.total("rejected") == 105);
+}

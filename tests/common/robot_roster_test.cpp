@@ -23,6 +23,7 @@ TEST_CASE("A robot list is sorted and each robot is found by name", "[roster]") 
   CHECK(roster.index_of("lab-3") == -1);
   CHECK(roster.index_of("") == -1);
   CHECK(roster.partitions() == "b_0,lab-1,lab-2");
+  CHECK(roster.label() == "fleet of 3");
 }
 
 TEST_CASE("PREFIX:N numbers its robots with as many digits as N - 1 has", "[roster]") {
@@ -70,5 +71,6 @@ TEST_CASE("A bad robot list is refused with the reason and the roster is left al
 
 TEST_CASE("The fleet of one is a robot name or nothing", "[roster]") {
   CHECK(RobotRoster::of_one("robot").partitions() == "robot");
+  CHECK(RobotRoster::of_one("robot").label() == "robot");
   CHECK_THROWS_AS(RobotRoster::of_one("a,b"), std::invalid_argument);
 }

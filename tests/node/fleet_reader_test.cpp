@@ -12,8 +12,10 @@
 #include <cstdlib>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fastrtps/attributes/LibrarySettingsAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
@@ -98,11 +100,27 @@ struct FleetPair {
                three_sensors_of_any, log, "sensor frame", release_after_ns),
         writer(plant, hk::topics::kSensors, fleet.partitions(),
                hk::common::loop_writer_qos(0.01, fleet.size())) {}
+  // The lines of `log`, which keeps each robot's bursts apart, as the daemons' logs do.
+  static void collect(void* context, const char* line) {
+    auto* self = static_cast<FleetPair*>(context);
+    std::lock_guard<std::mutex> lock(self->lines_mutex);
+    self->lines.emplace_back(line);
+  }
+  int lines_with(const std::string& text) {
+    std::lock_guard<std::mutex> lock(lines_mutex);
+    int n = 0;
+    for (const auto& l : lines) n += l.find(text) != std::string::npos ? 1 : 0;
+    return n;
+  }
   Domain d;
   DdsParticipant plant{d.domain, "default", "test-fleet-plant"};
   DdsParticipant controller{d.domain, "default", "test-fleet-controller"};
   const RobotRoster fleet;
-  hk::common::RateLimitedLog log{"test-fleet"};
+  std::mutex lines_mutex;
+  std::vector<std::string> lines;
+  hk::common::RateLimitedLog log{
+      "test-fleet", hk::common::RateLimitedLogSettings{5, 10'000'000'000, fleet.size()},
+      &FleetPair::collect, this};
   FleetFrames reader;
   Frames writer;
 };
@@ -195,10 +213,15 @@ TEST_CASE("OneRobotsFaultsAndPeersChangeNothingForTheOthers", "[fleet][dds]") {
     REQUIRE(writer.write(f));
   }
   REQUIRE(eventually([&] { return reader.counters(9).admitted == 1; }));
-  // Robot 3's plant sends a frame of the wrong length; robot 5's intruder sends valid frames
-  // for fleet-5 (foreign: the plant's writer is pinned) and for fleet-6 (not its partition).
-  auto bad = frame("fleet-3", 2, 7);
-  writer.write(bad);
+  // Robot 3's plant floods frames of the wrong length, then robot 4's sends one; robot 5's
+  // intruder sends valid frames for fleet-5 (foreign: the plant's writer is pinned) and for
+  // fleet-6 (not its partition).
+  for (int k = 0; k < 20; ++k) {
+    auto bad = frame("fleet-3", 2, 7);
+    writer.write(bad);
+  }
+  auto bad4 = frame("fleet-4", 2, 7);
+  writer.write(bad4);
   for (std::uint64_t k = 0; k < 50; ++k) {
     auto spoof5 = frame("fleet-5", 100 + k);
     auto spoof6 = frame("fleet-6", 100 + k);
@@ -209,8 +232,12 @@ TEST_CASE("OneRobotsFaultsAndPeersChangeNothingForTheOthers", "[fleet][dds]") {
   }
   REQUIRE(eventually([&] {
     return reader.counters(5).foreign == 50 && reader.counters(0).not_granted == 50 &&
-           reader.counters(3).invalid == 1;
+           reader.counters(3).invalid == 20 && reader.counters(4).invalid == 1;
   }));
+  // Robot 3's flood is logged as its own burst of five; robot 4's one rejection still has its
+  // line.
+  CHECK(pair.lines_with("rejected sensor frame: fleet-3: n = 7") == 5);
+  CHECK(pair.lines_with("rejected sensor frame: fleet-4: n = 7") == 1);
   for (int i = 0; i < fleet.size(); ++i) {
     auto f = frame(fleet.name(i), 3);
     REQUIRE(writer.write(f));
@@ -220,7 +247,7 @@ TEST_CASE("OneRobotsFaultsAndPeersChangeNothingForTheOthers", "[fleet][dds]") {
     INFO("robot " << fleet.name(i));
     const auto c = reader.counters(i);
     CHECK(c.admitted == 2);  // frames 1 and 3 of its own plant, nothing else
-    CHECK(c.invalid == (i == 3 ? 1u : 0u));
+    CHECK(c.invalid == (i == 3 ? 20u : i == 4 ? 1u : 0u));
     CHECK(c.foreign == (i == 5 ? 50u : 0u));
     CHECK(c.overwritten == 0);
     hk::SensorFrame got;

@@ -14,11 +14,12 @@ namespace hk::common {
 namespace fdds = eprosima::fastdds::dds;
 
 DaemonTelemetry::DaemonTelemetry(const std::string& daemon, const std::string& robot,
-                                 HandoffWait wait)
+                                 HandoffWait wait, int subjects)
     : prefix_(daemon + ": " + robot + ": "),
       wait_(wait),
       lines_(kLogLines),
-      rejections_(daemon + ": " + robot, {}, &DaemonTelemetry::warning_sink, this) {
+      rejections_(daemon + ": " + robot, RateLimitedLogSettings{5, 10'000'000'000, subjects},
+                  &DaemonTelemetry::warning_sink, this) {
   active_.reserve(8);
   wait_set_.attach_condition(guard_);
 }

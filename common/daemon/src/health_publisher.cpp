@@ -21,16 +21,17 @@ LoopFigures loop_figures(const LoopStats& stats) {
 
 bool describe_loop_reader(const PinnedReaderCounters& c, std::int64_t now_ns, const char* peer,
                           const char* frames, const std::string& robot, RateLimitedLog& log,
-                          FixedText<128>& note, int& others) {
+                          int subject, FixedText<128>& note, int& others) {
   // More than one matched (authorised) writer of this robot's frames: a second peer, whether it
   // sends or not.
   const int matched_others = c.matched_writers - 1;
   others = std::max(matched_others, c.other_writers);
   if (matched_others > 0) {
     // The kind is the key of the rate limiter: one literal per peer.
-    log.event(now_ns, std::string_view(peer) == "plant" ? "another plant" : "another controller",
-              "%d other writer(s) of %s for robot %s: a second %s (this daemon follows one)",
-              matched_others, frames, robot.c_str(), peer);
+    log.event_of(now_ns, subject,
+                 std::string_view(peer) == "plant" ? "another plant" : "another controller",
+                 "%d other writer(s) of %s for robot %s: a second %s (this daemon follows one)",
+                 matched_others, frames, robot.c_str(), peer);
   }
   if (c.invalid > 0 && now_ns - c.last_invalid_ns < 10'000'000'000LL) {
     note.format("rejecting %s: %.100s", frames, c.last_invalid);

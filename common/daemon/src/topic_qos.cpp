@@ -45,6 +45,14 @@ void common_settings(Qos& qos, fdds::ReliabilityQosPolicyKind reliability,
   qos.data_sharing().off();
 }
 
+fdds::DataReaderQos loop_reader(int depth, int instances) {
+  fdds::DataReaderQos qos;
+  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth,
+                  instances, Memory::kPreallocated);
+  qos.deadline().period = dds_duration_s(kLoopReaderDeadline_s);
+  return qos;
+}
+
 }  // namespace
 
 fdds::DataWriterQos loop_writer_qos(double period_s, int robots) {
@@ -55,16 +63,6 @@ fdds::DataWriterQos loop_writer_qos(double period_s, int robots) {
   qos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   return qos;
 }
-
-namespace {
-fdds::DataReaderQos loop_reader(int depth, int instances) {
-  fdds::DataReaderQos qos;
-  common_settings(qos, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, depth,
-                  instances, Memory::kPreallocated);
-  qos.deadline().period = dds_duration_s(kLoopReaderDeadline_s);
-  return qos;
-}
-}  // namespace
 
 fdds::DataReaderQos loop_reader_qos(int depth) { return loop_reader(depth, kMaxFleetRobots); }
 

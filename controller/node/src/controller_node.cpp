@@ -48,10 +48,6 @@ std::vector<ControllerNodeConfig> robot_configs(const ControllerNodeConfig& shar
   return configs;
 }
 
-std::string fleet_label(const hk::common::RobotRoster& roster) {
-  return roster.size() == 1 ? roster.name(0) : "fleet of " + std::to_string(roster.size());
-}
-
 }  // namespace
 
 ControllerNode::ControllerNode(const ControllerNodeConfig& config,
@@ -78,8 +74,9 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config,
   hk::common::RateLimitedLog* log = &robots_.front()->rejections();
   if (roster.size() > 1) {
     fleet_log_ = std::make_unique<hk::common::DaemonTelemetry>(
-        "hk-controller", fleet_label(roster),
-        config.mode == LoopMode::kRealtime ? HandoffWait::kNever : HandoffWait::kForRoom);
+        "hk-controller", roster.label(),
+        config.mode == LoopMode::kRealtime ? HandoffWait::kNever : HandoffWait::kForRoom,
+        roster.size());
     log = &fleet_log_->rejections();
   }
   sensors_ = std::make_unique<SensorReader>(
@@ -232,7 +229,7 @@ nlohmann::json ControllerNode::stats() const {
     nlohmann::json each = nlohmann::json::array();
     for (const auto& r : robots_) each.push_back(r->stats());
     // Sums over the robots of the per-robot counts.
-    stats = {{"name", fleet_label(roster_)}};
+    stats = {{"name", roster_.label()}};
     for (const char* key :
          {"steps", "answers", "repeats", "rejected_frames", "rejected_other_wire_version",
           "foreign_frames", "deadline_misses", "learning_resumes", "plant_restarts",
@@ -266,7 +263,7 @@ void ControllerNode::log_summary() const {
   std::uint64_t answers = 0;
   for (const auto& r : robots_) answers += r->answers();
   hk::common::log_printf(LogLevel::kInfo, "hk-controller: %s: stopped%s: %llu answers in all",
-                         fleet_label(roster_).c_str(),
+                         roster_.label().c_str(),
                          hk::common::shutdown_requested() ? " on signal" : "",
                          static_cast<unsigned long long>(answers));
 }

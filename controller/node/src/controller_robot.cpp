@@ -17,7 +17,6 @@ using hk::controller::FrameSession;
 using hk::controller::HomeokineticController;
 
 namespace {
-constexpr std::int64_t kSecondNs = 1'000'000'000;
 // A flood of requests waits for the next passes: 4 a pass held the secure victim at 49.3 Hz of
 // 50.3 under the hostile suite's 4000 requests, 16 a pass at 46.3 to 48.3.
 constexpr int kRequestsPerPass = 4;
@@ -78,8 +77,10 @@ void ControllerRobot::resume_from_checkpoint() {
 
 // The next health sample, the sensor deadline, the "still waiting" line or the idle exit.
 std::int64_t ControllerRobot::next_duty_ns() const {
-  std::int64_t due = std::min(last_health_ns_ + kSecondNs, session_.next_deadline_ns());
-  if (!session_.seen_frame()) due = std::min(due, last_waiting_log_ns_ + 10 * kSecondNs);
+  std::int64_t due =
+      std::min(last_health_ns_ + hk::common::kNsPerSecond, session_.next_deadline_ns());
+  if (!session_.seen_frame())
+    due = std::min(due, last_waiting_log_ns_ + 10 * hk::common::kNsPerSecond);
   if (config_.idle_exit_s > 0) {
     due = std::min(
         due, session_.last_frame_ns() + static_cast<std::int64_t>(config_.idle_exit_s * 1e9) + 1);
@@ -189,7 +190,7 @@ void ControllerRobot::take_parameter_requests() {
 }
 
 void ControllerRobot::periodic(const hk::common::FixedRateLoop* loop, std::int64_t now) {
-  if (!session_.seen_frame() && now - last_waiting_log_ns_ >= 10 * kSecondNs) {
+  if (!session_.seen_frame() && now - last_waiting_log_ns_ >= 10 * hk::common::kNsPerSecond) {
     if (last_waiting_log_ns_ != 0) {
       ++waiting_reports_;
       telemetry_.log().log(LogLevel::kInfo,
@@ -205,7 +206,7 @@ void ControllerRobot::periodic(const hk::common::FixedRateLoop* loop, std::int64
                          "no sensor frame for %.3f s: learning frozen, state kept",
                          sensor_deadline_s_);
   }
-  if (now - last_health_ns_ < kSecondNs) return;
+  if (now - last_health_ns_ < hk::common::kNsPerSecond) return;
   last_health_ns_ = now;
   ControllerHealth h;
   h.figures.steps = controller_ ? controller_->state().step : 0;

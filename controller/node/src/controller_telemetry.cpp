@@ -290,7 +290,7 @@ void ControllerTelemetry::publish_health(const ControllerHealth& h, std::int64_t
   hk::common::FixedText<hk::REASON_MAX + 1> note;
   int others = 0;
   if (!hk::common::describe_loop_reader(c, now_ns, "plant", "sensor frames", config_.name,
-                                        rejections(), note, others)) {
+                                        rejections(), 0, note, others)) {
     note = !h.started || !h.seen_frame ? "waiting for the first sensor frame"
            : h.frozen                  ? "no sensor frames: learning frozen"
                                        : "running";

@@ -20,15 +20,6 @@ using hk::common::HandoffWait;
 using hk::common::LogLevel;
 using hk::common::LoopMode;
 
-namespace {
-constexpr std::int64_t kSecondNs = 1'000'000'000;
-
-// The log prefix's robot: the robot's name, or "fleet of N".
-std::string fleet_label(const hk::common::RobotRoster& roster) {
-  return roster.size() == 1 ? roster.name(0) : "fleet of " + std::to_string(roster.size());
-}
-}  // namespace
-
 PlantNode::Robot::Robot(hk::plant::Plant& p, const std::string& n, std::int64_t deadline_ns)
     : plant(p), name(n), watchdog(deadline_ns), x(static_cast<std::size_t>(p.sensors())) {
   frame.robot(n);
@@ -46,8 +37,9 @@ PlantNode::PlantNode(const PlantNodeConfig& config, const hk::common::RobotRoste
       control_period_s_(plants.at(0)->config().step_s * config.control_interval),
       motor_deadline_s_(config.motor_deadline_s > 0 ? config.motor_deadline_s
                                                     : 5 * control_period_s_),
-      telemetry_("hk-plant", fleet_label(roster),
-                 config.mode == LoopMode::kRealtime ? HandoffWait::kNever : HandoffWait::kForRoom),
+      telemetry_("hk-plant", roster.label(),
+                 config.mode == LoopMode::kRealtime ? HandoffWait::kNever : HandoffWait::kForRoom,
+                 roster.size()),
       sensors_(participant, hk::topics::kSensors, roster.partitions(),
                hk::common::loop_writer_qos(control_period_s_, roster.size())),
       pose_(participant, hk::topics::kPose, roster.partitions(),
@@ -103,14 +95,14 @@ bool PlantNode::wait_for_readers() {
       hk::common::log_printf(LogLevel::kError,
                              "hk-plant: %s: %d of %d hk/sensors readers matched after %.1f s: "
                              "giving up",
-                             fleet_label(roster_).c_str(), sensors_.matched_readers(),
+                             roster_.label().c_str(), sensors_.matched_readers(),
                              config_.wait_readers, config_.wait_readers_timeout_s);
       return false;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   hk::common::log_printf(LogLevel::kInfo, "hk-plant: %s: %d hk/sensors readers matched",
-                         fleet_label(roster_).c_str(), config_.wait_readers);
+                         roster_.label().c_str(), config_.wait_readers);
   return true;
 }
 
@@ -172,7 +164,7 @@ void PlantNode::run_realtime() {
       post_pose(r);
     }
     ++frames_;
-    if (waiting > 0 && now - last_waiting_log >= 10 * kSecondNs) {
+    if (waiting > 0 && now - last_waiting_log >= 10 * hk::common::kNsPerSecond) {
       ++waiting_reports_;
       if (robots() == 1) {
         telemetry_.log(LogLevel::kInfo,
@@ -219,7 +211,7 @@ void PlantNode::run_lockstep() {
       sensors_.write(r.frame);  // the frame (or its answer) may have been lost: send it again
       ++resends_;
       resend_at = now + resend_ns;
-      if (now - last_report > 5 * kSecondNs) {
+      if (now - last_report > 5 * hk::common::kNsPerSecond) {
         telemetry_.log(LogLevel::kInfo, "waiting %.0f s for the motor frame answering %llu",
                        (now - start) * 1e-9, static_cast<unsigned long long>(waiting_for));
         last_report = now;
@@ -305,7 +297,7 @@ void PlantNode::write_poses() {
 // Once a second the loop hands its figures to the telemetry thread.
 void PlantNode::post_health(const hk::common::FixedRateLoop* loop) {
   const std::int64_t now = hk::common::monotonic_ns();
-  if (now - last_health_ns_ < kSecondNs) return;
+  if (now - last_health_ns_ < hk::common::kNsPerSecond) return;
   last_health_ns_ = now;
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     RobotHealth& h = health_out_.robots[i];
@@ -329,7 +321,7 @@ void PlantNode::publish_health(std::int64_t now) {
     hk::common::FixedText<hk::REASON_MAX + 1> note;
     int others = 0;
     if (!hk::common::describe_loop_reader(c, now, "controller", "motor frames", roster_.name(i),
-                                          telemetry_.rejections(), note, others)) {
+                                          telemetry_.rejections(), i, note, others)) {
       note = robot.safe ? "no motor frames: motors in the safe state" : "running";
     }
     most_others = std::max(most_others, others);
@@ -364,7 +356,7 @@ nlohmann::json PlantNode::stats() const {
   }
   const Robot& first = robots_[0];
   const auto c0 = motor_counters(0);
-  nlohmann::json stats = {{"name", robots() == 1 ? first.name : fleet_label(roster_)},
+  nlohmann::json stats = {{"name", robots() == 1 ? first.name : roster_.label()},
                           {"robots", robots()},
                           {"mode", hk::common::mode_name(config_.mode)},
                           {"frames", frames_},
@@ -408,7 +400,7 @@ void PlantNode::log_summary() const {
       LogLevel::kInfo,
       "hk-plant: %s: stopped%s: %llu frames, %llu motor frames, %llu rejected, %llu deadline "
       "misses, %llu resends, %.2f s simulated",
-      fleet_label(roster_).c_str(), hk::common::shutdown_requested() ? " on signal" : "",
+      roster_.label().c_str(), hk::common::shutdown_requested() ? " on signal" : "",
       static_cast<unsigned long long>(frames_), static_cast<unsigned long long>(motor_frames),
       static_cast<unsigned long long>(rejected), static_cast<unsigned long long>(misses),
       static_cast<unsigned long long>(resends_), robots_[0].plant.time_s());

@@ -49,6 +49,8 @@ class FixedRateLoop {
   LoopStats stats_;
 };
 
+inline constexpr std::int64_t kNsPerSecond = 1'000'000'000;
+
 // CLOCK_MONOTONIC in nanoseconds.
 std::int64_t monotonic_ns();
 

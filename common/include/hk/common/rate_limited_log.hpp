@@ -7,18 +7,26 @@
 //   hk-controller: rob: rejected sensor frame: 917 more in 10 s (1022 in all); last: n = 6,
 //   expected 3
 // A kind that stays quiet for a whole interval starts a new burst. At most kMaxKinds kinds are kept
-// apart; further kinds share the last slot ("other"). Thread-safe (one mutex); no allocation after
-// construction (fixed line buffers). Times are CLOCK_MONOTONIC nanoseconds, passed in.
+// apart; further kinds share the last slot ("other").
+// Subjects (a fleet's robots, Settings::subjects of them): event_of(subject) keeps the burst of
+// each (kind, subject) apart, so one robot's flood of a kind never hides the first events of the
+// same kind for another robot; the summary stays one line per kind and says how many subjects
+// were counted in it. Thread-safe (one mutex); no allocation after construction (fixed line
+// buffers, the subjects' burst tables sized there). Times are CLOCK_MONOTONIC nanoseconds, passed
+// in.
 
+#include <cstdarg>
 #include <cstdint>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace hk::common {
 
 struct RateLimitedLogSettings {
   int burst = 5;                                   // events of a kind logged in full
   std::int64_t summary_every_ns = 10'000'000'000;  // then one summary line per interval
+  int subjects = 1;                                // bursts kept apart per subject (event_of)
 };
 
 class RateLimitedLog {
@@ -39,6 +47,10 @@ class RateLimitedLog {
   // printf-formatted detail if it is within the burst. Emits due summaries first.
   void event(std::int64_t now_ns, const char* kind, const char* format, ...)
       __attribute__((format(printf, 4, 5)));
+  // The same for one subject, 0 <= subject < Settings::subjects (else it counts as subject 0):
+  // its burst of `kind` is its own.
+  void event_of(std::int64_t now_ns, int subject, const char* kind, const char* format, ...)
+      __attribute__((format(printf, 5, 6)));
   // Emits the summaries that are due; call regularly (every daemon tick or second).
   void tick(std::int64_t now_ns);
   // Events of `kind` so far (0 for a kind never seen).
@@ -49,17 +61,28 @@ class RateLimitedLog {
     char name[64] = {};
     std::uint64_t total = 0;
     std::uint64_t unlogged = 0;  // counted, not yet in a line
-    std::uint64_t in_interval = 0;
-    int logged_in_burst = 0;
+    int unlogged_subjects = 0;   // subjects among them
     std::int64_t interval_start_ns = 0;
     char last[kLineMax] = {};
   };
+  // What one subject did with one kind in the current interval.
+  struct Burst {
+    int logged = 0;
+    bool in_interval = false;
+    bool unlogged = false;
+  };
   Kind* find(const char* kind);
+  Burst* bursts(const Kind& k) {
+    return &bursts_[static_cast<std::size_t>(&k - kinds_) * subjects_];
+  }
   void summarise(Kind& k, std::int64_t now_ns);
+  void vevent(std::int64_t now_ns, int subject, const char* kind, const char* format, va_list args);
   void emit(const char* line);
 
   std::string prefix_;
   Settings settings_;
+  std::size_t subjects_;
+  std::vector<Burst> bursts_;  // kMaxKinds x subjects_
   Sink sink_;
   void* context_;
   mutable std::mutex mutex_;

@@ -33,6 +33,8 @@ class RobotRoster {
   int index_of(std::string_view robot) const;
   // "a,b,c": a DDS partition list (dds_participant.hpp) naming every robot of the roster.
   std::string partitions() const;
+  // What a daemon's log lines name: the robot of a fleet of one, else "fleet of N".
+  std::string label() const;
 
  private:
   std::vector<std::string> names_;  // sorted, unique

@@ -39,8 +39,10 @@ class DaemonTelemetry {
   static constexpr std::size_t kLogLines = 256;
 
   // `daemon` and `robot` start every line ("hk-controller: rob: "). `wait`: what log() does with
-  // a full queue (kNever in realtime mode, kForRoom in lockstep).
-  DaemonTelemetry(const std::string& daemon, const std::string& robot, HandoffWait wait);
+  // a full queue (kNever in realtime mode, kForRoom in lockstep). `subjects`: the robots of a
+  // fleet, whose bursts rejections() keeps apart (rate_limited_log.hpp).
+  DaemonTelemetry(const std::string& daemon, const std::string& robot, HandoffWait wait,
+                  int subjects = 1);
   ~DaemonTelemetry();
   DaemonTelemetry(const DaemonTelemetry&) = delete;
   DaemonTelemetry& operator=(const DaemonTelemetry&) = delete;

@@ -23,9 +23,12 @@
 // take_newest(robot) (realtime); data_condition() is triggered while an admitted sample of any
 // robot waits, for the loop's DaemonWaitSet (no polling).
 // take_next(), take_newest() and counters() lock one mutex briefly and do not allocate once the
-// rings' samples have grown to their size. Matched writers are counted per reader: for a fleet,
-// counters(robot).matched_writers is the writers that sent the robot valid samples and are not
-// known to be gone (a silent second writer of one robot is seen only with a fleet of one).
+// rings' samples have grown to their size; the listener logs only after releasing it. In a
+// fleet, `log` should keep its robots' bursts apart (RateLimitedLog::Settings::subjects = the
+// roster's size): a flood for one robot then never hides another's first rejections. Matched
+// writers are counted per reader: for a fleet, counters(robot).matched_writers is the writers that
+// sent the robot valid samples and are not known to be gone (a silent second writer of one robot is
+// seen only with a fleet of one).
 
 #include <array>
 #include <atomic>
@@ -235,9 +238,9 @@ class FleetReader : private fdds::DataReaderListener {
         not_granted_.fetch_add(1, std::memory_order_relaxed);
         char who[kGuidTextSize];
         format_guid(writer, who);
-        log_.event(monotonic_ns(), not_granted_kind_,
-                   "keyed '%s' from writer %s, which does not publish in its partition",
-                   log_excerpt(key).c_str(), who);
+        log_.event_of(monotonic_ns(), robot, not_granted_kind_,
+                      "keyed '%s' from writer %s, which does not publish in its partition",
+                      log_excerpt(key).c_str(), who);
         continue;
       }
       admit(robot, writer);
@@ -278,6 +281,8 @@ class FleetReader : private fdds::DataReaderListener {
     return roster_.size() == 1 ? roster_.name(0).c_str() : "the fleet";
   }
 
+  // Logs go out after the lock is released (the loop's take_next() never waits for a line to
+  // be formatted), each robot's under its own burst (RateLimitedLog::event_of).
   void admit(int robot, const WriterGuid& writer) {
     Slot& slot = *slots_[static_cast<std::size_t>(robot)];
     const std::int64_t now = monotonic_ns();
@@ -291,41 +296,45 @@ class FleetReader : private fdds::DataReaderListener {
     }
     if (other_version || !check_(robot, scratch_, reason, sizeof reason)) {
       format_guid(writer, who);
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++slot.counters.invalid;
-      if (other_version) ++slot.counters.other_wire_version;
-      std::snprintf(slot.counters.last_invalid, sizeof slot.counters.last_invalid, "%s", reason);
-      slot.counters.last_invalid_ns = now;
-      log_.event(now, rejected_kind_, "%s%s (writer %s)", slot.label, reason, who);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++slot.counters.invalid;
+        if (other_version) ++slot.counters.other_wire_version;
+        std::snprintf(slot.counters.last_invalid, sizeof slot.counters.last_invalid, "%s", reason);
+        slot.counters.last_invalid_ns = now;
+      }
+      log_.event_of(now, robot, rejected_kind_, "%s%s (writer %s)", slot.label, reason, who);
       return;
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    switch (slot.pin.offer(writer, now)) {
-      case WriterPin::Verdict::kForeign:
+    WriterPin::Verdict verdict;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      verdict = slot.pin.offer(writer, now);
+      if (verdict == WriterPin::Verdict::kForeign) {
         ++slot.counters.foreign;
-        format_guid(writer, who);
         format_guid(slot.pin.writer(), whom);
-        log_.event(now, foreign_kind_, "%s: writer %s (following %s): a duplicate or a spoofer",
-                   scratch_.robot().c_str(), who, whom);
-        return;
-      case WriterPin::Verdict::kPinnedNow:
-        format_guid(writer, who);
-        log_.event(now, pinned_kind_, "%swriter %s", slot.label, who);
-        break;
-      case WriterPin::Verdict::kPinned:
-        break;
+      } else {
+        ++slot.counters.admitted;
+        if (slot.count == kCapacity) {
+          slot.head = (slot.head + 1) % kCapacity;
+          --slot.count;
+          --waiting_;
+          ++slot.counters.overwritten;
+        }
+        slot.ring[static_cast<std::size_t>((slot.head + slot.count) % kCapacity)] = scratch_;
+        ++slot.count;
+        ++waiting_;
+        guard_.set_trigger_value(true);
+      }
     }
-    ++slot.counters.admitted;
-    if (slot.count == kCapacity) {
-      slot.head = (slot.head + 1) % kCapacity;
-      --slot.count;
-      --waiting_;
-      ++slot.counters.overwritten;
+    if (verdict != WriterPin::Verdict::kPinned) format_guid(writer, who);
+    if (verdict == WriterPin::Verdict::kForeign) {
+      log_.event_of(now, robot, foreign_kind_,
+                    "%s: writer %s (following %s): a duplicate or a spoofer",
+                    scratch_.robot().c_str(), who, whom);
+    } else if (verdict == WriterPin::Verdict::kPinnedNow) {
+      log_.event_of(now, robot, pinned_kind_, "%swriter %s", slot.label, who);
     }
-    slot.ring[static_cast<std::size_t>((slot.head + slot.count) % kCapacity)] = scratch_;
-    ++slot.count;
-    ++waiting_;
-    guard_.set_trigger_value(true);
   }
 
   void on_subscription_matched(fdds::DataReader*,

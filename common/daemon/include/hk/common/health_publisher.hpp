@@ -63,12 +63,13 @@ class HealthMailbox {
 
 // What the health note says of a daemon's loop-topic reader: the newest rejection (for 10 s), or
 // the other writers of this robot's frames (a second plant for the controller, a second
-// controller for the plant: `peer`), which are also logged through `log`, rate-limited. Returns
+// controller for the plant: `peer`), which are also logged through `log`, rate-limited per
+// `subject` (the robot's index in a fleet's log, else 0). Returns
 // false when neither applies (the daemon's own state is the note), and sets `others` to the most
 // other writers seen now.
 bool describe_loop_reader(const PinnedReaderCounters& c, std::int64_t now_ns, const char* peer,
                           const char* frames, const std::string& robot, RateLimitedLog& log,
-                          FixedText<128>& note, int& others);
+                          int subject, FixedText<128>& note, int& others);
 
 // One writer for a daemon's robots (one, or a fleet: robot_roster.hpp), in their partitions.
 class HealthPublisher {

@@ -52,18 +52,18 @@ int main(int argc, char** argv) {
   try {
     const hk::common::RobotRoster roster = o.roster();
     const bool fleet = !o.robots.empty();
-    const std::string who = fleet ? "fleet of " + std::to_string(roster.size()) : o.name;
-    // A fleet's participant has the controller identity (DDS Security): its permissions must
-    // grant every robot's partition (make-security.sh --robots).
+    // A fleet's participant has the controller identity (DDS Security), or $HK_IDENTITY's: its
+    // permissions must grant every robot's partition (make-security.sh --fleet).
     hk::common::DdsParticipant participant(o.domain, o.profile, "hk-controller/" + roster.name(0),
                                            "controller", fleet ? "" : o.name);
     hk::node::ControllerNode node(config, roster, participant);
+    char rate[48] = "";
+    if (o.mode == hk::common::LoopMode::kRealtime) {
+      std::snprintf(rate, sizeof rate, " at %g Hz", config.rate_hz);
+    }
     hk::common::log_printf(LogLevel::kInfo, "hk-controller: %s: %s mode%s, domain %d, profile %s",
-                           who.c_str(), hk::common::mode_name(o.mode),
-                           o.mode == hk::common::LoopMode::kRealtime
-                               ? (" at " + std::to_string(config.rate_hz) + " Hz").c_str()
-                               : "",
-                           o.domain, participant.profile_path().c_str());
+                           roster.label().c_str(), hk::common::mode_name(o.mode), rate, o.domain,
+                           participant.profile_path().c_str());
     cli.request_realtime_if_asked();
     node.run();
     node.log_summary();

@@ -7,7 +7,10 @@
 #   DIR/IDENTITY/cert.pem, key.pem      the identities (subject CN=hk-IDENTITY,O=homeokinesis-dds),
 #                                       signed by the CA: monitor and operator, and either
 #                                       plant and controller (any robot), or with --robots a,b,...
-#                                       plant-a, controller-a, plant-b, ... (each only its robot)
+#                                       plant-a, controller-a, plant-b, ... (each only its robot);
+#                                       with --fleet NAME=ROBOTS also plant-NAME and
+#                                       controller-NAME, granted every robot of ROBOTS (a fleet
+#                                       daemon's, hk-plant/hk-controller --robots ROBOTS)
 #   DIR/governance.p7s                  governance.xml of this folder, signed by the CA
 #   DIR/permissions.p7s                 one grant per identity (DIR/permissions.xml), signed
 # Each robot's samples live in the DDS partition named for it; the grants name topics and
@@ -18,24 +21,30 @@
 # The monitor and the operator may use every robot ("*"), or those of --monitor-robots and
 # --operator-robots (such a monitor runs with --robot R, one robot each).
 # The daemons find DIR through HK_SECURITY_DIR and their identity through their kind and robot
-# (plant-ROBOT if DIR has it, else plant; hk-param is the operator); HK_IDENTITY overrides it.
+# (plant-ROBOT if DIR has it, else plant; hk-param is the operator); HK_IDENTITY overrides it
+# (a fleet daemon runs with HK_IDENTITY=plant-NAME or controller-NAME).
+# ROBOTS of --fleet is a list a,b,c or PREFIX:N (PREFIX-0 ... PREFIX-(N-1), numbered with as many
+# digits as N - 1 has, as the daemons' --robots); --fleet may be given more than once.
 # Keys are written mode 0600.
 # Usage: deploy/security/make-security.sh [--out DIR] [--days N] [--robots a,b,...]
-#          [--monitor-robots a,b,...] [--operator-robots a,b,...] [--force]
+#          [--fleet NAME=ROBOTS ...] [--monitor-robots a,b,...] [--operator-robots a,b,...]
+#          [--force]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 out=out/security
 days=3650
 force=0
 robots=
+fleets=()
 monitor_robots='*'
 operator_robots='*'
-usage() { sed -n '3,24p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,31p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case $1 in
     --out) out=${2:?--out needs a directory}; shift 2 ;;
     --days) days=${2:?--days needs a number}; shift 2 ;;
     --robots) robots=${2:?--robots needs a comma-separated list of robot names}; shift 2 ;;
+    --fleet) fleets+=("${2:?--fleet needs NAME=ROBOTS}"); shift 2 ;;
     --monitor-robots) monitor_robots=${2:?--monitor-robots needs robot names}; shift 2 ;;
     --operator-robots) operator_robots=${2:?--operator-robots needs robot names}; shift 2 ;;
     --force) force=1; shift ;;
@@ -60,6 +69,31 @@ check_robots() {
   done
 }
 [ -z "$robots" ] || check_robots --robots "$robots"
+# --fleet NAME=ROBOTS: sets fleet_name and fleet_robots (a comma-separated list), or exits 2.
+expand_fleet() {
+  local spec=$1 prefix count last digits i
+  fleet_name=${spec%%=*}
+  fleet_robots=${spec#*=}
+  if [ "$fleet_name" = "$spec" ] || ! [[ $fleet_name =~ ^[A-Za-z0-9_-]{1,31}$ ]]; then
+    echo "make-security.sh: --fleet '$spec': NAME=ROBOTS with NAME a robot name ([A-Za-z0-9_-], 1 to 31 characters)" >&2
+    exit 2
+  fi
+  if [[ $fleet_robots =~ ^([A-Za-z0-9_-]+):([0-9]{1,3})$ ]]; then
+    prefix=${BASH_REMATCH[1]}
+    count=$((10#${BASH_REMATCH[2]}))
+    if [ "$count" -lt 1 ] || [ "$count" -gt 256 ]; then
+      echo "make-security.sh: --fleet $fleet_name: $count robots (1 to 256)" >&2
+      exit 2
+    fi
+    last=$((count - 1))
+    digits=${#last}
+    fleet_robots=
+    for ((i = 0; i < count; i++)); do
+      fleet_robots+=${fleet_robots:+,}$(printf '%s-%0*d' "$prefix" "$digits" "$i")
+    done
+  fi
+  check_robots "--fleet $fleet_name" "$fleet_robots"
+}
 check_robots --monitor-robots "$monitor_robots"
 check_robots --operator-robots "$operator_robots"
 command -v openssl > /dev/null || { echo "make-security.sh: openssl is missing (apt-get install openssl)" >&2; exit 1; }
@@ -67,10 +101,6 @@ if [ -e "$out/ca.key" ] && [ $force -eq 0 ]; then
   echo "make-security.sh: $out already holds a CA; --force makes a new one (every identity changes)" >&2
   exit 1
 fi
-mkdir -p "$out"
-umask 077
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
 subject() { echo "/O=homeokinesis-dds/CN=$1"; }
 new_key() { openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$1" 2> /dev/null; }
 
@@ -82,6 +112,21 @@ else
   IFS=, read -r -a robot_list <<< "$robots"
   for r in "${robot_list[@]}"; do identities+=("plant-$r $r plant" "controller-$r $r controller"); done
 fi
+for spec in ${fleets[@]+"${fleets[@]}"}; do
+  expand_fleet "$spec"
+  for entry in "${identities[@]}"; do
+    read -r identity _ <<< "$entry"
+    if [ "$identity" = "plant-$fleet_name" ]; then
+      echo "make-security.sh: --fleet $fleet_name: plant-$fleet_name is already an identity (a robot or another fleet of that name)" >&2
+      exit 2
+    fi
+  done
+  identities+=("plant-$fleet_name $fleet_robots plant" "controller-$fleet_name $fleet_robots controller")
+done
+mkdir -p "$out"
+umask 077
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
 # --force: the identities of an earlier run go (their certificates name the old CA). Only folders
 # with an identity's name and a cert.pem, never a symbolic link, and only their key and cert.
 if [ $force -eq 1 ]; then

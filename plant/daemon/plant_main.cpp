@@ -57,9 +57,8 @@ int main(int argc, char** argv) {
       plants.push_back(std::make_unique<hk::plant::Plant>(c));
     }
     const bool fleet = !o.robots.empty();
-    const std::string who = fleet ? "fleet of " + std::to_string(roster.size()) : o.name;
-    // A fleet's participant has the plant identity (DDS Security): its permissions must grant
-    // every robot's partition (make-security.sh --robots).
+    // A fleet's participant has the plant identity (DDS Security), or $HK_IDENTITY's: its
+    // permissions must grant every robot's partition (make-security.sh --fleet).
     hk::common::DdsParticipant participant(o.domain, o.profile, "hk-plant/" + roster.name(0),
                                            "plant", fleet ? "" : o.name);
     hk::node::PlantNode node(config, roster, plants, participant);
@@ -67,10 +66,10 @@ int main(int argc, char** argv) {
         LogLevel::kInfo,
         "hk-plant: %s: %s robot, %s sensors (%d), %s, %s mode, %.0f Hz control, domain %d, "
         "profile %s",
-        who.c_str(), to_string(plant_config.robot).c_str(), to_string(plant_config.sensors).c_str(),
-        plants[0]->sensors(), to_string(plant_config.environment).c_str(),
-        hk::common::mode_name(o.mode), 1.0 / node.control_period_s(), o.domain,
-        participant.profile_path().c_str());
+        roster.label().c_str(), to_string(plant_config.robot).c_str(),
+        to_string(plant_config.sensors).c_str(), plants[0]->sensors(),
+        to_string(plant_config.environment).c_str(), hk::common::mode_name(o.mode),
+        1.0 / node.control_period_s(), o.domain, participant.profile_path().c_str());
     if (!node.wait_for_readers()) return 1;
     cli.request_realtime_if_asked();
     node.run();

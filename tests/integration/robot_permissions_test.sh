@@ -14,7 +14,9 @@
 #   5. controller-a's state writer, matched in a's partition and moved to b's with set_qos (Fast DDS
 #      does not check a local QoS change; the monitor keeps the match), is not taken for b's;
 #   6. the operator limited to robot a (--operator-robots a) cannot set a parameter of b; b's
-#      controller receives no request.
+#      controller receives no request;
+#   7. a fleet's identities (make-security.sh --fleet lab=fleet:3) run one plant and one controller
+#      daemon for fleet-0..2, and cannot start a daemon for fleet:4; plant-a cannot start fleet:3.
 # Usage: robot_permissions_test.sh BUILD_DIR SOURCE_DIR
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
@@ -33,10 +35,11 @@ trap cleanup EXIT
 source "$(dirname "$0")/test_report.sh"
 
 if bash "$source/deploy/security/make-security.sh" --out "$tmp/security" --robots a,b \
-  --operator-robots a > "$tmp/make.log" 2>&1 &&
+  --fleet lab=fleet:3 --operator-robots a > "$tmp/make.log" 2>&1 &&
   [ -f "$tmp/security/plant-b/cert.pem" ] && [ -f "$tmp/security/controller-a/cert.pem" ] &&
+  [ -f "$tmp/security/plant-lab/cert.pem" ] && [ -f "$tmp/security/controller-lab/cert.pem" ] &&
   [ ! -e "$tmp/security/plant" ] && [ ! -e "$tmp/security/controller" ]; then
-  pass "make-security.sh --robots a,b: plant-a, controller-a, plant-b, controller-b (no identity of every robot)"
+  pass "make-security.sh --robots a,b --fleet lab=fleet:3: plant-a, controller-a, plant-b, controller-b, plant-lab, controller-lab (no identity of every robot)"
 else
   fail "make-security.sh --robots" "$tmp/make.log"
   exit 1
@@ -127,5 +130,39 @@ robots=$(ls "$tmp/monitor" 2> /dev/null | grep -v '\.json$' | tr '\n' ' ')
 [ "$sent2" -gt 0 ] && [ "$sent5" -gt 0 ] && [ "$outside" -ge $((sent2 + sent4 + sent5)) ] && [ "$robots" = "b " ] &&
   pass "the monitor of every robot dropped plant-a's $sent2 frames keyed b, controller-a's $sent4 commands and the $sent5 states of its writer moved to b's partition ($outside outside their partition); it recorded robot b only" ||
   fail "the monitor: $outside samples outside their partition of $sent2 + $sent4 + $sent5 sent; robots recorded: $robots" "$tmp/monitor.log"
+
+# 7. A fleet's own identities (--fleet lab=fleet:3 grants fleet-0, fleet-1 and fleet-2): one
+# plant daemon and one controller daemon run the three robots; the same identity cannot start a
+# daemon for a robot outside its grant, nor can a robot's identity start its fleet.
+HK_IDENTITY=plant-lab timeout 30 "$plant" --robot wheeled --robots fleet:4 "${secure[@]}" \
+  --frames 50 > "$tmp/fleet-wide.log" 2>&1
+wide=$?
+HK_IDENTITY=plant-a timeout 30 "$plant" --robot wheeled --robots fleet:3 "${secure[@]}" \
+  --frames 50 > "$tmp/fleet-stolen.log" 2>&1
+stolen_fleet=$?
+[ $wide -ne 0 ] && [ $wide -ne 124 ] && grep -q "fleet-3 partition not found in rule" "$tmp/fleet-wide.log" &&
+  [ $stolen_fleet -ne 0 ] && [ $stolen_fleet -ne 124 ] &&
+  grep -q "fleet-0 partition not found in rule" "$tmp/fleet-stolen.log" &&
+  pass "plant-lab cannot start a plant of fleet:4 (exit $wide), nor plant-a one of fleet:3 (exit $stolen_fleet)" ||
+  fail "a fleet plant beyond its grant (exits $wide, $stolen_fleet)" "$tmp/fleet-wide.log"
+HK_IDENTITY=controller-lab timeout 60 "$controller" --robots fleet:3 --mode realtime --fresh \
+  --idle-exit 3 "${secure[@]}" --stats-json "$tmp/fleet-controller.json" \
+  > "$tmp/fleet-controller.log" 2>&1 &
+fc=$!
+HK_IDENTITY=plant-lab timeout 60 "$plant" --robot wheeled --robots fleet:3 --mode realtime \
+  --frames 750 "${secure[@]}" --stats-json "$tmp/fleet-plant.json" > "$tmp/fleet-plant.log" 2>&1
+fp=$?
+wait $fc
+fc=$?
+answered=$(python3 -c 'import json, sys
+c = json.load(open(sys.argv[1]))
+print(" ".join(str(r["answers"]) for r in c["per_robot"]))' "$tmp/fleet-controller.json" 2> /dev/null)
+ok=1
+[ $fp -eq 0 ] && [ $fc -eq 0 ] && [ "$(echo $answered | wc -w)" = 3 ] || ok=0
+for a in $answered; do [ "$a" -ge 500 ] || ok=0; done
+grep -q "DDS Security identity 'controller-lab'" "$tmp/fleet-controller.log" || ok=0
+[ $ok = 1 ] &&
+  pass "a fleet plant (plant-lab) and a fleet controller (controller-lab) of fleet:3: answers $answered of 750 frames each" ||
+  fail "the fleet with its identities (plant $fp, controller $fc, answers '$answered')" "$tmp/fleet-controller.log"
 
 finish "robot permissions"

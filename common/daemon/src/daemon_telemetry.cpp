@@ -19,7 +19,7 @@ DaemonTelemetry::DaemonTelemetry(const std::string& daemon, const std::string& r
       wait_(wait),
       lines_(kLogLines),
       rejections_(daemon + ": " + robot, RateLimitedLogSettings{5, 10'000'000'000, subjects},
-                  &DaemonTelemetry::warning_sink, this) {
+                  &DaemonTelemetry::queue_sink, this) {
   active_.reserve(8);
   wait_set_.attach_condition(guard_);
 }
@@ -54,11 +54,16 @@ void DaemonTelemetry::stop() {
 void DaemonTelemetry::log(LogLevel level, const char* format, ...) {
   va_list args;
   va_start(args, format);
+  vlog_as(prefix_, level, format, args);
+  va_end(args);
+}
+
+void DaemonTelemetry::vlog_as(const std::string& prefix, LogLevel level, const char* format,
+                              va_list args) {
   if (on_own_thread()) {  // this thread empties the queue: it never waits for room in it
     char text[512];
     std::vsnprintf(text, sizeof text, format, args);
-    va_end(args);
-    log_printf(level, "%s%s", prefix_.c_str(), text);
+    log_printf(level, "%s%s", prefix.c_str(), text);
     return;
   }
   lines_.push(
@@ -66,10 +71,9 @@ void DaemonTelemetry::log(LogLevel level, const char* format, ...) {
         r.level = level;
         char text[512];
         std::vsnprintf(text, sizeof text, format, args);
-        r.text.format("%s%s", prefix_.c_str(), text);
+        r.text.format("%s%s", prefix.c_str(), text);
       },
       wait_);
-  va_end(args);
   wake();
 }
 
@@ -77,7 +81,7 @@ void DaemonTelemetry::log(LogLevel level, const char* format, ...) {
 // (while they hold a reader's lock) and from this thread. None of them may wait for room: the
 // listener would stall the reader, and this thread is the one that makes room. A full queue drops
 // the line and counts it (the rate limiter's summaries say how many events there were anyway).
-void DaemonTelemetry::warning_sink(void* context, const char* line) {
+void DaemonTelemetry::queue_sink(void* context, const char* line) {
   auto* self = static_cast<DaemonTelemetry*>(context);
   if (self->on_own_thread()) {
     log_line(LogLevel::kWarning, line);

@@ -2,6 +2,9 @@
 #include "hk/node/controller_node.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdarg>
+#include <cstdio>
 #include <stdexcept>
 
 #include "bounds.h"
@@ -66,19 +69,19 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config,
                   config.mode == LoopMode::kRealtime ? 1.0 / config.rate_hz : 0.01, roster.size())),
       reader_gate_(config.wait_readers,
                    std::chrono::nanoseconds(participant.reader_settle_time()).count()) {
-  for (int i = 0; i < roster.size(); ++i) {
-    robots_.push_back(
-        std::make_unique<ControllerRobot>(configs_[static_cast<std::size_t>(i)], participant,
-                                          [this, i] { return sensors_->counters(i); }));
-  }
-  hk::common::RateLimitedLog* log = &robots_.front()->rejections();
   if (roster.size() > 1) {
     fleet_log_ = std::make_unique<hk::common::DaemonTelemetry>(
         "hk-controller", roster.label(),
         config.mode == LoopMode::kRealtime ? HandoffWait::kNever : HandoffWait::kForRoom,
         roster.size());
-    log = &fleet_log_->rejections();
   }
+  for (int i = 0; i < roster.size(); ++i) {
+    robots_.push_back(std::make_unique<ControllerRobot>(
+        configs_[static_cast<std::size_t>(i)], participant,
+        [this, i] { return sensors_->counters(i); }, fleet_log_.get()));
+  }
+  hk::common::RateLimitedLog* log =
+      fleet_log_ ? &fleet_log_->rejections() : &robots_.front()->rejections();
   sensors_ = std::make_unique<SensorReader>(
       participant, hk::topics::kSensors, roster, hk::common::pinned_reader_qos(roster.size()),
       [this](int robot, const hk::SensorFrame& f, char* reason, std::size_t size) {
@@ -95,13 +98,43 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config,
       *log, "sensor frame", static_cast<std::int64_t>(std::max(sensor_deadline_s_, 1.0) * 1e9));
   frame_.x().reserve(hk::SENSORS_MAX);
   wait_set_.attach(sensors_->data_condition());
-  if (fleet_log_) fleet_log_->start([](std::int64_t) {}, [](std::int64_t) {});
-  for (auto& r : robots_) r->start_telemetry();
+  if (fleet_log_) {
+    fleet_log_->start(
+        [this](std::int64_t now) {
+          for (auto& r : robots_) r->telemetry().serve(now);
+        },
+        [this](std::int64_t now) {
+          for (auto& r : robots_) r->telemetry().serve_second(now);
+        });
+  } else {
+    robots_.front()->start_telemetry();
+  }
 }
 
-ControllerNode::~ControllerNode() {
-  for (auto& r : robots_) r->stop_telemetry();
+ControllerNode::~ControllerNode() { stop_telemetry(); }
+
+// The shared thread runs every robot's last work; then the robots' last parameter answers have
+// one second in all to be acknowledged (not one second each).
+void ControllerNode::stop_telemetry() {
   if (fleet_log_) fleet_log_->stop();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  for (auto& r : robots_) {
+    r->stop_telemetry(std::max(std::chrono::nanoseconds(0),
+                               std::chrono::nanoseconds(end - std::chrono::steady_clock::now())));
+  }
+}
+
+void ControllerNode::log(LogLevel level, const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  if (fleet_log_) {
+    char text[512];
+    std::vsnprintf(text, sizeof text, format, args);
+    fleet_log_->log(level, "%s", text);
+  } else {
+    robots_.front()->telemetry().vlog(level, format, args);
+  }
+  va_end(args);
 }
 
 void ControllerNode::run() {
@@ -116,9 +149,8 @@ void ControllerNode::run() {
     for (auto& r : robots_) r->take_parameter_requests();
     const std::int64_t now = hk::common::monotonic_ns();
     if (config_.idle_exit_s > 0 && idle(now)) {
-      robots_.front()->log().log(LogLevel::kInfo,
-                                 "no sensor frame for %.1f s%s: exiting (--idle-exit)",
-                                 config_.idle_exit_s, robots() > 1 ? " for any robot" : "");
+      log(LogLevel::kInfo, "no sensor frame for %.1f s%s: exiting (--idle-exit)",
+          config_.idle_exit_s, robots() > 1 ? " for any robot" : "");
       break;
     }
     for (auto& r : robots_) {
@@ -134,8 +166,7 @@ void ControllerNode::run() {
   run_s_ = (hk::common::monotonic_ns() - run_start_ns_) * 1e-9;
   for (auto& r : robots_) r->save_checkpoint_now();
   linger();
-  for (auto& r : robots_) r->stop_telemetry();
-  if (fleet_log_) fleet_log_->stop();
+  stop_telemetry();
 }
 
 bool ControllerNode::idle(std::int64_t now) const {
@@ -171,8 +202,7 @@ void ControllerNode::update(int robot, const hk::SensorFrame& f) {
   const std::int64_t now = hk::common::monotonic_ns();
   if (!reader_gate_.open(motors_.matched_readers(), now)) {  // --wait-readers
     if (!gate_logged_) {
-      robots_.front()->log().log(
-          LogLevel::kInfo, "waiting for %d hk/motors readers before answering (--wait-readers)",
+      log(LogLevel::kInfo, "waiting for %d hk/motors readers before answering (--wait-readers)",
           config_.wait_readers);
       gate_logged_ = true;
     }

@@ -24,13 +24,14 @@ constexpr int kRequestsPerPass = 4;
 
 ControllerRobot::ControllerRobot(const ControllerNodeConfig& config,
                                  hk::common::DdsParticipant& participant,
-                                 std::function<hk::common::PinnedReaderCounters()> counters)
+                                 std::function<hk::common::PinnedReaderCounters()> counters,
+                                 hk::common::DaemonTelemetry* shared_thread)
     : config_(config),
       sensor_deadline_s_(config.sensor_deadline()),
       latched_sensors_(config.sensors),
       latched_motors_(config.motors),
       counters_(std::move(counters)),
-      telemetry_(config, participant),
+      telemetry_(config, participant, shared_thread),
       session_(static_cast<std::int64_t>(sensor_deadline_s_ * 1e9)) {
   answer_.robot(config.name);
   answer_.wire_version(hk::WIRE_VERSION_CURRENT);
@@ -109,7 +110,7 @@ ControllerRobot::Answer ControllerRobot::update(const hk::SensorFrame& f, std::i
   } else if (decision.event == FrameSession::Event::kResumed) {
     ++resumes_;
     resumed_at_.record(hk::common::wall_clock_ns());
-    telemetry_.log().log(LogLevel::kInfo, "sensor frames are back: learning resumes");
+    telemetry_.log(LogLevel::kInfo, "sensor frames are back: learning resumes");
   }
   if (decision.forget_previous_step) controller_->forget_previous_step();
   statuses_.clear();
@@ -150,9 +151,8 @@ void ControllerRobot::start_controller(const hk::SensorFrame& f) {
   latched_motors_ = m;
   prepare_for(n, m);
   if (checkpoints_) checkpoints_->reserve(*controller_);
-  telemetry_.log().log(LogLevel::kInfo,
-                       "started: n = %d sensors, m = %d motors (from the first sensor frame)", n,
-                       m);
+  telemetry_.log(LogLevel::kInfo,
+                 "started: n = %d sensors, m = %d motors (from the first sensor frame)", n, m);
   statuses_.clear();
   requests_.release_held(*controller_, statuses_);
   telemetry_.post_statuses(statuses_, hk::controller::ParameterAction::kSet);
@@ -193,18 +193,17 @@ void ControllerRobot::periodic(const hk::common::FixedRateLoop* loop, std::int64
   if (!session_.seen_frame() && now - last_waiting_log_ns_ >= 10 * hk::common::kNsPerSecond) {
     if (last_waiting_log_ns_ != 0) {
       ++waiting_reports_;
-      telemetry_.log().log(LogLevel::kInfo,
-                           "still waiting for the plant of robot %s on domain %d: no sensor "
-                           "frame for %.0f s",
-                           config_.name.c_str(), config_.domain, (now - run_start_ns_) * 1e-9);
+      telemetry_.log(LogLevel::kInfo,
+                     "still waiting for the plant of robot %s on domain %d: no sensor "
+                     "frame for %.0f s",
+                     config_.name.c_str(), config_.domain, (now - run_start_ns_) * 1e-9);
     }
     last_waiting_log_ns_ = now;
   }
   if (session_.check_deadline(now)) {
     frozen_at_.record(hk::common::wall_clock_ns());
-    telemetry_.log().log(LogLevel::kWarning,
-                         "no sensor frame for %.3f s: learning frozen, state kept",
-                         sensor_deadline_s_);
+    telemetry_.log(LogLevel::kWarning, "no sensor frame for %.3f s: learning frozen, state kept",
+                   sensor_deadline_s_);
   }
   if (now - last_health_ns_ < hk::common::kNsPerSecond) return;
   last_health_ns_ = now;

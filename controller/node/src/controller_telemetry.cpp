@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <stdexcept>
 
 #include "bounds.h"
@@ -24,10 +25,17 @@ HandoffWait wait_for(hk::common::LoopMode mode) {
 }  // namespace
 
 ControllerTelemetry::ControllerTelemetry(const ControllerNodeConfig& config,
-                                         hk::common::DdsParticipant& participant)
+                                         hk::common::DdsParticipant& participant,
+                                         hk::common::DaemonTelemetry* shared)
     : config_(config),
       wait_(wait_for(config.mode)),
-      thread_("hk-controller", config.name, wait_),
+      own_thread_(shared != nullptr ? nullptr
+                                    : std::make_unique<hk::common::DaemonTelemetry>(
+                                          "hk-controller", config.name, wait_)),
+      thread_(shared != nullptr ? *shared : *own_thread_),
+      prefix_("hk-controller: " + config.name + ": "),
+      rejections_("hk-controller: " + config.name, {}, &hk::common::DaemonTelemetry::queue_sink,
+                  &thread_),
       state_writer_(participant, hk::topics::kState, config.name, hk::common::state_writer_qos()),
       status_writer_(participant, hk::topics::kParamStatus, config.name,
                      hk::common::params_writer_qos()),
@@ -62,21 +70,31 @@ std::FILE* ControllerTelemetry::open_record(const std::string& path) {
 }
 
 void ControllerTelemetry::start() {
-  thread_.start([this](std::int64_t now) { work(now); },
-                [this](std::int64_t now) { each_second(now); });
+  if (!own_thread_) return;
+  own_thread_->start([this](std::int64_t now) { work(now); },
+                     [this](std::int64_t now) { each_second(now); });
 }
 
-void ControllerTelemetry::stop() {
-  thread_.stop();
+void ControllerTelemetry::stop(std::chrono::nanoseconds acknowledgments) {
+  if (own_thread_) own_thread_->stop();
   // The last parameter answers reach the operators matched now before the participant goes.
-  status_writer_.wait_for_acknowledgments(std::chrono::seconds(1));
+  if (!stopped_) status_writer_.wait_for_acknowledgments(acknowledgments);
+  stopped_ = true;
   states_.close();
   statuses_.close();
   records_.close();
 }
 
+void ControllerTelemetry::log(hk::common::LogLevel level, const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  thread_.vlog_as(prefix_, level, format, args);
+  va_end(args);
+}
+
 std::uint64_t ControllerTelemetry::dropped() const {
-  return states_.dropped() + statuses_.dropped() + records_.dropped() + thread_.dropped_lines();
+  return states_.dropped() + statuses_.dropped() + records_.dropped() +
+         (own_thread_ ? own_thread_->dropped_lines() : 0);
 }
 
 void ControllerTelemetry::shape(int sensors, int motors) {
@@ -282,6 +300,7 @@ void ControllerTelemetry::publish_status(const hk::controller::RequestStatus& s)
 }
 
 void ControllerTelemetry::each_second(std::int64_t now_ns) {
+  rejections_.tick(now_ns);
   if (const ControllerHealth* h = health_in_.latest()) publish_health(*h, now_ns);
 }
 

@@ -13,6 +13,7 @@
 // last lines and joins; it is called by the destructor too.
 
 #include <atomic>
+#include <cstdarg>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -60,6 +61,12 @@ class DaemonTelemetry {
 
   // Real-time safe: the prefix and the printf-formatted text as one line.
   void log(LogLevel level, const char* format, ...) __attribute__((format(printf, 3, 4)));
+  // The same with another prefix ("hk-controller: fleet-3: "): the lines of one robot of a
+  // fleet whose robots share this thread.
+  void vlog_as(const std::string& prefix, LogLevel level, const char* format, va_list args);
+  // A RateLimitedLog sink (context: this telemetry) whose lines go through this thread's queue,
+  // for rate-limited logs of the robots that share it.
+  static void queue_sink(void* context, const char* line);
   // The daemon's rate-limited log of rejections and peers: its lines go through this thread's
   // queue, so the real-time thread may count events in it.
   RateLimitedLog& rejections() { return rejections_; }
@@ -70,7 +77,6 @@ class DaemonTelemetry {
   std::uint64_t dropped_lines() const { return lines_.dropped(); }
 
  private:
-  static void warning_sink(void* context, const char* line);
   bool on_own_thread() const;
   void run();
   void write_lines();

@@ -75,15 +75,21 @@ class ControllerNode {
   bool idle(std::int64_t now_ns) const;
   void linger();
   bool done() const;
+  void stop_telemetry();
+  // A line of the daemon (the fleet's, or the single robot's).
+  void log(hk::common::LogLevel level, const char* format, ...)
+      __attribute__((format(printf, 3, 4)));
   int robots() const { return static_cast<int>(robots_.size()); }
 
   const hk::common::RobotRoster roster_;
   std::vector<ControllerNodeConfig> configs_;  // one per robot (its name, its checkpoint)
   const ControllerNodeConfig& config_;         // the first: what all share
   double sensor_deadline_s_;
-  std::vector<std::unique_ptr<ControllerRobot>> robots_;
-  // A fleet's log of the shared reader (one robot's goes through that robot's telemetry).
+  // A fleet's telemetry thread, which all its robots share, and its log ("fleet of N"; the
+  // shared reader's, with each robot's bursts apart). A single robot has a thread of its own.
+  // Declared before the robots, which it outlives.
   std::unique_ptr<hk::common::DaemonTelemetry> fleet_log_;
+  std::vector<std::unique_ptr<ControllerRobot>> robots_;
   std::unique_ptr<SensorReader> sensors_;
   hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
   hk::common::ReaderGate reader_gate_;

@@ -10,6 +10,7 @@
 // Real-time safe after warm-up (the first frame, which starts the controller).
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -33,11 +34,14 @@ namespace hk::node {
 class ControllerRobot {
  public:
   // `config.name` is this robot; `counters` gives its sensor reader's counters (thread-safe;
-  // called from start_telemetry() on).
+  // called from start_telemetry() on). `shared_thread`: its fleet's telemetry thread
+  // (ControllerTelemetry), or nullptr for a thread of its own.
   ControllerRobot(const ControllerNodeConfig& config, hk::common::DdsParticipant& participant,
-                  std::function<hk::common::PinnedReaderCounters()> counters);
-  // Once the sensor reader exists: the telemetry thread starts.
+                  std::function<hk::common::PinnedReaderCounters()> counters,
+                  hk::common::DaemonTelemetry* shared_thread = nullptr);
+  // Once the sensor reader exists: the telemetry thread starts (a thread of its own).
   void start_telemetry() { telemetry_.start(); }
+  ControllerTelemetry& telemetry() { return telemetry_; }
   hk::common::RateLimitedLog& rejections() { return telemetry_.rejections(); }
   ~ControllerRobot();
   ControllerRobot(const ControllerRobot&) = delete;
@@ -72,11 +76,12 @@ class ControllerRobot {
   }
   void count_repeat(std::uint64_t seq, std::int64_t now_ns) { session_.on_frame(seq, now_ns); }
   std::uint64_t answers() const { return answers_; }
-  hk::common::DaemonTelemetry& log() { return telemetry_.log(); }
 
   void save_checkpoint_now();
   bool final_checkpoint_failed() const { return final_checkpoint_failed_; }
-  void stop_telemetry() { telemetry_.stop(); }
+  void stop_telemetry(std::chrono::nanoseconds acknowledgments = std::chrono::seconds(1)) {
+    telemetry_.stop(acknowledgments);
+  }
   nlohmann::json stats() const;
   void log_summary() const;
 

@@ -5,15 +5,21 @@
 // writes the log, and takes the parameter requests of hk/params, checks what can be checked
 // without the controller (robot, size), and hands them to the loop ready to apply.
 //
+// A robot of a fleet shares the fleet's thread: built with `shared`, it has no thread of its own,
+// and the fleet's thread runs serve() and serve_second() of each of its robots.
+//
 // The loop's side (post_*, take_request, log) is real-time safe once shape() has sized the slots
 // for the controller's n and m: it copies into preallocated slots of bounded queues
 // (HandoffQueue). In realtime mode a full queue drops and counts (the loop never waits); in
 // lockstep it waits, so that nothing is lost and runs stay deterministic.
 
 #include <atomic>
+#include <chrono>
+#include <cstdarg>
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -53,7 +59,10 @@ class ControllerTelemetry {
  public:
   static constexpr std::size_t kStates = 64, kStatuses = 256, kRecords = 256, kRequests = 16;
 
-  ControllerTelemetry(const ControllerNodeConfig& config, hk::common::DdsParticipant& participant);
+  // `shared`: the thread of the fleet this robot belongs to (it must outlive this object, and
+  // start after it); nullptr: a thread of its own.
+  ControllerTelemetry(const ControllerNodeConfig& config, hk::common::DdsParticipant& participant,
+                      hk::common::DaemonTelemetry* shared = nullptr);
   ~ControllerTelemetry();
 
   // Before start(): the robot's sensor reader counters for the health note (a thread-safe call).
@@ -61,9 +70,15 @@ class ControllerTelemetry {
   void watch(std::function<hk::common::PinnedReaderCounters()> counters) {
     counters_ = std::move(counters);
   }
+  // Starts the thread of its own (a shared one is started by its fleet).
   void start();
-  // Runs the last work (the last samples and lines go out) and joins the thread.
-  void stop();
+  // Runs the last work (the last samples and lines go out) and joins the thread of its own (a
+  // shared thread is stopped by its fleet first); then waits up to `acknowledgments` for the
+  // operators to acknowledge the last parameter answers.
+  void stop(std::chrono::nanoseconds acknowledgments = std::chrono::seconds(1));
+  // On the shared thread: the work of each wake-up, and of each second.
+  void serve(std::int64_t now_ns) { work(now_ns); }
+  void serve_second(std::int64_t now_ns) { each_second(now_ns); }
 
   // --- the loop's side ---
   // At a controller's start (not real-time: it sizes the slots for n and m).
@@ -81,8 +96,14 @@ class ControllerTelemetry {
   // Once a pass of the loop: wakes the thread if anything was posted or taken (one wake-up a
   // pass, not one a record).
   void end_of_pass();
-  hk::common::DaemonTelemetry& log() { return thread_; }
-  hk::common::RateLimitedLog& rejections() { return thread_.rejections(); }
+  // Real-time safe: a line of this robot ("hk-controller: NAME: ...").
+  void log(hk::common::LogLevel level, const char* format, ...)
+      __attribute__((format(printf, 3, 4)));
+  void vlog(hk::common::LogLevel level, const char* format, va_list args) {
+    thread_.vlog_as(prefix_, level, format, args);
+  }
+  // This robot's rate-limited log of rejections (its lines go through the thread's queue).
+  hk::common::RateLimitedLog& rejections() { return rejections_; }
 
   // For the statistics (any thread).
   std::uint64_t requests_seen() const { return requests_seen_.load(); }
@@ -112,7 +133,10 @@ class ControllerTelemetry {
   const ControllerNodeConfig& config_;
   std::function<hk::common::PinnedReaderCounters()> counters_;
   hk::common::HandoffWait wait_;
-  hk::common::DaemonTelemetry thread_;
+  std::unique_ptr<hk::common::DaemonTelemetry> own_thread_;  // none when shared
+  hk::common::DaemonTelemetry& thread_;
+  const std::string prefix_;  // "hk-controller: NAME: "
+  hk::common::RateLimitedLog rejections_;
   hk::common::TopicWriter<hk::ControllerState, hk::ControllerStatePubSubType> state_writer_;
   hk::common::TopicWriter<hk::ParameterStatus, hk::ParameterStatusPubSubType> status_writer_;
   hk::common::TopicReader<hk::ParameterUpdate, hk::ParameterUpdatePubSubType> params_reader_;
@@ -143,6 +167,7 @@ class ControllerTelemetry {
   std::int64_t quota_pause_until_ns_ = 0;  // not taking requests until then (a writer over quota)
   std::atomic<int> most_other_plants_{0};
   bool posted_ = false;  // the loop's: something for the thread since the last end_of_pass()
+  bool stopped_ = false;
 };
 
 }  // namespace hk::node

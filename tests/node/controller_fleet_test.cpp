@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: Apache-2.0
+// A fleet controller (issue 16) shares one telemetry thread among its robots: its threads do
+// not grow with the fleet, and that one thread still serves every robot's parameter requests.
+// Real DDS: the controller node and a test plant on participants of their own, in one process
+// (intra-process delivery off, as between processes).
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <thread>
+
+#include <fastrtps/attributes/LibrarySettingsAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include "hk/common/dds_participant.hpp"
+#include "hk/common/fixed_rate_loop.hpp"
+#include "hk/common/robot_roster.hpp"
+#include "hk/common/topic_names.hpp"
+#include "hk/common/topic_qos.hpp"
+#include "hk/node/controller_node.hpp"
+#include "loopPubSubTypes.h"
+#include "paramsPubSubTypes.h"
+
+namespace {
+
+using hk::common::DdsParticipant;
+using hk::common::RobotRoster;
+
+int test_domain() {
+  if (const char* d = std::getenv("HK_TEST_DOMAIN")) return std::atoi(d);
+  return 100 + static_cast<int>(::getpid() % 100);
+}
+
+int threads_of_this_process() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& t : std::filesystem::directory_iterator("/proc/self/task")) {
+    ++n;
+  }
+  return n;
+}
+
+RobotRoster roster_of(const std::string& text) {
+  RobotRoster r;
+  REQUIRE(RobotRoster::parse(text, r).empty());
+  return r;
+}
+
+hk::node::ControllerNodeConfig realtime_config() {
+  hk::node::ControllerNodeConfig c;
+  c.mode = hk::common::LoopMode::kRealtime;
+  c.rate_hz = 50;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("AFleetControllersThreadsDoNotGrowWithItsRobots", "[fleet][node]") {
+  eprosima::fastrtps::LibrarySettingsAttributes library;
+  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  DdsParticipant participant(test_domain(), "default", "test-fleet-threads");
+  const auto config = realtime_config();
+  auto threads_with = [&](const char* robots) {
+    hk::node::ControllerNode node(config, roster_of(robots), participant);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    return threads_of_this_process();
+  };
+  threads_with("fleet:2");  // whatever Fast DDS starts once per participant
+  const int two = threads_with("fleet:2");
+  const int many = threads_with("fleet:64");
+  INFO("threads with 2 robots " << two << ", with 64 robots " << many);
+  CHECK(many == two);
+}
+
+TEST_CASE("TheSharedTelemetryThreadAnswersEveryRobotsParameterRequests", "[fleet][node]") {
+  eprosima::fastrtps::LibrarySettingsAttributes library;
+  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  const int domain = test_domain();
+  DdsParticipant controller_side(domain, "default", "test-fleet-controller");
+  DdsParticipant plant_side(domain, "default", "test-fleet-plant");
+  const RobotRoster fleet = roster_of("fleet:16");
+  auto config = realtime_config();
+  config.steps = 150;
+  hk::node::ControllerNode node(config, fleet, controller_side);
+
+  hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> sensors(
+      plant_side, hk::topics::kSensors, fleet.partitions(),
+      hk::common::loop_writer_qos(0.02, fleet.size()));
+  hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType> params(
+      plant_side, hk::topics::kParams, fleet.partitions(),
+      hk::common::params_writer_qos(fleet.size()));
+  hk::common::TopicReader<hk::ParameterStatus, hk::ParameterStatusPubSubType> statuses(
+      plant_side, hk::topics::kParamStatus, fleet.partitions(), hk::common::params_reader_qos());
+
+  std::atomic<bool> stop{false};
+  std::thread plant([&] {
+    hk::SensorFrame f;
+    f.wire_version(hk::WIRE_VERSION_CURRENT);
+    f.motor_count(2);
+    f.x(std::vector<double>(2, 0.0));
+    hk::common::FixedRateLoop loop(50);
+    for (std::uint64_t seq = 1; !stop; ++seq) {
+      loop.wait_next();
+      for (int i = 0; i < fleet.size(); ++i) {
+        f.robot(fleet.name(i));
+        f.seq(seq);
+        f.x()[0] = 0.01 * static_cast<double>(i);
+        sensors.write(f);
+      }
+    }
+  });
+  std::thread requests([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    for (int i = 0; i < fleet.size(); ++i) {
+      hk::ParameterUpdate u;
+      u.robot(fleet.name(i));
+      u.request_id(100 + static_cast<std::uint64_t>(i));
+      u.action(hk::PARAM_SET);
+      u.name("eps_c");
+      u.value(0.01 * (i + 1));
+      u.apply_at_step(-1);
+      params.write(u);
+    }
+  });
+  node.run();
+  stop = true;
+  plant.join();
+  requests.join();
+
+  // Every robot answered its own request, with its own value, on its own key.
+  std::map<std::string, hk::ParameterStatus> answered;
+  const std::int64_t deadline = hk::common::monotonic_ns() + 5'000'000'000;
+  hk::ParameterStatus s;
+  while (hk::common::monotonic_ns() < deadline &&
+         static_cast<int>(answered.size()) < fleet.size()) {
+    statuses.wait(std::chrono::milliseconds(100));
+    while (statuses.take(s)) answered[s.robot().to_string()] = s;
+  }
+  REQUIRE(static_cast<int>(answered.size()) == fleet.size());
+  for (int i = 0; i < fleet.size(); ++i) {
+    INFO("robot " << fleet.name(i));
+    const auto& a = answered[fleet.name(i)];
+    CHECK(a.request_id() == 100 + static_cast<std::uint64_t>(i));
+    CHECK(a.result() == hk::PARAM_APPLIED);
+    CHECK(a.value() == Approx(0.01 * (i + 1)));
+  }
+  const auto stats = node.stats();
+  for (const auto& r : stats["per_robot"]) {
+    INFO("robot " << r["name"]);
+    CHECK(r["answers"] >= 150);
+    CHECK(r["parameter_requests"] == 1);
+  }
+}

@@ -10,6 +10,8 @@
 #   3. bad frames for fleet-1 are rejected for fleet-1 alone
 #   4. a parameter set for fleet-2 applies to fleet-2 alone
 #   5. one checkpoint per robot, and the next start resumes each robot from its own
+#   6. lockstep: a fleet runs the same twice, and each robot computes what it computes alone; a
+#      robot whose controller is missing leaves the run after --answer-timeout, the others go on
 # Usage: fleet_test.sh BUILD_DIR
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/deploy/lib.sh"  # hk_pick_domain
 set -u
@@ -135,5 +137,52 @@ if [ "$files" = "fleet-0.json fleet-1.json fleet-2.json fleet-3.json " ] && [ $r
   pass "one checkpoint per robot; each resumes from its own (fleet-0 at step $step0, fleet-3 at $step3)"
 else
   fail "checkpoints per robot (files: $files; resumed: $resumed_ok, $step0, $step3)"
+fi
+# 6. Lockstep fleets: the plant steps its robots once each has its answer. Robot i's sensor
+# noise comes from --seed + i; the controller's noise seed is the same for every robot.
+lockstep_fleet() {  # DIR: fleet:3 with sensor noise, 300 frames, final checkpoints in DIR
+  mkdir -p "$1"
+  timeout 60 "$controller" --robots fleet:3 --mode lockstep --domain $domain --steps 300 --fresh \
+    --checkpoint-dir "$1" > "$1/controller.log" 2>&1 &
+  timeout 60 "$plant" --robot wheeled --robots fleet:3 --mode lockstep --domain $domain \
+    --frames 300 --seed 7 --noise 0.02 > "$1/plant.log" 2>&1
+  local code=$?
+  wait
+  return $code
+}
+lockstep_fleet "$tmp/lock-a" && lockstep_fleet "$tmp/lock-b"
+fleet_codes=$?
+mkdir -p "$tmp/lock-one"
+timeout 60 "$controller" --name fleet-1 --mode lockstep --domain $domain --steps 300 --fresh \
+  --checkpoint "$tmp/lock-one/fleet-1.json" > "$tmp/lock-one/controller.log" 2>&1 &
+timeout 60 "$plant" --robot wheeled --name fleet-1 --mode lockstep --domain $domain --frames 300 \
+  --seed 8 --noise 0.02 > "$tmp/lock-one/plant.log" 2>&1
+one_code=$?
+wait
+same=1
+for r in fleet-0 fleet-1 fleet-2; do
+  [ -s "$tmp/lock-a/$r.json" ] && cmp -s "$tmp/lock-a/$r.json" "$tmp/lock-b/$r.json" || same=0
+done
+if [ $fleet_codes -eq 0 ] && [ $one_code -eq 0 ] && [ $same -eq 1 ] &&
+   ! cmp -s "$tmp/lock-a/fleet-0.json" "$tmp/lock-a/fleet-1.json" &&
+   cmp -s "$tmp/lock-a/fleet-1.json" "$tmp/lock-one/fleet-1.json"; then
+  pass "lockstep fleet: two runs give the same learnt state per robot, the robots differ, and fleet-1 learns in the fleet exactly what it learns alone"
+else
+  fail "lockstep fleet determinism (exits $fleet_codes, $one_code; same $same)" "$tmp/lock-a/plant.log"
+fi
+timeout 60 "$controller" --robots fleet-0,fleet-1 --mode lockstep --domain $domain --steps 300 \
+  --fresh > "$tmp/retire-controller.log" 2>&1 &
+timeout 60 "$plant" --robot wheeled --robots fleet:3 --mode lockstep --domain $domain \
+  --frames 300 --answer-timeout 2 --stats-json "$tmp/retire.json" > "$tmp/retire.log" 2>&1
+retire_code=$?
+wait
+if [ $retire_code -eq 1 ] && [ "$(robot_json "$tmp/retire.json" fleet-2 retired)" = true ] &&
+   [ "$(robot_json "$tmp/retire.json" fleet-0 motor_frames)" = 300 ] &&
+   [ "$(robot_json "$tmp/retire.json" fleet-1 motor_frames)" = 300 ] &&
+   [ "$(robot_json "$tmp/retire.json" fleet-2 motor_frames)" = 0 ] &&
+   grep -q "robot fleet-2 .*giving up (--answer-timeout); the other robots go on" "$tmp/retire.log"; then
+  pass "lockstep fleet without fleet-2's controller: fleet-2 leaves the run after 2 s, fleet-0 and fleet-1 get all 300 answers, exit 1"
+else
+  fail "a lockstep robot without its controller (exit $retire_code)" "$tmp/retire.log"
 fi
 finish "fleet"

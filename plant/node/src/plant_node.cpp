@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 #include <thread>
 
@@ -64,10 +65,6 @@ PlantNode::PlantNode(const PlantNodeConfig& config, const hk::common::RobotRoste
   for (int i = 0; i < roster.size(); ++i) {
     robots_.emplace_back(*plants[static_cast<std::size_t>(i)], roster.name(i),
                          static_cast<std::int64_t>(motor_deadline_s_ * 1e9));
-  }
-  if (config.mode == LoopMode::kLockstep && roster.size() > 1) {
-    throw std::invalid_argument(
-        "lockstep runs one robot: a fleet (--robots) runs in realtime mode");
   }
   motor_.y().reserve(hk::MOTORS_MAX);
   last_health_ns_ = hk::common::monotonic_ns();
@@ -191,45 +188,82 @@ void PlantNode::run_realtime() {
                  loop.stats().wakeup.quantile_us(0.99));
 }
 
+// Every robot still in the run publishes frame k; the robots step once each has its answer to
+// k. A robot's unanswered frame goes again every resend_s; a robot without its answer for
+// answer_timeout_s leaves the run (the others go on), and the run ends when none is left.
 void PlantNode::run_lockstep() {
   const auto resend_ns = static_cast<std::int64_t>(config_.resend_s * 1e9);
   const auto answer_timeout_ns = static_cast<std::int64_t>(config_.answer_timeout_s * 1e9);
   const std::int64_t run_start = hk::common::monotonic_ns();
-  Robot& r = robots_[0];
   while (!done()) {
     const std::int64_t start = hk::common::monotonic_ns();  // round trip: sense, send, answer
-    publish(r);
+    const std::uint64_t waiting_for = frames_;
+    int pending = 0;
+    for (Robot& r : robots_) {
+      if (r.retired) continue;
+      r.answered = false;
+      publish(r);
+      ++pending;
+    }
+    if (pending == 0) break;
     ++frames_;
-    const std::uint64_t waiting_for = r.frame.seq();
     std::int64_t last_report = start, resend_at = start + resend_ns;
-    bool answered = false;
-    while (!answered && !hk::common::shutdown_requested()) {
+    while (pending > 0 && !hk::common::shutdown_requested()) {
       wait_set_.wait_until(resend_at);
-      answered = take_motors(0, &waiting_for);
+      for (int i = 0; i < robots(); ++i) {
+        Robot& r = robots_[static_cast<std::size_t>(i)];
+        if (r.retired || r.answered) continue;
+        if (take_motors(i, &waiting_for)) {
+          r.answered = true;
+          --pending;
+        }
+      }
       const std::int64_t now = hk::common::monotonic_ns();
-      if (answered || now < resend_at) continue;  // or woken by a stale answer
-      sensors_.write(r.frame);  // the frame (or its answer) may have been lost: send it again
-      ++resends_;
+      if (pending == 0 || now < resend_at) continue;  // or woken by a stale answer
+      const Robot* first_waiting = nullptr;
+      for (Robot& r : robots_) {
+        if (r.retired || r.answered) continue;
+        sensors_.write(r.frame);  // the frame (or its answer) may have been lost: again
+        ++resends_;
+        if (first_waiting == nullptr) first_waiting = &r;
+      }
       resend_at = now + resend_ns;
       if (now - last_report > 5 * hk::common::kNsPerSecond) {
-        telemetry_.log(LogLevel::kInfo, "waiting %.0f s for the motor frame answering %llu",
-                       (now - start) * 1e-9, static_cast<unsigned long long>(waiting_for));
+        char which[96] = "";
+        if (robots() > 1) {
+          std::snprintf(which, sizeof which, " (%d of %d robots, %s first)", pending, robots(),
+                        first_waiting->name.c_str());
+        }
+        telemetry_.log(LogLevel::kInfo, "waiting %.0f s for the motor frame answering %llu%s",
+                       (now - start) * 1e-9, static_cast<unsigned long long>(waiting_for), which);
         last_report = now;
       }
       if (answer_timeout_ns > 0 && now - start >= answer_timeout_ns) {
-        gave_up_ = true;
-        telemetry_.log(LogLevel::kError,
-                       "no answer to frame %llu from the controller of robot %s on domain %d for "
-                       "%.0f s (%d hk/sensors readers matched): giving up (--answer-timeout)",
-                       static_cast<unsigned long long>(waiting_for), r.name.c_str(), config_.domain,
-                       (now - start) * 1e-9, sensors_.matched_readers());
-        break;
+        for (Robot& r : robots_) {
+          if (r.retired || r.answered) continue;
+          r.retired = true;
+          --pending;
+          gave_up_ = true;
+          telemetry_.log(LogLevel::kError,
+                         "no answer to frame %llu from the controller of robot %s on domain %d "
+                         "for %.0f s (%d hk/sensors readers matched): giving up "
+                         "(--answer-timeout)%s",
+                         static_cast<unsigned long long>(waiting_for), r.name.c_str(),
+                         config_.domain, (now - start) * 1e-9, sensors_.matched_readers(),
+                         robots() > 1 ? "; the other robots go on" : "");
+        }
       }
     }
-    if (!answered) break;
+    if (pending > 0) break;  // a signal
+    const bool any_answered =
+        std::any_of(robots_.begin(), robots_.end(), [](const Robot& r) { return !r.retired; });
+    if (!any_answered) break;
     round_trip_.record(hk::common::monotonic_ns() - start);
-    post_pose(r);
-    advance(r);
+    for (Robot& r : robots_) {
+      if (r.retired) continue;
+      post_pose(r);
+      advance(r);
+    }
     post_health(nullptr);
   }
   run_s_ = (hk::common::monotonic_ns() - run_start) * 1e-9;
@@ -352,6 +386,7 @@ nlohmann::json PlantNode::stats() const {
                     {"deadline_misses", r.watchdog.deadline_misses()},
                     {"safe_state_resumes", r.watchdog.resumes()},
                     {"first_answer_frame", r.first_answer_frame},
+                    {"retired", r.retired},
                     {"simulated_s", r.plant.time_s()}});
   }
   const Robot& first = robots_[0];

@@ -60,6 +60,13 @@ void FixedRateLoop::wait_next() {
   }
 }
 
+void FixedRateLoop::rephase(std::int64_t anchor_ns) {
+  const std::int64_t now = monotonic_ns();
+  std::int64_t k = (now - anchor_ns) / period_ns_;  // truncated towards zero
+  if (anchor_ns + k * period_ns_ > now) --k;        // floor
+  next_deadline_ns_ = anchor_ns + (k + 1) * period_ns_;
+}
+
 RealtimeSetup request_realtime(int priority, bool lock_memory) {
   RealtimeSetup setup;
   sched_param param{};

@@ -6,6 +6,8 @@
 
 #include <time.h>
 
+#include <initializer_list>
+
 #include "hk/common/fixed_rate_loop.hpp"
 
 using hk::common::FixedRateLoop;
@@ -53,6 +55,25 @@ TEST_CASE("SlowBodyIsCountedAsOverrunAndMissedPeriodsAreSkipped", "[loop]") {
   loop.wait_next();
   CHECK(hk::common::monotonic_ns() >= next);
   CHECK(loop.stats().ticks == 3);
+}
+
+TEST_CASE("RephaseMovesTheDeadlinesOntoTheAnchorsGrid", "[loop]") {
+  FixedRateLoop loop(100.0);
+  const std::int64_t period = loop.period_ns();
+  for (const std::int64_t offset : std::initializer_list<std::int64_t>{
+           -3 * period - 3'000'000, -1, 0, 2'500'000, 5 * period + 7}) {
+    INFO("anchor at now + " << offset << " ns");
+    const std::int64_t before = hk::common::monotonic_ns();
+    const std::int64_t anchor = before + offset;
+    loop.rephase(anchor);
+    const std::int64_t next = loop.next_deadline_ns();
+    CHECK((next - anchor) % period == 0);
+    CHECK(next > before);
+    CHECK(next - hk::common::monotonic_ns() <= period);  // the first one after now
+    loop.wait_next();
+    loop.wait_next();
+    CHECK((loop.next_deadline_ns() - anchor) % period == 0);
+  }
 }
 
 TEST_CASE("LoopRateIsValidated", "[loop]") {

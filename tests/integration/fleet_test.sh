@@ -9,7 +9,8 @@
 #      their rate and never freeze
 #   3. bad frames for fleet-1 are rejected for fleet-1 alone
 #   4. a parameter set for fleet-2 applies to fleet-2 alone
-#   5. one checkpoint per robot, and the next start resumes each robot from its own
+#   5. one checkpoint per robot, and the next start resumes each robot from its own; an
+#      unreadable one stops the start, naming its robot
 #   6. lockstep: a fleet runs the same twice, and each robot computes what it computes alone; a
 #      robot whose controller is missing leaves the run after --answer-timeout, the others go on
 # Usage: fleet_test.sh BUILD_DIR
@@ -65,9 +66,11 @@ plant_code=$?
 wait $controller_pid
 controller_code=$?
 
-# 1. The plant's and the controller's loops both run at 50 Hz on clocks of their own: where a
-# frame lands just after the controller's tick, that tick has no new frame and the next takes the
-# newest, so a realtime robot is answered for 80 to 100 % of its frames (measured 81 to 99.6 %).
+# 1. The plant's and the controller's loops both run at 50 Hz. The controller moves its ticks
+# half a period after the first frames it gets, here those of one of the two plants; the other
+# plant's robots keep the phase they started with, where a frame landing just after a tick is
+# taken a period late and the one before it lost: 80 to 100 % of their frames (81 to 99.6 %
+# measured before the controller followed any phase).
 steps_ok=1
 for r in fleet-0 fleet-1 fleet-2; do
   s=$(robot_json "$tmp/controller.json" $r steps)
@@ -137,6 +140,18 @@ if [ "$files" = "fleet-0.json fleet-1.json fleet-2.json fleet-3.json " ] && [ $r
   pass "one checkpoint per robot; each resumes from its own (fleet-0 at step $step0, fleet-3 at $step3)"
 else
   fail "checkpoints per robot (files: $files; resumed: $resumed_ok, $step0, $step3)"
+fi
+# A checkpoint that cannot be read stops the start, naming its robot, and is left as it was.
+printf '{"C": [1, 2' > "$tmp/checkpoints/fleet-2.json"
+timeout 30 "$controller" --robots fleet:4 --domain $domain --idle-exit 1 \
+  --checkpoint-dir "$tmp/checkpoints" > "$tmp/corrupt.log" 2>&1
+corrupt_code=$?
+if [ $corrupt_code -ne 0 ] && [ $corrupt_code -ne 124 ] &&
+   grep -q "robot fleet-2: checkpoint '.*fleet-2.json'" "$tmp/corrupt.log" &&
+   [ "$(cat "$tmp/checkpoints/fleet-2.json")" = '{"C": [1, 2' ]; then
+  pass "a fleet with one unreadable checkpoint does not start (exit $corrupt_code), names fleet-2 and keeps its file"
+else
+  fail "an unreadable checkpoint in a fleet (exit $corrupt_code)" "$tmp/corrupt.log"
 fi
 # 6. Lockstep fleets: the plant steps its robots once each has its answer. Robot i's sensor
 # noise comes from --seed + i; the controller's noise seed is the same for every robot.

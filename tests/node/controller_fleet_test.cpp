@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -156,5 +157,68 @@ TEST_CASE("TheSharedTelemetryThreadAnswersEveryRobotsParameterRequests", "[fleet
     INFO("robot " << r["name"]);
     CHECK(r["answers"] >= 150);
     CHECK(r["parameter_requests"] == 1);
+  }
+}
+
+// The worst case for two loops at one rate: the test plant's loop starts with the controller's,
+// so its frames arrive just as the controller ticks (some a period late, the one before lost).
+// The controller moves its ticks half a period after the frames' arrival, and answers nearly all.
+TEST_CASE("ARealtimeFleetControllerTicksOffThePlantsPhase", "[fleet][node]") {
+  eprosima::fastrtps::LibrarySettingsAttributes library;
+  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  const int domain = test_domain();
+  DdsParticipant controller_side(domain, "default", "test-phase-controller");
+  DdsParticipant plant_side(domain, "default", "test-phase-plant");
+  const RobotRoster fleet = roster_of("fleet:8");
+  auto config = realtime_config();
+  config.steps = 200;
+  hk::node::ControllerNode node(config, fleet, controller_side);
+  hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> sensors(
+      plant_side, hk::topics::kSensors, fleet.partitions(),
+      hk::common::loop_writer_qos(0.02, fleet.size()));
+  hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> motors(
+      plant_side, hk::topics::kMotors, fleet.partitions(), hk::common::loop_reader_qos(64));
+
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> last_sent{0};
+  std::thread plant([&] {
+    hk::SensorFrame f;
+    f.wire_version(hk::WIRE_VERSION_CURRENT);
+    f.motor_count(2);
+    f.x(std::vector<double>(2, 0.0));
+    hk::common::FixedRateLoop loop(config.rate_hz);
+    for (std::uint64_t seq = 1; !stop; ++seq) {
+      loop.wait_next();
+      for (int i = 0; i < fleet.size(); ++i) {
+        f.robot(fleet.name(i));
+        f.seq(seq);
+        sensors.write(f);
+      }
+      last_sent = seq;
+    }
+  });
+  std::map<std::string, std::set<std::uint64_t>> answered;
+  std::thread answers([&] {
+    hk::MotorFrame m;
+    while (!stop) {
+      motors.wait(std::chrono::milliseconds(50));
+      while (motors.take(m)) answered[m.robot().to_string()].insert(m.seq());
+    }
+  });
+  node.run();
+  const std::uint64_t sent = last_sent;
+  stop = true;
+  plant.join();
+  answers.join();
+
+  CHECK(node.stats()["rephases"] >= 1);
+  for (int i = 0; i < fleet.size(); ++i) {
+    const auto& seqs = answered[fleet.name(i)];
+    REQUIRE_FALSE(seqs.empty());
+    const auto offered = static_cast<double>(std::min(sent, *seqs.rbegin()) - *seqs.begin() + 1);
+    INFO("robot " << fleet.name(i) << ": " << seqs.size() << " of the " << offered
+                  << " frames from its first answer on");
+    CHECK(seqs.size() >= 0.9 * offered);
   }
 }

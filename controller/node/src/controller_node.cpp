@@ -169,6 +169,22 @@ void ControllerNode::run() {
   stop_telemetry();
 }
 
+// Realtime: two loops at one rate on one clock keep the phase they started with. Ticks that fall
+// where the plant's frames arrive take some frames a period late and lose the one before (a robot
+// answered for 75 % of its frames was measured). So at the first frames, and again after frames
+// stopped for five periods (a new plant), the loop ticks half a period after the newest arrival.
+void ControllerNode::follow_phase(hk::common::FixedRateLoop& loop, std::int64_t newest_ns) {
+  if (newest_ns == 0) {
+    if (++ticks_without_frames_ >= kRephaseAfterTicks) phased_ = false;
+    return;
+  }
+  ticks_without_frames_ = 0;
+  if (phased_) return;
+  loop.rephase(newest_ns + loop.period_ns() / 2);
+  phased_ = true;
+  ++rephases_;
+}
+
 bool ControllerNode::idle(std::int64_t now) const {
   for (const auto& r : robots_) {
     if (!r->idle_for(config_.idle_exit_s, now)) return false;
@@ -181,9 +197,14 @@ void ControllerNode::read_and_update(hk::common::FixedRateLoop* loop) {
   if (loop != nullptr) {
     loop->wait_next();
     woke_ns_ = hk::common::monotonic_ns();
+    std::int64_t newest = 0;
     for (int i = 0; i < robots(); ++i) {
-      if (sensors_->take_newest(i, frame_)) update(i, frame_);
+      std::int64_t arrived = 0;
+      if (!sensors_->take_newest(i, frame_, &arrived)) continue;
+      newest = std::max(newest, arrived);
+      update(i, frame_);
     }
+    follow_phase(*loop, newest);
     return;
   }
   wait_set_.wait_until(next_duty_ns());
@@ -273,6 +294,7 @@ nlohmann::json ControllerNode::stats() const {
   }
   const auto c = sensors_->counters(0);
   stats["robots"] = robots();
+  stats["rephases"] = rephases_;  // realtime: the loop moved onto the plant's phase
   stats["mode"] = hk::common::mode_name(config_.mode);
   stats["rate_hz"] = config_.rate_hz;
   stats["other_robot_frames"] = c.other_robots;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <stdexcept>
 
 #include "bounds.h"
 #include "hk/common/atomic_file.hpp"
@@ -55,8 +56,16 @@ void ControllerRobot::resume_from_checkpoint() {
   }
   checkpoints_ = std::make_unique<hk::controller::CheckpointWriter>(config_.checkpoint);
   if (config_.fresh || !std::filesystem::exists(config_.checkpoint)) return;
-  controller_ =
-      std::make_unique<HomeokineticController>(hk::controller::load_checkpoint(config_.checkpoint));
+  // A checkpoint that cannot be read stops the start, for a fleet too: the robot's learnt state is
+  // never dropped without the operator's word.
+  try {
+    controller_ = std::make_unique<HomeokineticController>(
+        hk::controller::load_checkpoint(config_.checkpoint));
+  } catch (const std::exception& e) {
+    throw std::runtime_error("robot " + config_.name + ": " + e.what() +
+                             " (kept as it is: move it away to start this robot afresh; --fresh "
+                             "starts every robot afresh)");
+  }
   controller_->forget_previous_step();
   resumed_from_step_ = static_cast<std::int64_t>(controller_->state().step);
   latched_sensors_ = controller_->sensors();

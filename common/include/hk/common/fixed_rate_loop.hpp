@@ -37,6 +37,10 @@ class FixedRateLoop {
 
   // Sleeps until the next deadline; the first call returns one period after construction.
   void wait_next();
+  // Moves the deadlines to anchor_ns + k * period (k whole): the next one is the first of them
+  // after now, so the current period may end early, once. For a loop that serves a peer's
+  // frames: ticks half a period after they arrive never race their arrival.
+  void rephase(std::int64_t anchor_ns);
 
   std::int64_t period_ns() const { return period_ns_; }
   // CLOCK_MONOTONIC time at which the next wait_next() returns (unless already passed).

@@ -143,12 +143,14 @@ class FleetReader : private fdds::DataReaderListener {
     taken(1);
     return true;
   }
-  // The newest admitted sample of `robot`; its older ones not taken are dropped.
-  bool take_newest(int robot, T& out) {
+  // The newest admitted sample of `robot`; its older ones not taken are dropped. `arrived_ns`
+  // (if given) gets the CLOCK_MONOTONIC time it was admitted.
+  bool take_newest(int robot, T& out, std::int64_t* arrived_ns = nullptr) {
     std::lock_guard<std::mutex> lock(mutex_);
     Slot& s = *slots_[static_cast<std::size_t>(robot)];
     if (s.count == 0) return false;
     out = s.ring[static_cast<std::size_t>((s.head + s.count - 1) % kCapacity)];
+    if (arrived_ns != nullptr) *arrived_ns = s.newest_ns;
     taken(s.count);
     s.head = s.count = 0;
     return true;
@@ -187,6 +189,7 @@ class FleetReader : private fdds::DataReaderListener {
     PinnedReaderCounters counters;
     std::array<T, kCapacity> ring;
     int head = 0, count = 0;
+    std::int64_t newest_ns = 0;  // when the newest sample of the ring was admitted
   };
 
   static WriterGuid guid_of(const fdds::InstanceHandle_t& handle) {
@@ -322,6 +325,7 @@ class FleetReader : private fdds::DataReaderListener {
           ++slot.counters.overwritten;
         }
         slot.ring[static_cast<std::size_t>((slot.head + slot.count) % kCapacity)] = scratch_;
+        slot.newest_ns = now;
         ++slot.count;
         ++waiting_;
         guard_.set_trigger_value(true);

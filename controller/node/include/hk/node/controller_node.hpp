@@ -12,7 +12,9 @@
 //
 //   lockstep  every new sensor frame is answered at once; a repeated frame (the plant re-sent it)
 //             gets the same answer again, without learning twice
-//   realtime  a fixed-rate loop at rate_hz: each tick answers each robot's newest frame, if new
+//   realtime  a fixed-rate loop at rate_hz: each tick answers each robot's newest frame, if new;
+//             the ticks fall half a period after the plant's frames arrive (set at the first
+//             frames, and again after five periods without any)
 // No sensor frame of a robot for the sensor deadline: its learning freezes (the state is kept);
 // when frames return, the first one only acts (no learning across the gap). A plant restart (seq
 // going back) is handled the same way. Bad frames (wrong n or m, NaN/Inf, |x| > max_abs_sensor,
@@ -76,6 +78,7 @@ class ControllerNode {
   void linger();
   bool done() const;
   void stop_telemetry();
+  void follow_phase(hk::common::FixedRateLoop& loop, std::int64_t newest_ns);
   // A line of the daemon (the fleet's, or the single robot's).
   void log(hk::common::LogLevel level, const char* format, ...)
       __attribute__((format(printf, 3, 4)));
@@ -103,6 +106,11 @@ class ControllerNode {
   std::int64_t woke_ns_ = 0;
   std::uint64_t overruns_ = 0;
   double run_s_ = 0;
+  // Realtime: the loop's phase follows the plant's frames (follow_phase()).
+  static constexpr int kRephaseAfterTicks = 5;
+  bool phased_ = false;
+  int ticks_without_frames_ = 0;
+  std::uint64_t rephases_ = 0;
 };
 
 }  // namespace hk::node

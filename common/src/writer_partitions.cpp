@@ -48,6 +48,11 @@ bool WriterPartitions::admits(const WriterGuid& writer, std::string_view robot) 
   return false;
 }
 
+bool WriterPartitions::known(const WriterGuid& writer) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return writers_.count(writer) != 0;
+}
+
 std::size_t WriterPartitions::size() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return writers_.size();

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     // A fleet's participant has the controller identity (DDS Security), or $HK_IDENTITY's: its
     // permissions must grant every robot's partition (make-security.sh --fleet).
     hk::common::DdsParticipant participant(o.domain, o.profile, "hk-controller/" + roster.name(0),
-                                           "controller", fleet ? "" : o.name);
+                                           "controller", fleet ? "" : o.name, roster.names());
     hk::node::ControllerNode node(config, roster, participant);
     char rate[48] = "";
     if (o.mode == hk::common::LoopMode::kRealtime) {

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -132,7 +133,10 @@ int main(int argc, char** argv) {
   }
   hk::common::install_shutdown_handlers();
   try {
-    hk::common::DdsParticipant participant(daemon.domain, daemon.profile, "hk-monitor", "monitor");
+    // With --robot R only R's writers take room in the table of writers by partition.
+    hk::common::DdsParticipant participant(
+        daemon.domain, daemon.profile, "hk-monitor", "monitor", "",
+        o.robot.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.robot});
     hk::node::MonitorNode node(o, participant);
     hk::common::log_printf(hk::common::LogLevel::kInfo,
                            "hk-monitor: %s, domain %d, profile %s, records in %s",

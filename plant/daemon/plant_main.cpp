@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
     // A fleet's participant has the plant identity (DDS Security), or $HK_IDENTITY's: its
     // permissions must grant every robot's partition (make-security.sh --fleet).
     hk::common::DdsParticipant participant(o.domain, o.profile, "hk-plant/" + roster.name(0),
-                                           "plant", fleet ? "" : o.name);
+                                           "plant", fleet ? "" : o.name, roster.names());
     hk::node::PlantNode node(config, roster, plants, participant);
     hk::common::log_printf(
         LogLevel::kInfo,

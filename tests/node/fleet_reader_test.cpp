@@ -348,3 +348,25 @@ TEST_CASE("InventedKeysBeyondTheReadersInstancesNeverDisplaceARobotHeardFrom", "
   CHECK(unheard.counters().instances_spent);
   CHECK(unheard.counters().admitted == 0);
 }
+
+// The table of writers by partition (writer_partitions.hpp) is bounded; a daemon records only
+// writers of its own robots, so writers elsewhere on the domain cannot fill it and lock out a
+// plant that comes later. A participant watching every partition records them all.
+TEST_CASE("WritersOfOtherRobotsTakeNoRoomInADaemonsTableOfWriters", "[fleet][dds]") {
+  Domain d;
+  DdsParticipant fleet(d.domain, "default", "test-watching-fleet", "", "", {"fleet-0", "fleet-1"});
+  DdsParticipant everything(d.domain, "default", "test-watching-all");
+  DdsParticipant peer(d.domain, "default", "test-writers-elsewhere");
+  std::vector<std::unique_ptr<Frames>> elsewhere;
+  for (int i = 0; i < 20; ++i) {
+    elsewhere.push_back(std::make_unique<Frames>(peer, hk::topics::kSensors,
+                                                 "other-" + std::to_string(i),
+                                                 hk::common::loop_writer_qos(0.01, 1)));
+  }
+  Frames ours(peer, hk::topics::kSensors, "fleet-1", hk::common::loop_writer_qos(0.01, 1));
+  REQUIRE(eventually([&] { return everything.writer_partitions().size() == 21; }));
+  REQUIRE(eventually([&] { return fleet.writer_partitions().size() == 1; }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  CHECK(fleet.writer_partitions().size() == 1);
+  CHECK(fleet.writer_partitions().refused_writers() == 0);
+}

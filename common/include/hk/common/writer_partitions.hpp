@@ -47,6 +47,7 @@ class WriterPartitions {
   // True when `writer` is known and `robot` (a robot name) is one of its partitions.
   bool admits(const WriterGuid& writer, std::string_view robot) const;
 
+  bool known(const WriterGuid& writer) const;
   std::size_t size() const;
   std::uint64_t refused_writers() const;
 

@@ -25,8 +25,10 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -62,9 +64,14 @@ class DdsParticipant {
   // for `robot`'s own identity, if there is one, plant-ROBOT or controller-ROBOT; $HK_IDENTITY
   // overrides it): a profile that enables security gets its certificate, key and signed
   // documents from security_dir() (security_files.hpp). Other profiles ignore it.
+  // `watched`: the partitions (robots) whose writers writer_partitions() records; a writer in
+  // none of them takes no room in that table, so writers elsewhere on the domain cannot fill
+  // it (with the secure profile only identities granted one of these robots can). Empty: every
+  // partition (a reader of every robot).
   // Throws std::runtime_error naming the profile, the file and the domain when Fast DDS refuses.
   DdsParticipant(int domain_id, const std::string& profile, const std::string& name,
-                 const std::string& identity = "", const std::string& robot = "");
+                 const std::string& identity = "", const std::string& robot = "",
+                 const std::vector<std::string>& watched = {});
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;
@@ -120,6 +127,7 @@ class DdsParticipant {
     void on_publisher_discovery(fdds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
     WriterPartitions writers{kMaxKnownWriters};
+    std::set<std::string, std::less<>> watched;  // empty: every partition
   };
   Discovery discovery_;
   fdds::DomainParticipant* participant_ = nullptr;

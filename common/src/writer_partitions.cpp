@@ -48,9 +48,19 @@ bool WriterPartitions::admits(const WriterGuid& writer, std::string_view robot) 
   return false;
 }
 
-bool WriterPartitions::known(const WriterGuid& writer) const {
+bool WriterPartitions::narrowed(const WriterGuid& writer,
+                                const std::vector<std::string>& partitions) {
   std::lock_guard<std::mutex> lock(mutex_);
-  return writers_.count(writer) != 0;
+  auto found = writers_.find(writer);
+  if (found == writers_.end()) return false;
+  std::vector<std::string>& known = found->second;
+  known.erase(std::remove_if(known.begin(), known.end(),
+                             [&](const std::string& p) {
+                               return std::find(partitions.begin(), partitions.end(), p) ==
+                                      partitions.end();
+                             }),
+              known.end());
+  return true;
 }
 
 std::size_t WriterPartitions::size() const {

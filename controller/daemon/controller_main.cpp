@@ -15,6 +15,7 @@
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/shutdown_signal.hpp"
+#include "hk/common/topic_names.hpp"
 #include "hk/node/controller_flags.hpp"
 #include "hk/node/controller_node.hpp"
 #include "parameter_flags.hpp"
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
     // A fleet's participant has the controller identity (DDS Security), or $HK_IDENTITY's: its
     // permissions must grant every robot's partition (make-security.sh --fleet).
     hk::common::DdsParticipant participant(o.domain, o.profile, "hk-controller/" + roster.name(0),
-                                           "controller", fleet ? "" : o.name, roster.names());
+                                           "controller", fleet ? "" : o.name,
+                                           {roster.names(), {hk::topics::kSensors}});
     hk::node::ControllerNode node(config, roster, participant);
     char rate[48] = "";
     if (o.mode == hk::common::LoopMode::kRealtime) {

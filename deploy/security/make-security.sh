@@ -8,9 +8,10 @@
 #                                       signed by the CA: monitor and operator, and either
 #                                       plant and controller (any robot), or with --robots a,b,...
 #                                       plant-a, controller-a, plant-b, ... (each only its robot);
-#                                       with --fleet NAME=ROBOTS also plant-NAME and
-#                                       controller-NAME, granted every robot of ROBOTS (a fleet
-#                                       daemon's, hk-plant/hk-controller --robots ROBOTS)
+#                                       with --fleet NAME=ROBOTS also plant.NAME and
+#                                       controller.NAME, granted every robot of ROBOTS (a fleet
+#                                       daemon's, hk-plant/hk-controller --robots ROBOTS; the dot
+#                                       is in no robot name, so no robot's daemon picks it up)
 #   DIR/governance.p7s                  governance.xml of this folder, signed by the CA
 #   DIR/permissions.p7s                 one grant per identity (DIR/permissions.xml), signed
 # Each robot's samples live in the DDS partition named for it; the grants name topics and
@@ -22,7 +23,7 @@
 # --operator-robots (such a monitor runs with --robot R, one robot each).
 # The daemons find DIR through HK_SECURITY_DIR and their identity through their kind and robot
 # (plant-ROBOT if DIR has it, else plant; hk-param is the operator); HK_IDENTITY overrides it
-# (a fleet daemon runs with HK_IDENTITY=plant-NAME or controller-NAME).
+# (a fleet daemon runs with HK_IDENTITY=plant.NAME or controller.NAME).
 # ROBOTS of --fleet is a list a,b,c or PREFIX:N (PREFIX-0 ... PREFIX-(N-1), numbered with as many
 # digits as N - 1 has, as the daemons' --robots); --fleet may be given more than once.
 # Keys are written mode 0600.
@@ -116,12 +117,12 @@ for spec in ${fleets[@]+"${fleets[@]}"}; do
   expand_fleet "$spec"
   for entry in "${identities[@]}"; do
     read -r identity _ <<< "$entry"
-    if [ "$identity" = "plant-$fleet_name" ]; then
-      echo "make-security.sh: --fleet $fleet_name: plant-$fleet_name is already an identity (a robot or another fleet of that name)" >&2
+    if [ "$identity" = "plant.$fleet_name" ]; then
+      echo "make-security.sh: --fleet $fleet_name: given twice" >&2
       exit 2
     fi
   done
-  identities+=("plant-$fleet_name $fleet_robots plant" "controller-$fleet_name $fleet_robots controller")
+  identities+=("plant.$fleet_name $fleet_robots plant" "controller.$fleet_name $fleet_robots controller")
 done
 mkdir -p "$out"
 umask 077
@@ -130,7 +131,8 @@ trap 'rm -rf "$work"' EXIT
 # --force: the identities of an earlier run go (their certificates name the old CA). Only folders
 # with an identity's name and a cert.pem, never a symbolic link, and only their key and cert.
 if [ $force -eq 1 ]; then
-  for d in "$out"/monitor "$out"/operator "$out"/plant "$out"/controller "$out"/plant-* "$out"/controller-*; do
+  for d in "$out"/monitor "$out"/operator "$out"/plant "$out"/controller "$out"/plant-* "$out"/controller-* \
+    "$out"/plant.* "$out"/controller.*; do
     if [ -d "$d" ] && [ ! -L "$d" ] && [ -f "$d/cert.pem" ]; then
       rm -f "$d/cert.pem" "$d/key.pem"
       rmdir "$d" 2> /dev/null || true

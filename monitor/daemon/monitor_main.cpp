@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
     // With --robot R only R's writers take room in the table of writers by partition.
     hk::common::DdsParticipant participant(
         daemon.domain, daemon.profile, "hk-monitor", "monitor", "",
-        o.robot.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.robot});
+        {o.robot.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.robot}, {}});
     hk::node::MonitorNode node(o, participant);
     hk::common::log_printf(hk::common::LogLevel::kInfo,
                            "hk-monitor: %s, domain %d, profile %s, records in %s",

@@ -17,6 +17,7 @@
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/shutdown_signal.hpp"
+#include "hk/common/topic_names.hpp"
 #include "hk/node/plant_flags.hpp"
 #include "hk/node/plant_node.hpp"
 #include "hk/plant/plant.hpp"
@@ -60,7 +61,8 @@ int main(int argc, char** argv) {
     // A fleet's participant has the plant identity (DDS Security), or $HK_IDENTITY's: its
     // permissions must grant every robot's partition (make-security.sh --fleet).
     hk::common::DdsParticipant participant(o.domain, o.profile, "hk-plant/" + roster.name(0),
-                                           "plant", fleet ? "" : o.name, roster.names());
+                                           "plant", fleet ? "" : o.name,
+                                           {roster.names(), {hk::topics::kMotors}});
     hk::node::PlantNode node(config, roster, plants, participant);
     hk::common::log_printf(
         LogLevel::kInfo,

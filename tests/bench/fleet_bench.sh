@@ -20,6 +20,7 @@ quick=${3:-}
 seconds=60
 [ "$quick" = "--quick" ] && seconds=20
 frames=$((seconds * 50))
+mkdir -p "$out"
 tmp=$(mktemp -d)
 trap 'kill $(jobs -p) 2> /dev/null || true; rm -rf "$tmp"' EXIT
 python=$(command -v python3)

@@ -64,6 +64,15 @@ TEST_CASE("a matched writer's partitions never widen", "[writer_partitions][host
   CHECK(table.admits(guid(2), "a"));
   CHECK_FALSE(table.admits(guid(2), "b"));
   CHECK_FALSE(table.admits(guid(2), "c"));
+  // A QoS change narrows a known writer the same way, and never records an unknown one (a writer
+  // removed meanwhile, or one of no watched robot moving into one).
+  table.discovered(guid(3), {"a", "d"});
+  CHECK(table.narrowed(guid(3), {"d", "e"}));
+  CHECK(table.admits(guid(3), "d"));
+  CHECK_FALSE(table.admits(guid(3), "a"));
+  CHECK_FALSE(table.narrowed(guid(4), {"a"}));
+  CHECK_FALSE(table.admits(guid(4), "a"));
+  CHECK(table.size() == 3);
 }
 
 TEST_CASE("the table is bounded, per participant too, and forgets writers that leave",
@@ -85,7 +94,7 @@ TEST_CASE("the table is bounded, per participant too, and forgets writers that l
   }
   // One participant cannot fill the table.
   CHECK_FALSE(large.discovered(guid(WriterPartitions::kMaxPerParticipant, 7), {"a"}));
-  CHECK(large.discovered(guid(1, 8), {"a"}));          // another still gets in
+  CHECK(large.discovered(guid(1, 8), {"a"}));  // another still gets in
   CHECK_FALSE(large.discovered(
       guid(2, 8), std::vector<std::string>(WriterPartitions::kMaxPartitions + 1, "a")));
   CHECK(large.refused_writers() == 2);

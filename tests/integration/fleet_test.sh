@@ -188,7 +188,8 @@ fi
 timeout 60 "$controller" --robots fleet-0,fleet-1 --mode lockstep --domain $domain --steps 300 \
   --fresh > "$tmp/retire-controller.log" 2>&1 &
 timeout 60 "$plant" --robot wheeled --robots fleet:3 --mode lockstep --domain $domain \
-  --frames 300 --answer-timeout 2 --stats-json "$tmp/retire.json" > "$tmp/retire.log" 2>&1
+  --frames 300 --answer-timeout 2 --wait-readers 1 --stats-json "$tmp/retire.json" \
+  > "$tmp/retire.log" 2>&1
 retire_code=$?
 wait
 if [ $retire_code -eq 1 ] && [ "$(robot_json "$tmp/retire.json" fleet-2 retired)" = true ] &&

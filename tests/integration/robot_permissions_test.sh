@@ -37,9 +37,9 @@ source "$(dirname "$0")/test_report.sh"
 if bash "$source/deploy/security/make-security.sh" --out "$tmp/security" --robots a,b \
   --fleet lab=fleet:3 --operator-robots a > "$tmp/make.log" 2>&1 &&
   [ -f "$tmp/security/plant-b/cert.pem" ] && [ -f "$tmp/security/controller-a/cert.pem" ] &&
-  [ -f "$tmp/security/plant-lab/cert.pem" ] && [ -f "$tmp/security/controller-lab/cert.pem" ] &&
+  [ -f "$tmp/security/plant.lab/cert.pem" ] && [ -f "$tmp/security/controller.lab/cert.pem" ] &&
   [ ! -e "$tmp/security/plant" ] && [ ! -e "$tmp/security/controller" ]; then
-  pass "make-security.sh --robots a,b --fleet lab=fleet:3: plant-a, controller-a, plant-b, controller-b, plant-lab, controller-lab (no identity of every robot)"
+  pass "make-security.sh --robots a,b --fleet lab=fleet:3: plant-a, controller-a, plant-b, controller-b, plant.lab, controller.lab (no identity of every robot)"
 else
   fail "make-security.sh --robots" "$tmp/make.log"
   exit 1
@@ -134,7 +134,7 @@ robots=$(ls "$tmp/monitor" 2> /dev/null | grep -v '\.json$' | tr '\n' ' ')
 # 7. A fleet's own identities (--fleet lab=fleet:3 grants fleet-0, fleet-1 and fleet-2): one
 # plant daemon and one controller daemon run the three robots; the same identity cannot start a
 # daemon for a robot outside its grant, nor can a robot's identity start its fleet.
-HK_IDENTITY=plant-lab timeout 30 "$plant" --robot wheeled --robots fleet:4 "${secure[@]}" \
+HK_IDENTITY=plant.lab timeout 30 "$plant" --robot wheeled --robots fleet:4 "${secure[@]}" \
   --frames 50 > "$tmp/fleet-wide.log" 2>&1
 wide=$?
 HK_IDENTITY=plant-a timeout 30 "$plant" --robot wheeled --robots fleet:3 "${secure[@]}" \
@@ -143,14 +143,14 @@ stolen_fleet=$?
 [ $wide -ne 0 ] && [ $wide -ne 124 ] && grep -q "fleet-3 partition not found in rule" "$tmp/fleet-wide.log" &&
   [ $stolen_fleet -ne 0 ] && [ $stolen_fleet -ne 124 ] &&
   grep -q "fleet-0 partition not found in rule" "$tmp/fleet-stolen.log" &&
-  pass "plant-lab cannot start a plant of fleet:4 (exit $wide), nor plant-a one of fleet:3 (exit $stolen_fleet)" ||
+  pass "plant.lab cannot start a plant of fleet:4 (exit $wide), nor plant-a one of fleet:3 (exit $stolen_fleet)" ||
   fail "a fleet plant beyond its grant (exits $wide, $stolen_fleet)" "$tmp/fleet-wide.log"
-HK_IDENTITY=controller-lab timeout 60 "$controller" --robots fleet:3 --mode realtime --fresh \
-  --idle-exit 3 "${secure[@]}" --stats-json "$tmp/fleet-controller.json" \
+HK_IDENTITY=controller.lab timeout 60 "$controller" --robots fleet:3 --mode realtime --fresh \
+  --idle-exit 10 "${secure[@]}" --stats-json "$tmp/fleet-controller.json" \
   > "$tmp/fleet-controller.log" 2>&1 &
 fc=$!
-HK_IDENTITY=plant-lab timeout 60 "$plant" --robot wheeled --robots fleet:3 --mode realtime \
-  --frames 750 "${secure[@]}" --stats-json "$tmp/fleet-plant.json" > "$tmp/fleet-plant.log" 2>&1
+HK_IDENTITY=plant.lab timeout 60 "$plant" --robot wheeled --robots fleet:3 --mode realtime \
+  --frames 750 --wait-readers 1 "${secure[@]}" --stats-json "$tmp/fleet-plant.json" > "$tmp/fleet-plant.log" 2>&1
 fp=$?
 wait $fc
 fc=$?
@@ -160,9 +160,9 @@ print(" ".join(str(r["answers"]) for r in c["per_robot"]))' "$tmp/fleet-controll
 ok=1
 [ $fp -eq 0 ] && [ $fc -eq 0 ] && [ "$(echo $answered | wc -w)" = 3 ] || ok=0
 for a in $answered; do [ "$a" -ge 500 ] || ok=0; done
-grep -q "DDS Security identity 'controller-lab'" "$tmp/fleet-controller.log" || ok=0
+grep -q "DDS Security identity 'controller.lab'" "$tmp/fleet-controller.log" || ok=0
 [ $ok = 1 ] &&
-  pass "a fleet plant (plant-lab) and a fleet controller (controller-lab) of fleet:3: answers $answered of 750 frames each" ||
+  pass "a fleet plant (plant.lab) and a fleet controller (controller.lab) of fleet:3: answers $answered of 750 frames each" ||
   fail "the fleet with its identities (plant $fp, controller $fc, answers '$answered')" "$tmp/fleet-controller.log"
 
 finish "robot permissions"

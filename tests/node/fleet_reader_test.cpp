@@ -27,6 +27,7 @@
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
 #include "loopPubSubTypes.h"
+#include "observationPubSubTypes.h"
 
 namespace {
 
@@ -350,11 +351,13 @@ TEST_CASE("InventedKeysBeyondTheReadersInstancesNeverDisplaceARobotHeardFrom", "
 }
 
 // The table of writers by partition (writer_partitions.hpp) is bounded; a daemon records only
-// writers of its own robots, so writers elsewhere on the domain cannot fill it and lock out a
-// plant that comes later. A participant watching every partition records them all.
+// writers of its own robots on the topics it admits by partition, so writers elsewhere on the
+// domain cannot fill it and lock out a plant that comes later. A participant watching every
+// partition records them all.
 TEST_CASE("WritersOfOtherRobotsTakeNoRoomInADaemonsTableOfWriters", "[fleet][dds]") {
   Domain d;
-  DdsParticipant fleet(d.domain, "default", "test-watching-fleet", "", "", {"fleet-0", "fleet-1"});
+  DdsParticipant fleet(d.domain, "default", "test-watching-fleet", "", "",
+                       {{"fleet-0", "fleet-1"}, {hk::topics::kSensors}});
   DdsParticipant everything(d.domain, "default", "test-watching-all");
   DdsParticipant peer(d.domain, "default", "test-writers-elsewhere");
   std::vector<std::unique_ptr<Frames>> elsewhere;
@@ -363,8 +366,11 @@ TEST_CASE("WritersOfOtherRobotsTakeNoRoomInADaemonsTableOfWriters", "[fleet][dds
                                                  "other-" + std::to_string(i),
                                                  hk::common::loop_writer_qos(0.01, 1)));
   }
+  // And on a topic the fleet does not admit by partition, in its robot's partition.
+  hk::common::TopicWriter<hk::PlantPose, hk::PlantPosePubSubType> poses(
+      peer, hk::topics::kPose, "fleet-1", hk::common::state_writer_qos(1));
   Frames ours(peer, hk::topics::kSensors, "fleet-1", hk::common::loop_writer_qos(0.01, 1));
-  REQUIRE(eventually([&] { return everything.writer_partitions().size() == 21; }));
+  REQUIRE(eventually([&] { return everything.writer_partitions().size() == 22; }));
   REQUIRE(eventually([&] { return fleet.writer_partitions().size() == 1; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   CHECK(fleet.writer_partitions().size() == 1);

@@ -48,9 +48,10 @@ std::string profile_file(const std::string& profile) {
 
 DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const std::string& name,
                                const std::string& identity, const std::string& robot,
-                               const std::vector<std::string>& watched)
+                               const WriterWatch& watch)
     : profile_path_(profile_file(profile)) {
-  discovery_.watched.insert(watched.begin(), watched.end());
+  discovery_.partitions.insert(watch.partitions.begin(), watch.partitions.end());
+  discovery_.topics.insert(watch.topics.begin(), watch.topics.end());
   route_fastdds_log(name);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(profile_path_) !=
@@ -167,16 +168,19 @@ void DdsParticipant::Discovery::on_publisher_discovery(
     return;
   }
   // Only the topics of the wire contract: other writers on the domain take no room.
-  if (info.info.topicName().to_string().rfind("hk/", 0) != 0) return;
+  const std::string topic = info.info.topicName().to_string();
+  if (topic.rfind("hk/", 0) != 0 || (!topics.empty() && topics.count(topic) == 0)) return;
   const std::vector<std::string> names = info.info.m_qos.m_partition.names();
   // A QoS change only narrows a known writer's record (writer_partitions.hpp), whatever its new
   // partitions, and never records an unknown one; a new writer is recorded only if it writes for
   // one of the watched robots.
   if (info.status == Status::CHANGED_QOS_WRITER) {
-    if (!writers.known(guid)) return;
-  } else if (!watched.empty() &&
-             std::none_of(names.begin(), names.end(),
-                          [this](const std::string& p) { return watched.count(p) != 0; })) {
+    writers.narrowed(guid, names);
+    return;
+  }
+  if (!partitions.empty() && std::none_of(names.begin(), names.end(), [this](const std::string& p) {
+        return partitions.count(p) != 0;
+      })) {
     return;
   }
   writers.discovered(guid, names);

@@ -114,13 +114,16 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config,
 ControllerNode::~ControllerNode() { stop_telemetry(); }
 
 // The shared thread runs every robot's last work; then the robots' last parameter answers have
-// one second in all to be acknowledged (not one second each).
+// one second in all to be acknowledged (not one second each), shared out: each robot may wait
+// for its share of what is left, so a reader that never acknowledges one robot's answers (a
+// hostile one in its partition) costs that robot's share only.
 void ControllerNode::stop_telemetry() {
   if (fleet_log_) fleet_log_->stop();
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-  for (auto& r : robots_) {
-    r->stop_telemetry(std::max(std::chrono::nanoseconds(0),
-                               std::chrono::nanoseconds(end - std::chrono::steady_clock::now())));
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const auto left = std::max(std::chrono::nanoseconds(0),
+                               std::chrono::nanoseconds(end - std::chrono::steady_clock::now()));
+    robots_[i]->stop_telemetry(left / static_cast<long>(robots_.size() - i));
   }
 }
 
@@ -295,6 +298,7 @@ nlohmann::json ControllerNode::stats() const {
   const auto c = sensors_->counters(0);
   stats["robots"] = robots();
   stats["rephases"] = rephases_;  // realtime: the loop moved onto the plant's phase
+  if (fleet_log_) stats["fleet_log_lines_dropped"] = fleet_log_->dropped_lines();
   stats["mode"] = hk::common::mode_name(config_.mode);
   stats["rate_hz"] = config_.rate_hz;
   stats["other_robot_frames"] = c.other_robots;

@@ -212,7 +212,12 @@ void PlantNode::run_lockstep() {
       wait_set_.wait_until(resend_at);
       for (int i = 0; i < robots(); ++i) {
         Robot& r = robots_[static_cast<std::size_t>(i)];
-        if (r.retired || r.answered) continue;
+        if (r.retired || r.answered) {
+          // Late answers, repeats: taken and dropped, so that the reader's condition does not
+          // stay triggered and wake this wait at once, again and again.
+          while (motors_.take_next(i, motor_)) ++r.dropped_answers;
+          continue;
+        }
         if (take_motors(i, &waiting_for)) {
           r.answered = true;
           --pending;
@@ -387,6 +392,7 @@ nlohmann::json PlantNode::stats() const {
                     {"safe_state_resumes", r.watchdog.resumes()},
                     {"first_answer_frame", r.first_answer_frame},
                     {"retired", r.retired},
+                    {"dropped_answers", r.dropped_answers},
                     {"simulated_s", r.plant.time_s()}});
   }
   const Robot& first = robots_[0];

@@ -47,7 +47,9 @@ class WriterPartitions {
   // True when `writer` is known and `robot` (a robot name) is one of its partitions.
   bool admits(const WriterGuid& writer, std::string_view robot) const;
 
-  bool known(const WriterGuid& writer) const;
+  // A QoS change: a known writer's partitions narrow to those also in `partitions` (true); an
+  // unknown writer is not recorded (false). One step under the lock.
+  bool narrowed(const WriterGuid& writer, const std::vector<std::string>& partitions);
   std::size_t size() const;
   std::uint64_t refused_writers() const;
 

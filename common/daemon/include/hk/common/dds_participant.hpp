@@ -58,20 +58,27 @@ inline constexpr const char* kProfileOptionHelp =
 // The XML file a profile name or path stands for. Throws std::runtime_error when it is missing.
 std::string profile_file(const std::string& profile);
 
+// Which remote writers a participant records by partition (writer_partitions.hpp): those of the
+// daemon's robots (`partitions`) on the topics whose samples it admits by partition (`topics`).
+// Empty: every partition, every hk/ topic (a reader of every robot).
+struct WriterWatch {
+  std::vector<std::string> partitions;
+  std::vector<std::string> topics;
+};
+
 class DdsParticipant {
  public:
   // `identity` is who the participant is for DDS Security (plant, controller, monitor, operator;
   // for `robot`'s own identity, if there is one, plant-ROBOT or controller-ROBOT; $HK_IDENTITY
   // overrides it): a profile that enables security gets its certificate, key and signed
   // documents from security_dir() (security_files.hpp). Other profiles ignore it.
-  // `watched`: the partitions (robots) whose writers writer_partitions() records; a writer in
-  // none of them takes no room in that table, so writers elsewhere on the domain cannot fill
-  // it (with the secure profile only identities granted one of these robots can). Empty: every
-  // partition (a reader of every robot).
+  // `watch`: the writers writer_partitions() records; others take no room in that table, so
+  // writers elsewhere on the domain, or on topics the daemon does not read, cannot fill it (with
+  // the secure profile only identities granted one of these robots and topics can).
   // Throws std::runtime_error naming the profile, the file and the domain when Fast DDS refuses.
   DdsParticipant(int domain_id, const std::string& profile, const std::string& name,
                  const std::string& identity = "", const std::string& robot = "",
-                 const std::vector<std::string>& watched = {});
+                 const WriterWatch& watch = {});
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;
@@ -127,7 +134,8 @@ class DdsParticipant {
     void on_publisher_discovery(fdds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
     WriterPartitions writers{kMaxKnownWriters};
-    std::set<std::string, std::less<>> watched;  // empty: every partition
+    std::set<std::string, std::less<>> partitions;  // empty: every partition
+    std::set<std::string, std::less<>> topics;      // empty: every hk/ topic
   };
   Discovery discovery_;
   fdds::DomainParticipant* participant_ = nullptr;

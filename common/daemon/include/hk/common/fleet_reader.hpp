@@ -241,9 +241,11 @@ class FleetReader : private fdds::DataReaderListener {
         not_granted_.fetch_add(1, std::memory_order_relaxed);
         char who[kGuidTextSize];
         format_guid(writer, who);
-        log_.event_of(monotonic_ns(), robot, not_granted_kind_,
-                      "keyed '%s' from writer %s, which does not publish in its partition",
-                      log_excerpt(key).c_str(), who);
+        // One burst for the reader: the key is the sender's to choose, so a burst per named
+        // robot would let one writer multiply the lines by the fleet's size.
+        log_.event(monotonic_ns(), not_granted_kind_,
+                   "keyed '%s' from writer %s, which does not publish in its partition",
+                   log_excerpt(key).c_str(), who);
         continue;
       }
       admit(robot, writer);

@@ -76,6 +76,7 @@ class PlantNode {
     hk::SensorFrame frame;
     bool answered = false;  // lockstep: the current frame's answer has been applied
     bool retired = false;   // lockstep: left the run without its answer (--answer-timeout)
+    std::uint64_t dropped_answers = 0;  // lockstep: answers after its own, or after it retired
     std::uint64_t motor_frames = 0;
     hk::common::EventTimes safe_at, resumed_at;  // realtime: safe state entered, left
     std::int64_t first_answer_frame = -1;        // realtime: the frame of the first motor frame

@@ -7,18 +7,24 @@
 
 namespace hk::common {
 
+namespace {
+// Keeps of `known` only the partitions also in `partitions`: a record never widens.
+void narrow(std::vector<std::string>& known, const std::vector<std::string>& partitions) {
+  known.erase(std::remove_if(known.begin(), known.end(),
+                             [&](const std::string& p) {
+                               return std::find(partitions.begin(), partitions.end(), p) ==
+                                      partitions.end();
+                             }),
+              known.end());
+}
+}  // namespace
+
 bool WriterPartitions::discovered(const WriterGuid& writer,
                                   const std::vector<std::string>& partitions) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto found = writers_.find(writer);
   if (found != writers_.end()) {
-    std::vector<std::string>& known = found->second;
-    known.erase(std::remove_if(known.begin(), known.end(),
-                               [&](const std::string& p) {
-                                 return std::find(partitions.begin(), partitions.end(), p) ==
-                                        partitions.end();
-                               }),
-                known.end());
+    narrow(found->second, partitions);
     return true;
   }
   int of_participant = 0;
@@ -53,13 +59,7 @@ bool WriterPartitions::narrowed(const WriterGuid& writer,
   std::lock_guard<std::mutex> lock(mutex_);
   auto found = writers_.find(writer);
   if (found == writers_.end()) return false;
-  std::vector<std::string>& known = found->second;
-  known.erase(std::remove_if(known.begin(), known.end(),
-                             [&](const std::string& p) {
-                               return std::find(partitions.begin(), partitions.end(), p) ==
-                                      partitions.end();
-                             }),
-              known.end());
+  narrow(found->second, partitions);
   return true;
 }
 

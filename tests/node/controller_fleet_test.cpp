@@ -59,12 +59,56 @@ hk::node::ControllerNodeConfig realtime_config() {
   return c;
 }
 
-}  // namespace
-
-TEST_CASE("AFleetControllersThreadsDoNotGrowWithItsRobots", "[fleet][node]") {
+// As between processes: Fast DDS's intra-process delivery off.
+void no_intra_process_delivery() {
   eprosima::fastrtps::LibrarySettingsAttributes library;
   library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+}
+
+// A test plant of every robot of `fleet`: frame k of each at every tick of its own loop, until
+// `stop`; `last_sent` is the newest k.
+class TestPlant {
+ public:
+  TestPlant(DdsParticipant& p, const RobotRoster& fleet, double rate_hz)
+      : sensors_(p, hk::topics::kSensors, fleet.partitions(),
+                 hk::common::loop_writer_qos(1.0 / rate_hz, fleet.size())),
+        thread_([this, &fleet, rate_hz] { run(fleet, rate_hz); }) {}
+  ~TestPlant() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  std::uint64_t last_sent() const { return last_sent_; }
+
+ private:
+  void run(const RobotRoster& fleet, double rate_hz) {
+    hk::SensorFrame f;
+    f.wire_version(hk::WIRE_VERSION_CURRENT);
+    f.motor_count(2);
+    f.x(std::vector<double>(2, 0.0));
+    hk::common::FixedRateLoop loop(rate_hz);
+    for (std::uint64_t seq = 1; !stop_; ++seq) {
+      loop.wait_next();
+      for (int i = 0; i < fleet.size(); ++i) {
+        f.robot(fleet.name(i));
+        f.seq(seq);
+        f.x()[0] = 0.01 * static_cast<double>(i);
+        sensors_.write(f);
+      }
+      last_sent_ = seq;
+    }
+  }
+  hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> sensors_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> last_sent_{0};
+  std::thread thread_;
+};
+
+}  // namespace
+
+TEST_CASE("AFleetControllersThreadsDoNotGrowWithItsRobots", "[fleet][node]") {
+  no_intra_process_delivery();
   DdsParticipant participant(test_domain(), "default", "test-fleet-threads");
   const auto config = realtime_config();
   auto threads_with = [&](const char* robots) {
@@ -80,9 +124,7 @@ TEST_CASE("AFleetControllersThreadsDoNotGrowWithItsRobots", "[fleet][node]") {
 }
 
 TEST_CASE("TheSharedTelemetryThreadAnswersEveryRobotsParameterRequests", "[fleet][node]") {
-  eprosima::fastrtps::LibrarySettingsAttributes library;
-  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  no_intra_process_delivery();
   const int domain = test_domain();
   DdsParticipant controller_side(domain, "default", "test-fleet-controller");
   DdsParticipant plant_side(domain, "default", "test-fleet-plant");
@@ -91,32 +133,13 @@ TEST_CASE("TheSharedTelemetryThreadAnswersEveryRobotsParameterRequests", "[fleet
   config.steps = 150;
   hk::node::ControllerNode node(config, fleet, controller_side);
 
-  hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> sensors(
-      plant_side, hk::topics::kSensors, fleet.partitions(),
-      hk::common::loop_writer_qos(0.02, fleet.size()));
   hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType> params(
       plant_side, hk::topics::kParams, fleet.partitions(),
       hk::common::params_writer_qos(fleet.size()));
   hk::common::TopicReader<hk::ParameterStatus, hk::ParameterStatusPubSubType> statuses(
       plant_side, hk::topics::kParamStatus, fleet.partitions(), hk::common::params_reader_qos());
 
-  std::atomic<bool> stop{false};
-  std::thread plant([&] {
-    hk::SensorFrame f;
-    f.wire_version(hk::WIRE_VERSION_CURRENT);
-    f.motor_count(2);
-    f.x(std::vector<double>(2, 0.0));
-    hk::common::FixedRateLoop loop(50);
-    for (std::uint64_t seq = 1; !stop; ++seq) {
-      loop.wait_next();
-      for (int i = 0; i < fleet.size(); ++i) {
-        f.robot(fleet.name(i));
-        f.seq(seq);
-        f.x()[0] = 0.01 * static_cast<double>(i);
-        sensors.write(f);
-      }
-    }
-  });
+  TestPlant plant(plant_side, fleet, config.rate_hz);
   std::thread requests([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     for (int i = 0; i < fleet.size(); ++i) {
@@ -131,8 +154,7 @@ TEST_CASE("TheSharedTelemetryThreadAnswersEveryRobotsParameterRequests", "[fleet
     }
   });
   node.run();
-  stop = true;
-  plant.join();
+  plant.stop();
   requests.join();
 
   // Every robot answered its own request, with its own value, on its own key.
@@ -163,9 +185,7 @@ TEST_CASE("TheSharedTelemetryThreadAnswersEveryRobotsParameterRequests", "[fleet
 // so its frames arrive just as the controller ticks (some a period late, the one before lost).
 // The controller moves its ticks half a period after the frames' arrival, and answers nearly all.
 TEST_CASE("ARealtimeFleetControllerTicksOffThePlantsPhase", "[fleet][node]") {
-  eprosima::fastrtps::LibrarySettingsAttributes library;
-  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  no_intra_process_delivery();
   const int domain = test_domain();
   DdsParticipant controller_side(domain, "default", "test-phase-controller");
   DdsParticipant plant_side(domain, "default", "test-phase-plant");
@@ -173,30 +193,11 @@ TEST_CASE("ARealtimeFleetControllerTicksOffThePlantsPhase", "[fleet][node]") {
   auto config = realtime_config();
   config.steps = 200;
   hk::node::ControllerNode node(config, fleet, controller_side);
-  hk::common::TopicWriter<hk::SensorFrame, hk::SensorFramePubSubType> sensors(
-      plant_side, hk::topics::kSensors, fleet.partitions(),
-      hk::common::loop_writer_qos(0.02, fleet.size()));
   hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> motors(
       plant_side, hk::topics::kMotors, fleet.partitions(), hk::common::loop_reader_qos(64));
 
   std::atomic<bool> stop{false};
-  std::atomic<std::uint64_t> last_sent{0};
-  std::thread plant([&] {
-    hk::SensorFrame f;
-    f.wire_version(hk::WIRE_VERSION_CURRENT);
-    f.motor_count(2);
-    f.x(std::vector<double>(2, 0.0));
-    hk::common::FixedRateLoop loop(config.rate_hz);
-    for (std::uint64_t seq = 1; !stop; ++seq) {
-      loop.wait_next();
-      for (int i = 0; i < fleet.size(); ++i) {
-        f.robot(fleet.name(i));
-        f.seq(seq);
-        sensors.write(f);
-      }
-      last_sent = seq;
-    }
-  });
+  TestPlant plant(plant_side, fleet, config.rate_hz);  // its loop starts with the node's
   std::map<std::string, std::set<std::uint64_t>> answered;
   std::thread answers([&] {
     hk::MotorFrame m;
@@ -206,9 +207,9 @@ TEST_CASE("ARealtimeFleetControllerTicksOffThePlantsPhase", "[fleet][node]") {
     }
   });
   node.run();
-  const std::uint64_t sent = last_sent;
+  const std::uint64_t sent = plant.last_sent();
+  plant.stop();
   stop = true;
-  plant.join();
   answers.join();
 
   CHECK(node.stats()["rephases"] == 1);  // once, at the first frames: never again in a steady run

@@ -105,6 +105,24 @@ class TestPlant {
   std::thread thread_;
 };
 
+// A realtime fleet controller of `robots` that ends after `steps` answers of every robot, and
+// the participant of the test's plant and operator beside it.
+struct FleetOnDds {
+  FleetOnDds(const char* robots, std::uint64_t steps)
+      : fleet(roster_of(robots)), config(with_steps(steps)), node(config, fleet, controller_side) {}
+  static hk::node::ControllerNodeConfig with_steps(std::uint64_t steps) {
+    auto c = realtime_config();
+    c.steps = steps;
+    return c;
+  }
+  bool intra_process_off = (no_intra_process_delivery(), true);
+  DdsParticipant controller_side{test_domain(), "default", "test-fleet-controller"};
+  DdsParticipant plant_side{test_domain(), "default", "test-fleet-plant"};
+  const RobotRoster fleet;
+  const hk::node::ControllerNodeConfig config;
+  hk::node::ControllerNode node;
+};
+
 }  // namespace
 
 TEST_CASE("AFleetControllersThreadsDoNotGrowWithItsRobots", "[fleet][node]") {
@@ -124,14 +142,10 @@ TEST_CASE("AFleetControllersThreadsDoNotGrowWithItsRobots", "[fleet][node]") {
 }
 
 TEST_CASE("TheSharedTelemetryThreadAnswersEveryRobotsParameterRequests", "[fleet][node]") {
-  no_intra_process_delivery();
-  const int domain = test_domain();
-  DdsParticipant controller_side(domain, "default", "test-fleet-controller");
-  DdsParticipant plant_side(domain, "default", "test-fleet-plant");
-  const RobotRoster fleet = roster_of("fleet:16");
-  auto config = realtime_config();
-  config.steps = 150;
-  hk::node::ControllerNode node(config, fleet, controller_side);
+  FleetOnDds f("fleet:16", 150);
+  const RobotRoster& fleet = f.fleet;
+  DdsParticipant& plant_side = f.plant_side;
+  hk::node::ControllerNode& node = f.node;
 
   hk::common::TopicWriter<hk::ParameterUpdate, hk::ParameterUpdatePubSubType> params(
       plant_side, hk::topics::kParams, fleet.partitions(),
@@ -139,7 +153,7 @@ TEST_CASE("TheSharedTelemetryThreadAnswersEveryRobotsParameterRequests", "[fleet
   hk::common::TopicReader<hk::ParameterStatus, hk::ParameterStatusPubSubType> statuses(
       plant_side, hk::topics::kParamStatus, fleet.partitions(), hk::common::params_reader_qos());
 
-  TestPlant plant(plant_side, fleet, config.rate_hz);
+  TestPlant plant(plant_side, fleet, f.config.rate_hz);
   std::thread requests([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     for (int i = 0; i < fleet.size(); ++i) {
@@ -185,19 +199,15 @@ TEST_CASE("TheSharedTelemetryThreadAnswersEveryRobotsParameterRequests", "[fleet
 // so its frames arrive just as the controller ticks (some a period late, the one before lost).
 // The controller moves its ticks half a period after the frames' arrival, and answers nearly all.
 TEST_CASE("ARealtimeFleetControllerTicksOffThePlantsPhase", "[fleet][node]") {
-  no_intra_process_delivery();
-  const int domain = test_domain();
-  DdsParticipant controller_side(domain, "default", "test-phase-controller");
-  DdsParticipant plant_side(domain, "default", "test-phase-plant");
-  const RobotRoster fleet = roster_of("fleet:8");
-  auto config = realtime_config();
-  config.steps = 200;
-  hk::node::ControllerNode node(config, fleet, controller_side);
+  FleetOnDds f("fleet:8", 200);
+  const RobotRoster& fleet = f.fleet;
+  DdsParticipant& plant_side = f.plant_side;
+  hk::node::ControllerNode& node = f.node;
   hk::common::TopicReader<hk::MotorFrame, hk::MotorFramePubSubType> motors(
       plant_side, hk::topics::kMotors, fleet.partitions(), hk::common::loop_reader_qos(64));
 
   std::atomic<bool> stop{false};
-  TestPlant plant(plant_side, fleet, config.rate_hz);  // its loop starts with the node's
+  TestPlant plant(plant_side, fleet, f.config.rate_hz);  // its loop starts with the node's
   std::map<std::string, std::set<std::uint64_t>> answered;
   std::thread answers([&] {
     hk::MotorFrame m;

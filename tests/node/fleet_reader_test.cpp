@@ -337,11 +337,14 @@ TEST_CASE("InventedKeysBeyondTheReadersInstancesNeverDisplaceARobotHeardFrom", "
   }
   const int instances = hk::common::kMaxFleetRobots + hk::common::kPinnedReaderSpareInstances;
   REQUIRE(eventually([&] { return heard.counters().other_robots >= instances - 1u; }));
-  for (std::uint64_t k = 1; k <= 5; ++k) {
-    auto f = frame("victim", k);
+  // Best effort, behind a flood still being refused: paced, and new frames until five more
+  // arrive (a displaced instance would admit none).
+  std::uint64_t seq = 1;
+  REQUIRE(eventually([&] {
+    auto f = frame("victim", seq++);
     REQUIRE(writer.write(f));
-  }
-  REQUIRE(eventually([&] { return heard.counters().admitted == 6; }));
+    return heard.counters().admitted >= 6;
+  }));
   CHECK_FALSE(heard.counters().instances_spent);
   CHECK(heard.counters().other_robots == instances - 1u);  // the rest never reached it
   // The reader that heard the flood first: invented keys took all its instances.

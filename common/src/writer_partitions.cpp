@@ -7,24 +7,11 @@
 
 namespace hk::common {
 
-namespace {
-// Keeps of `known` only the partitions also in `partitions`: a record never widens.
-void narrow(std::vector<std::string>& known, const std::vector<std::string>& partitions) {
-  known.erase(std::remove_if(known.begin(), known.end(),
-                             [&](const std::string& p) {
-                               return std::find(partitions.begin(), partitions.end(), p) ==
-                                      partitions.end();
-                             }),
-              known.end());
-}
-}  // namespace
-
 bool WriterPartitions::discovered(const WriterGuid& writer,
                                   const std::vector<std::string>& partitions) {
   std::lock_guard<std::mutex> lock(mutex_);
-  auto found = writers_.find(writer);
-  if (found != writers_.end()) {
-    narrow(found->second, partitions);
+  if (writers_.count(writer) != 0) {
+    narrow_locked(writer, partitions);
     return true;
   }
   int of_participant = 0;
@@ -34,13 +21,29 @@ bool WriterPartitions::discovered(const WriterGuid& writer,
     ++refused_;
     return false;
   }
-  writers_.emplace(writer, partitions);
+  std::vector<std::string> kept;
+  bool any_robot = false;
+  for (const std::string& p : partitions) {
+    if (!is_robot_name(p) || std::find(kept.begin(), kept.end(), p) != kept.end()) continue;
+    any_robot = true;
+    const auto count = of_robot_.find(p);
+    if (count == of_robot_.end() || count->second < kMaxPerRobot) kept.push_back(p);
+  }
+  if (any_robot && kept.empty()) {
+    ++refused_;
+    return false;
+  }
+  for (const std::string& p : kept) ++of_robot_[p];
+  writers_.emplace(writer, std::move(kept));
   return true;
 }
 
 void WriterPartitions::removed(const WriterGuid& writer) {
   std::lock_guard<std::mutex> lock(mutex_);
-  writers_.erase(writer);
+  const auto found = writers_.find(writer);
+  if (found == writers_.end()) return;
+  for (const std::string& p : found->second) forget(p);
+  writers_.erase(found);
 }
 
 bool WriterPartitions::admits(const WriterGuid& writer, std::string_view robot) const {
@@ -57,10 +60,26 @@ bool WriterPartitions::admits(const WriterGuid& writer, std::string_view robot) 
 bool WriterPartitions::narrowed(const WriterGuid& writer,
                                 const std::vector<std::string>& partitions) {
   std::lock_guard<std::mutex> lock(mutex_);
-  auto found = writers_.find(writer);
+  return narrow_locked(writer, partitions);
+}
+
+// Keeps of a known writer's record only the partitions also in `partitions`: it never widens.
+bool WriterPartitions::narrow_locked(const WriterGuid& writer,
+                                     const std::vector<std::string>& partitions) {
+  const auto found = writers_.find(writer);
   if (found == writers_.end()) return false;
-  narrow(found->second, partitions);
+  auto& known = found->second;
+  const auto gone = std::remove_if(known.begin(), known.end(), [&](const std::string& p) {
+    return std::find(partitions.begin(), partitions.end(), p) == partitions.end();
+  });
+  for (auto p = gone; p != known.end(); ++p) forget(*p);
+  known.erase(gone, known.end());
   return true;
+}
+
+void WriterPartitions::forget(const std::string& robot) {
+  const auto count = of_robot_.find(robot);
+  if (count != of_robot_.end() && --count->second == 0) of_robot_.erase(count);
 }
 
 std::size_t WriterPartitions::size() const {
@@ -71,6 +90,15 @@ std::size_t WriterPartitions::size() const {
 std::uint64_t WriterPartitions::refused_writers() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return refused_;
+}
+
+std::string WriterPartitions::refusal_note() const {
+  const std::uint64_t refused = refused_writers();
+  if (refused == 0) return "";
+  return "; " + std::to_string(refused) +
+         " writers were refused by the bounds of the table of writers (per robot " +
+         std::to_string(kMaxPerRobot) + ", per participant " + std::to_string(kMaxPerParticipant) +
+         ", " + std::to_string(capacity_) + " in all)";
 }
 
 }  // namespace hk::common

@@ -28,7 +28,7 @@ std::unique_ptr<RobotBody> make_robot(const PlantConfig& config, OdeWorld& world
   }
   if (config.robot == Robot::kSnake) {
     return std::make_unique<SnakeRobot>(world, config.snake_segments, config.snake_axes, 0.0, 0.0,
-                                        ground);
+                                        ground, false, config.snake_torque_Nm);
   }
   return std::make_unique<SphereRobot>(
       world, std::array<double, 3>{0.0, 0.0, ground + kSphereDiameter_m / 2}, config.sensors,

@@ -89,6 +89,10 @@ void validate(const PlantConfig& config) {
     throw std::invalid_argument("sensor noise must be in [0, 1], got " +
                                 std::to_string(config.sensor_noise));
   }
+  if (!(config.snake_torque_Nm >= 0.1 && config.snake_torque_Nm <= 10.0)) {
+    throw std::invalid_argument("snake servo torque must be in [0.1, 10] N m, got " +
+                                std::to_string(config.snake_torque_Nm));
+  }
   if (!(config.shell_damping_Nms >= 0.0 && config.shell_damping_Nms <= 10.0)) {
     throw std::invalid_argument("shell damping must be in [0, 10] N m s, got " +
                                 std::to_string(config.shell_damping_Nms));

@@ -20,7 +20,7 @@ const SurfaceMaterial kIsotropic{0.5, 0.0, 0.0, 1e-3};
 }  // namespace
 
 SnakeRobot::SnakeRobot(OdeWorld& world, int segments, int axes, double x_m, double y_m,
-                       double ground_z_m, bool isotropic_skin)
+                       double ground_z_m, bool isotropic_skin, double max_torque_Nm)
     : axes_(axes) {
   const double z = ground_z_m + 0.5 * kHeight_m;
   const double head_x = x_m + 0.5 * (segments - 1) * kSpacing_m;
@@ -45,7 +45,7 @@ SnakeRobot::SnakeRobot(OdeWorld& world, int segments, int axes, double x_m, doub
       dJointSetHingeAxis(joint, 0, 0, 1);
       dJointSetHingeParam(joint, dParamLoStop, -kStop_rad);
       dJointSetHingeParam(joint, dParamHiStop, kStop_rad);
-      dJointSetHingeParam(joint, dParamFMax, kSnakeServoMaxTorque_Nm);
+      dJointSetHingeParam(joint, dParamFMax, max_torque_Nm);
     } else {
       joint = dJointCreateUniversal(world.world(), nullptr);
       dJointAttach(joint, segments_[j], segments_[j + 1]);
@@ -55,7 +55,7 @@ SnakeRobot::SnakeRobot(OdeWorld& world, int segments, int axes, double x_m, doub
       for (int p : {dParamLoStop, dParamLoStop2}) dJointSetUniversalParam(joint, p, -kStop_rad);
       for (int p : {dParamHiStop, dParamHiStop2}) dJointSetUniversalParam(joint, p, kStop_rad);
       for (int p : {dParamFMax, dParamFMax2}) {
-        dJointSetUniversalParam(joint, p, kSnakeServoMaxTorque_Nm);
+        dJointSetUniversalParam(joint, p, max_torque_Nm);
       }
     }
     joints_.push_back(joint);

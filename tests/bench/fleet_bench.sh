@@ -42,10 +42,10 @@ plants = [json.load(open(f)) for f in sorted(glob.glob(os.path.join(case, "plant
 controllers = [json.load(open(f)) for f in sorted(glob.glob(os.path.join(case, "controller*.json")))]
 robots_p = [r for p in plants for r in per_robot(p)]
 robots_c = [r for c in controllers for r in per_robot(c)]
-frames = max(p["frames"] for p in plants)
+frames = max([p["frames"] for p in plants] or [1])  # a daemon that died wrote no stats
 plant_misses = sum(r["deadline_misses"] for r in robots_p)
 controller_misses = sum(max(0, r["deadline_misses"] - 1) for r in robots_c)
-answered = sorted(r["steps"] / frames for r in robots_c)
+answered = sorted(r["steps"] / frames for r in robots_c) or [0.0]
 cpu = rss = 0.0
 daemons = {}
 for name in sorted(os.path.basename(f)[:-5] for f in glob.glob(os.path.join(case, "*.time"))):
@@ -57,19 +57,27 @@ for name in sorted(os.path.basename(f)[:-5] for f in glob.glob(os.path.join(case
     d["processes"] += 1
     d["cpu_percent"] = round(d["cpu_percent"] + 100 * c / w, 1)
     d["rss_mb"] = round(d["rss_mb"] + r, 1)
-monitor = json.load(open(os.path.join(case, "m", "monitor.json")))
+monitor_json = os.path.join(case, "m", "monitor.json")
+monitor = json.load(open(monitor_json)) if os.path.exists(monitor_json) else {"robots": {}}
 seen = monitor["robots"].values()
-loop_p99 = max([p.get("loop_p99_us", 0) for p in plants] + [c.get("loop_p99_us", 0) for c in controllers])
+loop_p99 = max([p.get("loop_p99_us", 0) for p in plants] + [c.get("loop_p99_us", 0) for c in controllers] + [0])
 misses = plant_misses + controller_misses
-holds = misses == 0 and len(robots_c) == robots and answered[0] >= 0.95
+# Daemons that exited with an error, and those that Fast DDS 2.9.1's lease assertion aborted
+# (README: "Fast DDS 2.9.1's lease assertion").
+exits = os.path.join(case, "exits")
+failed_daemons = len(open(exits).read().split("\n")) - 1 if os.path.exists(exits) else 0
+known_abort = "check_remote_participant_liveliness"
+lease_aborts = sum(known_abort in open(f, errors="replace").read()
+                   for f in glob.glob(os.path.join(case, "*.log")))
+holds = misses == 0 and len(robots_c) == robots and answered[0] >= 0.95 and failed_daemons == 0
 print(json.dumps({
     "robots": robots, "kind": kind, "rate_hz": 50, "robot": "sphere", "seconds": seconds,
     "participants": len(plants) + len(controllers) + 1,
     "deadline_misses": misses, "plant_deadline_misses": plant_misses,
     "controller_deadline_misses": controller_misses,
     "loop_p99_us": loop_p99,
-    "plant_loop_p99_us": max(p.get("loop_p99_us", 0) for p in plants),
-    "controller_loop_p99_us": max(c.get("loop_p99_us", 0) for c in controllers),
+    "plant_loop_p99_us": max([p.get("loop_p99_us", 0) for p in plants] or [0]),
+    "controller_loop_p99_us": max([c.get("loop_p99_us", 0) for c in controllers] or [0]),
     "cpu_percent": round(cpu, 1), "rss_mb": round(rss, 1),
     "cpu_percent_per_robot": round(cpu / robots, 2),
     "daemons": daemons,
@@ -78,6 +86,7 @@ print(json.dumps({
     "monitor_robots_seen": len(monitor["robots"]),
     "monitor_missed_frames": sum(r["missed_sensor_frames"] + r["missed_motor_frames"] for r in seen),
     "monitor_states_min": min((r.get("state_samples", 0) for r in seen), default=0),
+    "failed_daemons": failed_daemons, "lease_aborts": lease_aborts,
     "holds": holds}))
 PY
 }
@@ -104,8 +113,9 @@ run_fleet() {
   /usr/bin/time -f "%U %S %M %e" -o "$case/plant.time" "$build/plant/hk-plant" --robot sphere \
     --robots fleet:$robots --frames $frames --domain $domain --realtime-priority \
     --stats-json "$case/plant.json" \
-    2> "$case/plant.log"
-  wait $controller $monitor
+    2> "$case/plant.log" || echo "plant $?" >> "$case/exits"
+  wait $controller || echo "controller $?" >> "$case/exits"
+  wait $monitor || echo "monitor $?" >> "$case/exits"
   summarise "$case" $robots fleet $seconds
 }
 
@@ -130,7 +140,7 @@ run_pairs() {
       2> "$case/plant$i.log" &
     pids+=($!)
   done
-  wait "${pids[@]}" $monitor
+  for pid in "${pids[@]}" $monitor; do wait $pid || echo "$pid $?" >> "$case/exits"; done
   summarise "$case" $robots pairs $seconds
 }
 

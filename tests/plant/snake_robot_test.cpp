@@ -114,6 +114,34 @@ TEST_CASE("TheSnakeIsValidatedWithItsJointSensors", "[plant][snake]") {
   sphere.sensors = hk::plant::SensorSet::kJointAngles;
   CHECK_THROWS_AS(hk::plant::validate(sphere), std::invalid_argument);
   CHECK_NOTHROW(hk::plant::validate(snake(21, 2)));
+  for (double bad : {0.05, 10.5, -1.0}) {
+    c = snake();
+    c.snake_torque_Nm = bad;
+    CHECK_THROWS_AS(hk::plant::validate(c), std::invalid_argument);
+  }
+}
+
+TEST_CASE("AWeakerServoYieldsMoreToTheGround", "[plant][snake]") {
+  // The servos' torque limit (--snake-torque) is what lets the ground and the body push back on a
+  // long chain: 10 s of the travelling wave, followed less closely with a tenth of the torque.
+  const auto mean_error = [](double torque_Nm) {
+    PlantConfig c = snake(21);
+    c.snake_torque_Nm = torque_Nm;
+    Plant plant(c);
+    std::vector<double> y(static_cast<std::size_t>(plant.motors())), x(y.size());
+    double error = 0;
+    for (int i = 0; i < 1000; ++i) {
+      wave(0.01 * i, plant.motors(), y.data());
+      plant.set_motors(y.data(), y.size());
+      plant.step();
+      plant.sense(x.data());
+      for (std::size_t k = 0; k < x.size(); ++k) error += std::abs(x[k] - y[k]);
+    }
+    return error / (1000.0 * x.size());
+  };
+  const double strong = mean_error(2.5), weak = mean_error(0.25);
+  INFO("mean servo error: " << strong << " at 2.5 N m, " << weak << " at 0.25 N m");
+  CHECK(weak > 2 * strong);
 }
 
 TEST_CASE("TheStraightSnakeStaysOnItsBellyUnderMotorNoise", "[plant][snake]") {

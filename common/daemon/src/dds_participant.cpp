@@ -170,7 +170,7 @@ void DdsParticipant::Discovery::on_publisher_discovery(
   // Only the topics of the wire contract: other writers on the domain take no room.
   const std::string topic = info.info.topicName().to_string();
   if (topic.rfind("hk/", 0) != 0 || (!topics.empty() && topics.count(topic) == 0)) return;
-  const std::vector<std::string> names = info.info.m_qos.m_partition.names();
+  std::vector<std::string> names = info.info.m_qos.m_partition.names();
   // A QoS change only narrows a known writer's record (writer_partitions.hpp), whatever its new
   // partitions, and never records an unknown one; a new writer is recorded only if it writes for
   // one of the watched robots.
@@ -178,10 +178,12 @@ void DdsParticipant::Discovery::on_publisher_discovery(
     writers.narrowed(guid, names);
     return;
   }
-  if (!partitions.empty() && std::none_of(names.begin(), names.end(), [this](const std::string& p) {
-        return partitions.count(p) != 0;
-      })) {
-    return;
+  if (!partitions.empty()) {
+    // Only the watched robots: a fleet writer's other robots take no room in their quotas.
+    names.erase(std::remove_if(names.begin(), names.end(),
+                               [this](const std::string& p) { return partitions.count(p) == 0; }),
+                names.end());
+    if (names.empty()) return;
   }
   writers.discovered(guid, names);
 }

@@ -250,9 +250,10 @@ class MonitorLoop {
       case Admission::kOutsidePartition:
         rejections_.event(now, "sample outside its robot's partition",
                           "a sample of robot %s from writer %s, which does not publish in that "
-                          "robot's partition",
+                          "robot's partition%s",
                           hk::common::log_excerpt(robot).c_str(),
-                          hk::common::guid_text(writer).c_str());
+                          hk::common::guid_text(writer).c_str(),
+                          participant_.writer_partitions().refusal_note().c_str());
         return false;
       default:
         return false;

@@ -48,6 +48,10 @@ void add_plant_flags(CLI::App& app, PlantFlags& w, PlantNodeConfig& c) {
                  "snake: axes per joint: 1 (bends in the ground's plane) or 2 (also lifts)")
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
+  app.add_option("--snake-torque", w.plant.snake_torque_Nm,
+                 "snake: a servo's largest torque in N m (ours: the paper gives none)")
+      ->check(CLI::Range(0.1, 10.0))
+      ->capture_default_str();
   app.add_option("--motor-deadline", c.motor_deadline_s,
                  "realtime: seconds without a motor frame before the safe state (0: five "
                  "control periods)")

@@ -29,6 +29,7 @@ struct PlantConfig {
   double basin_curvature = 0.05;   // basin: k of z = k r^2, 1/m (terrain.hpp)
   int snake_segments = 11;         // snake: segments (snake_robot.hpp)
   int snake_axes = 1;              // snake: joint axes per joint, 1 or 2
+  double snake_torque_Nm = 2.5;    // snake: a servo's largest torque (snake_robot.hpp)
 };
 
 // Word -> choice.
@@ -49,7 +50,8 @@ std::string to_string(Environment environment);
 // 0 <= sensor_noise <= 1; 0 <= shell_damping_Nms <= 10; 0.01 <= basin_curvature <= 0.12 (up to
 // 0.12 the bowl's centre of curvature at the bottom, 1 / (2 k), stays above a sphere on its rim at
 // r = 5 m: paraboloid_basin.hpp's closest point is unique there); the snake senses its joint
-// angles only ('joint'), with 3 to 21 segments and 1 or 2 axes per joint.
+// angles only ('joint'), with 3 to 21 segments, 1 or 2 axes per joint
+// and 0.1 <= snake_torque_Nm <= 10.
 void validate(const PlantConfig& config);
 
 }  // namespace hk::plant

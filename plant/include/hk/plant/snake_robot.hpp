@@ -13,8 +13,8 @@
 //             lifts (2 (N - 1) motors: N = 11 gives 20).
 //   motors  y_k in [-1, 1]: target angle y_k * 1.0 rad of joint axis k (k = joint * axes + axis),
 //           held by an angle servo: the joint motor's velocity 20 (target - angle) rad/s, at most
-//           4 rad/s, with torque at most 2.5 N m (limited: the servo yields to the ground); stops
-//           at +-1.2 rad
+//           4 rad/s, with torque at most 2.5 N m (the plant's --snake-torque; limited: the servo
+//           yields to the ground); stops at +-1.2 rad
 //   sensors x_k = measured angle of joint axis k / 1.0 rad (what the lpzrobots snakes read)
 // Skin: anisotropic friction like a snake's scales: along a segment mu 0.1, across 1.0 (times
 // the ground's 0.8), so that a travelling wave of bending pushes the body forward (lateral
@@ -41,8 +41,9 @@ class SnakeRobot : public RobotBody {
   // Preconditions: kSnakeSegmentsMin <= segments <= kSnakeSegmentsMax, axes 1 or 2 (validated by
   // PlantConfig). The head at +x, the chain along x centred on (x, y), resting on ground_z.
   // isotropic_skin: the same friction in every direction (for the test of the mechanism).
+  // max_torque_Nm: a servo's largest torque, > 0.
   SnakeRobot(OdeWorld& world, int segments, int axes, double x_m, double y_m, double ground_z_m,
-             bool isotropic_skin = false);
+             bool isotropic_skin = false, double max_torque_Nm = kSnakeServoMaxTorque_Nm);
 
   int motors() const override { return static_cast<int>(targets_.size()); }
   int sensors() const override { return motors(); }

@@ -244,8 +244,8 @@ class FleetReader : private fdds::DataReaderListener {
         // One burst for the reader: the key is the sender's to choose, so a burst per named
         // robot would let one writer multiply the lines by the fleet's size.
         log_.event(monotonic_ns(), not_granted_kind_,
-                   "keyed '%s' from writer %s, which does not publish in its partition",
-                   log_excerpt(key).c_str(), who);
+                   "keyed '%s' from writer %s, which does not publish in its partition%s",
+                   log_excerpt(key).c_str(), who, partitions_.refusal_note().c_str());
         continue;
       }
       admit(robot, writer);

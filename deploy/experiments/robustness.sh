@@ -7,7 +7,8 @@
 #   the sphere controlled at 100 Hz, the authors' rate (control interval 1, twice the frames);
 #   the sphere's shell damping halved and doubled, and the basin's curvature halved and doubled
 #   (constants of ours that the paper does not give);
-#   the snake with two axes per joint (20 motors), and with 7 and 15 segments.
+#   the snake with two axes per joint (20 motors), with 7, 15 and 21 segments (20 joints), and
+#   its servos' torque halved and doubled.
 # Writes out/experiments/robustness/ID/VARIANT/seeds.json and out/experiments/robustness.md;
 # --update-readme also the README's block between <!-- robustness:begin --> and
 # <!-- robustness:end -->. About half an hour for 5 seeds on 2 cores.
@@ -80,6 +81,12 @@ for f in "$root"/deploy/scenarios/*.toml; do
     variant "$id" two-axes "two axes per joint (20 motors)" --set plant.snake-axes=2
     variant "$id" segments-7 "7 segments (6 joints)" --set plant.segments=7
     variant "$id" segments-15 "15 segments (14 joints)" --set plant.segments=15
+    variant "$id" segments-21 "21 segments (20 joints, 20 motors)" --set plant.segments=21
+    torque=$(value "$f" plant snake-torque 2.5)
+    variant "$id" torque-half "servo torque $(times "$torque" 0.5) N m" \
+      --set "plant.snake-torque=$(times "$torque" 0.5)"
+    variant "$id" torque-double "servo torque $(times "$torque" 2) N m" \
+      --set "plant.snake-torque=$(times "$torque" 2)"
   fi
   [ "$robot" = sphere ] || continue
   variant "$id" 100-hz "controlled at 100 Hz for the same time" \

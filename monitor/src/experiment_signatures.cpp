@@ -418,9 +418,10 @@ std::vector<Signature> collective_modes(const std::string& dir, const SignatureO
        "in those wave modes, weighted by length: the median window's share of the joints' "
        "variance carried by the first two principal components, minus the same for the joints "
        "each shifted in time (their spectra kept, their coupling gone)"},
-      {"travel_m", largest_distance_from_start(pose), 1.3, true,
-       "largest distance of the middle segment from its start: the body travels (with the motor "
-       "noise alone it creeps head first, about 1 m in 10 minutes)"},
+      {"travel_m", largest_distance_from_start(pose), 0.8, true,
+       "largest distance of the middle segment from its start: the body travels (learning off, "
+       "with the same motor noise, 0.07 to 0.22 m in 10 minutes; with noise as strong as the "
+       "learnt motion, 0.3 to 0.55 m)"},
       {"third_model_direction_learnt_at_step", learnt, 0.5 * step.back(), false,
        "first step at which A's third singular value exceeds 0.4 (the whole run when never): "
        "the model has learnt a third direction of the body's response; against babbling, "

@@ -24,7 +24,16 @@ SnakeRobot::SnakeRobot(OdeWorld& world, int segments, int axes, double x_m, doub
     : axes_(axes) {
   const double z = ground_z_m + 0.5 * kHeight_m;
   const double head_x = x_m + 0.5 * (segments - 1) * kSpacing_m;
-  for (int i = 0; i < segments; ++i) {
+  // The middle segment is created last: ODE's quick-step orders its constraint rows by the
+  // world's list of bodies, whose first is the last created, and its iterations leave a bias
+  // along that order. Created head to tail, the straight chain crept head first under motor
+  // noise alone (0.24 m in 5 min; tail to head, as far tail first; ODE's exact dWorldStep, 0.002
+  // m). From the middle, the two halves are swept in opposite directions and the biases cancel
+  // (0.02 m; tested).
+  segments_.resize(static_cast<std::size_t>(segments));
+  const int middle = segments / 2;
+  for (int n = 0; n < segments; ++n) {
+    const int i = n < middle ? n : (n + 1 < segments ? n + 1 : middle);
     const dBodyID body = dBodyCreate(world.world());
     dMass mass;
     dMassSetBoxTotal(&mass, kMass_kg, kLength_m, kWidth_m, kHeight_m);
@@ -33,7 +42,7 @@ SnakeRobot::SnakeRobot(OdeWorld& world, int segments, int axes, double x_m, doub
     const dGeomID geom = dCreateBox(world.space(), kLength_m, kWidth_m, kHeight_m);
     dGeomSetBody(geom, body);
     OdeWorld::set_material(geom, isotropic_skin ? kIsotropic : kScales);
-    segments_.push_back(body);
+    segments_[static_cast<std::size_t>(i)] = body;
   }
   for (int j = 0; j + 1 < segments; ++j) {
     const double joint_x = head_x - (j + 0.5) * kSpacing_m;

@@ -321,9 +321,10 @@ TEST_CASE("SnakeSignaturesNeedAHeldWaveTravelAndAnEarlyModel", "[monitor][signat
   CHECK(holds);
   CHECK(value_of(good, "activity_emerges", &holds) > 10);
   CHECK(holds);
-  // As active, each joint on its own, barely moving, the model never learning a third direction.
-  const auto babbling = experiment_signatures("snake-collective-modes",
-                                              snake_records("snake_noise", false, 1, 1 << 30), {});
+  // As active, each joint on its own, moving as far as strong babbling does (0.5 m), the model
+  // never learning a third direction.
+  const auto babbling = experiment_signatures(
+      "snake-collective-modes", snake_records("snake_noise", false, 0.5, 1 << 30), {});
   for (const char* name :
        {"longest_held_mode_s", "held_phase_locking", "wave_time_s", "wave_leading_share_excess",
         "travel_m", "third_model_direction_learnt_at_step"}) {

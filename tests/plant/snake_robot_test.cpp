@@ -144,13 +144,18 @@ TEST_CASE("AWeakerServoYieldsMoreToTheGround", "[plant][snake]") {
   CHECK(weak > 2 * strong);
 }
 
-TEST_CASE("TheStraightSnakeStaysOnItsBellyUnderMotorNoise", "[plant][snake]") {
+TEST_CASE("TheStraightSnakeStaysOnItsBellyAndInPlaceUnderMotorNoise", "[plant][snake]") {
   // Five minutes of small random targets (0.05 rad, the controller's motor noise with learning
   // off): every segment's vertical axis stays within 10 degrees of the world's. A chain of round
   // segments (capsules, the first version) rolled over sideways like a log under this noise.
+  // And the body stays where it is: noise without a wave moves it nowhere in particular. Created
+  // head to tail, quick-step's constraint order made it creep head first (0.23 to 0.24 m in three
+  // seeds; snake_robot.cpp); created middle last, 0.015 to 0.028 m (ODE's exact stepper: 0.002
+  // to 0.007 m).
   hk::plant::OdeWorld world(0.01);
   const hk::plant::Terrain ground(world, hk::plant::Environment::kFlat, 0.05);
   hk::plant::SnakeRobot s(world, 11, 1, 0, 0, 0);
+  const double start_x = centre_x(s);
   std::vector<double> y(10);
   unsigned noise = 2024;
   double lowest = 1;
@@ -172,4 +177,6 @@ TEST_CASE("TheStraightSnakeStaysOnItsBellyUnderMotorNoise", "[plant][snake]") {
   }
   INFO("lowest cosine of a segment's tilt: " << lowest);
   CHECK(lowest > std::cos(10 * kPi / 180));
+  INFO("the centre moved " << centre_x(s) - start_x << " m along the chain");
+  CHECK(std::abs(centre_x(s) - start_x) < 0.06);
 }

@@ -22,28 +22,19 @@ bool WriterPartitions::discovered(const WriterGuid& writer,
     return false;
   }
   std::vector<std::string> kept;
-  bool any_robot = false;
   for (const std::string& p : partitions) {
-    if (!is_robot_name(p) || std::find(kept.begin(), kept.end(), p) != kept.end()) continue;
-    any_robot = true;
-    const auto count = of_robot_.find(p);
-    if (count == of_robot_.end() || count->second < kMaxPerRobot) kept.push_back(p);
+    if (is_robot_name(p)) kept.push_back(p);
   }
-  if (any_robot && kept.empty()) {
-    ++refused_;
-    return false;
-  }
-  for (const std::string& p : kept) ++of_robot_[p];
+  std::sort(kept.begin(), kept.end());
+  kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
+  if (kept.empty()) return false;
   writers_.emplace(writer, std::move(kept));
   return true;
 }
 
 void WriterPartitions::removed(const WriterGuid& writer) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const auto found = writers_.find(writer);
-  if (found == writers_.end()) return;
-  for (const std::string& p : found->second) forget(p);
-  writers_.erase(found);
+  writers_.erase(writer);
 }
 
 bool WriterPartitions::admits(const WriterGuid& writer, std::string_view robot) const {
@@ -69,17 +60,13 @@ bool WriterPartitions::narrow_locked(const WriterGuid& writer,
   const auto found = writers_.find(writer);
   if (found == writers_.end()) return false;
   auto& known = found->second;
-  const auto gone = std::remove_if(known.begin(), known.end(), [&](const std::string& p) {
-    return std::find(partitions.begin(), partitions.end(), p) == partitions.end();
-  });
-  for (auto p = gone; p != known.end(); ++p) forget(*p);
-  known.erase(gone, known.end());
+  known.erase(std::remove_if(known.begin(), known.end(),
+                             [&](const std::string& p) {
+                               return std::find(partitions.begin(), partitions.end(), p) ==
+                                      partitions.end();
+                             }),
+              known.end());
   return true;
-}
-
-void WriterPartitions::forget(const std::string& robot) {
-  const auto count = of_robot_.find(robot);
-  if (count != of_robot_.end() && --count->second == 0) of_robot_.erase(count);
 }
 
 std::size_t WriterPartitions::size() const {
@@ -87,18 +74,12 @@ std::size_t WriterPartitions::size() const {
   return writers_.size();
 }
 
-std::uint64_t WriterPartitions::refused_writers() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return refused_;
-}
+std::uint64_t WriterPartitions::refused_writers() const { return refused_.load(); }
 
-std::string WriterPartitions::refusal_note() const {
-  const std::uint64_t refused = refused_writers();
-  if (refused == 0) return "";
-  return "; " + std::to_string(refused) +
-         " writers were refused by the bounds of the table of writers (per robot " +
-         std::to_string(kMaxPerRobot) + ", per participant " + std::to_string(kMaxPerParticipant) +
-         ", " + std::to_string(capacity_) + " in all)";
+const char* WriterPartitions::refusal_note() const {
+  return refused_.load() == 0 ? ""
+                              : "; or it was refused by the bounds of the table of writers "
+                                "(writer_partitions.hpp; refused_writers in the stats)";
 }
 
 }  // namespace hk::common

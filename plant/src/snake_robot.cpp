@@ -24,12 +24,11 @@ SnakeRobot::SnakeRobot(OdeWorld& world, int segments, int axes, double x_m, doub
     : axes_(axes) {
   const double z = ground_z_m + 0.5 * kHeight_m;
   const double head_x = x_m + 0.5 * (segments - 1) * kSpacing_m;
-  // The middle segment is created last: ODE's quick-step orders its constraint rows by the
-  // world's list of bodies, whose first is the last created, and its iterations leave a bias
-  // along that order. Created head to tail, the straight chain crept head first under motor
-  // noise alone (0.24 m in 5 min; tail to head, as far tail first; ODE's exact dWorldStep, 0.002
-  // m). From the middle, the two halves are swept in opposite directions and the biases cancel
-  // (0.02 m; tested).
+  // The middle segment is created last. Under motor noise alone the straight chain crept along
+  // the order its bodies were created in, a numerical bias of ODE's quick-step (its exact
+  // dWorldStep, 20 times slower, leaves none; the mechanism inside quick-step is not confirmed):
+  // created head to tail, 0.24 m head first in 5 min; tail to head, as far tail first. Created
+  // middle last, 0.015 to 0.028 m in 5 min (tested), still head first: smaller, not gone.
   segments_.resize(static_cast<std::size_t>(segments));
   const int middle = segments / 2;
   for (int n = 0; n < segments; ++n) {

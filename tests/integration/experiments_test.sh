@@ -21,7 +21,8 @@ source "$src/tests/integration/test_report.sh"
 # The experiments the README claims as reproduced: every one of their signatures holds in at least
 # 4 of the 5 seeds (the "holds"), Exp. II and the snake's collective modes; for Exp. II
 # also whole seeds (every signature in the same seed) in 4 of 5. The snake holds whole in 31 of 35
-# seeds (89 %, README), so 4 of any 5 is not certain: here, 3 of 5; its whole count is reported.
+# seeds (89 %, README), so 4 of any 5 is not certain: here 3 of 5, and 3 is its floor (a guard
+# against regressions, set after this seed set was seen; README).
 # The signatures the README claims as reproduced on their own, per experiment: each must hold in
 # at least 4 of the 5 seeds with learning on.
 reproduced=" wheeled-wandering "
@@ -84,7 +85,10 @@ for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat 
     [ "$on" -ge 4 ] && [ "$status" = 0 ] && pass "$id: holds in $on of 5 seeds" ||
       fail "$id: holds in only $on of 5 seeds (exit $status)" "$id"
   elif [ "$id" = snake-collective-modes ]; then
-    echo "info $id: every signature in 4 of 5 seeds is checked above; whole seeds: $on of 5"
+    # experiment.sh exits 1 when the experiment does not hold whole; anything else is an error.
+    [ "$on" -ge 3 ] && [ "$status" -le 1 ] &&
+      pass "$id: every signature in 4 of 5 seeds; whole in $on of 5 (floor 3)" ||
+      fail "$id: whole in only $on of 5 seeds (floor 3; exit $status)" "$id"
   else
     echo "info $id: a partial reproduction: holds in $on of 5 seeds (README)"
   fi

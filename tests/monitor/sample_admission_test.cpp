@@ -42,7 +42,7 @@ TEST_CASE("ASampleIsLookedAtOnlyFromAWriterOfItsRobotsPartition", "[sample_admis
 
 TEST_CASE("ARobotNameThatIsNotAnIdentifierGoesNoFurther", "[sample_admission]") {
   hk::common::WriterPartitions partitions(16);
-  REQUIRE(partitions.discovered(guid(1), {"*"}));
+  CHECK_FALSE(partitions.discovered(guid(1), {"*"}));  // names no robot: not recorded
   SampleAdmission admission("", 4, limits());
   for (const char* name : {"../x", "a b", "$(touch X)", "", "r\n"}) {
     CHECK(admission.sample(name, guid(1), partitions) == Admission::kBadName);

@@ -148,10 +148,10 @@ TEST_CASE("TheStraightSnakeStaysOnItsBellyAndInPlaceUnderMotorNoise", "[plant][s
   // Five minutes of small random targets (0.05 rad, the controller's motor noise with learning
   // off): every segment's vertical axis stays within 10 degrees of the world's. A chain of round
   // segments (capsules, the first version) rolled over sideways like a log under this noise.
-  // And the body stays where it is: noise without a wave moves it nowhere in particular. Created
-  // head to tail, quick-step's constraint order made it creep head first (0.23 to 0.24 m in three
-  // seeds; snake_robot.cpp); created middle last, 0.015 to 0.028 m (ODE's exact stepper: 0.002
-  // to 0.007 m).
+  // And the body nearly stays where it is. Created head to tail, quick-step's bias made it creep
+  // head first (0.23 to 0.24 m in three seeds; snake_robot.cpp); created middle last, 0.015 to
+  // 0.028 m, still head first (ODE's exact stepper: 0.002 to 0.007 m). A guard against the old
+  // creep, not a proof of none.
   hk::plant::OdeWorld world(0.01);
   const hk::plant::Terrain ground(world, hk::plant::Environment::kFlat, 0.05);
   hk::plant::SnakeRobot s(world, 11, 1, 0, 0, 0);

@@ -253,7 +253,7 @@ class MonitorLoop {
                           "robot's partition%s",
                           hk::common::log_excerpt(robot).c_str(),
                           hk::common::guid_text(writer).c_str(),
-                          participant_.writer_partitions().refusal_note().c_str());
+                          participant_.writer_partitions().refusal_note());
         return false;
       default:
         return false;

@@ -11,17 +11,19 @@
 // A writer's partitions never widen: Fast DDS reports a QoS change of a matched writer before its
 // access control refuses it, and keeps the match, so a changed list only narrows what is known
 // (the intersection with the list it was matched with).
-// Only a writer's partitions that are robot names (robot_name.hpp) are kept: no other can admit.
-// Bounds: at most `capacity` writers in all, kMaxPerParticipant per remote participant (the
-// first 12 bytes of the GUID) and kMaxPerRobot per robot, each with at most kMaxPartitions
-// partitions. A writer beyond the first two or the last is not recorded (its samples are not
-// admitted) and counted in refused_writers(); of a robot at its quota, the writer speaks for its
-// other robots only, and for none it is refused too. With the secure profile a robot's own
-// identity is granted its partition alone, so however many participants and writers it makes, it
-// fills its robot's quota only and never the table that other robots' writers need.
+// Only a writer's partitions that are robot names (robot_name.hpp) are kept, each once; a writer
+// naming none (say "*") is not recorded: it could admit nothing.
+// Bounds: at most `capacity` writers in all and kMaxPerParticipant per remote participant (the
+// first 12 bytes of the GUID), each with at most kMaxPartitions partitions; a writer beyond them
+// is not recorded (its samples are not admitted) and counted in refused_writers().
+// Not bounded per robot: Fast DDS reports a writer at discovery, before access control refuses
+// its pairing, so with the secure profile any authenticated identity can announce writers in any
+// robot's partition; a quota by partition would let 64 such announcements lock every robot out.
+// A bound that holds would charge writers once matched (README, "DDS participants and QoS").
 // No DDS here: a writer is its 16-byte GUID. Thread-safe: discovery runs on Fast DDS's thread,
 // admits() on the daemon's. admits() does not allocate.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -41,14 +43,11 @@ class WriterPartitions {
   // table (dds_participant.hpp) for any one participant.
   static constexpr int kMaxPerParticipant = 1024;
   static constexpr std::size_t kMaxPartitions = 1024;
-  // A robot's daemons, the monitor and tools have about 15 writers in its partition (a restarted
-  // daemon's old ones stay until their lease ends): 64 leaves room.
-  static constexpr int kMaxPerRobot = 64;
 
   explicit WriterPartitions(std::size_t capacity) : capacity_(capacity) {}
 
-  // A writer discovered, or the QoS of a known one changed. False when it is refused (a bound
-  // above) and not recorded.
+  // A writer discovered, or the QoS of a known one changed. False when it is not recorded: refused
+  // by a bound above, or naming no robot.
   bool discovered(const WriterGuid& writer, const std::vector<std::string>& partitions);
   void removed(const WriterGuid& writer);
 
@@ -60,19 +59,17 @@ class WriterPartitions {
   bool narrowed(const WriterGuid& writer, const std::vector<std::string>& partitions);
   std::size_t size() const;
   std::uint64_t refused_writers() const;
-  // For a log line on a sample not admitted: "" while no writer was refused, else why it may be
-  // ("; 3 writers were refused by the bounds of the table of writers").
-  std::string refusal_note() const;
+  // For a log line on a sample not admitted: "" while no writer was refused, else a reason it may
+  // have (a constant; no lock, no allocation).
+  const char* refusal_note() const;
 
  private:
   const std::size_t capacity_;
   mutable std::mutex mutex_;
   bool narrow_locked(const WriterGuid& writer, const std::vector<std::string>& partitions);
-  void forget(const std::string& robot);
 
   std::map<WriterGuid, std::vector<std::string>> writers_;
-  std::map<std::string, int, std::less<>> of_robot_;  // writers recorded per robot
-  std::uint64_t refused_ = 0;
+  std::atomic<std::uint64_t> refused_{0};
 };
 
 }  // namespace hk::common

@@ -245,7 +245,7 @@ class FleetReader : private fdds::DataReaderListener {
         // robot would let one writer multiply the lines by the fleet's size.
         log_.event(monotonic_ns(), not_granted_kind_,
                    "keyed '%s' from writer %s, which does not publish in its partition%s",
-                   log_excerpt(key).c_str(), who, partitions_.refusal_note().c_str());
+                   log_excerpt(key).c_str(), who, partitions_.refusal_note());
         continue;
       }
       admit(robot, writer);

@@ -20,7 +20,7 @@ source "$src/tests/integration/test_report.sh"
 
 # The experiments the README claims as reproduced: every one of their signatures holds in at least
 # 4 of the 5 seeds (the "holds"), Exp. II and the snake's collective modes; for Exp. II
-# also whole seeds (every signature in the same seed) in 4 of 5. The snake holds whole in 31 of 35
+# also whole seeds (every signature in the same seed) in 4 of 5. The snake holds whole in 49 of 55
 # seeds (89 %, README), so 4 of any 5 is not certain: here 3 of 5, and 3 is its floor (a guard
 # against regressions, set after this seed set was seen; README).
 # The signatures the README claims as reproduced on their own, per experiment: each must hold in

@@ -171,3 +171,36 @@ TEST_CASE("A checkpoint that cannot be written is counted, and the writer goes o
   writer.write_now(controller);
   CHECK(writer.failures() == 2);
 }
+
+TEST_CASE("OneCheckpointThreadWritesEachRobotsFileAndCountsEachRobotsFailures", "[checkpoint]") {
+  // A fleet's robots share the thread: each file is a slot, written with its own controller, and
+  // one robot's unwritable file is that robot's failure alone.
+  const auto first = trained_controller();
+  HomeokineticController second = trained_controller();
+  std::mt19937_64 rng(5);
+  Eigen::VectorXd y(3);
+  for (int t = 0; t < 20; ++t) second.step(hk::test::uniform_vector(4, 1.0, rng), y);
+  hk::controller::CheckpointWriter writer;
+  const std::string a = temp_path("fleet-a.json"), b = temp_path("fleet-b.json");
+  const int slot_a = writer.add(a);
+  const int slot_bad = writer.add("/nonexistent-hk-dir/fleet-c.json");
+  const int slot_b = writer.add(b);
+  REQUIRE(slot_a != slot_b);
+  writer.reserve(first, slot_a);
+  writer.reserve(second, slot_b);
+  // All three due at once: the thread takes each in turn.
+  writer.submit(first, slot_a);
+  writer.submit(first, slot_bad);
+  writer.submit(second, slot_b);
+  writer.write_now(first, slot_a);
+  writer.write_now(first, slot_bad);
+  writer.write_now(second, slot_b);
+  CHECK(writer.failures(slot_a) == 0);
+  CHECK(writer.failures(slot_b) == 0);
+  CHECK(writer.failures(slot_bad) == 2);
+  CHECK(hk::controller::load_checkpoint(a).state().C == first.state().C);
+  CHECK(hk::controller::load_checkpoint(b).state().C == second.state().C);
+  CHECK_FALSE(hk::controller::load_checkpoint(b).state().C == first.state().C);
+  ::unlink(a.c_str());
+  ::unlink(b.c_str());
+}

@@ -139,6 +139,23 @@ TEST_CASE("AFleetControllersThreadsDoNotGrowWithItsRobots", "[fleet][node]") {
   const int many = threads_with("fleet:64");
   INFO("threads with 2 robots " << two << ", with 64 robots " << many);
   CHECK(many <= two + 2);  // a thread of Fast DDS's may come and go meanwhile
+  // With a checkpoint file per robot: one checkpoint thread for them all.
+  auto with_files = realtime_config();
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("hk-fleet-checkpoints-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  with_files.checkpoint_dir = dir.string();
+  const auto threads_with_files = [&](const char* robots) {
+    hk::node::ControllerNode node(with_files, roster_of(robots), participant);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    return threads_of_this_process();
+  };
+  const int two_files = threads_with_files("fleet:2");
+  const int many_files = threads_with_files("fleet:64");
+  std::filesystem::remove_all(dir);
+  INFO("with checkpoint files: " << two_files << " and " << many_files);
+  CHECK(two_files <= two + 1 + 2);
+  CHECK(many_files <= two_files + 2);
 }
 
 TEST_CASE("TheSharedTelemetryThreadAnswersEveryRobotsParameterRequests", "[fleet][node]") {

@@ -75,10 +75,14 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config,
         config.mode == LoopMode::kRealtime ? HandoffWait::kNever : HandoffWait::kForRoom,
         roster.size());
   }
+  // One checkpoint thread for every robot's file.
+  if (!configs_.front().checkpoint.empty()) {
+    checkpoints_ = std::make_unique<hk::controller::CheckpointWriter>();
+  }
   for (int i = 0; i < roster.size(); ++i) {
     robots_.push_back(std::make_unique<ControllerRobot>(
         configs_[static_cast<std::size_t>(i)], participant,
-        [this, i] { return sensors_->counters(i); }, fleet_log_.get()));
+        [this, i] { return sensors_->counters(i); }, fleet_log_.get(), checkpoints_.get()));
   }
   hk::common::RateLimitedLog* log =
       fleet_log_ ? &fleet_log_->rejections() : &robots_.front()->rejections();

@@ -26,7 +26,8 @@ constexpr int kRequestsPerPass = 4;
 ControllerRobot::ControllerRobot(const ControllerNodeConfig& config,
                                  hk::common::DdsParticipant& participant,
                                  std::function<hk::common::PinnedReaderCounters()> counters,
-                                 hk::common::DaemonTelemetry* shared_thread)
+                                 hk::common::DaemonTelemetry* shared_thread,
+                                 hk::controller::CheckpointWriter* checkpoints)
     : config_(config),
       sensor_deadline_s_(config.sensor_deadline()),
       latched_sensors_(config.sensors),
@@ -39,7 +40,12 @@ ControllerRobot::ControllerRobot(const ControllerNodeConfig& config,
   answer_.y().reserve(hk::MOTORS_MAX);
   statuses_.reserve(hk::controller::ParameterRequests::kMaxStatusesPerCall);
   request_.values.reserve(hk::MATRIX_MAX);
-  if (!config.checkpoint.empty()) resume_from_checkpoint();
+  if (!config.checkpoint.empty()) {
+    if (checkpoints == nullptr)
+      throw std::logic_error("a checkpoint file needs a checkpoint thread");
+    checkpoints_ = checkpoints;
+    resume_from_checkpoint();
+  }
   telemetry_.watch(counters_);
 }
 
@@ -54,7 +60,7 @@ void ControllerRobot::resume_from_checkpoint() {
                            "writer that died mid-write",
                            config_.name.c_str(), orphans, config_.checkpoint.c_str());
   }
-  checkpoints_ = std::make_unique<hk::controller::CheckpointWriter>(config_.checkpoint);
+  checkpoint_slot_ = checkpoints_->add(config_.checkpoint);
   if (config_.fresh || !std::filesystem::exists(config_.checkpoint)) return;
   // A checkpoint that cannot be read stops the start, for a fleet too: the robot's learnt state is
   // never dropped without the operator's word.
@@ -146,7 +152,7 @@ void ControllerRobot::after_answer() {
     telemetry_.post_state(*controller_, answer_.seq(), session_.frozen(), counters_().invalid);
   }
   if (checkpoints_ && config_.checkpoint_every > 0 && (step + 1) % config_.checkpoint_every == 0) {
-    checkpoints_->submit(*controller_);
+    checkpoints_->submit(*controller_, checkpoint_slot_);
   }
   if (step_observer_) step_observer_(step);
 }
@@ -159,7 +165,7 @@ void ControllerRobot::start_controller(const hk::SensorFrame& f) {
   latched_sensors_ = n;
   latched_motors_ = m;
   prepare_for(n, m);
-  if (checkpoints_) checkpoints_->reserve(*controller_);
+  if (checkpoints_) checkpoints_->reserve(*controller_, checkpoint_slot_);
   telemetry_.log(LogLevel::kInfo,
                  "started: n = %d sensors, m = %d motors (from the first sensor frame)", n, m);
   statuses_.clear();
@@ -230,9 +236,9 @@ void ControllerRobot::periodic(const hk::common::FixedRateLoop* loop, std::int64
 // teardown under load; the checkpoint is safe by then).
 void ControllerRobot::save_checkpoint_now() {
   if (!checkpoints_ || !controller_) return;
-  const std::size_t failures = checkpoints_->failures();
-  checkpoints_->write_now(*controller_);
-  final_checkpoint_failed_ = checkpoints_->failures() != failures;
+  const std::size_t failures = checkpoints_->failures(checkpoint_slot_);
+  checkpoints_->write_now(*controller_, checkpoint_slot_);
+  final_checkpoint_failed_ = checkpoints_->failures(checkpoint_slot_) != failures;
   if (final_checkpoint_failed_) {
     hk::common::log_printf(LogLevel::kError,
                            "hk-controller: %s: the final checkpoint %s could not be written",

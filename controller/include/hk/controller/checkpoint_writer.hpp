@@ -4,15 +4,17 @@
 // nor allocates: submit() copies the controller into a snapshot of the same size (Eigen copies
 // between equal shapes do not allocate) under a try-lock, and returns at once; the thread turns
 // the snapshot into JSON and writes it atomically. When the thread is busy with the previous
-// snapshot, submit() skips (returns false). flush() waits until the last snapshot is on disk.
-
-#include <atomic>
+// snapshot of that robot, submit() skips (returns false). One thread serves every robot of a
+// fleet: each robot's file is a slot (add(), at start-up), taken in turn when several are due.
+// write_now() waits until the last snapshot is on disk.
 #include <condition_variable>
 #include <cstdio>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "hk/common/atomic_file.hpp"
 #include "hk/common/library_log.hpp"
@@ -23,8 +25,9 @@ namespace hk::controller {
 
 class CheckpointWriter {
  public:
-  explicit CheckpointWriter(std::string path)
-      : path_(std::move(path)), thread_([this] { run(); }) {}
+  CheckpointWriter() : thread_([this] { run(); }) {}
+  // One robot's checkpoints: its file is slot 0.
+  explicit CheckpointWriter(std::string path) : CheckpointWriter() { add(std::move(path)); }
   ~CheckpointWriter() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -36,73 +39,108 @@ class CheckpointWriter {
   CheckpointWriter(const CheckpointWriter&) = delete;
   CheckpointWriter& operator=(const CheckpointWriter&) = delete;
 
-  // Sizes the snapshot for `controller` (at start-up, so that submit() allocates nothing).
-  void reserve(const HomeokineticController& controller) {
+  // A robot's checkpoint file, at start-up (allocates): its slot, 0, 1, ...
+  int add(std::string path) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!snapshot_) snapshot_.emplace(controller);
+    slots_.push_back(std::make_unique<Slot>());
+    slots_.back()->path = std::move(path);
+    return static_cast<int>(slots_.size()) - 1;
   }
 
-  // Real-time safe once the snapshot exists (reserve(); else the first call allocates it).
-  bool submit(const HomeokineticController& controller) {
+  // Sizes the slot's snapshot for `controller` (at start-up, so that submit() allocates nothing).
+  void reserve(const HomeokineticController& controller, int slot = 0) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Slot& s = *slots_.at(static_cast<std::size_t>(slot));
+    if (!s.snapshot) s.snapshot.emplace(controller);
+  }
+
+  // Real-time safe once the slot's snapshot exists (reserve(); else the first call allocates it).
+  // Precondition: `slot` came from add().
+  bool submit(const HomeokineticController& controller, int slot = 0) {
     std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
-    if (!lock.owns_lock() || pending_ || writing_) return false;
-    if (snapshot_) {
-      *snapshot_ = controller;
+    if (!lock.owns_lock()) return false;
+    Slot& s = *slots_[static_cast<std::size_t>(slot)];
+    if (s.pending || s.writing) return false;
+    if (s.snapshot) {
+      *s.snapshot = controller;
     } else {
-      snapshot_.emplace(controller);
+      s.snapshot.emplace(controller);
     }
-    pending_ = true;
+    s.pending = true;
     lock.unlock();
     wake_.notify_one();
     return true;
   }
 
-  // Blocks until every submitted snapshot is written, then writes `controller` and waits again.
-  void write_now(const HomeokineticController& controller) {
+  // Blocks until the slot's submitted snapshots are written, then writes `controller` and waits
+  // again.
+  void write_now(const HomeokineticController& controller, int slot = 0) {
     std::unique_lock<std::mutex> lock(mutex_);
-    idle_.wait(lock, [this] { return !pending_ && !writing_; });
+    Slot& s = *slots_.at(static_cast<std::size_t>(slot));
+    idle_.wait(lock, [&s] { return !s.pending && !s.writing; });
     lock.unlock();
-    while (!submit(controller)) {
+    while (!submit(controller, slot)) {
     }
     lock.lock();
-    idle_.wait(lock, [this] { return !pending_ && !writing_; });
+    idle_.wait(lock, [&s] { return !s.pending && !s.writing; });
   }
 
-  // Snapshots that could not be written (each logged); read from any thread.
-  std::size_t failures() const { return failures_.load(); }
+  // The slot's snapshots that could not be written (each logged); read from any thread.
+  std::size_t failures(int slot = 0) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return slots_.at(static_cast<std::size_t>(slot))->failures;
+  }
 
  private:
+  struct Slot {
+    std::string path;
+    std::optional<HomeokineticController> snapshot;  // read by the thread only while writing
+    bool pending = false;
+    bool writing = false;
+    std::size_t failures = 0;
+  };
+
   void run() {
     std::unique_lock<std::mutex> lock(mutex_);
+    std::size_t next = 0;  // where the search for a due slot starts: each in turn
     while (true) {
-      wake_.wait(lock, [this] { return pending_ || stop_; });
-      if (!pending_ && stop_) return;
-      pending_ = false;
-      writing_ = true;
+      Slot* due = nullptr;
+      wake_.wait(lock, [&] {
+        for (std::size_t k = 0; k < slots_.size() && due == nullptr; ++k) {
+          Slot& s = *slots_[(next + k) % slots_.size()];
+          if (s.pending) {
+            due = &s;
+            next = (next + k + 1) % slots_.size();
+          }
+        }
+        return due != nullptr || stop_;
+      });
+      if (due == nullptr) return;  // stopped, nothing due
+      due->pending = false;
+      due->writing = true;
       lock.unlock();
+      bool failed = false;
       try {
-        common::write_file_atomically(path_, checkpoint_json(*snapshot_).dump(1) + "\n");
+        common::write_file_atomically(due->path, checkpoint_json(*due->snapshot).dump(1) + "\n");
       } catch (const std::exception& e) {
-        ++failures_;
-        common::library_log(common::LogLevel::kError, "hk-controller: checkpoint not written: %s",
+        failed = true;
+        common::library_log(common::LogLevel::kError,
+                            "hk-controller: checkpoint %s not written: %s", due->path.c_str(),
                             e.what());
       }
       lock.lock();
-      writing_ = false;
+      if (failed) ++due->failures;
+      due->writing = false;
       idle_.notify_all();
     }
   }
 
-  std::string path_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable idle_;
-  std::optional<HomeokineticController> snapshot_;  // read by the thread only while writing_
-  bool pending_ = false;
-  bool writing_ = false;
+  std::vector<std::unique_ptr<Slot>> slots_;  // guarded by mutex_; added at start-up
   bool stop_ = false;
-  std::atomic<std::size_t> failures_{0};
-  std::thread thread_;
+  std::thread thread_;  // last: starts once the rest exists
 };
 
 }  // namespace hk::controller

@@ -7,8 +7,8 @@
 // robot's newest sensor frame in realtime mode, every frame in lockstep; the parameter requests
 // handed over) -> update (ControllerRobot::update) -> write (the motor frames). It does nothing
 // else: state, health, statuses, CSV records and log lines go to each robot's
-// ControllerTelemetry, checkpoints to its CheckpointWriter, and after warm-up (a robot's first
-// frame, which starts its controller) it does not allocate.
+// ControllerTelemetry, checkpoints to the node's CheckpointWriter, and after warm-up (a robot's
+// first frame, which starts its controller) it does not allocate.
 //
 //   lockstep  every new sensor frame is answered at once; a repeated frame (the plant re-sent it)
 //             gets the same answer again, without learning twice
@@ -20,7 +20,8 @@
 // going back) is handled the same way. Bad frames (wrong n or m, NaN/Inf, |x| > max_abs_sensor,
 // another wire version) are rejected and counted per robot by the reader. The learnt state is
 // checkpointed every checkpoint_every steps and at the end; a start resumes from it unless
-// `fresh`. A fleet's robot i has its checkpoint at checkpoint_dir/NAME.json.
+// `fresh`. A fleet's robot i has its checkpoint at checkpoint_dir/NAME.json; one thread writes
+// every robot's (checkpoint_writer.hpp).
 
 #include <cstdint>
 #include <functional>
@@ -92,6 +93,7 @@ class ControllerNode {
   // shared reader's, with each robot's bursts apart). A single robot has a thread of its own.
   // Declared before the robots, which it outlives.
   std::unique_ptr<hk::common::DaemonTelemetry> fleet_log_;
+  std::unique_ptr<hk::controller::CheckpointWriter> checkpoints_;  // outlives the robots
   std::vector<std::unique_ptr<ControllerRobot>> robots_;
   std::unique_ptr<SensorReader> sensors_;
   hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType> motors_;

@@ -3,11 +3,12 @@
 // One robot of hk-controller's node (controller_node.hpp): its homeokinetic controller, its frame
 // session, its parameter requests, its checkpoints and its telemetry (ControllerTelemetry: its
 // own hk/state, hk/param_status, hk/params and hk/health endpoints in its own partition, and its
-// own thread). The node's loop hands it the admitted sensor frames of this robot; update() is
-// the robot's read -> update of one frame (FrameSession decides: learn, repeat the last answer,
-// or act without learning; due requests apply; the step), and the node writes the answer.
-// Nothing one robot does reaches another: a fleet is many of these beside one loop.
-// Real-time safe after warm-up (the first frame, which starts the controller).
+// own thread; a fleet's robots share one, and one checkpoint thread). The node's loop hands it the
+// admitted sensor frames of this robot; update() is the robot's read -> update of one frame
+// (FrameSession decides: learn, repeat the last answer, or act without learning; due requests
+// apply; the step), and the node writes the answer. Nothing one robot does reaches another: a fleet
+// is many of these beside one loop. Real-time safe after warm-up (the first frame, which starts the
+// controller).
 
 #include <atomic>
 #include <chrono>
@@ -35,10 +36,12 @@ class ControllerRobot {
  public:
   // `config.name` is this robot; `counters` gives its sensor reader's counters (thread-safe;
   // called from start_telemetry() on). `shared_thread`: its fleet's telemetry thread
-  // (ControllerTelemetry), or nullptr for a thread of its own.
+  // (ControllerTelemetry), or nullptr for a thread of its own. `checkpoints`: the node's
+  // checkpoint thread, which outlives the robot; required when config.checkpoint is set.
   ControllerRobot(const ControllerNodeConfig& config, hk::common::DdsParticipant& participant,
                   std::function<hk::common::PinnedReaderCounters()> counters,
-                  hk::common::DaemonTelemetry* shared_thread = nullptr);
+                  hk::common::DaemonTelemetry* shared_thread = nullptr,
+                  hk::controller::CheckpointWriter* checkpoints = nullptr);
   // Once the sensor reader exists: the telemetry thread starts (a thread of its own).
   void start_telemetry() { telemetry_.start(); }
   ControllerTelemetry& telemetry() { return telemetry_; }
@@ -101,7 +104,8 @@ class ControllerRobot {
   std::function<hk::common::PinnedReaderCounters()> counters_;
   ControllerTelemetry telemetry_;
   std::unique_ptr<hk::controller::HomeokineticController> controller_;
-  std::unique_ptr<hk::controller::CheckpointWriter> checkpoints_;
+  hk::controller::CheckpointWriter* checkpoints_ = nullptr;  // the node's; null without a file
+  int checkpoint_slot_ = -1;
   hk::controller::FrameSession session_;
   hk::controller::ParameterRequests requests_;
   std::vector<hk::controller::RequestStatus> statuses_;  // reserved

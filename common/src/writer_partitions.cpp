@@ -79,7 +79,7 @@ std::uint64_t WriterPartitions::refused_writers() const { return refused_.load()
 const char* WriterPartitions::refusal_note() const {
   return refused_.load() == 0 ? ""
                               : "; or it was refused by the bounds of the table of writers "
-                                "(writer_partitions.hpp; refused_writers in the stats)";
+                                "(writer_partitions.hpp)";
 }
 
 }  // namespace hk::common

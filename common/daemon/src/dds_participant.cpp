@@ -179,7 +179,7 @@ void DdsParticipant::Discovery::on_publisher_discovery(
     return;
   }
   if (!partitions.empty()) {
-    // Only the watched robots: a fleet writer's other robots take no room in their quotas.
+    // Only the watched robots: a fleet writer's other robots take no room in its record.
     names.erase(std::remove_if(names.begin(), names.end(),
                                [this](const std::string& p) { return partitions.count(p) == 0; }),
                 names.end());

@@ -3,6 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <string>
+#include <vector>
+
 using hk::common::WriterGuid;
 using hk::common::WriterPartitions;
 
@@ -17,12 +20,21 @@ WriterGuid guid(int k, std::uint8_t p = 1) {
   return g;
 }
 
+// Discovered and matched: a writer that admits samples.
+bool known(WriterPartitions& table, const WriterGuid& writer,
+           const std::vector<std::string>& partitions) {
+  const std::size_t before = table.size();
+  const bool recorded = table.discovered(writer, partitions);
+  table.matched(writer);
+  return recorded && table.size() > before;
+}
+
 }  // namespace
 
 TEST_CASE("a writer speaks only for the robots of its partitions", "[writer_partitions]") {
   WriterPartitions table(8);
-  REQUIRE(table.discovered(guid(1), {"a"}));
-  REQUIRE(table.discovered(guid(2), {"b", "c"}));
+  REQUIRE(known(table, guid(1), {"a"}));
+  REQUIRE(known(table, guid(2), {"b", "c"}));
   CHECK(table.admits(guid(1), "a"));
   CHECK_FALSE(table.admits(guid(1), "b"));  // plant A's writer, a sample keyed B
   CHECK(table.admits(guid(2), "c"));
@@ -30,12 +42,64 @@ TEST_CASE("a writer speaks only for the robots of its partitions", "[writer_part
   CHECK_FALSE(table.admits(guid(3), "a"));  // never discovered
 }
 
+TEST_CASE("a writer admits samples only while a reader matches it",
+          "[writer_partitions][hostile]") {
+  // Discovery reports writers that access control will refuse: they never match.
+  WriterPartitions table(8);
+  REQUIRE(table.discovered(guid(1), {"a"}));
+  CHECK_FALSE(table.admits(guid(1), "a"));
+  CHECK(table.candidates() == 1);
+  CHECK(table.size() == 0);
+  table.matched(guid(1));
+  CHECK(table.admits(guid(1), "a"));
+  CHECK(table.candidates() == 0);
+  // Two readers of the participant match it; one unmatching leaves it charged.
+  table.matched(guid(1));
+  table.unmatched(guid(1));
+  CHECK(table.admits(guid(1), "a"));
+  table.unmatched(guid(1));
+  CHECK_FALSE(table.admits(guid(1), "a"));
+  CHECK(table.candidates() == 1);  // kept with its partitions: it may match again
+  table.matched(guid(1));
+  CHECK(table.admits(guid(1), "a"));
+  table.removed(guid(1));
+  CHECK_FALSE(table.admits(guid(1), "a"));
+  CHECK(table.size() + table.candidates() == 0);
+  CHECK(table.most_matched() == 1);
+}
+
+TEST_CASE("a match reported before the writer's discovery waits for it", "[writer_partitions]") {
+  WriterPartitions table(8);
+  table.matched(guid(1));
+  CHECK_FALSE(table.admits(guid(1), "a"));
+  REQUIRE(table.discovered(guid(1), {"a"}));
+  CHECK(table.admits(guid(1), "a"));
+  // A pending match that unmatches before its discovery leaves a candidate only.
+  table.matched(guid(2));
+  table.unmatched(guid(2));
+  REQUIRE(table.discovered(guid(2), {"a"}));
+  CHECK_FALSE(table.admits(guid(2), "a"));
+  // A writer removed before its discovery leaves nothing.
+  table.matched(guid(3));
+  table.removed(guid(3));
+  REQUIRE(table.discovered(guid(3), {"a"}));
+  CHECK_FALSE(table.admits(guid(3), "a"));
+  // Pending matches are bounded too.
+  WriterPartitions small(2);
+  small.matched(guid(1));
+  small.matched(guid(2));
+  small.matched(guid(3));
+  CHECK(small.refused_writers() == 1);
+  small.discovered(guid(3), {"a"});
+  CHECK_FALSE(small.admits(guid(3), "a"));
+}
+
 TEST_CASE("patterns and the default partition speak for no robot", "[writer_partitions]") {
   WriterPartitions table(8);
-  table.discovered(guid(1), {"*"});
-  table.discovered(guid(2), {"lab-?"});
-  table.discovered(guid(3), {""});
-  table.discovered(guid(4), {});
+  known(table, guid(1), {"*"});
+  known(table, guid(2), {"lab-?"});
+  known(table, guid(3), {""});
+  known(table, guid(4), {});
   CHECK_FALSE(table.admits(guid(1), "anything"));  // e.g. the monitor's writers of every robot
   CHECK_FALSE(table.admits(guid(2), "lab-1"));
   CHECK_FALSE(table.admits(guid(3), "a"));
@@ -44,7 +108,7 @@ TEST_CASE("patterns and the default partition speak for no robot", "[writer_part
 
 TEST_CASE("a sample's robot must be a robot name", "[writer_partitions]") {
   WriterPartitions table(8);
-  table.discovered(guid(1), {"../x", "", std::string(32, 'a'), std::string(31, 'a')});
+  known(table, guid(1), {"../x", "", std::string(32, 'a'), std::string(31, 'a')});
   CHECK_FALSE(table.admits(guid(1), ""));
   CHECK_FALSE(table.admits(guid(1), "../x"));
   CHECK_FALSE(table.admits(guid(1), std::string(32, 'a')));
@@ -55,49 +119,127 @@ TEST_CASE("a matched writer's partitions never widen", "[writer_partitions][host
   // Fast DDS reports a set_qos() of a matched writer before access control refuses it, and keeps
   // the match: plant A moving its writer to partition B must not make it speak for B.
   WriterPartitions table(8);
-  table.discovered(guid(1), {"a"});
+  known(table, guid(1), {"a"});
   REQUIRE(table.discovered(guid(1), {"b"}));
   CHECK_FALSE(table.admits(guid(1), "b"));
   CHECK_FALSE(table.admits(guid(1), "a"));
-  table.discovered(guid(2), {"a", "c"});
+  known(table, guid(2), {"a", "c"});
   table.discovered(guid(2), {"a", "b"});
   CHECK(table.admits(guid(2), "a"));
   CHECK_FALSE(table.admits(guid(2), "b"));
   CHECK_FALSE(table.admits(guid(2), "c"));
   // A QoS change narrows a known writer the same way, and never records an unknown one (a writer
   // removed meanwhile, or one of no watched robot moving into one).
-  table.discovered(guid(3), {"a", "d"});
+  known(table, guid(3), {"a", "d"});
   CHECK(table.narrowed(guid(3), {"d", "e"}));
   CHECK(table.admits(guid(3), "d"));
   CHECK_FALSE(table.admits(guid(3), "a"));
   CHECK_FALSE(table.narrowed(guid(4), {"a"}));
   CHECK_FALSE(table.admits(guid(4), "a"));
   CHECK(table.size() == 3);
+  // A candidate narrows before its match as well.
+  REQUIRE(table.discovered(guid(5), {"a", "b"}));
+  CHECK(table.narrowed(guid(5), {"b"}));
+  table.matched(guid(5));
+  CHECK(table.admits(guid(5), "b"));
+  CHECK_FALSE(table.admits(guid(5), "a"));
 }
 
 TEST_CASE("the table is bounded, per participant too, and forgets writers that leave",
           "[writer_partitions][hostile]") {
   WriterPartitions table(2);
-  REQUIRE(table.discovered(guid(1), {"a"}));
-  REQUIRE(table.discovered(guid(2, 2), {"a"}));
-  CHECK_FALSE(table.discovered(guid(3), {"a"}));
+  REQUIRE(known(table, guid(1), {"a"}));
+  REQUIRE(known(table, guid(2, 2), {"b"}));
+  table.discovered(guid(3), {"c"});
+  table.matched(guid(3));
   CHECK(table.refused_writers() == 1);
-  CHECK_FALSE(table.admits(guid(3), "a"));
+  CHECK_FALSE(table.admits(guid(3), "c"));
   table.removed(guid(1));
   CHECK_FALSE(table.admits(guid(1), "a"));
-  CHECK(table.discovered(guid(3), {"a"}));
+  table.discovered(guid(3), {"c"});
+  table.matched(guid(3));
+  CHECK(table.admits(guid(3), "c"));
   CHECK(table.size() == 2);
 
   WriterPartitions large(4096);
   for (int k = 0; k < WriterPartitions::kMaxPerParticipant; ++k) {
-    REQUIRE(large.discovered(guid(k, 7), {"r" + std::to_string(k)}));
+    REQUIRE(known(large, guid(k, 7), {"r" + std::to_string(k)}));
   }
   // One participant cannot fill the table, whatever robots its writers name.
-  CHECK_FALSE(large.discovered(guid(WriterPartitions::kMaxPerParticipant, 7), {"a"}));
-  CHECK(large.discovered(guid(1, 8), {"a"}));  // another still gets in
+  large.discovered(guid(WriterPartitions::kMaxPerParticipant, 7), {"a"});
+  large.matched(guid(WriterPartitions::kMaxPerParticipant, 7));
+  CHECK_FALSE(large.admits(guid(WriterPartitions::kMaxPerParticipant, 7), "a"));
+  REQUIRE(known(large, guid(1, 8), {"a"}));  // another still gets in
+  CHECK(large.admits(guid(1, 8), "a"));
   CHECK_FALSE(large.discovered(
       guid(2, 8), std::vector<std::string>(WriterPartitions::kMaxPartitions + 1, "a")));
   CHECK(large.refused_writers() == 2);
+}
+
+TEST_CASE("writers that never match take no robot's room", "[writer_partitions][hostile]") {
+  // With the secure profile an identity granted robot x announces writers in every robot's
+  // partition: access control refuses their pairing, so they stay candidates.
+  WriterPartitions table(4096);
+  for (int k = 0; k < 4096; ++k) {
+    table.discovered(guid(k, 9), {"a", "b", "c", "x"});
+  }
+  CHECK(table.size() == 0);
+  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
+    table.discovered(guid(k, static_cast<std::uint8_t>(20 + k)), {"a"});
+    table.matched(guid(k, static_cast<std::uint8_t>(20 + k)));
+    CHECK(table.admits(guid(k, static_cast<std::uint8_t>(20 + k)), "a"));
+  }
+  // Its own writers that do match are charged to x, which it is granted, and to no other robot.
+  table.matched(guid(4095, 9));
+  CHECK(table.admits(guid(4095, 9), "x"));
+}
+
+TEST_CASE("a robot's matched writers are bounded, and only that robot's",
+          "[writer_partitions][hostile]") {
+  WriterPartitions table(4096);
+  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
+    REQUIRE(known(table, guid(k, 1), {"a"}));
+  }
+  CHECK(table.refused_writers() == 0);
+  // A robot's quota is full: a fleet writer naming it and another speaks for the other only.
+  REQUIRE(known(table, guid(1, 2), {"a", "b"}));
+  CHECK_FALSE(table.admits(guid(1, 2), "a"));
+  CHECK(table.admits(guid(1, 2), "b"));
+  CHECK(table.refused_writers() == 1);
+  table.discovered(guid(2, 2), {"a"});
+  table.matched(guid(2, 2));
+  CHECK_FALSE(table.admits(guid(2, 2), "a"));
+  CHECK(table.refused_writers() == 2);
+  // A writer of the robot that leaves makes room.
+  table.removed(guid(0, 1));
+  table.discovered(guid(3, 2), {"a"});
+  table.matched(guid(3, 2));
+  CHECK(table.admits(guid(3, 2), "a"));
+  // And one that unmatches.
+  table.unmatched(guid(1, 1));
+  table.discovered(guid(4, 2), {"a"});
+  table.matched(guid(4, 2));
+  CHECK(table.admits(guid(4, 2), "a"));
+  // Narrowing a writer away from a robot gives its room back.
+  table.narrowed(guid(2, 1), {"z"});
+  table.discovered(guid(5, 2), {"a"});
+  table.matched(guid(5, 2));
+  CHECK(table.admits(guid(5, 2), "a"));
+}
+
+TEST_CASE("a flood of candidates forgets its own first", "[writer_partitions][hostile]") {
+  WriterPartitions table(8);
+  REQUIRE(table.discovered(guid(1, 2), {"a"}));  // a plant's writer, between discovery and match
+  for (int k = 0; k < 100; ++k) table.discovered(guid(k, 3), {"a"});
+  CHECK(table.candidates() == 8);
+  CHECK(table.refused_writers() == 93);
+  table.matched(guid(1, 2));
+  CHECK(table.admits(guid(1, 2), "a"));
+  // The flood's newest are kept, its oldest forgotten.
+  table.matched(guid(99, 3));
+  CHECK(table.admits(guid(99, 3), "a"));
+  table.matched(guid(0, 3));
+  CHECK_FALSE(table.admits(guid(0, 3), "a"));
 }
 
 TEST_CASE("a record keeps each robot once, and a writer naming none takes no room",
@@ -105,10 +247,10 @@ TEST_CASE("a record keeps each robot once, and a writer naming none takes no roo
   WriterPartitions table(2);
   CHECK_FALSE(table.discovered(guid(1), {"*", "", "lab-?"}));
   CHECK_FALSE(table.discovered(guid(2), {}));
-  CHECK(table.size() == 0);
+  CHECK(table.size() + table.candidates() == 0);
   CHECK(table.refused_writers() == 0);
-  REQUIRE(table.discovered(guid(3), {"b", "a", "b", "b"}));
-  REQUIRE(table.discovered(guid(4), {"c"}));
+  REQUIRE(known(table, guid(3), {"b", "a", "b", "b"}));
+  REQUIRE(known(table, guid(4), {"c"}));
   CHECK(table.admits(guid(3), "a"));
   CHECK(table.admits(guid(3), "b"));
   // A fleet writer narrowed to one of its robots speaks for that one only.
@@ -122,8 +264,8 @@ TEST_CASE("a log line on a sample not admitted says when writers were refused",
           "[writer_partitions]") {
   WriterPartitions table(1);
   CHECK(std::string(table.refusal_note()).empty());
-  table.discovered(guid(1), {"a"});
-  table.discovered(guid(2), {"a"});
+  known(table, guid(1), {"a"});
+  known(table, guid(2), {"a"});
   CHECK(table.refused_writers() == 1);
   CHECK(std::string(table.refusal_note()).find("refused by the bounds") != std::string::npos);
 }

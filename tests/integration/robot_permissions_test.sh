@@ -161,8 +161,11 @@ ok=1
 [ $fp -eq 0 ] && [ $fc -eq 0 ] && [ "$(echo $answered | wc -w)" = 3 ] || ok=0
 for a in $answered; do [ "$a" -ge 500 ] || ok=0; done
 grep -q "DDS Security identity 'controller.lab'" "$tmp/fleet-controller.log" || ok=0
+# Its fleet plant's sensor writer was charged once matched (writer_partitions.hpp), nothing refused.
+matched=$(json "$tmp/fleet-controller.json" writers_matched_most)
+[ "${matched:-0}" -ge 1 ] && [ "$(json "$tmp/fleet-controller.json" refused_writers)" = 0 ] || ok=0
 [ $ok = 1 ] &&
-  pass "a fleet plant (plant.lab) and a fleet controller (controller.lab) of fleet:3: answers $answered of 750 frames each" ||
-  fail "the fleet with its identities (plant $fp, controller $fc, answers '$answered')" "$tmp/fleet-controller.log"
+  pass "a fleet plant (plant.lab) and a fleet controller (controller.lab) of fleet:3: answers $answered of 750 frames each; writers matched $matched, none refused" ||
+  fail "the fleet with its identities (plant $fp, controller $fc, answers '$answered', writers matched '$matched', refused '$(json "$tmp/fleet-controller.json" refused_writers)')" "$tmp/fleet-controller.log"
 
 finish "robot permissions"

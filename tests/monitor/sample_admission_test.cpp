@@ -33,6 +33,8 @@ TEST_CASE("ASampleIsLookedAtOnlyFromAWriterOfItsRobotsPartition", "[sample_admis
   hk::common::WriterPartitions partitions(16);
   REQUIRE(partitions.discovered(guid(1), {"rob"}));
   REQUIRE(partitions.discovered(guid(2), {"other"}));
+  partitions.matched(guid(1));
+  partitions.matched(guid(2));
   SampleAdmission admission("", 4, limits());
   CHECK(admission.sample("rob", guid(1), partitions) == Admission::kAdmitted);
   CHECK(admission.sample("rob", guid(2), partitions) == Admission::kOutsidePartition);
@@ -54,6 +56,7 @@ TEST_CASE("ARobotNameThatIsNotAnIdentifierGoesNoFurther", "[sample_admission]") 
 TEST_CASE("WithRobotOnlyThatRobotIsLookedAtAndOthersAreNotCounted", "[sample_admission]") {
   hk::common::WriterPartitions partitions(16);
   REQUIRE(partitions.discovered(guid(1), {"a", "b"}));
+  partitions.matched(guid(1));
   SampleAdmission admission("a", 4, limits());
   CHECK(admission.sample("a", guid(1), partitions) == Admission::kAdmitted);
   CHECK(admission.sample("b", guid(1), partitions) == Admission::kNotWanted);

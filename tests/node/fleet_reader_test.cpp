@@ -373,9 +373,56 @@ TEST_CASE("WritersOfOtherRobotsTakeNoRoomInADaemonsTableOfWriters", "[fleet][dds
   hk::common::TopicWriter<hk::PlantPose, hk::PlantPosePubSubType> poses(
       peer, hk::topics::kPose, "fleet-1", hk::common::state_writer_qos(1));
   Frames ours(peer, hk::topics::kSensors, "fleet-1", hk::common::loop_writer_qos(0.01, 1));
-  REQUIRE(eventually([&] { return everything.writer_partitions().size() == 22; }));
-  REQUIRE(eventually([&] { return fleet.writer_partitions().size() == 1; }));
+  // No reader here matches them: they are candidates (writer_partitions.hpp), charged to no one.
+  REQUIRE(eventually([&] { return everything.writer_partitions().candidates() == 22; }));
+  REQUIRE(eventually([&] { return fleet.writer_partitions().candidates() == 1; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  CHECK(fleet.writer_partitions().size() == 1);
+  CHECK(fleet.writer_partitions().candidates() == 1);
+  CHECK(fleet.writer_partitions().size() == 0);
   CHECK(fleet.writer_partitions().refused_writers() == 0);
+}
+
+// A writer is charged to its robots only once one of the daemon's readers matches it (with the
+// secure profile: once access control has let it pair). Writers that never match, here for an
+// incompatible ownership (as access control refuses a pairing, after discovery), take no room:
+// more of them than a participant may have matched do not keep that participant's own good
+// writer out.
+TEST_CASE("WritersThatMatchNoReaderTakeNoRoomAndAdmitNothing", "[fleet][dds][hostile]") {
+  Domain d;
+  DdsParticipant controller(d.domain, "default", "test-charged-controller", "", "",
+                            {{"fleet-0", "fleet-1"}, {hk::topics::kSensors}});
+  DdsParticipant peer(d.domain, "default", "test-unmatched-writers");
+  const RobotRoster fleet = roster_of("fleet-0,fleet-1");
+  hk::common::RateLimitedLog log("test-fleet");
+  FleetFrames reader(controller, hk::topics::kSensors, fleet,
+                     hk::common::pinned_reader_qos(fleet.size()), three_sensors_of_any, log,
+                     "sensor frame", 1'000'000'000);
+  const int unmatched = hk::common::WriterPartitions::kMaxPerParticipant + 16;
+  std::vector<std::unique_ptr<Frames>> refused;
+  refused.reserve(static_cast<std::size_t>(unmatched));
+  // Exclusive ownership, where the reader asks for shared: never matched.
+  auto exclusive = hk::common::loop_writer_qos(0.01, 1);
+  exclusive.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
+  for (int i = 0; i < unmatched; ++i) {
+    refused.push_back(std::make_unique<Frames>(peer, hk::topics::kSensors, "fleet-1", exclusive));
+  }
+  const bool all = eventually(
+      [&] { return controller.writer_partitions().candidates() == std::size_t(unmatched); });
+  REQUIRE(all);
+  CHECK(controller.writer_partitions().size() == 0);
+  Frames good(peer, hk::topics::kSensors, "fleet-1", hk::common::loop_writer_qos(0.01, 1));
+  wait_matched(good, 1);
+  REQUIRE(eventually([&] { return controller.writer_partitions().size() == 1; }));
+  CHECK(controller.writer_partitions().refused_writers() == 0);
+  std::uint64_t seq = 1;
+  REQUIRE(eventually([&] {
+    auto f = frame("fleet-1", seq++);
+    REQUIRE(good.write(f));
+    return reader.counters(1).admitted >= 3;
+  }));
+  for (const auto& w : refused) CHECK(w->matched_readers() == 0);
+  CHECK(reader.counters(1).not_granted == 0);
+  // Writers that leave leave no candidate behind.
+  refused.clear();
+  REQUIRE(eventually([&] { return controller.writer_partitions().candidates() == 0; }));
 }

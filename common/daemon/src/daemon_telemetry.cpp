@@ -54,7 +54,7 @@ void DaemonTelemetry::stop() {
 void DaemonTelemetry::log(LogLevel level, const char* format, ...) {
   va_list args;
   va_start(args, format);
-  vlog_as(prefix_, level, format, args);
+  vlog(level, format, args);
   va_end(args);
 }
 

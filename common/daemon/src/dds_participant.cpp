@@ -74,8 +74,10 @@ DdsParticipant::DdsParticipant(int domain_id, const std::string& profile, const 
   for (const auto& p : security_file_properties(properties, security_dir(), who)) {
     qos.properties().properties().emplace_back(p.name, p.value);
   }
-  // The listener hears of writers (data_writer discovery is not a status); own ones are skipped.
-  participant_ = factory->create_participant(domain_id, qos, &discovery_, fdds::StatusMask::none());
+  // The listener hears of writers (data_writer discovery is not a status; own ones are skipped)
+  // and of the matches of readers that have no listener of their own.
+  participant_ = factory->create_participant(domain_id, qos, &discovery_,
+                                             fdds::StatusMask::subscription_matched());
   if (participant_ == nullptr) {
     throw std::runtime_error(
         "cannot create a DDS participant in domain " + std::to_string(domain_id) +
@@ -168,8 +170,7 @@ void DdsParticipant::Discovery::on_publisher_discovery(
     return;
   }
   // Only the topics of the wire contract: other writers on the domain take no room.
-  const std::string topic = info.info.topicName().to_string();
-  if (topic.rfind("hk/", 0) != 0 || (!topics.empty() && topics.count(topic) == 0)) return;
+  if (!watched_topic(info.info.topicName().to_string())) return;
   std::vector<std::string> names = info.info.m_qos.m_partition.names();
   // A QoS change only narrows a known writer's record (writer_partitions.hpp), whatever its new
   // partitions, and never records an unknown one; a new writer is recorded only if it writes for
@@ -186,6 +187,26 @@ void DdsParticipant::Discovery::on_publisher_discovery(
     if (names.empty()) return;
   }
   writers.discovered(guid, names);
+}
+
+bool DdsParticipant::Discovery::watched_topic(const std::string& topic) const {
+  return topic.rfind("hk/", 0) == 0 && (topics.empty() || topics.count(topic) != 0);
+}
+
+// A writer is charged (writer_partitions.hpp) while a reader of a watched topic matches it.
+void DdsParticipant::Discovery::on_subscription_matched(
+    fdds::DataReader* reader, const fdds::SubscriptionMatchedStatus& status) {
+  if (reader == nullptr || status.current_count_change == 0 ||
+      !watched_topic(reader->get_topicdescription()->get_name())) {
+    return;
+  }
+  WriterGuid guid{};
+  for (std::size_t i = 0; i < guid.size(); ++i) guid[i] = status.last_publication_handle.value[i];
+  if (status.current_count_change > 0) {
+    writers.matched(guid);
+  } else {
+    writers.unmatched(guid);
+  }
 }
 
 }  // namespace hk::common

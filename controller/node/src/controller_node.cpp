@@ -14,6 +14,7 @@
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
+#include "hk/common/writer_table_json.hpp"
 #include "hk/controller/sensor_frame_check.hpp"
 
 namespace hk::node {
@@ -67,6 +68,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config,
       motors_(participant, hk::topics::kMotors, roster.partitions(),
               hk::common::loop_writer_qos(
                   config.mode == LoopMode::kRealtime ? 1.0 / config.rate_hz : 0.01, roster.size())),
+      writer_table_(participant.writer_partitions()),
       reader_gate_(config.wait_readers,
                    std::chrono::nanoseconds(participant.reader_settle_time()).count()) {
   if (roster.size() > 1) {
@@ -135,9 +137,7 @@ void ControllerNode::log(LogLevel level, const char* format, ...) {
   va_list args;
   va_start(args, format);
   if (fleet_log_) {
-    char text[512];
-    std::vsnprintf(text, sizeof text, format, args);
-    fleet_log_->log(level, "%s", text);
+    fleet_log_->vlog(level, format, args);
   } else {
     robots_.front()->telemetry().vlog(level, format, args);
   }
@@ -309,6 +309,7 @@ nlohmann::json ControllerNode::stats() const {
   stats["sibling_frames"] = c.siblings;
   stats["not_granted_frames"] = c.not_granted;
   stats["failed_writes"] = motors_.failed_writes();
+  stats.update(hk::common::writer_table_json(writer_table_));
   stats["wall_s"] = run_s_;
   stats["cpu_s"] = hk::common::cpu_seconds();
   stats.update(hk::common::loop_stats_json(wakeup_, loop_work_, overruns_));

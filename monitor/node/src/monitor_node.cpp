@@ -32,6 +32,7 @@
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
 #include "hk/common/writer_pin.hpp"
+#include "hk/common/writer_table_json.hpp"
 #include "hk/dashboard/dashboard_command.hpp"
 #include "hk/dashboard/dashboard_server.hpp"
 #include "hk/dashboard/live_robot.hpp"
@@ -742,6 +743,7 @@ class MonitorLoop {
                {"bad_shape", admission_.counters().bad_shape},
                {"bad_first_frames", admission_.counters().bad_first_frames},
                {"exit", exit_reason_}};
+    summary.update(hk::common::writer_table_json(participant_.writer_partitions()));
     if (dashboard_) {
       const auto d = dashboard_->counters();
       summary["dashboard"] = {{"url", dashboard_->url()},

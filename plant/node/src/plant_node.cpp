@@ -14,6 +14,7 @@
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/common/topic_names.hpp"
 #include "hk/common/topic_qos.hpp"
+#include "hk/common/writer_table_json.hpp"
 
 namespace hk::node {
 
@@ -427,6 +428,7 @@ nlohmann::json PlantNode::stats() const {
                           {"cpu_s", hk::common::cpu_seconds()}};
   if (robots() > 1) stats["per_robot"] = each;
   stats.update(hk::common::loop_stats_json(wakeup_, loop_work_, overruns_));
+  stats.update(hk::common::writer_table_json(participant_.writer_partitions()));
   return stats;
 }
 

@@ -61,12 +61,7 @@ class CheckpointWriter {
     if (!lock.owns_lock()) return false;
     Slot& s = *slots_[static_cast<std::size_t>(slot)];
     if (s.pending || s.writing) return false;
-    if (s.snapshot) {
-      *s.snapshot = controller;
-    } else {
-      s.snapshot.emplace(controller);
-    }
-    s.pending = true;
+    stage(s, controller);
     lock.unlock();
     wake_.notify_one();
     return true;
@@ -78,10 +73,8 @@ class CheckpointWriter {
     std::unique_lock<std::mutex> lock(mutex_);
     Slot& s = *slots_.at(static_cast<std::size_t>(slot));
     idle_.wait(lock, [&s] { return !s.pending && !s.writing; });
-    lock.unlock();
-    while (!submit(controller, slot)) {
-    }
-    lock.lock();
+    stage(s, controller);
+    wake_.notify_one();
     idle_.wait(lock, [&s] { return !s.pending && !s.writing; });
   }
 
@@ -99,6 +92,16 @@ class CheckpointWriter {
     bool writing = false;
     std::size_t failures = 0;
   };
+
+  // With the lock held: the slot's snapshot (allocated once) becomes `controller`, due.
+  static void stage(Slot& s, const HomeokineticController& controller) {
+    if (s.snapshot) {
+      *s.snapshot = controller;
+    } else {
+      s.snapshot.emplace(controller);
+    }
+    s.pending = true;
+  }
 
   void run() {
     std::unique_lock<std::mutex> lock(mutex_);

@@ -61,6 +61,9 @@ class DaemonTelemetry {
 
   // Real-time safe: the prefix and the printf-formatted text as one line.
   void log(LogLevel level, const char* format, ...) __attribute__((format(printf, 3, 4)));
+  void vlog(LogLevel level, const char* format, va_list args) {
+    vlog_as(prefix_, level, format, args);
+  }
   // The same with another prefix ("hk-controller: fleet-3: "): the lines of one robot of a
   // fleet whose robots share this thread.
   void vlog_as(const std::string& prefix, LogLevel level, const char* format, va_list args);

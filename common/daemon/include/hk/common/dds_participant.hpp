@@ -16,8 +16,9 @@
 // Partitions: every writer and reader belongs to one robot's partition (the robot's name,
 // topic_names.hpp) or, for a reader of every robot, to kEveryRobot; the participant keeps one
 // publisher and one subscriber per partition. It also learns from discovery which partitions each
-// remote writer publishes in (writer_partitions.hpp), so a reader of every robot can refuse a
-// sample whose key names a robot its writer may not speak for.
+// remote writer publishes in, charged once one of its readers matches the writer
+// (writer_partitions.hpp), so a reader of every robot can refuse a sample whose key names a robot
+// its writer may not speak for.
 
 #include <array>
 #include <atomic>
@@ -88,8 +89,14 @@ class DdsParticipant {
   // several separated by commas.
   fdds::Publisher* publisher(const std::string& partition);
   fdds::Subscriber* subscriber(const std::string& partition);
-  // The partitions of the remote writers discovered so far.
+  // The partitions of the remote writers discovered so far, charged once matched.
   const WriterPartitions& writer_partitions() const { return discovery_.writers; }
+  // A reader's match status changed: for readers with a listener of their own (FleetReader), of
+  // which Fast DDS then tells the participant's listener nothing. Other readers' matches reach
+  // writer_partitions() by themselves.
+  void reader_matched(fdds::DataReader* reader, const fdds::SubscriptionMatchedStatus& status) {
+    discovery_.on_subscription_matched(reader, status);
+  }
   const std::string& profile_path() const { return profile_path_; }
   // How long after a writer has matched its readers before they surely receive its samples:
   // matching is not symmetric in time (the readers may learn of the writer a little later than it
@@ -133,6 +140,9 @@ class DdsParticipant {
   struct Discovery : fdds::DomainParticipantListener {
     void on_publisher_discovery(fdds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+    void on_subscription_matched(fdds::DataReader* reader,
+                                 const fdds::SubscriptionMatchedStatus& status) override;
+    bool watched_topic(const std::string& topic) const;
     WriterPartitions writers{kMaxKnownWriters};
     std::set<std::string, std::less<>> partitions;  // empty: every partition
     std::set<std::string, std::less<>> topics;      // empty: every hk/ topic

@@ -4,9 +4,10 @@
 // hk/motors), for one robot or a fleet (robot_roster.hpp), built so that nothing else on the
 // domain can displace or drive it:
 //   - it reads in its robots' partitions (topic_names.hpp), so writers of other robots never
-//     match; in a fleet, a sample keyed for robot R is admitted only from a writer that
-//     discovery saw in R's partition (writer_partitions.hpp), so the plant of robot A, matched
-//     through A's partition, cannot speak for robot B of the same fleet;
+//     match; in a fleet, a sample keyed for robot R is admitted only from a matched writer that
+//     discovery saw in R's partition (writer_partitions.hpp; this reader's matches charge it),
+//     so the plant of robot A, matched through A's partition, cannot speak for robot B of the
+//     same fleet;
 //   - a listener drains every sample as it arrives (Fast DDS's receive thread), so a flood, under
 //     one of these robots' names or another's, cannot push good samples out of a keep-last
 //     history; samples keyed for a robot outside the roster are dropped there: from the writer
@@ -97,6 +98,7 @@ class FleetReader : private fdds::DataReaderListener {
               const fdds::DataReaderQos& qos, Check check, RateLimitedLog& log, const char* what,
               std::int64_t release_after_ns)
       : roster_(std::move(roster)),
+        participant_(participant),
         subscriber_(participant.subscriber(roster_.partitions())),
         partitions_(participant.writer_partitions()),
         check_(std::move(check)),
@@ -343,8 +345,9 @@ class FleetReader : private fdds::DataReaderListener {
     }
   }
 
-  void on_subscription_matched(fdds::DataReader*,
+  void on_subscription_matched(fdds::DataReader* reader,
                                const fdds::SubscriptionMatchedStatus& status) override {
+    participant_.reader_matched(reader, status);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       matched_writers_ = status.current_count;
@@ -362,6 +365,7 @@ class FleetReader : private fdds::DataReaderListener {
   }
 
   const RobotRoster roster_;
+  DdsParticipant& participant_;
   fdds::Subscriber* subscriber_;
   const WriterPartitions& partitions_;
   Check check_;

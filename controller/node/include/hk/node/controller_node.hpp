@@ -97,6 +97,7 @@ class ControllerNode {
   std::vector<std::unique_ptr<ControllerRobot>> robots_;
   std::unique_ptr<SensorReader> sensors_;
   hk::common::TopicWriter<hk::MotorFrame, hk::MotorFramePubSubType> motors_;
+  const hk::common::WriterPartitions& writer_table_;  // the participant's, for --stats-json
   hk::common::ReaderGate reader_gate_;
   hk::common::DaemonWaitSet wait_set_;  // lockstep: the sensor frames, and the shutdown
   hk::SensorFrame frame_;

@@ -13,6 +13,7 @@ add_library(hk_common STATIC
   src/rate_limited_log.cpp
   src/library_log.cpp
   src/writer_pin.cpp
+  src/tick_phase.cpp
   src/writer_partitions.cpp
   src/writer_quota.cpp
   src/config_file.cpp)

@@ -14,6 +14,7 @@ add_executable(hk_unit_tests
   common/library_log_test.cpp
   common/writer_quota_test.cpp
   common/writer_pin_test.cpp
+  common/tick_phase_test.cpp
   common/writer_partitions_test.cpp
   common/config_file_test.cpp
   common/handoff_queue_test.cpp

@@ -70,7 +70,8 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config,
                   config.mode == LoopMode::kRealtime ? 1.0 / config.rate_hz : 0.01, roster.size())),
       writer_table_(participant.writer_partitions()),
       reader_gate_(config.wait_readers,
-                   std::chrono::nanoseconds(participant.reader_settle_time()).count()) {
+                   std::chrono::nanoseconds(participant.reader_settle_time()).count()),
+      tick_phase_(static_cast<std::int64_t>(1e9 / config.rate_hz), roster.size()) {
   if (roster.size() > 1) {
     fleet_log_ = std::make_unique<hk::common::DaemonTelemetry>(
         "hk-controller", roster.label(),
@@ -180,15 +181,10 @@ void ControllerNode::run() {
 // where the plant's frames arrive take some frames a period late and lose the one before (a robot
 // answered for 75 % of its frames was measured). So at the first frames, and again after frames
 // stopped for five periods (a new plant), the loop ticks half a period after the newest arrival.
-void ControllerNode::follow_phase(hk::common::FixedRateLoop& loop, std::int64_t newest_ns) {
-  if (newest_ns == 0) {
-    if (++ticks_without_frames_ >= kRephaseAfterTicks) phased_ = false;
-    return;
-  }
-  ticks_without_frames_ = 0;
-  if (phased_) return;
-  loop.rephase(newest_ns + loop.period_ns() / 2);
-  phased_ = true;
+void ControllerNode::follow_phase(hk::common::FixedRateLoop& loop) {
+  std::int64_t anchor = 0;
+  if (!tick_phase_.rephase(loop.next_deadline_ns() - loop.period_ns(), anchor)) return;
+  loop.rephase(anchor);
   ++rephases_;
 }
 
@@ -204,14 +200,13 @@ void ControllerNode::read_and_update(hk::common::FixedRateLoop* loop) {
   if (loop != nullptr) {
     loop->wait_next();
     woke_ns_ = hk::common::monotonic_ns();
-    std::int64_t newest = 0;
     for (int i = 0; i < robots(); ++i) {
       std::int64_t arrived = 0;
       if (!sensors_->take_newest(i, frame_, &arrived)) continue;
-      newest = std::max(newest, arrived);
+      tick_phase_.arrived(i, arrived);
       update(i, frame_);
     }
-    follow_phase(*loop, newest);
+    follow_phase(*loop);
     return;
   }
   wait_set_.wait_until(next_duty_ns());

@@ -38,6 +38,7 @@
 #include "hk/common/latency_histogram.hpp"
 #include "hk/common/reader_gate.hpp"
 #include "hk/common/robot_roster.hpp"
+#include "hk/common/tick_phase.hpp"
 #include "hk/node/controller_node_config.hpp"
 #include "hk/node/controller_robot.hpp"
 #include "loopPubSubTypes.h"
@@ -79,7 +80,7 @@ class ControllerNode {
   void linger();
   bool done() const;
   void stop_telemetry();
-  void follow_phase(hk::common::FixedRateLoop& loop, std::int64_t newest_ns);
+  void follow_phase(hk::common::FixedRateLoop& loop);
   // A line of the daemon (the fleet's, or the single robot's).
   void log(hk::common::LogLevel level, const char* format, ...)
       __attribute__((format(printf, 3, 4)));
@@ -109,10 +110,8 @@ class ControllerNode {
   std::int64_t woke_ns_ = 0;
   std::uint64_t overruns_ = 0;
   double run_s_ = 0;
-  // Realtime: the loop's phase follows the plant's frames (follow_phase()).
-  static constexpr int kRephaseAfterTicks = 5;
-  bool phased_ = false;
-  int ticks_without_frames_ = 0;
+  // Realtime: the loop's ticks keep clear of the plants' frames' arrivals (tick_phase.hpp).
+  hk::common::TickPhase tick_phase_;
   std::uint64_t rephases_ = 0;
 };
 

@@ -226,14 +226,18 @@ void ControllerTelemetry::work(std::int64_t now_ns) {
 // answer), so a flood of requests neither grows the memory nor holds the loop. A writer over its
 // rate (WriterQuota) has its request dropped unanswered, and the thread stops taking requests
 // until a token is due again (1/16 s): meanwhile a flood stays in the history, where Fast DDS
-// overwrites it, and costs this thread nothing.
+// overwrites it, and costs this thread nothing. At most kTakesPerPass samples are taken a pass:
+// a fleet's robots share this thread, and a flood in one robot's partition (keyed for other
+// robots, say, which no quota charges) must not keep the thread from the others. What is left
+// is taken at a later pass (the loop's telemetry wakes the thread every few ticks, and the
+// flood's own samples wake it), after the other robots have been served.
 void ControllerTelemetry::take_parameter_requests() {
   if (quota_pause_until_ns_ != 0) {
     if (hk::common::monotonic_ns() < quota_pause_until_ns_) return;
     quota_pause_until_ns_ = 0;
     if (!params_paused_) thread_.attach(params_reader_.data_condition());
   }
-  while (true) {
+  for (int taken = 0; taken < kTakesPerPass; ++taken) {
     if (!request_waiting_) {
       if (!params_reader_.take(update_, request_writer_)) return;
       const std::int64_t now = hk::common::monotonic_ns();

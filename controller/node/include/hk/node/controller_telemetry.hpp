@@ -162,6 +162,8 @@ class ControllerTelemetry {
   std::atomic<std::uint64_t> requests_seen_{0}, over_quota_{0};
   // A writer of hk/params may send 64 requests at once (two full schedules), then 16 a second.
   static constexpr double kRequestBurst = 64, kRequestsPerSecond = 16;
+  // Samples of hk/params taken in one pass of the thread (take_parameter_requests()).
+  static constexpr int kTakesPerPass = 64;
   hk::common::WriterQuota quota_{kRequestBurst, kRequestsPerSecond};
   hk::common::WriterGuid request_writer_{};
   std::int64_t quota_pause_until_ns_ = 0;  // not taking requests until then (a writer over quota)

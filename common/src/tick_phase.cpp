@@ -61,7 +61,7 @@ bool TickPhase::rephase(std::int64_t tick_ns, std::int64_t& anchor_ns) {
   }
   if (live_.empty()) {
     margin_ns_ = period_ns_ / 2;
-    close_ticks_ = 0;
+    close_history_ = 0;
     return false;
   }
   const std::int64_t tick_phase = phase_of(tick_ns);
@@ -73,15 +73,13 @@ bool TickPhase::rephase(std::int64_t tick_ns, std::int64_t& anchor_ns) {
     std::int64_t half_gap = 0;
     anchor_ns = widest_gap_middle(half_gap);
     phased_ = true;
-    close_ticks_ = 0;
+    close_history_ = 0;
     return true;
   }
-  if (margin_ns_ >= period_ns_ / 8) {
-    close_ticks_ = 0;
-    return false;
-  }
-  if (++close_ticks_ < kCloseTicks) return false;
-  close_ticks_ = 0;
+  const std::uint32_t window = (1u << kCloseWindow) - 1;
+  close_history_ = ((close_history_ << 1) | (margin_ns_ < period_ns_ / 8 ? 1u : 0u)) & window;
+  if (__builtin_popcount(close_history_) < kCloseTicks) return false;
+  close_history_ = 0;
   std::int64_t half_gap = 0;
   const std::int64_t middle = widest_gap_middle(half_gap);
   if (half_gap < margin_ns_ + period_ns_ / 16) return false;

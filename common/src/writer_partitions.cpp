@@ -21,35 +21,49 @@ std::vector<std::string> robot_names_of(const std::vector<std::string>& partitio
 // Removes from `known` what is not in `partitions`; returns what was removed.
 std::vector<std::string> keep_only(std::vector<std::string>& known,
                                    const std::vector<std::string>& partitions) {
-  std::vector<std::string> dropped;
   auto kept = std::stable_partition(known.begin(), known.end(), [&](const std::string& p) {
     return std::find(partitions.begin(), partitions.end(), p) != partitions.end();
   });
-  dropped.assign(std::make_move_iterator(kept), std::make_move_iterator(known.end()));
+  std::vector<std::string> dropped(std::make_move_iterator(kept),
+                                   std::make_move_iterator(known.end()));
   known.erase(kept, known.end());
   return dropped;
 }
 
+template <typename Map, typename Key>
+void decrement(Map& counts, const Key& key) {
+  const auto found = counts.find(key);
+  if (found != counts.end() && --found->second <= 0) counts.erase(found);
+}
+
+template <typename Map, typename Key>
+int count_of(const Map& counts, const Key& key) {
+  const auto found = counts.find(key);
+  return found == counts.end() ? 0 : found->second;
+}
+
 }  // namespace
+
+WriterPartitions::Participant WriterPartitions::participant_of(const WriterGuid& writer) {
+  Participant p{};
+  std::copy(writer.begin(), writer.begin() + 12, p.begin());
+  return p;
+}
 
 bool WriterPartitions::discovered(const WriterGuid& writer,
                                   const std::vector<std::string>& partitions) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (writers_.count(writer) != 0 || candidates_.count(writer) != 0) {
-    narrow_locked(writer, partitions);
-    return true;
+    return narrow_locked(writer, partitions);
   }
-  const auto pending = pending_.find(writer);
-  const int matches = pending == pending_.end() ? 0 : pending->second;
-  if (pending != pending_.end()) pending_.erase(pending);
-  if (partitions.size() > kMaxPartitions) {
+  if (partitions.size() > kMaxPartitions ||
+      count_of(candidates_of_, participant_of(writer)) >= kMaxPerParticipant) {
     refuse();
     return false;
   }
   std::vector<std::string> robots = robot_names_of(partitions);
   if (robots.empty()) return false;
-  if (matches > 0) return charge_locked(writer, std::move(robots), matches);
-  add_candidate_locked(writer, std::move(robots));
+  add_candidate_locked(writer, std::move(robots), 0);
   return true;
 }
 
@@ -62,11 +76,12 @@ bool WriterPartitions::narrowed(const WriterGuid& writer,
 void WriterPartitions::removed(const WriterGuid& writer) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (const auto found = writers_.find(writer); found != writers_.end()) {
-    uncharge_locked(found->second.robots);
-    writers_.erase(found);
+    erase_matched_locked(found);
+    retry_locked();
   }
-  candidates_.erase(writer);
-  pending_.erase(writer);
+  if (const auto found = candidates_.find(writer); found != candidates_.end()) {
+    erase_candidate_locked(found);
+  }
 }
 
 void WriterPartitions::matched(const WriterGuid& writer) {
@@ -75,35 +90,25 @@ void WriterPartitions::matched(const WriterGuid& writer) {
     ++found->second.matches;
     return;
   }
-  if (const auto found = candidates_.find(writer); found != candidates_.end()) {
-    std::vector<std::string> robots = std::move(found->second.robots);
-    candidates_.erase(found);
-    charge_locked(writer, std::move(robots), 1);
-    return;
-  }
-  if (const auto found = pending_.find(writer); found != pending_.end()) {
-    ++found->second;
-    return;
-  }
-  if (pending_.size() >= capacity_) {
-    refuse();
-    return;
-  }
-  pending_.emplace(writer, 1);
+  const auto found = candidates_.find(writer);
+  if (found == candidates_.end()) return;  // not recorded at its discovery
+  if (found->second.matches++ == 0) ++waiting_;
+  charge_locked(found);
 }
 
 void WriterPartitions::unmatched(const WriterGuid& writer) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (const auto found = writers_.find(writer); found != writers_.end()) {
     if (--found->second.matches > 0) return;
-    std::vector<std::string> robots = std::move(found->second.robots);
-    uncharge_locked(robots);
-    writers_.erase(found);
-    if (!robots.empty()) add_candidate_locked(writer, std::move(robots));
+    std::vector<std::string> robots = found->second.robots;
+    erase_matched_locked(found);
+    add_candidate_locked(writer, std::move(robots), 0);
+    retry_locked();
     return;
   }
-  if (const auto found = pending_.find(writer); found != pending_.end()) {
-    if (--found->second <= 0) pending_.erase(found);
+  if (const auto found = candidates_.find(writer);
+      found != candidates_.end() && found->second.matches > 0) {
+    if (--found->second.matches == 0) --waiting_;
   }
 }
 
@@ -118,80 +123,92 @@ bool WriterPartitions::admits(const WriterGuid& writer, std::string_view robot) 
   return false;
 }
 
-// Keeps of a known writer's record only the partitions also in `partitions`: it never widens.
+// Keeps of a known writer's record only the partitions also in `partitions`: it never widens. A
+// record left with no robot is forgotten.
 bool WriterPartitions::narrow_locked(const WriterGuid& writer,
                                      const std::vector<std::string>& partitions) {
   if (const auto found = writers_.find(writer); found != writers_.end()) {
-    uncharge_locked(keep_only(found->second.robots, partitions));
+    const std::vector<std::string> dropped = keep_only(found->second.robots, partitions);
+    uncharge_locked(dropped);
+    if (found->second.robots.empty()) erase_matched_locked(found);
+    if (!dropped.empty()) retry_locked();
     return true;
   }
   if (const auto found = candidates_.find(writer); found != candidates_.end()) {
     keep_only(found->second.robots, partitions);
+    if (found->second.robots.empty()) erase_candidate_locked(found);
     return true;
   }
   return false;
 }
 
 void WriterPartitions::add_candidate_locked(const WriterGuid& writer,
-                                            std::vector<std::string> robots) {
-  if (candidates_.size() >= capacity_ && !candidates_.empty()) {
-    // Forget the oldest candidate of the participant holding the most.
-    std::map<WriterGuid, std::size_t> of_participant;
-    WriterGuid busiest{};
-    std::size_t most = 0;
-    for (const auto& [guid, c] : candidates_) {
-      WriterGuid prefix = guid;
-      std::fill(prefix.begin() + 12, prefix.end(), 0);
-      const std::size_t n = ++of_participant[prefix];
-      if (n > most) {
-        most = n;
-        busiest = prefix;
-      }
-    }
-    auto oldest = candidates_.end();
-    for (auto it = candidates_.begin(); it != candidates_.end(); ++it) {
-      if (same_participant(it->first, busiest) &&
-          (oldest == candidates_.end() || it->second.order < oldest->second.order)) {
-        oldest = it;
-      }
-    }
-    candidates_.erase(oldest);
+                                            std::vector<std::string> robots, int matches) {
+  if (robots.empty()) return;
+  if (candidates_.size() >= capacity_ && !by_age_.empty()) {
+    erase_candidate_locked(candidates_.find(by_age_.begin()->second));
     refuse();
   }
-  candidates_.emplace(writer, Candidate{std::move(robots), next_order_++});
+  const std::uint64_t order = next_order_++;
+  candidates_.emplace(writer, Candidate{std::move(robots), order, matches, false});
+  by_age_.emplace(order, writer);
+  ++candidates_of_[participant_of(writer)];
+  if (matches > 0) ++waiting_;
 }
 
-bool WriterPartitions::charge_locked(const WriterGuid& writer, std::vector<std::string> robots,
-                                     int matches) {
-  int of_participant = 0;
-  for (const auto& [guid, w] : writers_) of_participant += same_participant(guid, writer) ? 1 : 0;
-  const std::size_t before = robots.size();
-  robots.erase(std::remove_if(robots.begin(), robots.end(),
-                              [this](const std::string& r) {
-                                const auto found = per_robot_.find(r);
-                                return found != per_robot_.end() && found->second >= kMaxPerRobot;
-                              }),
-               robots.end());
-  if (robots.size() != before) refuse();
-  if (robots.empty() || writers_.size() >= capacity_ || of_participant >= kMaxPerParticipant ||
-      entries_ + robots.size() > kMaxPartitionEntries) {
-    if (robots.size() == before) refuse();
+void WriterPartitions::erase_candidate_locked(std::map<WriterGuid, Candidate>::iterator found) {
+  if (found == candidates_.end()) return;
+  if (found->second.matches > 0) --waiting_;
+  by_age_.erase(found->second.order);
+  decrement(candidates_of_, participant_of(found->first));
+  candidates_.erase(found);
+}
+
+bool WriterPartitions::charge_locked(std::map<WriterGuid, Candidate>::iterator found) {
+  Candidate& c = found->second;
+  const Participant participant = participant_of(found->first);
+  std::vector<std::string> robots;
+  for (const std::string& r : c.robots) {
+    if (count_of(per_robot_, r) < kMaxPerRobot) robots.push_back(r);
+  }
+  const bool fits = !robots.empty() && writers_.size() < capacity_ &&
+                    count_of(matched_of_, participant) < kMaxPerParticipant &&
+                    entries_ + robots.size() <= kMaxPartitionEntries;
+  if (!fits) {
+    if (!c.refused) refuse();
+    c.refused = true;
     return false;
   }
+  if (robots.size() != c.robots.size() && !c.refused) refuse();  // some robots' quotas are full
+  const WriterGuid writer = found->first;
+  const int matches = c.matches;
+  erase_candidate_locked(found);
   for (const std::string& r : robots) ++per_robot_[r];
   entries_ += robots.size();
+  ++matched_of_[participant];
   writers_.emplace(writer, Matched{std::move(robots), matches});
   most_ = std::max(most_, writers_.size());
   return true;
 }
 
+void WriterPartitions::erase_matched_locked(std::map<WriterGuid, Matched>::iterator found) {
+  uncharge_locked(found->second.robots);
+  decrement(matched_of_, participant_of(found->first));
+  writers_.erase(found);
+}
+
 void WriterPartitions::uncharge_locked(const std::vector<std::string>& robots) {
-  for (const std::string& r : robots) {
-    const auto found = per_robot_.find(r);
-    if (found == per_robot_.end()) continue;
-    if (--found->second <= 0) per_robot_.erase(found);
-  }
+  for (const std::string& r : robots) decrement(per_robot_, r);
   entries_ -= std::min(entries_, robots.size());
+}
+
+void WriterPartitions::retry_locked() {
+  if (waiting_ == 0) return;
+  for (auto age = by_age_.begin(); age != by_age_.end() && waiting_ > 0;) {
+    const auto found = candidates_.find(age->second);
+    ++age;  // charging erases the candidate's entry
+    if (found != candidates_.end() && found->second.matches > 0) charge_locked(found);
+  }
 }
 
 std::size_t WriterPartitions::size() const {

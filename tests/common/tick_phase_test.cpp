@@ -24,6 +24,7 @@ struct Plant {
   std::int64_t stop_ns = 0;          // no frames from then on (0: never)
   std::int64_t resume_ns = 0;        // frames again from then on,
   std::int64_t resume_shift_ns = 0;  // this much later in its period
+  std::int64_t jitter_ns = -1;       // its arrivals' jitter (-1: the run's)
 };
 
 // Frame j of `p` on its own schedule; `silent` when it is not sent.
@@ -47,14 +48,18 @@ Outcome simulate(const std::vector<Plant>& plants, int ticks, std::int64_t jitte
                  bool follow = true) {
   TickPhase phase(kPeriod, static_cast<int>(plants.size()));
   std::mt19937 rng(7);
-  std::uniform_int_distribution<std::int64_t> jitter(0, jitter_ns);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto jitter = [&](const Plant& p) {
+    return static_cast<std::int64_t>(
+        unit(rng) * static_cast<double>(p.jitter_ns >= 0 ? p.jitter_ns : jitter_ns));
+  };
   std::vector<std::int64_t> frame(plants.size(), 0);  // index of each plant's next frame
   std::vector<std::int64_t> next_at(plants.size());
   std::vector<bool> silent(plants.size(), false);
   std::vector<bool> heard(plants.size(), false);
   for (std::size_t i = 0; i < plants.size(); ++i) {
     bool quiet = false;
-    next_at[i] = frame_time(plants[i], 0, quiet) + jitter(rng);
+    next_at[i] = frame_time(plants[i], 0, quiet) + jitter(plants[i]);
     silent[i] = quiet;
   }
   Outcome out;
@@ -70,7 +75,7 @@ Outcome simulate(const std::vector<Plant>& plants, int ticks, std::int64_t jitte
         }
         ++frame[i];
         bool quiet = false;
-        next_at[i] = frame_time(plants[i], frame[i], quiet) + jitter(rng);
+        next_at[i] = frame_time(plants[i], frame[i], quiet) + jitter(plants[i]);
         silent[i] = quiet;
       }
       if (arrived > 0) {
@@ -141,6 +146,18 @@ TEST_CASE("APlantThatStartsOnTheTicksPhaseMovesThem", "[tick_phase]") {
   CHECK(o.rephases == 2);
   CHECK(o.lost == 0);
   CHECK(o.smallest_margin_ns == 5'250'000);  // the gaps 0 .. 10.5 and 10.5 .. 20 ms
+}
+
+TEST_CASE("ArrivalsJitteringAboutTheMarginMoveTheTicks", "[tick_phase]") {
+  // Plant 0 at phase 0, without jitter: ticks at 10 ms. Plant 1 from 2 s at 11.3 ms plus up to
+  // 2 ms: 1.3 to 3.3 ms after the ticks, within P / 8 (2.5 ms) in 60 % of them, seldom ten in a
+  // row.
+  std::vector<Plant> plants{{0, double(kPeriod), 0, 0, 0, 0},
+                            {2'011'300'000, double(kPeriod), 0, 0, 0, 2'000'000}};
+  const Outcome o = simulate(plants, 250, 0);
+  CHECK(o.rephases == 2);
+  CHECK(o.lost == 0);
+  CHECK(o.last_margin_ns >= 5'000'000);
 }
 
 TEST_CASE("PlantsAllOverThePeriodMoveNothing", "[tick_phase]") {

@@ -68,30 +68,18 @@ TEST_CASE("a writer admits samples only while a reader matches it",
   CHECK(table.most_matched() == 1);
 }
 
-TEST_CASE("a match reported before the writer's discovery waits for it", "[writer_partitions]") {
+TEST_CASE("a match of a writer that discovery did not record is ignored", "[writer_partitions]") {
+  // Fast DDS 2.9.1 reports the discovery first; a writer of no watched robot, or refused, is
+  // matched by readers of every partition (the monitor's "*") and must take no room.
   WriterPartitions table(8);
   table.matched(guid(1));
   CHECK_FALSE(table.admits(guid(1), "a"));
-  REQUIRE(table.discovered(guid(1), {"a"}));
-  CHECK(table.admits(guid(1), "a"));
-  // A pending match that unmatches before its discovery leaves a candidate only.
+  CHECK(table.size() + table.candidates() == 0);
+  CHECK_FALSE(table.discovered(guid(2), {"*"}));
   table.matched(guid(2));
+  CHECK(table.size() + table.candidates() == 0);
   table.unmatched(guid(2));
-  REQUIRE(table.discovered(guid(2), {"a"}));
-  CHECK_FALSE(table.admits(guid(2), "a"));
-  // A writer removed before its discovery leaves nothing.
-  table.matched(guid(3));
-  table.removed(guid(3));
-  REQUIRE(table.discovered(guid(3), {"a"}));
-  CHECK_FALSE(table.admits(guid(3), "a"));
-  // Pending matches are bounded too.
-  WriterPartitions small(2);
-  small.matched(guid(1));
-  small.matched(guid(2));
-  small.matched(guid(3));
-  CHECK(small.refused_writers() == 1);
-  small.discovered(guid(3), {"a"});
-  CHECK_FALSE(small.admits(guid(3), "a"));
+  CHECK(table.refused_writers() == 0);
 }
 
 TEST_CASE("patterns and the default partition speak for no robot", "[writer_partitions]") {
@@ -136,7 +124,7 @@ TEST_CASE("a matched writer's partitions never widen", "[writer_partitions][host
   CHECK_FALSE(table.admits(guid(3), "a"));
   CHECK_FALSE(table.narrowed(guid(4), {"a"}));
   CHECK_FALSE(table.admits(guid(4), "a"));
-  CHECK(table.size() == 3);
+  CHECK(table.size() == 2);  // guid(1), narrowed to no robot, is forgotten
   // A candidate narrows before its match as well.
   REQUIRE(table.discovered(guid(5), {"a", "b"}));
   CHECK(table.narrowed(guid(5), {"b"}));
@@ -154,12 +142,12 @@ TEST_CASE("the table is bounded, per participant too, and forgets writers that l
   table.matched(guid(3));
   CHECK(table.refused_writers() == 1);
   CHECK_FALSE(table.admits(guid(3), "c"));
+  CHECK(table.candidates() == 1);  // matched, waiting for room
   table.removed(guid(1));
   CHECK_FALSE(table.admits(guid(1), "a"));
-  table.discovered(guid(3), {"c"});
-  table.matched(guid(3));
-  CHECK(table.admits(guid(3), "c"));
+  CHECK(table.admits(guid(3), "c"));  // charged as room came back
   CHECK(table.size() == 2);
+  CHECK(table.refused_writers() == 1);
 
   WriterPartitions large(4096);
   for (int k = 0; k < WriterPartitions::kMaxPerParticipant; ++k) {
@@ -177,21 +165,38 @@ TEST_CASE("the table is bounded, per participant too, and forgets writers that l
 }
 
 TEST_CASE("writers that never match take no robot's room", "[writer_partitions][hostile]") {
-  // With the secure profile an identity granted robot x announces writers in every robot's
-  // partition: access control refuses their pairing, so they stay candidates.
+  // With the secure profile an identity announces writers in every robot's partition: access
+  // control refuses their pairing, so they stay candidates, charged to no robot.
   WriterPartitions table(4096);
-  for (int k = 0; k < 4096; ++k) {
-    table.discovered(guid(k, 9), {"a", "b", "c", "x"});
+  for (std::uint8_t p = 9; p < 13; ++p) {
+    for (int k = 0; k < WriterPartitions::kMaxPerParticipant; ++k) {
+      table.discovered(guid(k, p), {"a", "b", "c", "x"});
+    }
   }
+  CHECK(table.candidates() == 4096);
   CHECK(table.size() == 0);
+  // Every robot's whole quota is still there for writers that match.
   for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
-    table.discovered(guid(k, static_cast<std::uint8_t>(20 + k)), {"a"});
-    table.matched(guid(k, static_cast<std::uint8_t>(20 + k)));
-    CHECK(table.admits(guid(k, static_cast<std::uint8_t>(20 + k)), "a"));
+    const WriterGuid w = guid(k, static_cast<std::uint8_t>(20 + k));
+    REQUIRE(known(table, w, {"a"}));
+    CHECK(table.admits(w, "a"));
   }
-  // Its own writers that do match are charged to x, which it is granted, and to no other robot.
-  table.matched(guid(4095, 9));
-  CHECK(table.admits(guid(4095, 9), "x"));
+  CHECK(table.size() == std::size_t(WriterPartitions::kMaxPerRobot));
+}
+
+TEST_CASE("a writer narrowed to no robot is forgotten and keeps no room",
+          "[writer_partitions][hostile]") {
+  // Matched in robot a's partition, then moved to "*" (Fast DDS keeps the match): over and over,
+  // such writers would fill the table while admitting nothing.
+  WriterPartitions table(2);
+  REQUIRE(known(table, guid(1), {"a"}));
+  CHECK(table.narrowed(guid(1), {"*"}));
+  CHECK(table.size() == 0);
+  table.unmatched(guid(1));  // its match ends later: nothing to undo
+  REQUIRE(known(table, guid(2), {"b"}));
+  REQUIRE(known(table, guid(3), {"c"}));
+  CHECK(table.size() == 2);
+  CHECK(table.refused_writers() == 0);
 }
 
 TEST_CASE("a robot's matched writers are bounded, and only that robot's",
@@ -210,11 +215,9 @@ TEST_CASE("a robot's matched writers are bounded, and only that robot's",
   table.matched(guid(2, 2));
   CHECK_FALSE(table.admits(guid(2, 2), "a"));
   CHECK(table.refused_writers() == 2);
-  // A writer of the robot that leaves makes room.
+  // A writer of the robot that leaves makes room, for the matched writer that waits for it.
   table.removed(guid(0, 1));
-  table.discovered(guid(3, 2), {"a"});
-  table.matched(guid(3, 2));
-  CHECK(table.admits(guid(3, 2), "a"));
+  CHECK(table.admits(guid(2, 2), "a"));
   // And one that unmatches.
   table.unmatched(guid(1, 1));
   table.discovered(guid(4, 2), {"a"});
@@ -227,19 +230,29 @@ TEST_CASE("a robot's matched writers are bounded, and only that robot's",
   CHECK(table.admits(guid(5, 2), "a"));
 }
 
-TEST_CASE("a flood of candidates forgets its own first", "[writer_partitions][hostile]") {
+TEST_CASE("candidates are bounded, per participant too, and the oldest go first",
+          "[writer_partitions][hostile]") {
   WriterPartitions table(8);
-  REQUIRE(table.discovered(guid(1, 2), {"a"}));  // a plant's writer, between discovery and match
   for (int k = 0; k < 100; ++k) table.discovered(guid(k, 3), {"a"});
   CHECK(table.candidates() == 8);
-  CHECK(table.refused_writers() == 93);
-  table.matched(guid(1, 2));
-  CHECK(table.admits(guid(1, 2), "a"));
-  // The flood's newest are kept, its oldest forgotten.
+  CHECK(table.refused_writers() == 92);
   table.matched(guid(99, 3));
   CHECK(table.admits(guid(99, 3), "a"));
   table.matched(guid(0, 3));
   CHECK_FALSE(table.admits(guid(0, 3), "a"));
+  // A daemon's writer is matched in the same pass of Fast DDS's discovery thread as its
+  // discovery: a flood before or after it changes nothing.
+  REQUIRE(known(table, guid(1, 2), {"a"}));
+  for (int k = 100; k < 200; ++k) table.discovered(guid(k, 3), {"a"});
+  CHECK(table.admits(guid(1, 2), "a"));
+  // One participant holds at most kMaxPerParticipant candidates.
+  WriterPartitions large(4096);
+  for (int k = 0; k < WriterPartitions::kMaxPerParticipant; ++k) {
+    REQUIRE(large.discovered(guid(k, 5), {"a"}));
+  }
+  CHECK_FALSE(large.discovered(guid(WriterPartitions::kMaxPerParticipant, 5), {"a"}));
+  CHECK(large.discovered(guid(0, 6), {"a"}));
+  CHECK(large.refused_writers() == 1);
 }
 
 TEST_CASE("a record keeps each robot once, and a writer naming none takes no room",

@@ -385,35 +385,42 @@ TEST_CASE("WritersOfOtherRobotsTakeNoRoomInADaemonsTableOfWriters", "[fleet][dds
 // A writer is charged to its robots only once one of the daemon's readers matches it (with the
 // secure profile: once access control has let it pair). Writers that never match, here for an
 // incompatible ownership (as access control refuses a pairing, after discovery), take no room:
-// more of them than a participant may have matched do not keep that participant's own good
-// writer out.
+// four participants of as many as a participant may have matched fill the table of candidates,
+// and a good writer that comes after them is still charged and admitted (before, these 4096
+// writers filled the table and the good one was refused).
 TEST_CASE("WritersThatMatchNoReaderTakeNoRoomAndAdmitNothing", "[fleet][dds][hostile]") {
   Domain d;
   DdsParticipant controller(d.domain, "default", "test-charged-controller", "", "",
                             {{"fleet-0", "fleet-1"}, {hk::topics::kSensors}});
-  DdsParticipant peer(d.domain, "default", "test-unmatched-writers");
   const RobotRoster fleet = roster_of("fleet-0,fleet-1");
   hk::common::RateLimitedLog log("test-fleet");
   FleetFrames reader(controller, hk::topics::kSensors, fleet,
                      hk::common::pinned_reader_qos(fleet.size()), three_sensors_of_any, log,
                      "sensor frame", 1'000'000'000);
-  const int unmatched = hk::common::WriterPartitions::kMaxPerParticipant + 16;
-  std::vector<std::unique_ptr<Frames>> refused;
-  refused.reserve(static_cast<std::size_t>(unmatched));
   // Exclusive ownership, where the reader asks for shared: never matched.
   auto exclusive = hk::common::loop_writer_qos(0.01, 1);
   exclusive.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
-  for (int i = 0; i < unmatched; ++i) {
-    refused.push_back(std::make_unique<Frames>(peer, hk::topics::kSensors, "fleet-1", exclusive));
+  const int per_participant = hk::common::WriterPartitions::kMaxPerParticipant;
+  std::vector<std::unique_ptr<DdsParticipant>> peers;
+  std::vector<std::unique_ptr<Frames>> refused;
+  for (int p = 0; p < 4; ++p) {
+    peers.push_back(std::make_unique<DdsParticipant>(d.domain, "default",
+                                                     "test-unmatched-" + std::to_string(p)));
+    for (int i = 0; i < per_participant; ++i) {
+      refused.push_back(
+          std::make_unique<Frames>(*peers.back(), hk::topics::kSensors, "fleet-1", exclusive));
+    }
   }
-  const bool all = eventually(
-      [&] { return controller.writer_partitions().candidates() == std::size_t(unmatched); });
-  REQUIRE(all);
+  const std::size_t all = 4 * static_cast<std::size_t>(per_participant);
+  REQUIRE(eventually([&] { return controller.writer_partitions().candidates() == all; }));
   CHECK(controller.writer_partitions().size() == 0);
-  Frames good(peer, hk::topics::kSensors, "fleet-1", hk::common::loop_writer_qos(0.01, 1));
+  CHECK(controller.writer_partitions().refused_writers() == 0);
+  DdsParticipant plant(d.domain, "default", "test-good-plant");
+  Frames good(plant, hk::topics::kSensors, "fleet-1", hk::common::loop_writer_qos(0.01, 1));
   wait_matched(good, 1);
   REQUIRE(eventually([&] { return controller.writer_partitions().size() == 1; }));
-  CHECK(controller.writer_partitions().refused_writers() == 0);
+  // The good writer's discovery forgot the oldest candidate to make room.
+  CHECK(controller.writer_partitions().refused_writers() == 1);
   std::uint64_t seq = 1;
   REQUIRE(eventually([&] {
     auto f = frame("fleet-1", seq++);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <stdexcept>
@@ -71,7 +72,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config,
       writer_table_(participant.writer_partitions()),
       reader_gate_(config.wait_readers,
                    std::chrono::nanoseconds(participant.reader_settle_time()).count()),
-      tick_phase_(static_cast<std::int64_t>(1e9 / config.rate_hz), roster.size()) {
+      tick_phase_(std::llround(1e9 / config.rate_hz), roster.size()) {
   if (roster.size() > 1) {
     fleet_log_ = std::make_unique<hk::common::DaemonTelemetry>(
         "hk-controller", roster.label(),

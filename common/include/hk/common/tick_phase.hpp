@@ -10,9 +10,10 @@
 // (those whose newest frame is at most kLiveTicks periods old): half a period after them for one
 // plant, between the clusters for several. TickPhase says when to move the ticks (rephase()):
 //   - at the first frames, and at the first after kSilentTicks ticks without any;
-//   - when for kCloseTicks ticks in a row the tick is within P / 8 of some live robot's arrival
-//     phase (a plant's clock drifting against ours, a plant restarted at another phase, a new
-//     plant), and only if the widest gap's middle is at least P / 16 farther from every phase
+//   - when in kCloseTicks of the last kCloseWindow ticks the tick is within P / 8 of some live
+//     robot's arrival phase (a plant's clock drifting against ours, a plant restarted at another
+//     phase, a new plant; counted over a window, so that arrivals jittering about the margin
+//     count too), and only if the widest gap's middle is at least P / 16 farther from every phase
 //     than the tick is now: phases spread all over the period (many plants) move nothing.
 // Plain arithmetic on CLOCK_MONOTONIC nanoseconds, no clock read: unit-tested with simulated
 // plants. Real-time safe: no allocation after construction (the sort works in place).
@@ -27,6 +28,7 @@ class TickPhase {
   static constexpr int kLiveTicks = 5;
   static constexpr int kSilentTicks = 5;
   static constexpr int kCloseTicks = 10;
+  static constexpr int kCloseWindow = 16;
 
   // Preconditions: period_ns > 0, robots >= 1.
   TickPhase(std::int64_t period_ns, int robots);
@@ -54,7 +56,7 @@ class TickPhase {
   bool heard_this_tick_ = false;
   bool phased_ = false;
   int silent_ticks_ = 0;
-  int close_ticks_ = 0;
+  std::uint32_t close_history_ = 0;  // bit k: the tick k ticks ago was close
   std::int64_t margin_ns_ = 0;
 };
 

@@ -15,28 +15,37 @@
 //     are kept as a candidate. A candidate admits nothing and is charged to no robot;
 //   - matched(): a reader of this participant was paired with the writer (with the secure
 //     profile: its permissions were checked), and the candidate becomes a writer that admits
-//     samples, charged to each robot it names. A match reported before the discovery is kept
-//     (pending) until the discovery comes.
+//     samples, charged to each robot it names. Fast DDS 2.9.1 reports a writer's discovery
+//     before its match (measured with the default and the secure profile); a match of a writer
+//     that discovery did not record (another partition, no robot, refused) is ignored.
 // So writers that access control refuses, or that match none of the daemon's readers, never take
-// a robot's room: an identity can fill only the quota of robots it is granted.
+// a robot's room.
 // A writer's partitions never widen: Fast DDS reports a QoS change of a matched writer before its
 // access control refuses it, and keeps the match, so a changed list only narrows what is known
-// (the intersection with the list it was discovered with).
+// (the intersection with the list it was discovered with). A writer narrowed to no robot is
+// forgotten: it admits nothing, and keeps no room.
 //
-// Bounds (a writer beyond one is not charged, its samples are not admitted, and it is counted in
-// refused_writers()):
+// Bounds (a writer beyond one is not charged and its samples are not admitted; each refusal is
+// counted in refused_writers()):
 //   - matched writers: at most `capacity` in all, kMaxPerParticipant per remote participant (the
 //     first 12 bytes of the GUID), kMaxPerRobot naming any one robot (a robot whose quota is full
 //     is dropped from a new writer's record; a writer left with none is refused), and
-//     kMaxPartitionEntries robots summed over all records;
-//   - candidates: at most `capacity`; when full, the oldest candidate of the remote participant
-//     holding the most is forgotten (a flood forgets its own first: a daemon's writer is a
-//     candidate only between its discovery and its match, milliseconds);
-//   - pending matches: at most `capacity`;
+//     kMaxPartitionEntries robots summed over all records. A matched writer refused for want of
+//     room stays a candidate that is matched, and is charged when room is given back (a writer
+//     removed, unmatched or narrowed);
+//   - candidates: at most `capacity`, kMaxPerParticipant per remote participant; when they are
+//     full the oldest is forgotten. A daemon's writer is a candidate from its discovery to its
+//     match, moments later (without security Fast DDS matches it in the same pass of its
+//     discovery thread, so no announcement comes between them; with security after access
+//     control's check);
 //   - a writer naming more than kMaxPartitions partitions is refused at discovery.
+// The quota of a robot is shared by every identity granted it: with the secure profile an
+// identity granted robot a can spend a's quota (and the monitor's and operator's identities,
+// granted every robot, every robot's, in the daemons that read their topics), but not b's.
 // No DDS here: a writer is its 16-byte GUID. Thread-safe: discovery and matching run on Fast
 // DDS's threads, admits() on the daemon's. admits() does not allocate.
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -84,13 +93,16 @@ class WriterPartitions {
 
   std::size_t size() const;          // matched writers charged
   std::size_t most_matched() const;  // the most charged at once so far
-  std::size_t candidates() const;    // discovered writers not matched (or not yet)
+  std::size_t candidates() const;    // discovered writers not charged (not matched, or refused)
+  // Refusals by a bound: a writer not recorded or not charged, or some of its robots dropped
+  // (each writer once for each).
   std::uint64_t refused_writers() const;
   // For a log line on a sample not admitted: "" while no writer was refused, else a reason it may
   // have (a constant; no lock, no allocation).
   const char* refusal_note() const;
 
  private:
+  using Participant = std::array<std::uint8_t, 12>;
   struct Matched {
     std::vector<std::string> robots;
     int matches = 0;
@@ -98,22 +110,32 @@ class WriterPartitions {
   struct Candidate {
     std::vector<std::string> robots;
     std::uint64_t order = 0;
+    int matches = 0;       // > 0: matched, but refused for want of room
+    bool refused = false;  // counted once
   };
+  static Participant participant_of(const WriterGuid& writer);
 
   bool narrow_locked(const WriterGuid& writer, const std::vector<std::string>& partitions);
-  void add_candidate_locked(const WriterGuid& writer, std::vector<std::string> robots);
-  bool charge_locked(const WriterGuid& writer, std::vector<std::string> robots, int matches);
+  void add_candidate_locked(const WriterGuid& writer, std::vector<std::string> robots, int matches);
+  void erase_candidate_locked(std::map<WriterGuid, Candidate>::iterator found);
+  // Charges a candidate that is matched: true when it became a matched writer.
+  bool charge_locked(std::map<WriterGuid, Candidate>::iterator found);
+  void erase_matched_locked(std::map<WriterGuid, Matched>::iterator found);
   void uncharge_locked(const std::vector<std::string>& robots);
+  // Room was given back: the candidates refused while matched are charged if they now fit.
+  void retry_locked();
   void refuse() { refused_.fetch_add(1, std::memory_order_relaxed); }
 
   const std::size_t capacity_;
   mutable std::mutex mutex_;
   std::map<WriterGuid, Matched> writers_;
   std::map<WriterGuid, Candidate> candidates_;
-  std::map<WriterGuid, int> pending_;  // matches of writers not discovered yet
+  std::map<std::uint64_t, WriterGuid> by_age_;  // the candidates, oldest first
+  std::map<Participant, int> matched_of_, candidates_of_;
   std::map<std::string, int, std::less<>> per_robot_;
   std::size_t entries_ = 0;  // robots summed over writers_
   std::size_t most_ = 0;
+  std::size_t waiting_ = 0;  // candidates that are matched
   std::uint64_t next_order_ = 0;
   std::atomic<std::uint64_t> refused_{0};
 };

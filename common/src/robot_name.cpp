@@ -14,7 +14,16 @@ bool identifier_char(char c) {
 
 }  // namespace
 
+bool is_robot_name(std::string_view name) {
+  if (name.empty() || name.size() > kRobotNameMax) return false;
+  for (const char c : name) {
+    if (!identifier_char(c)) return false;
+  }
+  return true;
+}
+
 std::string robot_name_problem(std::string_view name) {
+  if (is_robot_name(name)) return {};
   if (name.empty()) return "empty";
   if (name.size() > kRobotNameMax) {
     return "longer than " + std::to_string(kRobotNameMax) + " characters (" +

@@ -8,6 +8,7 @@
 namespace hk::common {
 namespace {
 
+// The partitions that are robot names, sorted, each once (before the lock is taken).
 std::vector<std::string> robot_names_of(const std::vector<std::string>& partitions) {
   std::vector<std::string> kept;
   for (const std::string& p : partitions) {
@@ -18,16 +19,20 @@ std::vector<std::string> robot_names_of(const std::vector<std::string>& partitio
   return kept;
 }
 
-// Removes from `known` what is not in `partitions`; returns what was removed.
-std::vector<std::string> keep_only(std::vector<std::string>& known,
-                                   const std::vector<std::string>& partitions) {
-  auto kept = std::stable_partition(known.begin(), known.end(), [&](const std::string& p) {
-    return std::find(partitions.begin(), partitions.end(), p) != partitions.end();
+// Removes from `known` what is not in `allowed` (both sorted); returns how many were removed and
+// appends them to `dropped` when given.
+std::size_t keep_only(std::vector<std::string>& known, const std::vector<std::string>& allowed,
+                      std::vector<std::string>* dropped) {
+  const auto kept = std::stable_partition(known.begin(), known.end(), [&](const std::string& p) {
+    return std::binary_search(allowed.begin(), allowed.end(), p);
   });
-  std::vector<std::string> dropped(std::make_move_iterator(kept),
-                                   std::make_move_iterator(known.end()));
+  const auto n = static_cast<std::size_t>(known.end() - kept);
+  if (dropped != nullptr) {
+    dropped->insert(dropped->end(), std::make_move_iterator(kept),
+                    std::make_move_iterator(known.end()));
+  }
   known.erase(kept, known.end());
-  return dropped;
+  return n;
 }
 
 template <typename Map, typename Key>
@@ -52,25 +57,28 @@ WriterPartitions::Participant WriterPartitions::participant_of(const WriterGuid&
 
 bool WriterPartitions::discovered(const WriterGuid& writer,
                                   const std::vector<std::string>& partitions) {
+  const bool too_many = partitions.size() > kMaxPartitions;
+  const std::vector<std::string> robots =
+      too_many ? std::vector<std::string>{} : robot_names_of(partitions);
   std::lock_guard<std::mutex> lock(mutex_);
   if (writers_.count(writer) != 0 || candidates_.count(writer) != 0) {
-    return narrow_locked(writer, partitions);
+    return narrow_locked(writer, robots);
   }
-  if (partitions.size() > kMaxPartitions ||
-      count_of(candidates_of_, participant_of(writer)) >= kMaxPerParticipant) {
+  if (too_many) {
     refuse();
     return false;
   }
-  std::vector<std::string> robots = robot_names_of(partitions);
   if (robots.empty()) return false;
-  add_candidate_locked(writer, std::move(robots), 0);
-  return true;
+  return add_candidate_locked(writer, robots, 0);
 }
 
 bool WriterPartitions::narrowed(const WriterGuid& writer,
                                 const std::vector<std::string>& partitions) {
+  // Over the bound, nothing is kept (a QoS change never widens, and none of ours has so many).
+  const std::vector<std::string> robots =
+      partitions.size() > kMaxPartitions ? std::vector<std::string>{} : robot_names_of(partitions);
   std::lock_guard<std::mutex> lock(mutex_);
-  return narrow_locked(writer, partitions);
+  return narrow_locked(writer, robots);
 }
 
 void WriterPartitions::removed(const WriterGuid& writer) {
@@ -79,9 +87,7 @@ void WriterPartitions::removed(const WriterGuid& writer) {
     erase_matched_locked(found);
     retry_locked();
   }
-  if (const auto found = candidates_.find(writer); found != candidates_.end()) {
-    erase_candidate_locked(found);
-  }
+  erase_candidate_locked(candidates_.find(writer));
 }
 
 void WriterPartitions::matched(const WriterGuid& writer) {
@@ -92,7 +98,7 @@ void WriterPartitions::matched(const WriterGuid& writer) {
   }
   const auto found = candidates_.find(writer);
   if (found == candidates_.end()) return;  // not recorded at its discovery
-  if (found->second.matches++ == 0) ++waiting_;
+  if (found->second.matches++ == 0) set_waiting_locked(found, true);
   charge_locked(found);
 }
 
@@ -108,7 +114,7 @@ void WriterPartitions::unmatched(const WriterGuid& writer) {
   }
   if (const auto found = candidates_.find(writer);
       found != candidates_.end() && found->second.matches > 0) {
-    if (--found->second.matches == 0) --waiting_;
+    if (--found->second.matches == 0) set_waiting_locked(found, false);
   }
 }
 
@@ -117,68 +123,89 @@ bool WriterPartitions::admits(const WriterGuid& writer, std::string_view robot) 
   std::lock_guard<std::mutex> lock(mutex_);
   const auto found = writers_.find(writer);
   if (found == writers_.end()) return false;
-  for (const std::string& p : found->second.robots) {
-    if (p == robot) return true;
-  }
-  return false;
+  const auto& robots = found->second.robots;
+  return std::binary_search(robots.begin(), robots.end(), robot, std::less<>());
 }
 
-// Keeps of a known writer's record only the partitions also in `partitions`: it never widens. A
-// record left with no robot is forgotten.
+// Keeps of a known writer's record only the robots also in `robots`: it never widens. A record
+// left with no robot is forgotten.
 bool WriterPartitions::narrow_locked(const WriterGuid& writer,
-                                     const std::vector<std::string>& partitions) {
+                                     const std::vector<std::string>& robots) {
   if (const auto found = writers_.find(writer); found != writers_.end()) {
-    const std::vector<std::string> dropped = keep_only(found->second.robots, partitions);
+    std::vector<std::string> dropped;
+    keep_only(found->second.robots, robots, &dropped);
     uncharge_locked(dropped);
     if (found->second.robots.empty()) erase_matched_locked(found);
     if (!dropped.empty()) retry_locked();
     return true;
   }
   if (const auto found = candidates_.find(writer); found != candidates_.end()) {
-    keep_only(found->second.robots, partitions);
+    candidate_entries_ -= keep_only(found->second.robots, robots, nullptr);
     if (found->second.robots.empty()) erase_candidate_locked(found);
     return true;
   }
   return false;
 }
 
-void WriterPartitions::add_candidate_locked(const WriterGuid& writer,
+bool WriterPartitions::add_candidate_locked(const WriterGuid& writer,
                                             std::vector<std::string> robots, int matches) {
-  if (robots.empty()) return;
-  if (candidates_.size() >= capacity_ && !by_age_.empty()) {
+  if (robots.empty()) return false;
+  const Participant participant = participant_of(writer);
+  if (count_of(candidates_of_, participant) >= kMaxPerParticipant) {
+    refuse();
+    return false;
+  }
+  // Make room by forgetting the oldest candidates that are not matched (never one that waits).
+  while ((candidates_.size() >= capacity_ ||
+          candidate_entries_ + robots.size() > kMaxPartitionEntries) &&
+         !by_age_.empty()) {
     erase_candidate_locked(candidates_.find(by_age_.begin()->second));
     refuse();
   }
+  if (candidates_.size() >= capacity_ ||
+      candidate_entries_ + robots.size() > kMaxPartitionEntries) {
+    refuse();
+    return false;
+  }
   const std::uint64_t order = next_order_++;
+  candidate_entries_ += robots.size();
   candidates_.emplace(writer, Candidate{std::move(robots), order, matches, false});
-  by_age_.emplace(order, writer);
-  ++candidates_of_[participant_of(writer)];
-  if (matches > 0) ++waiting_;
+  (matches > 0 ? waiting_ : by_age_).emplace(order, writer);
+  ++candidates_of_[participant];
+  return true;
 }
 
-void WriterPartitions::erase_candidate_locked(std::map<WriterGuid, Candidate>::iterator found) {
+void WriterPartitions::erase_candidate_locked(Candidates::iterator found) {
   if (found == candidates_.end()) return;
-  if (found->second.matches > 0) --waiting_;
-  by_age_.erase(found->second.order);
+  (found->second.matches > 0 ? waiting_ : by_age_).erase(found->second.order);
+  candidate_entries_ -= std::min(candidate_entries_, found->second.robots.size());
   decrement(candidates_of_, participant_of(found->first));
   candidates_.erase(found);
 }
 
-bool WriterPartitions::charge_locked(std::map<WriterGuid, Candidate>::iterator found) {
+void WriterPartitions::set_waiting_locked(Candidates::iterator found, bool waiting) {
+  const std::uint64_t order = found->second.order;
+  (waiting ? by_age_ : waiting_).erase(order);
+  (waiting ? waiting_ : by_age_).emplace(order, found->first);
+}
+
+bool WriterPartitions::charge_locked(Candidates::iterator found) {
   Candidate& c = found->second;
   const Participant participant = participant_of(found->first);
+  const auto refused = [&] {
+    if (!c.refused) refuse();
+    c.refused = true;
+    return false;
+  };
+  // The bounds that need no copy first: a retry over many waiting writers stays cheap.
+  if (writers_.size() >= capacity_ || count_of(matched_of_, participant) >= kMaxPerParticipant) {
+    return refused();
+  }
   std::vector<std::string> robots;
   for (const std::string& r : c.robots) {
     if (count_of(per_robot_, r) < kMaxPerRobot) robots.push_back(r);
   }
-  const bool fits = !robots.empty() && writers_.size() < capacity_ &&
-                    count_of(matched_of_, participant) < kMaxPerParticipant &&
-                    entries_ + robots.size() <= kMaxPartitionEntries;
-  if (!fits) {
-    if (!c.refused) refuse();
-    c.refused = true;
-    return false;
-  }
+  if (robots.empty() || entries_ + robots.size() > kMaxPartitionEntries) return refused();
   if (robots.size() != c.robots.size() && !c.refused) refuse();  // some robots' quotas are full
   const WriterGuid writer = found->first;
   const int matches = c.matches;
@@ -203,11 +230,11 @@ void WriterPartitions::uncharge_locked(const std::vector<std::string>& robots) {
 }
 
 void WriterPartitions::retry_locked() {
-  if (waiting_ == 0) return;
-  for (auto age = by_age_.begin(); age != by_age_.end() && waiting_ > 0;) {
-    const auto found = candidates_.find(age->second);
-    ++age;  // charging erases the candidate's entry
-    if (found != candidates_.end() && found->second.matches > 0) charge_locked(found);
+  for (auto next = waiting_.begin();
+       next != waiting_.end() && writers_.size() < capacity_ && entries_ < kMaxPartitionEntries;) {
+    const auto found = candidates_.find(next->second);
+    ++next;  // charging erases the candidate's entry
+    charge_locked(found);
   }
 }
 

@@ -77,11 +77,14 @@ for f in "$root"/deploy/scenarios/*.toml; do
   noise=$(value "$f" controller noise 0)
   variant "$id" noise-half "motor noise $(times "$noise" 0.5)" --set "noise=$(times "$noise" 0.5)"
   variant "$id" noise-double "motor noise $(times "$noise" 2)" --set "noise=$(times "$noise" 2)"
-  if [ "$robot" = snake ]; then
+  segments=$(value "$f" plant segments 11)
+  if [ "$robot" = snake ] && [ "$segments" = 11 ]; then
     variant "$id" two-axes "two axes per joint (20 motors)" --set plant.snake-axes=2
     variant "$id" segments-7 "7 segments (6 joints)" --set plant.segments=7
     variant "$id" segments-15 "15 segments (14 joints)" --set plant.segments=15
     variant "$id" segments-21 "21 segments (20 joints, 20 motors)" --set plant.segments=21
+  fi
+  if [ "$robot" = snake ]; then
     torque=$(value "$f" plant snake-torque 2.5)
     variant "$id" torque-half "servo torque $(times "$torque" 0.5) N m" \
       --set "plant.snake-torque=$(times "$torque" 0.5)"

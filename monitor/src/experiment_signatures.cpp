@@ -464,8 +464,8 @@ SnakeModes snake_modes(const std::string& dir, int axes) {
 }
 
 std::vector<std::string> experiment_ids() {
-  return {"wheeled-deprivation", "wheeled-wandering", "sphere-axis-flat",
-          "sphere-ir-flat",      "sphere-axis-basin", "snake-collective-modes"};
+  return {"wheeled-deprivation", "wheeled-wandering",     "sphere-axis-flat",   "sphere-ir-flat",
+          "sphere-axis-basin",   "snake-collective-modes", "snake-twenty-joints"};
 }
 
 std::vector<Signature> experiment_signatures(const std::string& id, const std::string& dir,
@@ -481,7 +481,10 @@ std::vector<Signature> experiment_signatures(const std::string& id, const std::s
   if (id == "wheeled-wandering") return wandering(dir);
   if (id == "sphere-axis-flat") return rolling(dir);
   if (id == "sphere-ir-flat") return infrared(dir);
-  if (id == "snake-collective-modes") return collective_modes(dir, o);
+  // The snake at 10 and at 20 joints: the same claim, the same signatures.
+  if (id == "snake-collective-modes" || id == "snake-twenty-joints") {
+    return collective_modes(dir, o);
+  }
   if (id == "sphere-axis-basin") {
     std::vector<EpisodeSpan> found;
     auto signatures = basin(dir, o, found);

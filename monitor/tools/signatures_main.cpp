@@ -41,16 +41,17 @@ int main(int argc, char** argv) {
                  "wheeled-deprivation: the step at which controller learning is switched on")
       ->capture_default_str();
   app.add_option("--joint-axes", options.joint_axes,
-                 "snake-collective-modes: axes per joint (the plant's --snake-axes): neighbouring "
-                 "joints' same axis are this many sensors apart")
+                 "the snakes (snake-collective-modes, snake-twenty-joints): axes per joint (the "
+                 "plant's --snake-axes): neighbouring joints' same axis are this many sensors "
+                 "apart")
       ->capture_default_str()
       ->check(CLI::Range(1, 2));
   bool figures = false;
   app.add_flag("--figures", figures,
                "sphere-axis-basin: also draw Fig. 5 (det A above the sensor spectra, the "
                "circulation episodes marked) as fig5.png and fig5.svg in the records folder; "
-               "snake-collective-modes: the joint angles as an image, the PCA spectrum and the "
-               "path as snake.png and snake.svg");
+               "the snakes: the joint angles as an image, the PCA spectrum and the path as "
+               "snake.png and snake.svg");
   std::vector<double> frozen;
   app.add_option("--frozen-episode", frozen,
                  "sphere-axis-basin, the frozen-C control: START,END (s) of the episode of the "
@@ -106,7 +107,7 @@ int main(int argc, char** argv) {
                                    {"recovery_window", e.recovery_window}});
       }
     }
-    if (id == "snake-collective-modes" && figures) {
+    if ((id == "snake-collective-modes" || id == "snake-twenty-joints") && figures) {
       const hk::monitor::SnakeModes modes = hk::monitor::snake_modes(records, options.joint_axes);
       hk::monitor::write_snake_figure_data(records, modes);
       hk::monitor::FigureRenderer renderer("hk-signatures");

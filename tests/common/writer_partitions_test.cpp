@@ -255,6 +255,41 @@ TEST_CASE("candidates are bounded, per participant too, and the oldest go first"
   CHECK(large.refused_writers() == 1);
 }
 
+TEST_CASE("a matched writer waiting for room is never forgotten for a new candidate",
+          "[writer_partitions][hostile]") {
+  WriterPartitions table(2);
+  REQUIRE(known(table, guid(1), {"a"}));
+  REQUIRE(known(table, guid(2, 2), {"b"}));
+  REQUIRE(table.discovered(guid(3, 3), {"c"}));
+  table.matched(guid(3, 3));  // no room: it waits
+  CHECK(table.refused_writers() == 1);
+  for (int k = 0; k < 50; ++k) table.discovered(guid(k, 9), {"c"});  // a flood that never matches
+  CHECK(table.candidates() == 2);
+  table.removed(guid(1));
+  CHECK(table.admits(guid(3, 3), "c"));
+  // With every candidate waiting, a new one is refused rather than one of them forgotten.
+  WriterPartitions full(1);
+  REQUIRE(known(full, guid(1), {"a"}));
+  full.discovered(guid(2, 2), {"b"});
+  full.matched(guid(2, 2));
+  CHECK_FALSE(full.discovered(guid(3, 3), {"c"}));
+  full.removed(guid(1));
+  CHECK(full.admits(guid(2, 2), "b"));
+}
+
+TEST_CASE("candidates are bounded in robots too", "[writer_partitions][hostile]") {
+  // 1024 partitions a writer: 64 such candidates hold kMaxPartitionEntries names.
+  std::vector<std::string> many;
+  for (int i = 0; i < 1024; ++i) many.push_back("r" + std::to_string(i));
+  WriterPartitions table(4096);
+  for (int k = 0; k < 65; ++k) table.discovered(guid(0, static_cast<std::uint8_t>(k + 1)), many);
+  CHECK(table.candidates() == 64);
+  CHECK(table.refused_writers() == 1);
+  // A QoS change naming more partitions than any writer may is not a narrowing to them.
+  CHECK(table.narrowed(guid(0, 65), std::vector<std::string>(2000, "r1")));
+  CHECK(table.candidates() == 63);
+}
+
 TEST_CASE("a record keeps each robot once, and a writer naming none takes no room",
           "[writer_partitions][hostile]") {
   WriterPartitions table(2);

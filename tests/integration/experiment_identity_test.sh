@@ -49,7 +49,8 @@ case_run() {  # tag id args...
 case_run wheeled-deprivation wheeled-deprivation --seed 41 --frames 6000
 case_run wheeled-deprivation-off wheeled-deprivation --seed 41 --frames 6000 --control off
 case_run wheeled-wandering wheeled-wandering --seed 42 --frames 7000  # its signatures need 2 minutes
-for id in sphere-axis-flat sphere-ir-flat sphere-axis-basin snake-collective-modes; do
+for id in sphere-axis-flat sphere-ir-flat sphere-axis-basin snake-collective-modes \
+  snake-twenty-joints; do
   case_run "$id" "$id" --seed 42 --frames 3000
 done
 

@@ -22,7 +22,9 @@ source "$src/tests/integration/test_report.sh"
 # 4 of the 5 seeds (the issue's "holds"), Exp. II and the snake's collective modes; for Exp. II
 # also whole seeds (every signature in the same seed) in 4 of 5. The snake holds whole in 49 of 55
 # seeds (89 %, README), so 4 of any 5 is not certain: here 3 of 5, and 3 is its floor (a guard
-# against regressions, set after this seed set was seen; README).
+# against regressions, set after this seed set was seen; README). The snake of 20 joints
+# (snake-twenty-joints) is checked the same way; it holds whole in 27 of 35 seeds (README), 3 of
+# these 5 (seen before the check was written).
 # The signatures the README claims as reproduced on their own, per experiment: each must hold in
 # at least 4 of the 5 seeds with learning on.
 reproduced=" wheeled-wandering "
@@ -33,6 +35,7 @@ declare -A claimed=(
   [sphere-ir-flat]="activity_emerges travel_m"
   [sphere-axis-basin]="activity_emerges"
   [snake-collective-modes]="activity_emerges longest_held_mode_s held_phase_locking wave_time_s wave_leading_share_excess travel_m third_model_direction_learnt_at_step"
+  [snake-twenty-joints]="activity_emerges longest_held_mode_s held_phase_locking wave_time_s wave_leading_share_excess travel_m third_model_direction_learnt_at_step"
 )
 
 # seeds.json: its fields, and holds / control_fails as the counts say. Prints "HOLDS OFF_HOLDS
@@ -60,7 +63,7 @@ PY2
 }
 
 for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat sphere-axis-basin \
-  snake-collective-modes; do
+  snake-collective-modes snake-twenty-joints; do
   timeout 600 bash "$src/deploy/experiment.sh" "$id" --seeds 5 --seed-base 201 --no-build \
     --out "$tmp/$id" > "$tmp/$id.log" 2>&1
   status=$?
@@ -84,7 +87,7 @@ for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat 
   if [[ "$reproduced" == *" $id "* ]]; then
     [ "$on" -ge 4 ] && [ "$status" = 0 ] && pass "$id: holds in $on of 5 seeds" ||
       fail "$id: holds in only $on of 5 seeds (exit $status)" "$id"
-  elif [ "$id" = snake-collective-modes ]; then
+  elif [ "$id" = snake-collective-modes ] || [ "$id" = snake-twenty-joints ]; then
     # experiment.sh exits 1 when the experiment does not hold whole; anything else is an error.
     [ "$on" -ge 3 ] && [ "$status" -le 1 ] &&
       pass "$id: every signature in 4 of 5 seeds; whole in $on of 5 (floor 3)" ||

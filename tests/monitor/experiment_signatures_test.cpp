@@ -332,6 +332,15 @@ TEST_CASE("SnakeSignaturesNeedAHeldWaveTravelAndAnEarlyModel", "[monitor][signat
     value_of(babbling, name, &holds);
     CHECK_FALSE(holds);
   }
+  // The snake of 20 joints is measured the same way.
+  const auto twenty = experiment_signatures("snake-twenty-joints",
+                                            snake_records("snake_wave", true, 3, 500), {});
+  REQUIRE(twenty.size() == good.size());
+  for (std::size_t i = 0; i < good.size(); ++i) {
+    CHECK(twenty[i].name == good[i].name);
+    CHECK(twenty[i].value == good[i].value);
+    CHECK(twenty[i].threshold == good[i].threshold);
+  }
   std::filesystem::remove_all("signatures_snake_wave");
   std::filesystem::remove_all("signatures_snake_noise");
 }

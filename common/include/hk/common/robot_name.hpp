@@ -16,7 +16,8 @@ inline constexpr std::size_t kRobotNameMax = 31;
 
 // Empty when `name` is a robot name, else why not ("longer than 31 characters", ...).
 std::string robot_name_problem(std::string_view name);
-inline bool is_robot_name(std::string_view name) { return robot_name_problem(name).empty(); }
+// The same test without a reason: allocates nothing (for the receive paths).
+bool is_robot_name(std::string_view name);
 
 // root + "/" + name. Throws std::invalid_argument when `name` is not a robot name, so the result
 // always stays directly under `root`.

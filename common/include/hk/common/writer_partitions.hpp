@@ -29,21 +29,26 @@
 // counted in refused_writers()):
 //   - matched writers: at most `capacity` in all, kMaxPerParticipant per remote participant (the
 //     first 12 bytes of the GUID), kMaxPerRobot naming any one robot (a robot whose quota is full
-//     is dropped from a new writer's record; a writer left with none is refused), and
+//     is dropped from a new writer's record for good; a writer left with none waits), and
 //     kMaxPartitionEntries robots summed over all records. A matched writer refused for want of
-//     room stays a candidate that is matched, and is charged when room is given back (a writer
-//     removed, unmatched or narrowed);
-//   - candidates: at most `capacity`, kMaxPerParticipant per remote participant; when they are
-//     full the oldest is forgotten. A daemon's writer is a candidate from its discovery to its
-//     match, moments later (without security Fast DDS matches it in the same pass of its
-//     discovery thread, so no announcement comes between them; with security after access
-//     control's check);
-//   - a writer naming more than kMaxPartitions partitions is refused at discovery.
+//     room waits, matched, and is charged when room is given back (a writer removed, unmatched
+//     or narrowed), the longest waiting first;
+//   - candidates (waiting ones included): at most `capacity`, kMaxPerParticipant per remote
+//     participant, kMaxPartitionEntries robots summed; when they are full, the oldest candidate
+//     that is not matched is forgotten to make room (never one that waits), and if every one
+//     waits the new writer is refused. A daemon's writer is an unmatched candidate from its
+//     discovery to its match, moments later (without security Fast DDS matches it in the same
+//     pass of its discovery thread, so no announcement comes between them; with security after
+//     access control's check);
+//   - a writer naming more than kMaxPartitions partitions is refused at discovery, and forgotten
+//     at a QoS change.
 // The quota of a robot is shared by every identity granted it: with the secure profile an
 // identity granted robot a can spend a's quota (and the monitor's and operator's identities,
-// granted every robot, every robot's, in the daemons that read their topics), but not b's.
+// granted every robot, every robot's, in the daemons that read their topics), but not b's; room
+// given back goes to the writer that has waited longest, whoever it is.
 // No DDS here: a writer is its 16-byte GUID. Thread-safe: discovery and matching run on Fast
-// DDS's threads, admits() on the daemon's. admits() does not allocate.
+// DDS's threads, admits() on the daemon's. admits() does not allocate. The names of a writer's
+// partitions are checked and sorted before the lock is taken.
 
 #include <array>
 #include <atomic>
@@ -104,38 +109,44 @@ class WriterPartitions {
  private:
   using Participant = std::array<std::uint8_t, 12>;
   struct Matched {
-    std::vector<std::string> robots;
+    std::vector<std::string> robots;  // sorted
     int matches = 0;
   };
   struct Candidate {
-    std::vector<std::string> robots;
-    std::uint64_t order = 0;
-    int matches = 0;       // > 0: matched, but refused for want of room
-    bool refused = false;  // counted once
+    std::vector<std::string> robots;  // sorted
+    std::uint64_t order = 0;          // in by_age_ (matches == 0) or waiting_ (matches > 0)
+    int matches = 0;                  // > 0: matched, waiting for room
+    bool refused = false;             // its refusal is counted (once)
   };
+  using Candidates = std::map<WriterGuid, Candidate>;
   static Participant participant_of(const WriterGuid& writer);
 
-  bool narrow_locked(const WriterGuid& writer, const std::vector<std::string>& partitions);
-  void add_candidate_locked(const WriterGuid& writer, std::vector<std::string> robots, int matches);
-  void erase_candidate_locked(std::map<WriterGuid, Candidate>::iterator found);
+  // `robots`: sorted robot names (robot_names_of()).
+  bool narrow_locked(const WriterGuid& writer, const std::vector<std::string>& robots);
+  bool add_candidate_locked(const WriterGuid& writer, std::vector<std::string> robots, int matches);
+  void erase_candidate_locked(Candidates::iterator found);
+  // A candidate's matches went from 0 to 1 (it waits) or back (it waits no longer).
+  void set_waiting_locked(Candidates::iterator found, bool waiting);
   // Charges a candidate that is matched: true when it became a matched writer.
-  bool charge_locked(std::map<WriterGuid, Candidate>::iterator found);
+  bool charge_locked(Candidates::iterator found);
   void erase_matched_locked(std::map<WriterGuid, Matched>::iterator found);
   void uncharge_locked(const std::vector<std::string>& robots);
-  // Room was given back: the candidates refused while matched are charged if they now fit.
+  // Room was given back: the waiting candidates are charged, longest waiting first, while there
+  // is room.
   void retry_locked();
   void refuse() { refused_.fetch_add(1, std::memory_order_relaxed); }
 
   const std::size_t capacity_;
   mutable std::mutex mutex_;
   std::map<WriterGuid, Matched> writers_;
-  std::map<WriterGuid, Candidate> candidates_;
-  std::map<std::uint64_t, WriterGuid> by_age_;  // the candidates, oldest first
+  Candidates candidates_;
+  std::map<std::uint64_t, WriterGuid> by_age_;   // candidates not matched, oldest first
+  std::map<std::uint64_t, WriterGuid> waiting_;  // candidates matched, longest waiting first
   std::map<Participant, int> matched_of_, candidates_of_;
   std::map<std::string, int, std::less<>> per_robot_;
-  std::size_t entries_ = 0;  // robots summed over writers_
+  std::size_t entries_ = 0;            // robots summed over writers_
+  std::size_t candidate_entries_ = 0;  // robots summed over candidates_
   std::size_t most_ = 0;
-  std::size_t waiting_ = 0;  // candidates that are matched
   std::uint64_t next_order_ = 0;
   std::atomic<std::uint64_t> refused_{0};
 };

@@ -464,7 +464,7 @@ SnakeModes snake_modes(const std::string& dir, int axes) {
 }
 
 std::vector<std::string> experiment_ids() {
-  return {"wheeled-deprivation", "wheeled-wandering",     "sphere-axis-flat",   "sphere-ir-flat",
+  return {"wheeled-deprivation", "wheeled-wandering",      "sphere-axis-flat",   "sphere-ir-flat",
           "sphere-axis-basin",   "snake-collective-modes", "snake-twenty-joints"};
 }
 

@@ -333,8 +333,8 @@ TEST_CASE("SnakeSignaturesNeedAHeldWaveTravelAndAnEarlyModel", "[monitor][signat
     CHECK_FALSE(holds);
   }
   // The snake of 20 joints is measured the same way.
-  const auto twenty = experiment_signatures("snake-twenty-joints",
-                                            snake_records("snake_wave", true, 3, 500), {});
+  const auto twenty =
+      experiment_signatures("snake-twenty-joints", snake_records("snake_wave", true, 3, 500), {});
   REQUIRE(twenty.size() == good.size());
   for (std::size_t i = 0; i < good.size(); ++i) {
     CHECK(twenty[i].name == good[i].name);

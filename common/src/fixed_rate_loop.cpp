@@ -39,7 +39,7 @@ FixedRateLoop::FixedRateLoop(double rate_hz) {
     throw std::invalid_argument("loop rate must be in (0, " + std::to_string(kMaxRateHz) +
                                 "] Hz, got " + std::to_string(rate_hz));
   }
-  period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
+  period_ns_ = period_of(rate_hz);
   next_deadline_ns_ = monotonic_ns() + period_ns_;
 }
 

@@ -468,6 +468,10 @@ std::vector<std::string> experiment_ids() {
           "sphere-axis-basin",   "snake-collective-modes", "snake-twenty-joints"};
 }
 
+bool is_snake_experiment(const std::string& id) {
+  return id == "snake-collective-modes" || id == "snake-twenty-joints";
+}
+
 std::vector<Signature> experiment_signatures(const std::string& id, const std::string& dir,
                                              const SignatureOptions& o,
                                              std::vector<EpisodeSpan>* episodes) {
@@ -481,10 +485,7 @@ std::vector<Signature> experiment_signatures(const std::string& id, const std::s
   if (id == "wheeled-wandering") return wandering(dir);
   if (id == "sphere-axis-flat") return rolling(dir);
   if (id == "sphere-ir-flat") return infrared(dir);
-  // The snake at 10 and at 20 joints: the same claim, the same signatures.
-  if (id == "snake-collective-modes" || id == "snake-twenty-joints") {
-    return collective_modes(dir, o);
-  }
+  if (is_snake_experiment(id)) return collective_modes(dir, o);
   if (id == "sphere-axis-basin") {
     std::vector<EpisodeSpan> found;
     auto signatures = basin(dir, o, found);

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
                                    {"recovery_window", e.recovery_window}});
       }
     }
-    if ((id == "snake-collective-modes" || id == "snake-twenty-joints") && figures) {
+    if (hk::monitor::is_snake_experiment(id) && figures) {
       const hk::monitor::SnakeModes modes = hk::monitor::snake_modes(records, options.joint_axes);
       hk::monitor::write_snake_figure_data(records, modes);
       hk::monitor::FigureRenderer renderer("hk-signatures");

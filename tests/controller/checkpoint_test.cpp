@@ -188,16 +188,17 @@ TEST_CASE("OneCheckpointThreadWritesEachRobotsFileAndCountsEachRobotsFailures", 
   REQUIRE(slot_a != slot_b);
   writer.reserve(first, slot_a);
   writer.reserve(second, slot_b);
-  // All three due at once: the thread takes each in turn.
+  // All three due at once: the thread takes each in turn. A submit skips while the thread holds
+  // the lock, so the bad slot's count depends on whether its submit was taken.
   writer.submit(first, slot_a);
-  writer.submit(first, slot_bad);
+  const bool bad_submitted = writer.submit(first, slot_bad);
   writer.submit(second, slot_b);
   writer.write_now(first, slot_a);
   writer.write_now(first, slot_bad);
   writer.write_now(second, slot_b);
   CHECK(writer.failures(slot_a) == 0);
   CHECK(writer.failures(slot_b) == 0);
-  CHECK(writer.failures(slot_bad) == 2);
+  CHECK(writer.failures(slot_bad) == (bad_submitted ? 2u : 1u));
   CHECK(hk::controller::load_checkpoint(a).state().C == first.state().C);
   CHECK(hk::controller::load_checkpoint(b).state().C == second.state().C);
   CHECK_FALSE(hk::controller::load_checkpoint(b).state().C == first.state().C);

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <stdexcept>
@@ -72,7 +71,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config,
       writer_table_(participant.writer_partitions()),
       reader_gate_(config.wait_readers,
                    std::chrono::nanoseconds(participant.reader_settle_time()).count()),
-      tick_phase_(std::llround(1e9 / config.rate_hz), roster.size()) {
+      tick_phase_(hk::common::FixedRateLoop::period_of(config.rate_hz), roster.size()) {
   if (roster.size() > 1) {
     fleet_log_ = std::make_unique<hk::common::DaemonTelemetry>(
         "hk-controller", roster.label(),
@@ -180,8 +179,8 @@ void ControllerNode::run() {
 
 // Realtime: two loops at one rate on one clock keep the phase they started with. Ticks that fall
 // where the plant's frames arrive take some frames a period late and lose the one before (a robot
-// answered for 75 % of its frames was measured). So at the first frames, and again after frames
-// stopped for five periods (a new plant), the loop ticks half a period after the newest arrival.
+// answered for 75 % of its frames was measured). TickPhase (tick_phase.hpp) says where to tick
+// instead, between the robots' arrival phases, and when to move again.
 void ControllerNode::follow_phase(hk::common::FixedRateLoop& loop) {
   std::int64_t anchor = 0;
   if (!tick_phase_.rephase(loop.next_deadline_ns() - loop.period_ns(), anchor)) return;

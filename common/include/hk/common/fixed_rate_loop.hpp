@@ -12,6 +12,7 @@
 // step never causes a burst of back-to-back steps. wait_next() allocates nothing and is
 // real-time safe.
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -43,6 +44,10 @@ class FixedRateLoop {
   void rephase(std::int64_t anchor_ns);
 
   std::int64_t period_ns() const { return period_ns_; }
+  // The period of a loop at `rate_hz` (what period_ns() of such a loop returns).
+  static std::int64_t period_of(double rate_hz) {
+    return static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
+  }
   // CLOCK_MONOTONIC time at which the next wait_next() returns (unless already passed).
   std::int64_t next_deadline_ns() const { return next_deadline_ns_; }
   const LoopStats& stats() const { return stats_; }

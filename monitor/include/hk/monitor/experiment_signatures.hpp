@@ -67,5 +67,7 @@ std::vector<Signature> experiment_signatures(const std::string& id, const std::s
 
 // The ids experiment_signatures() knows.
 std::vector<std::string> experiment_ids();
+// The snakes at 10 and at 20 joints: the same claim, the same signatures and figure.
+bool is_snake_experiment(const std::string& id);
 
 }  // namespace hk::monitor

@@ -100,7 +100,6 @@ class FleetReader : private fdds::DataReaderListener {
       : roster_(std::move(roster)),
         participant_(participant),
         subscriber_(participant.subscriber(roster_.partitions())),
-        partitions_(participant.writer_partitions()),
         check_(std::move(check)),
         log_(log),
         max_instances_(qos.resource_limits().max_instances) {
@@ -227,7 +226,7 @@ class FleetReader : private fdds::DataReaderListener {
       if (robot < 0) {
         // A sibling: the writer followed for one of these robots, in the partition of the
         // robot it names (a fleet writer's other robots). Anything else is logged.
-        if (pinned_for_any(writer) && partitions_.admits(writer, key)) {
+        if (pinned_for_any(writer) && participant_.writer_partitions().admits(writer, key)) {
           siblings_.fetch_add(1, std::memory_order_relaxed);
           continue;
         }
@@ -239,7 +238,7 @@ class FleetReader : private fdds::DataReaderListener {
                    log_excerpt(key).c_str(), roster_excerpt(), who);
         continue;
       }
-      if (roster_.size() > 1 && !partitions_.admits(writer, key)) {
+      if (roster_.size() > 1 && !participant_.writer_partitions().admits(writer, key)) {
         not_granted_.fetch_add(1, std::memory_order_relaxed);
         char who[kGuidTextSize];
         format_guid(writer, who);
@@ -247,7 +246,7 @@ class FleetReader : private fdds::DataReaderListener {
         // robot would let one writer multiply the lines by the fleet's size.
         log_.event(monotonic_ns(), not_granted_kind_,
                    "keyed '%s' from writer %s, which does not publish in its partition%s",
-                   log_excerpt(key).c_str(), who, partitions_.refusal_note());
+                   log_excerpt(key).c_str(), who, participant_.writer_partitions().refusal_note());
         continue;
       }
       admit(robot, writer);
@@ -367,7 +366,6 @@ class FleetReader : private fdds::DataReaderListener {
   const RobotRoster roster_;
   DdsParticipant& participant_;
   fdds::Subscriber* subscriber_;
-  const WriterPartitions& partitions_;
   Check check_;
   RateLimitedLog& log_;
   std::atomic<std::uint64_t> other_robots_{0}, siblings_{0}, not_granted_{0};

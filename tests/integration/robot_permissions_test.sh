@@ -127,7 +127,10 @@ steps=$(json "$cs" steps)
 
 outside=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["outside_partition"])' "$tmp/monitor/monitor.json" 2> /dev/null || echo 0)
 robots=$(ls "$tmp/monitor" 2> /dev/null | grep -v '\.json$' | tr '\n' ' ')
-[ "$sent2" -gt 0 ] && [ "$sent5" -gt 0 ] && [ "$outside" -ge $((sent2 + sent4 + sent5)) ] && [ "$robots" = "b " ] &&
+# Most of them, not all: the frames and commands are best-effort, and under a loaded ctest some
+# never reach the monitor (session 18: 2048 of 2179 counted under deploy/test.sh, 2150 of 2150
+# alone). A monitor that admitted them would count none.
+[ "$sent2" -gt 0 ] && [ "$sent5" -gt 0 ] && [ "$outside" -ge $(((sent2 + sent4 + sent5) * 9 / 10)) ] && [ "$robots" = "b " ] &&
   pass "the monitor of every robot dropped plant-a's $sent2 frames keyed b, controller-a's $sent4 commands and the $sent5 states of its writer moved to b's partition ($outside outside their partition); it recorded robot b only" ||
   fail "the monitor: $outside samples outside their partition of $sent2 + $sent4 + $sent5 sent; robots recorded: $robots" "$tmp/monitor.log"
 

@@ -9,7 +9,8 @@ distributed and the in-process run read the very same settings.
 
 --seed S      every seed of the run from one number: the plant's noise seed, the controller's
               seed, and the schedule's random draws ([experiment] random-c = [BASE, LAMBDA]: the
-              step-0 C request becomes C_ij = BASE + LAMBDA u_ij, u_ij uniform in [0, 1], Exp. I).
+              step-0 C request becomes C_ij = BASE + LAMBDA u_ij, u_ij uniform in [0, 1], Exp. I;
+              with random-c-entries = "diagonal" only C_ii gets the LAMBDA u_ii).
               Two values of S are two independent runs. Without it the file's own seeds and
               values are used.
 --control off controller learning off from the start (learn-controller = 0) and every schedule
@@ -57,6 +58,18 @@ def value_text(key, v, free_text=False):
     if free_text and isinstance(v, list):
         return "[" + ", ".join(value_text(key, e, True) for e in v) + "]"
     refuse(f"{key}: {v!r} is not a number, a flag or a plain word")
+
+
+def random_c(draw, entries, size, rng, scenario):
+    """C_ij = BASE + LAMBDA u_ij with u_ij uniform in [0, 1]: on every entry (the paper's words), or
+    on the diagonal of a square C only (the authors' own simulator), where q^T C q = LAMBDA (u_00 +
+    u_11) / 2 >= 0 for q = (1, -1) / sqrt 2."""
+    if entries == "all":
+        return [draw[0] + draw[1] * rng.random() for _ in range(size)]
+    n = int(round(size ** 0.5))
+    if n * n != size:
+        refuse(f"{scenario}: random-c-entries = \"diagonal\" needs a square C, not {size} entries")
+    return [draw[0] + (draw[1] * rng.random() if i % (n + 1) == 0 else 0.0) for i in range(size)]
 
 
 def number(text):
@@ -115,9 +128,12 @@ def main():
             if (not isinstance(draw, list) or len(draw) != 2
                     or not all(isinstance(v, (int, float)) for v in draw)):
                 refuse(f"{a.scenario}: [experiment] random-c is [BASE, LAMBDA]")
+            entries = experiment.get("random-c-entries", "all")
+            if entries not in ("all", "diagonal"):
+                refuse(f"{a.scenario}: [experiment] random-c-entries is \"all\" or \"diagonal\"")
             for e in schedule:
                 if e["name"] == "C" and e.get("step", 0) == 0 and isinstance(e.get("value"), list):
-                    e["value"] = [draw[0] + draw[1] * rng.random() for _ in e["value"]]
+                    e["value"] = random_c(draw, entries, len(e["value"]), rng, a.scenario)
     lines = ["# Resolved by deploy/experiments/resolve_scenario.py from " + a.scenario.split("/")[-1],
              f"# seed {a.seed if a.seed is not None else 'of the file'}, control {a.control}", ""]
     experiment["run-seed"] = a.seed if a.seed is not None else -1

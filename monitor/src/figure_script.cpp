@@ -98,8 +98,28 @@ if (state || motor_values) {
   set key outside right
   unset xlabel
   if (state) {
+    # The switches of controller learning (Fig. 1's step 4550; a frozen C): a dashed line on every
+    # panel where learn_controller first turns on after the first record, and where it then
+    # first turns off; named on the first panel.
+    learn = c_first + n * m + m + n
+    stats 'state.csv' using 3 nooutput
+    first_t = STATS_min
+    stats 'state.csv' using (column(learn) > 0.5 ? $3 : 1e30) nooutput
+    on_t = STATS_min
+    stats 'state.csv' using (column(learn) < 0.5 && $3 > on_t ? $3 : 1e30) nooutput
+    off_t = STATS_min
+    if (on_t > first_t && on_t < 1e29) {
+      set arrow 1 from on_t, graph 0 to on_t, graph 1 nohead dt 2 lc rgb 'black'
+      set label 1 'controller learning on' at on_t, graph 0.92 offset 0.5, 0 front
+    }
+    if (off_t < 1e29) {
+      set arrow 2 from off_t, graph 0 to off_t, graph 1 nohead dt 3 lc rgb 'black'
+      set label 2 'controller learning off' at off_t, graph 0.80 offset 0.5, 0 front
+    }
     set title 'entries of A'
     plot for [i = a_first:a_first + entries - 1] 'state.csv' using 3:i with lines title columnheader(i)
+    unset label 1
+    unset label 2
     set title 'entries of C'
     plot for [i = c_first:c_first + entries - 1] 'state.csv' using 3:i with lines title columnheader(i)
   }
@@ -113,6 +133,8 @@ if (state || motor_values) {
     }
   }
   unset multiplot
+  unset arrow 1
+  unset arrow 2
 }
 if (pose) {
   if (fmt eq 'png') { set terminal pngcairo size 800,800 noenhanced } else { set terminal svg size 800,800 noenhanced }

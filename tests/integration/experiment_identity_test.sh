@@ -59,6 +59,23 @@ grep -q '^seed = ' "$tmp/wheeled-deprivation-offline/scenario.toml" &&
     <(grep -A4 'name = "C"' "$src/deploy/scenarios/wheeled-deprivation.toml") &&
   pass "--seed draws Exp. I's C anew (random-c) and sets the plant's and controller's seeds" ||
   fail "--seed: C and seeds" wheeled-deprivation-offline
+# Exp. I's C as the authors drew it: 0.6 everywhere and a small positive random diagonal, so
+# that C's part along q = (1, -1) / sqrt 2 starts at or above zero (README, Exp. I).
+"$python" - "$tmp/wheeled-deprivation-offline/scenario.toml" <<'PY' &&
+import sys, tomllib
+doc = tomllib.load(open(sys.argv[1], "rb"))
+c = next(e["value"] for e in doc["schedule"] if e["name"] == "C" and e.get("step", 0) == 0)
+assert len(c) == 4 and c[1] == 0.6 and c[2] == 0.6, c
+assert all(0.6 <= v <= 0.61 for v in (c[0], c[3])) and (c[0], c[3]) != (0.6, 0.6), c
+PY
+  pass "--seed draws Exp. I's C on its diagonal only (random-c-entries = \"diagonal\")" ||
+  fail "--seed: C's diagonal draw" wheeled-deprivation-offline
+sed 's/^random-c-entries = .*/random-c-entries = "rows"/' \
+  "$src/deploy/scenarios/wheeled-deprivation.toml" > "$tmp/bad-entries.toml"
+"$python" "$src/deploy/experiments/resolve_scenario.py" "$tmp/bad-entries.toml" \
+  "$tmp/bad-entries.out" --seed 1 > /dev/null 2>&1
+[ $? = 1 ] && [ ! -e "$tmp/bad-entries.out" ] &&
+  pass "an unknown random-c-entries is refused" || fail "random-c-entries = rows" bad-entries
 timeout 60 bash "$src/deploy/experiment.sh" wheeled-wandering --offline --no-build --no-figures \
   --seed 43 --frames 7000 --out "$tmp/other-seed" > "$tmp/other-seed.log" 2>&1
 ! cmp -s "$tmp/other-seed/wheeled-wandering/sensors.csv" \

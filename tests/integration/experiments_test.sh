@@ -24,12 +24,13 @@ source "$src/tests/integration/test_report.sh"
 # seeds (89 %, README), so 4 of any 5 is not certain: here 3 of 5, and 3 is its floor (a guard
 # against regressions, set after this seed set was seen; README). The snake of 20 joints
 # (snake-twenty-joints) is checked the same way; it holds whole in 27 of 35 seeds (README), 3 of
-# these 5 (seen before the check was written).
+# these 5 (seen before the check was written). So is Exp. I since its C is drawn on the diagonal
+# (session 19): whole in 37 of 45 seeds (README), 5 of these 5 (seen before the check was written).
 # The signatures the README claims as reproduced on their own, per experiment: each must hold in
 # at least 4 of the 5 seeds with learning on.
 reproduced=" wheeled-wandering "
 declare -A claimed=(
-  [wheeled-deprivation]="orthogonal_gain_before_switch orthogonal_gain_fall gain_along_p_before_switch"
+  [wheeled-deprivation]="orthogonal_gain_before_switch orthogonal_gain_fall gain_along_p_before_switch heading_turned_after_switch_rad rotating_window_share rotating_window_share_at_most gains_at_end_over_alpha orthogonal_relearnt_after_steps"
   [wheeled-wandering]="decaying_jumps_per_10_min model_error_during_jumps"
   [sphere-axis-flat]="activity_emerges travel_m"
   [sphere-ir-flat]="activity_emerges travel_m"
@@ -87,7 +88,8 @@ for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat 
   if [[ "$reproduced" == *" $id "* ]]; then
     [ "$on" -ge 4 ] && [ "$status" = 0 ] && pass "$id: holds in $on of 5 seeds" ||
       fail "$id: holds in only $on of 5 seeds (exit $status)" "$id"
-  elif [ "$id" = snake-collective-modes ] || [ "$id" = snake-twenty-joints ]; then
+  elif [ "$id" = snake-collective-modes ] || [ "$id" = snake-twenty-joints ] ||
+    [ "$id" = wheeled-deprivation ]; then
     # experiment.sh exits 1 when the experiment does not hold whole; anything else is an error.
     [ "$on" -ge 3 ] && [ "$status" -le 1 ] &&
       pass "$id: every signature in 4 of 5 seeds; whole in $on of 5 (floor 3)" ||

@@ -77,6 +77,55 @@ TEST_CASE("RecordsReadBackAsTheyWereWritten", "[monitor][records]") {
   std::filesystem::remove_all("robot_records_test");
 }
 
+// Fig. 1 marks where controller learning is switched on (step 4550); a run with learning on from
+// its first record has no such switch, and a C frozen later is marked too.
+TEST_CASE("TheModelFigureMarksTheSwitchesOfControllerLearning", "[monitor][records]") {
+  const auto draw = [](const std::string& root, int on_from, int off_from) {
+    std::filesystem::remove_all(root);
+    {
+      RobotRecords records(root, "r", 2, 2, 10.0);
+      RobotAnalysis analysis(2, 2, AnalysisSettings{});
+      const double A[4] = {1, 0, 0, 1}, C[4] = {0.6, 0.6, 0.6, 0.6}, h[2] = {0, 0}, b[2] = {0, 0};
+      analysis.add_model(A, 2, 2);
+      for (int k = 0; k < 100; ++k) {
+        const double y[2] = {0.1 * k, -0.1 * k};
+        records.motors(static_cast<std::uint64_t>(k), 0.02 * k, y);
+        StateRecord s;
+        s.step = s.seq = static_cast<std::uint64_t>(k);
+        s.t = 0.02 * k;
+        s.A = A;
+        s.C = C;
+        s.h = h;
+        s.b = b;
+        s.learn_controller = k >= on_from && k < off_from;
+        records.state(s, analysis.model());
+      }
+      records.flush();
+    }
+    FigureInputs in;
+    in.dir = root + "/r";
+    in.robot = "r";
+    in.sensors = in.motors = 2;
+    in.state = in.motor_values = in.svg = true;
+    FigureRenderer renderer("test");
+    REQUIRE(renderer.render(in));
+    REQUIRE(renderer.finish());
+    std::ifstream f(in.dir + "/model_controller.svg");
+    const std::string svg{std::istreambuf_iterator<char>(f), {}};
+    std::filesystem::remove_all(root);
+    return svg;
+  };
+  const std::string switched = draw("figure_switch_test", 40, 1000);
+  CHECK(switched.find("controller learning on") != std::string::npos);
+  CHECK(switched.find("controller learning off") == std::string::npos);
+  const std::string from_start = draw("figure_switch_test", 0, 1000);
+  CHECK_FALSE(from_start.empty());
+  CHECK(from_start.find("controller learning on") == std::string::npos);
+  const std::string frozen = draw("figure_switch_test", 40, 70);
+  CHECK(frozen.find("controller learning on") != std::string::npos);
+  CHECK(frozen.find("controller learning off") != std::string::npos);
+}
+
 // Issue 12, finding 1: a robot name that was pasted into the script ran a command. The script is
 // now fixed text and the name only a string argument: gnuplot must draw it as a title, run nothing.
 TEST_CASE("FiguresRunNothingFromAHostileRobotName", "[monitor][records][hostile]") {

@@ -8,7 +8,8 @@
 //   spectrogram_sensors.png  STFT of each x_i over time (Fig. 3, 4, 5)
 //   det_A.png                det A and the singular-value ratio of A over time (Fig. 5)
 //   model_controller.png     the entries of A and of C, the motor values y (with two motors also
-//                            the steering y0 - y1), over time (Fig. 1)
+//                            the steering y0 - y1), over time, the switches of controller
+//                            learning marked (Fig. 1)
 //   trajectory.png           the robot's path in the ground plane, from hk/pose
 // The script is fixed text: nothing received is ever pasted into it. It runs in the robot's
 // records folder as `gnuplot -c figures.gp ARG1 ... ARG9` (figure_arguments()); the robot's name

@@ -30,7 +30,9 @@ when no seed of it holds. values[i] and off_values[i] are of seeds[i]. With froz
 "recovery_frozen", "fall_frozen", "telling", "telling_count", "recovers_count", "fails"}: det A's
 recovery after the same episode with learning on and with C frozen from its start, per seed that
 circulated; a seed tells when det A recovered with learning on; "fails" when it recovers with C
-frozen in none of those (control_fails then also needs it).
+frozen in none of those (control_fails then also needs it). When the runs report numbers with no
+threshold (hk-signatures' "measures", the snakes) also "measures": [{"name", "meaning", "values",
+"median", "off_values", "off_median"}].
 """
 import glob
 import json
@@ -138,6 +140,16 @@ def seeds(eid, folder, out):
               "holds": holds_count >= math.ceil(HOLD_SHARE * n),
               "off_holds_count": off_holds_count, "control_fails": off_holds_count == 0,
               "signatures": signatures}
+    # Numbers reported with no threshold (hk-signatures' "measures"): their distributions only.
+    measures = []
+    for i, g in enumerate(on[0].get("measures", [])):
+        values = [r["measures"][i]["value"] for r in on]
+        off_values = [r["measures"][i]["value"] for r in off]
+        measures.append({"name": g["name"], "meaning": g.get("meaning", ""),
+                         "values": values, "median": statistics.median(values),
+                         "off_values": off_values, "off_median": statistics.median(off_values)})
+    if measures:
+        report["measures"] = measures
     recovery = [g for g in on[0]["signatures"] if g["name"] == "det_A_recovery_after_circulation"]
     frozen = frozen_report(folder, recovery[0]["threshold"] if recovery else 2.0)
     if frozen:
@@ -152,6 +164,9 @@ def seeds(eid, folder, out):
         print(f"  {g['name']:30s} {g['comparison'].replace('value ', ''):>14s} {g['threshold']:<8.4g}"
               f" on: median {g['median']:<10.4g} ({g['holds_count']}/{n})"
               f"  off: median {g['off_median']:<10.4g} ({g['off_holds_count']}/{n})")
+    for g in measures:
+        print(f"  {g['name']:30s} {'reported':>23s} on: median {g['median']:<10.4g}"
+              f"        off: median {g['off_median']:<10.4g}")
     if frozen:
         print(f"  frozen C from an episode's start, seeds {frozen['seeds']}: det A recovery "
               f"{[round(v, 3) for v in frozen['recovery_frozen']]} (learning on: "
@@ -186,6 +201,9 @@ def report(folder, out, readme=None):
             detail.append(f"| {g['name']} | {g['comparison'].replace('threshold', format(g['threshold'], '.4g'))} "
                           f"| {spread(g['values'])} ({g['holds_count']}/{r['n']}) "
                           f"| {spread(g['off_values'])} ({g['off_holds_count']}/{r['n']}) |")
+        for g in r.get("measures", []):
+            detail.append(f"| {g['name']} | reported, no threshold | {spread(g['values'])} "
+                          f"| {spread(g['off_values'])} |")
         if "frozen" in r:
             z = r["frozen"]
             detail += ["", f"Frozen-C control (controller learning off from the start of a "

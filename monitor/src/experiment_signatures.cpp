@@ -70,6 +70,17 @@ double largest_distance_from_start(const RecordTable& pose) {
   return best;
 }
 
+// Over a set of modes (indices into s.modes): the length-weighted mean of value(mode); 0 for none.
+template <typename Value>
+double length_weighted(const SnakeModes& s, const std::vector<std::size_t>& set, Value value) {
+  double sum = 0, time = 0;
+  for (std::size_t i : set) {
+    sum += s.modes[i].duration_s() * value(s.modes[i]);
+    time += s.modes[i].duration_s();
+  }
+  return time > 0 ? sum / time : 0.0;
+}
+
 // Activity emerging from "do nothing": motor RMS of the last tenth over that of the first 2 s.
 Signature activity(const RecordTable& motors, double threshold) {
   require_rows(motors, 1000, "motors.csv");
@@ -376,20 +387,11 @@ std::vector<Signature> collective_modes(const std::string& dir, const SignatureO
   const SnakeModes s = snake_modes(dir, o.joint_axes);
   double longest = 0;
   for (const auto& m : s.modes) longest = std::max(longest, m.duration_s());
-  // Length-weighted means over a set of modes.
-  const auto weighted = [&s](const std::vector<std::size_t>& set, auto value) {
-    double sum = 0, time = 0;
-    for (std::size_t i : set) {
-      sum += s.modes[i].duration_s() * value(s.modes[i]);
-      time += s.modes[i].duration_s();
-    }
-    return time > 0 ? sum / time : 0.0;
-  };
   double wave_time = 0;
   for (std::size_t i : s.waves) wave_time += s.modes[i].duration_s();
   const double locking =
-      weighted(s.held, [](const JointMode& m) { return m.median_phase_locking(); });
-  const double excess = weighted(s.waves, [](const JointMode& m) {
+      length_weighted(s, s.held, [](const JointMode& m) { return m.median_phase_locking(); });
+  const double excess = length_weighted(s, s.waves, [](const JointMode& m) {
     return m.window_leading_share - m.independent_leading_share;
   });
   const auto& step = state.column("step");
@@ -461,6 +463,29 @@ SnakeModes snake_modes(const std::string& dir, int axes) {
     }
   }
   return s;
+}
+
+std::vector<Measure> snake_measures(const SnakeModes& s) {
+  const auto leading = [](const JointMode& m) { return m.window_leading_share; };
+  const auto independent = [](const JointMode& m) { return m.independent_leading_share; };
+  const auto peak = [](const JointMode& m) { return m.peak_share; };
+  const auto run = variance_shares(s.x);
+  return {
+      {"wave_leading_share", length_weighted(s, s.waves, leading),
+       "in the wave modes, weighted by length: the median 10 s window's share of the joints' "
+       "variance carried by the first two principal components (the issue's \"first two over "
+       "70 %\"; 0 without a wave mode)"},
+      {"wave_independent_leading_share", length_weighted(s, s.waves, independent),
+       "the same for the joints each shifted in time (their spectra kept, their coupling gone): "
+       "what slow joints give by chance"},
+      {"wave_peak_power_share", length_weighted(s, s.waves, peak),
+       "in the wave modes, weighted by length: the joints' power within 0.15 Hz of the mode's "
+       "dominant frequency over all their power above DC (how much of the motion the locked "
+       "oscillation carries; the rest is slow posture and other frequencies)"},
+      {"held_peak_power_share", length_weighted(s, s.held, peak),
+       "the same over every held mode that oscillates"},
+      {"run_leading_share", run.size() >= 2 ? run[0] + run[1] : 0.0,
+       "the first two principal components' share of the joints' variance over the whole run"}};
 }
 
 std::vector<std::string> experiment_ids() {

@@ -103,7 +103,8 @@ double subspace_overlap(const Eigen::MatrixXd& u, const Eigen::MatrixXd& v) {
   return (u.transpose() * v).squaredNorm() / static_cast<double>(u.cols());
 }
 
-BandPeak band_peak(const Eigen::MatrixXd& block, double rate_hz, double min_hz, double max_hz) {
+BandPeak band_peak(const Eigen::MatrixXd& block, double rate_hz, double min_hz, double max_hz,
+                   double peak_half_width_hz) {
   BandPeak peak;
   if (block.rows() < 4 || !(rate_hz > 0)) return peak;
   const std::vector<double> power = summed_spectrum(block);
@@ -120,6 +121,14 @@ BandPeak band_peak(const Eigen::MatrixXd& block, double rate_hz, double min_hz, 
     }
   }
   peak.band_share = total > kRoundOff ? band / total : 0.0;
+  if (peak.hz > 0 && total > kRoundOff) {
+    double near = 0;
+    for (std::size_t k = 1; k < power.size(); ++k) {
+      if (std::abs(static_cast<double>(k) * bin_hz - peak.hz) <= peak_half_width_hz)
+        near += power[k];
+    }
+    peak.peak_share = near / total;
+  }
   return peak;
 }
 
@@ -180,9 +189,10 @@ std::vector<JointMode> joint_modes(const std::vector<double>& t, const Eigen::Ma
       independent_shares.push_back(shares[0] + shares[1]);
     }
     mode.independent_leading_share = median(independent_shares);
-    const BandPeak peak = band_peak(span, rate_hz, o.min_hz, o.max_hz);
+    const BandPeak peak = band_peak(span, rate_hz, o.min_hz, o.max_hz, o.peak_half_width_hz);
     mode.dominant_hz = peak.hz;
     mode.band_share = peak.band_share;
+    mode.peak_share = peak.peak_share;
     const Eigen::Index sub = frames(o.phase_window_s);
     const Eigen::Index sub_hop = std::max<Eigen::Index>(1, sub / 2);
     const double f = mode.dominant_hz / rate_hz;

@@ -105,8 +105,8 @@ do for [fmt in formats] {
   plot 'joint_zoom.csv' using 1:2:3 with image
   unset colorbox
   set origin 0, 0
-  set size 0.5, 0.33
-  set title '(c) PCA spectrum: share of the joints'' variance'
+  set size 0.34, 0.33
+  set title '(c) PCA spectrum of the joints'' angles'
   set key top right
   set xlabel 'principal component'
   set ylabel 'share'
@@ -116,10 +116,33 @@ do for [fmt in formats] {
   set boxwidth 0.4
   plot 'joint_pca.csv' using ($1 - 0.2):2 with boxes lc rgb '#b2182b' title 'longest wave mode', \
        '' using ($1 + 0.2):3 with boxes lc rgb '#3b518b' title 'whole run', \
-       1.0 / n with lines dashtype 2 lc rgb 'black' title 'independent joints, 1/n'
-  set origin 0.5, 0
-  set size 0.5, 0.33
-  set title '(d) path of the middle segment (grey; the longest wave mode red)'
+       1.0 / n with lines dashtype 2 lc rgb 'black' title 'independent joints 1/n'
+  set origin 0.33, 0
+  set size 0.34, 0.33
+  set title '(d) phase along the chain, longest wave mode'
+  set xlabel 'joint'
+  set ylabel 'phase behind joint 0 (rad, red)'
+  set xrange [-0.5:n - 0.5]
+  set autoscale y
+  set y2label 'locking with joint k - 1 (grey)'
+  set y2range [0:1]
+  set y2tics 0.25
+  set ytics nomirror
+  unset key
+  if (wave_start >= 0) {
+    plot 'joint_lags.csv' using 1:3 axes x1y2 with boxes lc rgb '#cccccc' title 'locking with joint k - 1', \
+         '' using 1:2 with linespoints pt 7 lc rgb '#b2182b' title 'phase'
+  } else {
+    set label 9 'no wave mode' at graph 0.5, 0.5 center
+    plot 0 with lines lc rgb '#cccccc' notitle
+    unset label 9
+  }
+  unset y2label
+  unset y2tics
+  set ytics mirror
+  set origin 0.66, 0
+  set size 0.34, 0.33
+  set title '(e) path of the middle segment'
   unset key
   set xlabel 'x (m)'
   set ylabel 'y (m)'
@@ -171,6 +194,25 @@ void write_snake_figure_data(const std::string& dir, const SnakeModes& s) {
     modes += line;
   }
   hk::common::write_file_atomically(dir + "/joint_modes.csv", modes);
+  // The longest wave mode's phases along the chain: joint k + stride is lag_k behind joint k
+  // (lag > 0: k leads), summed from the first joints (phase 0); a travelling wave is a straight
+  // line, a standing one steps by 0 or pi. Each row also has the locking with its previous joint.
+  std::string lags = "# joint,phase_rad,locking_with_previous\n";
+  if (s.longest_wave >= 0) {
+    const JointMode& w = s.modes[static_cast<std::size_t>(s.longest_wave)];
+    const std::size_t n = static_cast<std::size_t>(s.x.cols());
+    const std::size_t stride = n - w.phase_lag_rad.size();
+    std::vector<double> phase(n, 0.0), locking(n, 1.0);
+    for (std::size_t k = 0; k + stride < n; ++k) {
+      phase[k + stride] = phase[k] - w.phase_lag_rad[k];
+      locking[k + stride] = w.phase_locking[k];
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      std::snprintf(line, sizeof line, "%zu,%.4f,%.4f\n", k, phase[k], locking[k]);
+      lags += line;
+    }
+  }
+  hk::common::write_file_atomically(dir + "/joint_lags.csv", lags);
 }
 
 std::vector<std::string> snake_figure_arguments(const std::string& robot, bool svg,

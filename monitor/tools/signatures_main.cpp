@@ -2,8 +2,9 @@
 // hk-signatures: the measured signatures of one of the paper's experiments from hk-monitor's
 // records of a robot; writes summary.json ({"id", "holds", "signatures": [{"name", "value",
 // "threshold", "holds", ...}], and for sphere-axis-basin "episodes": [{"start_s", "end_s",
-// "laps", "start_seq", "det_A_fall", "det_A_recovery", "recovery_window"}]}) and prints a table;
-// with --figures Fig. 5 (sphere-axis-basin) or the snake's figure (snake-collective-modes).
+// "laps", "start_seq", "det_A_fall", "det_A_recovery", "recovery_window"}], for the snakes
+// "measures": [{"name", "value", "meaning"}], numbers reported with no threshold) and prints a
+// table; with --figures Fig. 5 (sphere-axis-basin) or the snake's figure (snake-collective-modes).
 // Exit status 0 when every signature holds, 1 when one does not, 2 on bad records or a bad command
 // line.
 
@@ -107,15 +108,22 @@ int main(int argc, char** argv) {
                                    {"recovery_window", e.recovery_window}});
       }
     }
-    if (hk::monitor::is_snake_experiment(id) && figures) {
+    if (hk::monitor::is_snake_experiment(id)) {
       const hk::monitor::SnakeModes modes = hk::monitor::snake_modes(records, options.joint_axes);
-      hk::monitor::write_snake_figure_data(records, modes);
-      hk::monitor::FigureRenderer renderer("hk-signatures");
-      const bool drawn =
-          renderer.render_script(records, "snake.gp", hk::monitor::snake_figure_script(),
-                                 hk::monitor::snake_figure_arguments(id, true, modes)) &&
-          renderer.finish();
-      std::printf("snake figure: %s\n", drawn ? (records + "/snake.png").c_str() : "not drawn");
+      out["measures"] = nlohmann::json::array();
+      for (const auto& m : hk::monitor::snake_measures(modes)) {
+        out["measures"].push_back({{"name", m.name}, {"value", m.value}, {"meaning", m.meaning}});
+        std::printf("%-28s %12.4g (reported)\n", m.name.c_str(), m.value);
+      }
+      if (figures) {
+        hk::monitor::write_snake_figure_data(records, modes);
+        hk::monitor::FigureRenderer renderer("hk-signatures");
+        const bool drawn =
+            renderer.render_script(records, "snake.gp", hk::monitor::snake_figure_script(),
+                                   hk::monitor::snake_figure_arguments(id, true, modes)) &&
+            renderer.finish();
+        std::printf("snake figure: %s\n", drawn ? (records + "/snake.png").c_str() : "not drawn");
+      }
     }
     if (!summary.empty()) hk::common::write_file_atomically(summary, out.dump(2) + "\n");
     std::printf("%s: %s\n", id.c_str(),

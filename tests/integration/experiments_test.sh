@@ -58,6 +58,13 @@ for g in r["signatures"]:
     assert all(math.isfinite(v) for v in g["values"] + g["off_values"] + [g["threshold"]])
     assert g["comparison"] in ("value > threshold", "value < threshold")
     by_name[g["name"]] = g["holds_count"]
+# The snakes report numbers with no threshold beside their signatures (README).
+if sys.argv[2].startswith("snake-"):
+    names = [g["name"] for g in r["measures"]]
+    assert "wave_leading_share" in names and "wave_peak_power_share" in names, names
+    for g in r["measures"]:
+        assert len(g["values"]) == 5 and len(g["off_values"]) == 5, g
+        assert all(0 <= v <= 1 for v in g["values"] + g["off_values"]), g
 print(r["holds_count"], r["off_holds_count"], z["telling_count"], z["recovers_count"],
       *[f"{n}:{by_name[n]}" for n in sys.argv[3:]])
 PY2

@@ -125,6 +125,36 @@ TEST_CASE("TheBandPeakIgnoresDCAndTheBandsEdges", "[monitor][snake]") {
   CHECK(band_peak(Eigen::MatrixXd::Ones(3, 2), kRate_hz, 0.4, 5.0).hz == 0.0);
 }
 
+// How much of the joints' power the peak itself carries: a pure line nearly all of it; beside a
+// slow posture drift, the line's part of the power; beside white noise as strong, about half.
+TEST_CASE("ThePeakShareIsThePowerNearTheDominantFrequency", "[monitor][snake]") {
+  const auto t = times(60);
+  const Eigen::MatrixXd x = wave(
+      t, 1.0, 0.5, [](int, double) { return 0.3; }, 0.0);
+  BandPeak peak = band_peak(x, kRate_hz, 0.4, 5.0);
+  CHECK(peak.hz == Approx(1.0).margin(1.0 / 60));
+  CHECK(peak.peak_share > 0.98);
+  CHECK(band_peak(x, kRate_hz, 0.4, 5.0, 0.0).peak_share < 0.9);  // the Hann main lobe's bins
+  // The same line and a 0.1 Hz drift of half its amplitude: a fifth of the power is posture.
+  Eigen::MatrixXd drift = x;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    for (int k = 0; k < kJoints; ++k) {
+      drift(static_cast<Eigen::Index>(i), k) += 0.15 * std::sin(kTwoPi * 0.1 * t[i] + k);
+    }
+  }
+  peak = band_peak(drift, kRate_hz, 0.4, 5.0);
+  CHECK(peak.hz == Approx(1.0).margin(1.0 / 60));
+  CHECK(peak.peak_share == Approx(0.8).margin(0.03));
+  // The line under white noise of the same power: the noise spreads over 25 Hz, 0.3 Hz of it
+  // near the peak.
+  peak = band_peak(x + noise(t, 0.3 / std::sqrt(2.0), 5), kRate_hz, 0.4, 5.0);
+  CHECK(peak.peak_share == Approx(0.5 + 0.5 * 0.3 / 25).margin(0.04));
+  CHECK(band_peak(Eigen::MatrixXd::Ones(100, 2), kRate_hz, 0.4, 5.0).peak_share == 0.0);
+  const auto modes = joint_modes(t, drift);
+  REQUIRE(modes.size() == 1);
+  CHECK(modes[0].peak_share == Approx(0.8).margin(0.03));
+}
+
 TEST_CASE("ATravellingWaveIsOneHeldModeWithItsLagLocked", "[monitor][snake]") {
   const auto t = times(60);
   const auto x = wave(

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -65,6 +66,22 @@ TEST_CASE("TheSnakeFigureIsDrawnWithItsWaveModeOrWithout", "[monitor][figures][s
     CHECK(std::count(image.begin(), image.end(), '\n') == 1 + 60 * 7);
     const std::string held = text_of(dir + "/joint_modes.csv");
     CHECK(std::count(held.begin(), held.end(), '\n') == (wave ? 2 : 1));
+    // Joint k runs 0.8 k rad behind joint 0 in the wave: a straight line along the chain.
+    std::istringstream lags(text_of(dir + "/joint_lags.csv"));
+    std::string row;
+    std::getline(lags, row);
+    CHECK(row == "# joint,phase_rad,locking_with_previous");
+    int rows = 0;
+    while (std::getline(lags, row)) {
+      int k = -1;
+      double phase = 0, locking = 0;
+      REQUIRE(std::sscanf(row.c_str(), "%d,%lf,%lf", &k, &phase, &locking) == 3);
+      CHECK(k == rows);
+      CHECK(phase == Approx(-0.8 * k).margin(0.05));
+      CHECK(locking > 0.95);
+      ++rows;
+    }
+    CHECK(rows == (wave ? 6 : 0));
     const auto arguments =
         snake_figure_arguments("r'\nsystem 'touch " + pwned + "'\n#", true, modes);
     REQUIRE(arguments.size() == 6);
@@ -77,10 +94,39 @@ TEST_CASE("TheSnakeFigureIsDrawnWithItsWaveModeOrWithout", "[monitor][figures][s
     const std::string svg = text_of(dir + "/snake.svg");
     CHECK(svg.find("PCA spectrum") != std::string::npos);
     CHECK(svg.find("path of the middle segment") != std::string::npos);
+    CHECK(svg.find("phase along the chain") != std::string::npos);
     CHECK(svg.find(wave ? "longest wave mode 0-120 s" : "no wave mode") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(pwned));
     std::filesystem::remove_all(dir);
   }
   CHECK(snake_figure_script().find("system") == std::string::npos);
   CHECK(snake_figure_script().find('@') == std::string::npos);  // no macros
+}
+
+// The snakes' reported measures: a pure travelling wave is two components and one line; joints
+// moving on their own hold no mode, so only the whole run's share is left, near 2 / n.
+TEST_CASE("TheSnakesMeasuresReportTheWavesComponentsAndPeak", "[monitor][snake]") {
+  const auto measure = [](const std::vector<Measure>& list, const std::string& name) {
+    for (const auto& m : list) {
+      if (m.name == name) return m.value;
+    }
+    FAIL("no measure " << name);
+    return 0.0;
+  };
+  const std::string dir = snake_run("snake_measures_wave", true);
+  const auto wave = snake_measures(snake_modes(dir, 1));
+  CHECK(measure(wave, "wave_leading_share") > 0.99);
+  CHECK(measure(wave, "wave_peak_power_share") > 0.95);
+  CHECK(measure(wave, "held_peak_power_share") > 0.95);
+  CHECK(measure(wave, "run_leading_share") > 0.99);
+  // Shifting a pure sine in time leaves a pure sine: the time-shifted joints are two components
+  // too. The surrogate tells coupling only where the joints' motion has a spread spectrum.
+  CHECK(measure(wave, "wave_independent_leading_share") > 0.99);
+  std::filesystem::remove_all(dir);
+  const std::string other = snake_run("snake_measures_noise", false);
+  const auto noise = snake_measures(snake_modes(other, 1));
+  CHECK(measure(noise, "wave_leading_share") == 0.0);
+  CHECK(measure(noise, "wave_peak_power_share") == 0.0);
+  CHECK(measure(noise, "run_leading_share") == Approx(2.0 / 6).margin(0.05));
+  std::filesystem::remove_all(other);
 }

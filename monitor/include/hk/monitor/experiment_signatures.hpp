@@ -23,6 +23,15 @@ struct Signature {
   bool holds() const { return above ? value > threshold : value < threshold; }
 };
 
+// A number reported beside the signatures, with no threshold of ours (summary.json "measures",
+// seeds.json's distributions over seeds, learning on and off): what the issue or the paper states
+// where no threshold decides, or where a threshold would be chosen to fit.
+struct Measure {
+  std::string name;
+  double value = 0.0;
+  std::string meaning;
+};
+
 struct SignatureOptions {
   double switch_step = 4550;  // wheeled-deprivation: where controller learning is switched on
   // sphere-axis-basin, the frozen-C control (Sec. 4.4): a run whose controller learning was
@@ -46,6 +55,12 @@ struct SnakeModes {
   int longest_wave = -1;
 };
 SnakeModes snake_modes(const std::string& dir, int axes);
+
+// A snake's reported measures (Measure) from its modes: the first two components' share in the
+// wave modes, beside its chance level; the share of the joints' power near the modes' dominant
+// frequency (JointMode::peak_share), in wave and in held modes; the first two components' share
+// over the whole run.
+std::vector<Measure> snake_measures(const SnakeModes& s);
 
 // A circulation episode of a basin run, for summary.json ("episodes"): what the frozen-C control
 // reruns. start_seq: the seq of the first frame at or after start_s (the controller's step there

@@ -20,6 +20,8 @@
 //             mean removed), summed; dominant_hz: its peak between min_hz and max_hz (DC never
 //             counts); band_share: its power between min_hz and max_hz over all its power above
 //             DC (a held posture that drifts slowly has little there: it is no oscillation);
+//             peak_share: its power within peak_half_width_hz of dominant_hz over all its power
+//             above DC (how much of the joints' motion the mode's oscillation itself carries);
 //             phase locking of neighbours k, k + stride (the same axis of neighbouring joints:
 //             stride = axes per joint) at that frequency: over sub-windows of
 //             phase_window_s (hop half of it), z = X_k conj(X_k+1) with X the Hann-windowed
@@ -45,6 +47,7 @@ struct JointModeOptions {
   int stride = 1;  // axes per joint
   double min_hz = 0.4;
   double max_hz = 5.0;
+  double peak_half_width_hz = 0.15;
 };
 
 struct JointMode {
@@ -54,6 +57,7 @@ struct JointMode {
   double independent_leading_share = 0;
   double dominant_hz = 0;
   double band_share = 0;
+  double peak_share = 0;
   std::vector<double> phase_locking;  // per neighbour pair (k, k + stride)
   std::vector<double> phase_lag_rad;  // per neighbour pair
   double duration_s() const { return end_s - start_s; }
@@ -70,13 +74,16 @@ double subspace_overlap(const Eigen::MatrixXd& u, const Eigen::MatrixXd& v);
 
 // The joints' spectrum over the rows of `block` (its columns' Hann-windowed periodograms, each
 // column's mean removed, summed; bins k / (rows / rate), k >= 1: DC never counts): hz, its largest
-// bin within [min_hz, max_hz] (0 when none lies there), and band_share, the power in that band over
-// all the power above DC.
+// bin within [min_hz, max_hz] (0 when none lies there); band_share, the power in that band over
+// all the power above DC; peak_share, the power within peak_half_width_hz of hz over all the power
+// above DC (0 when there is no peak).
 struct BandPeak {
   double hz = 0;
   double band_share = 0;
+  double peak_share = 0;
 };
-BandPeak band_peak(const Eigen::MatrixXd& block, double rate_hz, double min_hz, double max_hz);
+BandPeak band_peak(const Eigen::MatrixXd& block, double rate_hz, double min_hz, double max_hz,
+                   double peak_half_width_hz = 0.15);
 
 // The held modes of x, in time order.
 std::vector<JointMode> joint_modes(const std::vector<double>& t, const Eigen::MatrixXd& x,

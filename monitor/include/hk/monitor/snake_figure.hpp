@@ -4,13 +4,15 @@
 // the whole run (joints by time), the wave modes (SnakeModes::waves) marked and the longest
 // framed; (b) the joint angles over 20 s of that mode at the full frame rate; (c) the PCA
 // spectrum (each principal component's share of the joints' variance) of that mode beside the
-// whole run's, with 1 / n; (d) the path of the middle segment, that mode's stretch drawn thick.
+// whole run's, with 1 / n; (d) that mode's phase along the chain (each joint's phase behind the
+// first, from the neighbours' lags) and each neighbour pair's locking; (e) the path of the middle
+// segment, that mode's stretch drawn thick.
 // hk-signatures --figures writes its data into the robot's records folder (joint_image.csv,
-// joint_zoom.csv, joint_pca.csv, joint_modes.csv; write_snake_figure_data) and runs this fixed
-// script there: `gnuplot -c snake.gp ROBOT FORMATS WAVE_START WAVE_END JOINTS WAVES` (FORMATS png
-// or svg: PNG, and SVG too; WAVE_START < 0 when there is no wave mode). Like figure_script.hpp it
-// is fixed text: nothing received is pasted into it, the robot's name is only a title string.
-// Writes snake.png (and snake.svg), its log snake.log.
+// joint_zoom.csv, joint_pca.csv, joint_modes.csv, joint_lags.csv; write_snake_figure_data) and runs
+// this fixed script there: `gnuplot -c snake.gp ROBOT FORMATS WAVE_START WAVE_END JOINTS WAVES`
+// (FORMATS png or svg: PNG, and SVG too; WAVE_START < 0 when there is no wave mode). Like
+// figure_script.hpp it is fixed text: nothing received is pasted into it, the robot's name is only
+// a title string. Writes snake.png (and snake.svg), its log snake.log.
 
 #include <string>
 #include <vector>

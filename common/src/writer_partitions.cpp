@@ -2,6 +2,7 @@
 #include "hk/common/writer_partitions.hpp"
 
 #include <algorithm>
+#include <iterator>
 
 #include "hk/common/robot_name.hpp"
 
@@ -106,7 +107,11 @@ void WriterPartitions::unmatched(const WriterGuid& writer) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (const auto found = writers_.find(writer); found != writers_.end()) {
     if (--found->second.matches > 0) return;
-    std::vector<std::string> robots = found->second.robots;
+    // A candidate again, with every robot it names: those it was refused for a full quota too.
+    std::vector<std::string> robots;
+    std::merge(found->second.robots.begin(), found->second.robots.end(),
+               found->second.pending.begin(), found->second.pending.end(),
+               std::back_inserter(robots));
     erase_matched_locked(found);
     add_candidate_locked(writer, std::move(robots), 0);
     retry_locked();
@@ -132,9 +137,11 @@ bool WriterPartitions::admits(const WriterGuid& writer, std::string_view robot) 
 bool WriterPartitions::narrow_locked(const WriterGuid& writer,
                                      const std::vector<std::string>& robots) {
   if (const auto found = writers_.find(writer); found != writers_.end()) {
-    std::vector<std::string> dropped;
+    std::vector<std::string> dropped, dropped_pending;
     keep_only(found->second.robots, robots, &dropped);
-    uncharge_locked(dropped);
+    keep_only(found->second.pending, robots, &dropped_pending);
+    forget_pending_locked(found->first, found->second.order, dropped_pending);
+    release_locked(dropped);
     if (found->second.robots.empty()) erase_matched_locked(found);
     if (!dropped.empty()) retry_locked();
     return true;
@@ -201,32 +208,73 @@ bool WriterPartitions::charge_locked(Candidates::iterator found) {
   if (writers_.size() >= capacity_ || count_of(matched_of_, participant) >= kMaxPerParticipant) {
     return refused();
   }
-  std::vector<std::string> robots;
+  // Robots whose quota is full wait in the record (pending) and are given when room comes back.
+  std::vector<std::string> robots, pending;
   for (const std::string& r : c.robots) {
-    if (count_of(per_robot_, r) < kMaxPerRobot) robots.push_back(r);
+    (count_of(per_robot_, r) < kMaxPerRobot ? robots : pending).push_back(r);
   }
-  if (robots.empty() || entries_ + robots.size() > kMaxPartitionEntries) return refused();
-  if (robots.size() != c.robots.size() && !c.refused) refuse();  // some robots' quotas are full
+  if (robots.empty() || entries_ + c.robots.size() > kMaxPartitionEntries) return refused();
+  if (!pending.empty() && !c.refused) refuse();  // some robots' quotas are full
   const WriterGuid writer = found->first;
   const int matches = c.matches;
   erase_candidate_locked(found);
   for (const std::string& r : robots) ++per_robot_[r];
-  entries_ += robots.size();
+  entries_ += robots.size() + pending.size();
   ++matched_of_[participant];
-  writers_.emplace(writer, Matched{std::move(robots), matches});
+  const std::uint64_t order = next_order_++;
+  for (const std::string& r : pending) pending_[r].emplace(order, writer);
+  writers_.emplace(writer, Matched{std::move(robots), std::move(pending), matches, order});
   most_ = std::max(most_, writers_.size());
   return true;
 }
 
 void WriterPartitions::erase_matched_locked(std::map<WriterGuid, Matched>::iterator found) {
-  uncharge_locked(found->second.robots);
+  Matched& m = found->second;
+  forget_pending_locked(found->first, m.order, m.pending);
+  m.pending.clear();
+  const std::vector<std::string> robots = std::move(m.robots);
   decrement(matched_of_, participant_of(found->first));
   writers_.erase(found);
+  release_locked(robots);
 }
 
-void WriterPartitions::uncharge_locked(const std::vector<std::string>& robots) {
-  for (const std::string& r : robots) decrement(per_robot_, r);
+void WriterPartitions::forget_pending_locked(const WriterGuid& writer, std::uint64_t order,
+                                             const std::vector<std::string>& robots) {
+  for (const std::string& r : robots) {
+    const auto waiting = pending_.find(r);
+    if (waiting == pending_.end()) continue;
+    if (const auto own = waiting->second.find(order);
+        own != waiting->second.end() && own->second == writer) {
+      waiting->second.erase(own);
+    }
+    if (waiting->second.empty()) pending_.erase(waiting);
+  }
   entries_ -= std::min(entries_, robots.size());
+}
+
+void WriterPartitions::release_locked(const std::vector<std::string>& robots) {
+  entries_ -= std::min(entries_, robots.size());
+  for (const std::string& r : robots) {
+    decrement(per_robot_, r);
+    const auto waiting = pending_.find(r);
+    if (waiting == pending_.end()) continue;
+    // The room goes to the matched writer refused this robot longest ago (its entry stays
+    // counted in entries_: it moves from the writer's pending robots to its charged ones).
+    while (!waiting->second.empty() && count_of(per_robot_, r) < kMaxPerRobot) {
+      const auto first = waiting->second.begin();
+      const auto to = writers_.find(first->second);
+      waiting->second.erase(first);
+      if (to == writers_.end()) continue;
+      auto& pending = to->second.pending;
+      const auto named = std::lower_bound(pending.begin(), pending.end(), r);
+      if (named == pending.end() || *named != r) continue;
+      pending.erase(named);
+      auto& charged = to->second.robots;
+      charged.insert(std::lower_bound(charged.begin(), charged.end(), r), r);
+      ++per_robot_[r];
+    }
+    if (waiting->second.empty()) pending_.erase(waiting);
+  }
 }
 
 void WriterPartitions::retry_locked() {

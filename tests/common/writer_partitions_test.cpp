@@ -215,19 +215,64 @@ TEST_CASE("a robot's matched writers are bounded, and only that robot's",
   table.matched(guid(2, 2));
   CHECK_FALSE(table.admits(guid(2, 2), "a"));
   CHECK(table.refused_writers() == 2);
-  // A writer of the robot that leaves makes room, for the matched writer that waits for it.
+  // A writer of the robot that leaves makes room: first for the matched writer refused that
+  // robot longest ago, then for the writer waiting as a whole.
   table.removed(guid(0, 1));
-  CHECK(table.admits(guid(2, 2), "a"));
+  CHECK(table.admits(guid(1, 2), "a"));
+  CHECK_FALSE(table.admits(guid(2, 2), "a"));
   // And one that unmatches.
   table.unmatched(guid(1, 1));
-  table.discovered(guid(4, 2), {"a"});
-  table.matched(guid(4, 2));
-  CHECK(table.admits(guid(4, 2), "a"));
+  CHECK(table.admits(guid(2, 2), "a"));
   // Narrowing a writer away from a robot gives its room back.
-  table.narrowed(guid(2, 1), {"z"});
   table.discovered(guid(5, 2), {"a"});
   table.matched(guid(5, 2));
+  CHECK_FALSE(table.admits(guid(5, 2), "a"));
+  table.narrowed(guid(2, 1), {"z"});
   CHECK(table.admits(guid(5, 2), "a"));
+}
+
+TEST_CASE("a robot refused a writer for a full quota is given to it when room comes back",
+          "[writer_partitions][hostile]") {
+  WriterPartitions table(4096);
+  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
+    REQUIRE(known(table, guid(k, 1), {"a"}));
+  }
+  // Two fleet writers of robots a and b, and a and c: robot a's 32 writers came first.
+  REQUIRE(known(table, guid(1, 2), {"a", "b"}));
+  REQUIRE(known(table, guid(2, 2), {"a", "c"}));
+  CHECK_FALSE(table.admits(guid(1, 2), "a"));
+  CHECK(table.admits(guid(1, 2), "b"));
+  // The second is narrowed away from a: it no longer waits for it.
+  CHECK(table.narrowed(guid(2, 2), {"c"}));
+  table.removed(guid(0, 1));
+  CHECK(table.admits(guid(1, 2), "a"));
+  CHECK(table.admits(guid(1, 2), "b"));
+  table.removed(guid(3, 1));
+  CHECK_FALSE(table.admits(guid(2, 2), "a"));
+  CHECK(table.admits(guid(2, 2), "c"));
+  // Unmatched by every reader and matched again, a writer is charged with all it names.
+  table.unmatched(guid(1, 2));
+  CHECK_FALSE(table.admits(guid(1, 2), "a"));
+  table.matched(guid(1, 2));
+  CHECK(table.admits(guid(1, 2), "a"));
+  CHECK(table.admits(guid(1, 2), "b"));
+  // A writer that leaves while it waits for a robot is not given it, and its wait is gone.
+  REQUIRE(known(table, guid(40, 1), {"a"}));  // a's quota full again
+  REQUIRE(known(table, guid(3, 2), {"a", "d"}));
+  CHECK_FALSE(table.admits(guid(3, 2), "a"));
+  table.removed(guid(3, 2));
+  table.removed(guid(4, 1));
+  REQUIRE(known(table, guid(7, 2), {"a"}));
+  CHECK(table.admits(guid(7, 2), "a"));
+  // So is one whose last charged robot is narrowed away (it admits nothing, waits for nothing).
+  REQUIRE(known(table, guid(8, 2), {"a", "e"}));
+  CHECK_FALSE(table.admits(guid(8, 2), "a"));
+  CHECK(table.narrowed(guid(8, 2), {"a"}));
+  CHECK_FALSE(table.admits(guid(8, 2), "a"));
+  table.removed(guid(5, 1));
+  CHECK_FALSE(table.admits(guid(8, 2), "a"));
+  REQUIRE(known(table, guid(9, 2), {"a"}));
+  CHECK(table.refused_writers() == 4);  // guid(1, 2), (2, 2), (3, 2) and (8, 2), once each
 }
 
 TEST_CASE("candidates are bounded, per participant too, and the oldest go first",

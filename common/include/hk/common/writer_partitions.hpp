@@ -28,11 +28,12 @@
 // Bounds (a writer beyond one is not charged and its samples are not admitted; each refusal is
 // counted in refused_writers()):
 //   - matched writers: at most `capacity` in all, kMaxPerParticipant per remote participant (the
-//     first 12 bytes of the GUID), kMaxPerRobot naming any one robot (a robot whose quota is full
-//     is dropped from a new writer's record for good; a writer left with none waits), and
-//     kMaxPartitionEntries robots summed over all records. A matched writer refused for want of
-//     room waits, matched, and is charged when room is given back (a writer removed, unmatched
-//     or narrowed), the longest waiting first;
+//     first 12 bytes of the GUID), kMaxPerRobot charged with any one robot, and
+//     kMaxPartitionEntries robots summed over all records. A robot whose quota is full waits in
+//     a new writer's record, not admitted (a writer left with none waits as a whole), and is
+//     given to it when that quota has room again, the writer refused longest ago first; a matched
+//     writer refused for want of room waits, matched, and is charged when room is given back (a
+//     writer removed, unmatched or narrowed), the longest waiting first, after the first kind;
 //   - candidates (waiting ones included): at most `capacity`, kMaxPerParticipant per remote
 //     participant, kMaxPartitionEntries robots summed; when they are full, the oldest candidate
 //     that is not matched is forgotten to make room (never one that waits), and if every one
@@ -45,7 +46,8 @@
 // The quota of a robot is shared by every identity granted it: with the secure profile an
 // identity granted robot a can spend a's quota (and the monitor's and operator's identities,
 // granted every robot, every robot's, in the daemons that read their topics), but not b's; room
-// given back goes to the writer that has waited longest, whoever it is.
+// given back goes to the writer that has waited longest, whoever it is. A writer unmatched by
+// every reader is a candidate again with all the robots it names.
 // No DDS here: a writer is its 16-byte GUID. Thread-safe: discovery and matching run on Fast
 // DDS's threads, admits() on the daemon's. admits() does not allocate. The names of a writer's
 // partitions are checked and sorted before the lock is taken.
@@ -109,8 +111,10 @@ class WriterPartitions {
  private:
   using Participant = std::array<std::uint8_t, 12>;
   struct Matched {
-    std::vector<std::string> robots;  // sorted
+    std::vector<std::string> robots;   // sorted: charged, admitted
+    std::vector<std::string> pending;  // sorted: named, refused for a full quota, waiting
     int matches = 0;
+    std::uint64_t order = 0;  // its key in pending_
   };
   struct Candidate {
     std::vector<std::string> robots;  // sorted
@@ -130,7 +134,12 @@ class WriterPartitions {
   // Charges a candidate that is matched: true when it became a matched writer.
   bool charge_locked(Candidates::iterator found);
   void erase_matched_locked(std::map<WriterGuid, Matched>::iterator found);
-  void uncharge_locked(const std::vector<std::string>& robots);
+  // A matched writer's pending `robots` wait no longer (their entries are given back).
+  void forget_pending_locked(const WriterGuid& writer, std::uint64_t order,
+                             const std::vector<std::string>& robots);
+  // Charged robots given back (their entries too): each freed place goes to the matched writer
+  // refused that robot longest ago.
+  void release_locked(const std::vector<std::string>& robots);
   // Room was given back: the waiting candidates are charged, longest waiting first, while there
   // is room.
   void retry_locked();
@@ -144,7 +153,9 @@ class WriterPartitions {
   std::map<std::uint64_t, WriterGuid> waiting_;  // candidates matched, longest waiting first
   std::map<Participant, int> matched_of_, candidates_of_;
   std::map<std::string, int, std::less<>> per_robot_;
-  std::size_t entries_ = 0;            // robots summed over writers_
+  // Per robot, the matched writers refused it for a full quota, longest waiting first.
+  std::map<std::string, std::map<std::uint64_t, WriterGuid>, std::less<>> pending_;
+  std::size_t entries_ = 0;            // robots summed over writers_, charged and pending
   std::size_t candidate_entries_ = 0;  // robots summed over candidates_
   std::size_t most_ = 0;
   std::uint64_t next_order_ = 0;

@@ -112,8 +112,9 @@ void WriterPartitions::unmatched(const WriterGuid& writer) {
     std::merge(found->second.robots.begin(), found->second.robots.end(),
                found->second.pending.begin(), found->second.pending.end(),
                std::back_inserter(robots));
+    const bool refused = found->second.refused;
     erase_matched_locked(found);
-    add_candidate_locked(writer, std::move(robots), 0);
+    add_candidate_locked(writer, std::move(robots), 0, refused);
     retry_locked();
     return;
   }
@@ -142,7 +143,15 @@ bool WriterPartitions::narrow_locked(const WriterGuid& writer,
     keep_only(found->second.pending, robots, &dropped_pending);
     forget_pending_locked(found->first, found->second.order, dropped_pending);
     release_locked(dropped);
-    if (found->second.robots.empty()) erase_matched_locked(found);
+    if (found->second.robots.empty()) {
+      // Left with robots it waits for only: it waits as a whole, matched, like a writer refused
+      // every robot it names.
+      std::vector<std::string> rest = found->second.pending;
+      const int matches = found->second.matches;
+      const bool refused = found->second.refused;
+      erase_matched_locked(found);
+      add_candidate_locked(writer, std::move(rest), matches, refused);
+    }
     if (!dropped.empty()) retry_locked();
     return true;
   }
@@ -155,7 +164,8 @@ bool WriterPartitions::narrow_locked(const WriterGuid& writer,
 }
 
 bool WriterPartitions::add_candidate_locked(const WriterGuid& writer,
-                                            std::vector<std::string> robots, int matches) {
+                                            std::vector<std::string> robots, int matches,
+                                            bool refused) {
   if (robots.empty()) return false;
   const Participant participant = participant_of(writer);
   if (count_of(candidates_of_, participant) >= kMaxPerParticipant) {
@@ -176,7 +186,7 @@ bool WriterPartitions::add_candidate_locked(const WriterGuid& writer,
   }
   const std::uint64_t order = next_order_++;
   candidate_entries_ += robots.size();
-  candidates_.emplace(writer, Candidate{std::move(robots), order, matches, false});
+  candidates_.emplace(writer, Candidate{std::move(robots), order, matches, refused});
   (matches > 0 ? waiting_ : by_age_).emplace(order, writer);
   ++candidates_of_[participant];
   return true;
@@ -191,9 +201,11 @@ void WriterPartitions::erase_candidate_locked(Candidates::iterator found) {
 }
 
 void WriterPartitions::set_waiting_locked(Candidates::iterator found, bool waiting) {
-  const std::uint64_t order = found->second.order;
-  (waiting ? by_age_ : waiting_).erase(order);
-  (waiting ? waiting_ : by_age_).emplace(order, found->first);
+  (waiting ? by_age_ : waiting_).erase(found->second.order);
+  // A new place in the order: a matched writer waits from its match (when it is refused), which
+  // release_locked() compares with the refusals of single robots.
+  found->second.order = next_order_++;
+  (waiting ? waiting_ : by_age_).emplace(found->second.order, found->first);
 }
 
 bool WriterPartitions::charge_locked(Candidates::iterator found) {
@@ -208,22 +220,36 @@ bool WriterPartitions::charge_locked(Candidates::iterator found) {
   if (writers_.size() >= capacity_ || count_of(matched_of_, participant) >= kMaxPerParticipant) {
     return refused();
   }
-  // Robots whose quota is full wait in the record (pending) and are given when room comes back.
+  std::size_t room = 0;
+  for (const std::string& r : c.robots) room += count_of(per_robot_, r) < kMaxPerRobot;
+  if (room == 0 || entries_ + room > kMaxPartitionEntries) return refused();
+  // Robots whose quota is full wait in the record (pending), within their own bounds, and are
+  // given when room comes back (release_locked()); beyond those bounds they are dropped.
   std::vector<std::string> robots, pending;
+  robots.reserve(room);
   for (const std::string& r : c.robots) {
-    (count_of(per_robot_, r) < kMaxPerRobot ? robots : pending).push_back(r);
+    if (count_of(per_robot_, r) < kMaxPerRobot) {
+      robots.push_back(r);
+    } else if (pending_entries_ + pending.size() < kMaxPendingEntries) {
+      const auto queue = pending_.find(r);
+      if (queue == pending_.end() || queue->second.size() < kMaxPendingPerRobot) {
+        pending.push_back(r);
+      }
+    }
   }
-  if (robots.empty() || entries_ + c.robots.size() > kMaxPartitionEntries) return refused();
-  if (!pending.empty() && !c.refused) refuse();  // some robots' quotas are full
+  if (robots.size() != c.robots.size()) refused();  // some robots' quotas are full
   const WriterGuid writer = found->first;
   const int matches = c.matches;
+  const bool was_refused = c.refused;
   erase_candidate_locked(found);
   for (const std::string& r : robots) ++per_robot_[r];
-  entries_ += robots.size() + pending.size();
+  entries_ += robots.size();
   ++matched_of_[participant];
   const std::uint64_t order = next_order_++;
   for (const std::string& r : pending) pending_[r].emplace(order, writer);
-  writers_.emplace(writer, Matched{std::move(robots), std::move(pending), matches, order});
+  pending_entries_ += pending.size();
+  writers_.emplace(writer,
+                   Matched{std::move(robots), std::move(pending), matches, order, was_refused});
   most_ = std::max(most_, writers_.size());
   return true;
 }
@@ -249,7 +275,7 @@ void WriterPartitions::forget_pending_locked(const WriterGuid& writer, std::uint
     }
     if (waiting->second.empty()) pending_.erase(waiting);
   }
-  entries_ -= std::min(entries_, robots.size());
+  pending_entries_ -= std::min(pending_entries_, robots.size());
 }
 
 void WriterPartitions::release_locked(const std::vector<std::string>& robots) {
@@ -258,12 +284,16 @@ void WriterPartitions::release_locked(const std::vector<std::string>& robots) {
     decrement(per_robot_, r);
     const auto waiting = pending_.find(r);
     if (waiting == pending_.end()) continue;
-    // The room goes to the matched writer refused this robot longest ago (its entry stays
-    // counted in entries_: it moves from the writer's pending robots to its charged ones).
-    while (!waiting->second.empty() && count_of(per_robot_, r) < kMaxPerRobot) {
+    // The place goes to the matched writer refused this robot longest ago, unless a writer that
+    // waits as a whole for want of room and names the robot was refused before it: that one is
+    // charged by retry_locked().
+    while (!waiting->second.empty() && count_of(per_robot_, r) < kMaxPerRobot &&
+           entries_ < kMaxPartitionEntries &&
+           !waits_longer_for_locked(r, waiting->second.begin()->first)) {
       const auto first = waiting->second.begin();
       const auto to = writers_.find(first->second);
       waiting->second.erase(first);
+      --pending_entries_;
       if (to == writers_.end()) continue;
       auto& pending = to->second.pending;
       const auto named = std::lower_bound(pending.begin(), pending.end(), r);
@@ -272,9 +302,22 @@ void WriterPartitions::release_locked(const std::vector<std::string>& robots) {
       auto& charged = to->second.robots;
       charged.insert(std::lower_bound(charged.begin(), charged.end(), r), r);
       ++per_robot_[r];
+      ++entries_;
     }
     if (waiting->second.empty()) pending_.erase(waiting);
   }
+}
+
+bool WriterPartitions::waits_longer_for_locked(const std::string& robot,
+                                               std::uint64_t order) const {
+  for (auto w = waiting_.begin(); w != waiting_.end() && w->first < order; ++w) {
+    const auto c = candidates_.find(w->second);
+    if (c != candidates_.end() &&
+        std::binary_search(c->second.robots.begin(), c->second.robots.end(), robot)) {
+      return true;
+    }
+  }
+  return false;
 }
 
 void WriterPartitions::retry_locked() {
@@ -284,6 +327,52 @@ void WriterPartitions::retry_locked() {
     ++next;  // charging erases the candidate's entry
     charge_locked(found);
   }
+}
+
+bool WriterPartitions::consistent() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::map<std::string, int, std::less<>> per_robot;
+  std::map<Participant, int> matched_of, candidates_of;
+  std::size_t entries = 0, pending_entries = 0, queued = 0, candidate_entries = 0;
+  for (const auto& [writer, m] : writers_) {
+    if (candidates_.count(writer) != 0 || m.robots.empty()) return false;
+    if (!std::is_sorted(m.robots.begin(), m.robots.end()) ||
+        !std::is_sorted(m.pending.begin(), m.pending.end())) {
+      return false;
+    }
+    for (const std::string& r : m.robots) {
+      if (std::binary_search(m.pending.begin(), m.pending.end(), r)) return false;
+      ++per_robot[r];
+    }
+    for (const std::string& r : m.pending) {
+      const auto queue = pending_.find(r);
+      if (queue == pending_.end()) return false;
+      const auto own = queue->second.find(m.order);
+      if (own == queue->second.end() || own->second != writer) return false;
+    }
+    entries += m.robots.size();
+    pending_entries += m.pending.size();
+    ++matched_of[participant_of(writer)];
+  }
+  for (const auto& [robot, queue] : pending_) {
+    if (queue.empty()) return false;
+    queued += queue.size();
+  }
+  for (const auto& [writer, c] : candidates_) {
+    const auto& in = c.matches > 0 ? waiting_ : by_age_;
+    const auto at = in.find(c.order);
+    if (at == in.end() || at->second != writer || c.robots.empty()) return false;
+    candidate_entries += c.robots.size();
+    ++candidates_of[participant_of(writer)];
+  }
+  for (const auto& [robot, count] : per_robot) {
+    if (count > kMaxPerRobot) return false;
+  }
+  return per_robot == per_robot_ && matched_of == matched_of_ && candidates_of == candidates_of_ &&
+         entries == entries_ && pending_entries == pending_entries_ && queued == pending_entries_ &&
+         candidate_entries == candidate_entries_ &&
+         by_age_.size() + waiting_.size() == candidates_.size() && writers_.size() <= capacity_ &&
+         pending_entries_ <= kMaxPendingEntries;
 }
 
 std::size_t WriterPartitions::size() const {

@@ -119,19 +119,19 @@ do for [fmt in formats] {
        1.0 / n with lines dashtype 2 lc rgb 'black' title 'independent joints 1/n'
   set origin 0.33, 0
   set size 0.34, 0.33
-  set title '(d) phase along the chain, longest wave mode'
-  set xlabel 'joint'
-  set ylabel 'phase behind joint 0 (rad, red)'
+  set title '(d) lags along the chain, longest wave mode'
+  set xlabel 'joint k'
+  set ylabel 'lag of k behind k - 1 (rad, red)'
   set xrange [-0.5:n - 0.5]
-  set autoscale y
+  set yrange [-pi:pi]
+  set ytics ('-pi' -pi, '-pi/2' -pi/2, '0' 0, 'pi/2' pi/2, 'pi' pi) nomirror
   set y2label 'locking with joint k - 1 (grey)'
   set y2range [0:1]
   set y2tics 0.25
-  set ytics nomirror
   unset key
   if (wave_start >= 0) {
-    plot 'joint_lags.csv' using 1:3 axes x1y2 with boxes lc rgb '#cccccc' title 'locking with joint k - 1', \
-         '' using 1:2 with linespoints pt 7 lc rgb '#b2182b' title 'phase'
+    plot 'joint_lags.csv' using 1:3 axes x1y2 with boxes lc rgb '#cccccc' notitle, \
+         '' using 1:2 with points pt 7 ps 1.2 lc rgb '#b2182b' notitle
   } else {
     set label 9 'no wave mode' at graph 0.5, 0.5 center
     plot 0 with lines lc rgb '#cccccc' notitle
@@ -139,7 +139,7 @@ do for [fmt in formats] {
   }
   unset y2label
   unset y2tics
-  set ytics mirror
+  set ytics autofreq mirror
   set origin 0.66, 0
   set size 0.34, 0.33
   set title '(e) path of the middle segment'
@@ -194,21 +194,18 @@ void write_snake_figure_data(const std::string& dir, const SnakeModes& s) {
     modes += line;
   }
   hk::common::write_file_atomically(dir + "/joint_modes.csv", modes);
-  // The longest wave mode's phases along the chain: joint k + stride is lag_k behind joint k
-  // (lag > 0: k leads), summed from the first joints (phase 0); a travelling wave is a straight
-  // line, a standing one steps by 0 or pi. Each row also has the locking with its previous joint.
-  std::string lags = "# joint,phase_rad,locking_with_previous\n";
+  // The longest wave mode's lags along the chain: joint k + stride behind joint k by lag_k (rad,
+  // in (-pi, pi]; > 0: k leads), with their locking. A wave travelling along the body keeps one
+  // lag, a standing one 0 or pi. The lags are not summed into a phase: near pi their sign, and so
+  // a sum's slope, is not resolved.
+  std::string lags = "# joint,lag_behind_previous_rad,locking_with_previous\n";
   if (s.longest_wave >= 0) {
     const JointMode& w = s.modes[static_cast<std::size_t>(s.longest_wave)];
     const std::size_t n = static_cast<std::size_t>(s.x.cols());
     const std::size_t stride = n - w.phase_lag_rad.size();
-    std::vector<double> phase(n, 0.0), locking(n, 1.0);
     for (std::size_t k = 0; k + stride < n; ++k) {
-      phase[k + stride] = phase[k] - w.phase_lag_rad[k];
-      locking[k + stride] = w.phase_locking[k];
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      std::snprintf(line, sizeof line, "%zu,%.4f,%.4f\n", k, phase[k], locking[k]);
+      std::snprintf(line, sizeof line, "%zu,%.4f,%.4f\n", k + stride, w.phase_lag_rad[k],
+                    w.phase_locking[k]);
       lags += line;
     }
   }

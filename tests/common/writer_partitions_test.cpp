@@ -264,15 +264,87 @@ TEST_CASE("a robot refused a writer for a full quota is given to it when room co
   table.removed(guid(4, 1));
   REQUIRE(known(table, guid(7, 2), {"a"}));
   CHECK(table.admits(guid(7, 2), "a"));
-  // So is one whose last charged robot is narrowed away (it admits nothing, waits for nothing).
+  // One narrowed to robots it waits for only waits as a whole, matched.
   REQUIRE(known(table, guid(8, 2), {"a", "e"}));
   CHECK_FALSE(table.admits(guid(8, 2), "a"));
   CHECK(table.narrowed(guid(8, 2), {"a"}));
-  CHECK_FALSE(table.admits(guid(8, 2), "a"));
+  CHECK_FALSE(table.admits(guid(8, 2), "e"));
+  CHECK(table.consistent());
   table.removed(guid(5, 1));
-  CHECK_FALSE(table.admits(guid(8, 2), "a"));
-  REQUIRE(known(table, guid(9, 2), {"a"}));
-  CHECK(table.refused_writers() == 4);  // guid(1, 2), (2, 2), (3, 2) and (8, 2), once each
+  CHECK(table.admits(guid(8, 2), "a"));
+  CHECK_FALSE(known(table, guid(9, 2), {"a"}));
+  CHECK(table.refused_writers() == 5);  // (1, 2), (2, 2), (3, 2), (8, 2) and (9, 2), once each
+  CHECK(table.consistent());
+}
+
+TEST_CASE("a freed place goes to the writer refused it longest ago, of either kind",
+          "[writer_partitions][hostile]") {
+  WriterPartitions table(4096);
+  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
+    REQUIRE(known(table, guid(k, 1), {"a"}));
+  }
+  // A restarted plant's new writer waits for robot a as a whole; then a peer granted a and x
+  // adds writers naming both, charged x and waiting for a.
+  CHECK_FALSE(known(table, guid(0, 3), {"a"}));
+  for (int k = 0; k < 4; ++k) REQUIRE(known(table, guid(k, 4), {"a", "x"}));
+  table.removed(guid(0, 1));
+  CHECK(table.admits(guid(0, 3), "a"));
+  for (int k = 0; k < 4; ++k) CHECK_FALSE(table.admits(guid(k, 4), "a"));
+  // The next place goes to the first of the peer's writers, before a later plain writer.
+  CHECK_FALSE(known(table, guid(1, 3), {"a"}));
+  table.removed(guid(1, 1));
+  CHECK(table.admits(guid(0, 4), "a"));
+  CHECK_FALSE(table.admits(guid(1, 3), "a"));
+  // A writer unmatched while it waits for a robot is a candidate with it again.
+  table.unmatched(guid(1, 4));
+  table.removed(guid(2, 1));
+  CHECK(table.admits(guid(2, 4), "a"));
+  table.matched(guid(1, 4));
+  CHECK(table.admits(guid(1, 4), "x"));
+  CHECK_FALSE(table.admits(guid(1, 4), "a"));
+  table.removed(guid(3, 1));
+  CHECK(table.admits(guid(3, 4), "a"));
+  table.removed(guid(4, 1));
+  CHECK(table.admits(guid(1, 3), "a"));
+  table.removed(guid(5, 1));
+  CHECK(table.admits(guid(1, 4), "a"));
+  CHECK(table.consistent());
+}
+
+TEST_CASE("robots waiting in writers' records are bounded and block no charge",
+          "[writer_partitions][hostile]") {
+  WriterPartitions table(4096);
+  // 128 robots' quotas full.
+  std::vector<std::string> full;
+  for (int r = 0; r < 128; ++r) full.push_back("r" + std::to_string(r));
+  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
+    REQUIRE(known(table, guid(k, 1), full));
+  }
+  // Rounds of a peer's writers naming every full robot and one free robot each, which then
+  // leave: no room is lost, the waits stay bounded, and a new writer is charged.
+  for (int round = 0; round < 3; ++round) {
+    for (int k = 0; k < 100; ++k) {
+      std::vector<std::string> names = full;
+      names.push_back("free" + std::to_string(k));
+      REQUIRE(known(table, guid(k, static_cast<std::uint8_t>(10 + round)), names));
+    }
+    CHECK(table.consistent());
+    for (int k = 0; k < 100; ++k) table.removed(guid(k, static_cast<std::uint8_t>(10 + round)));
+  }
+  CHECK(table.consistent());
+  // Waits beyond their bounds: at most 32 writers for a robot, 4096 in all.
+  for (int k = 0; k < 200; ++k) {
+    std::vector<std::string> names = full;
+    names.push_back("more" + std::to_string(k));
+    REQUIRE(known(table, guid(k, 20), names));
+  }
+  CHECK(table.consistent());
+  REQUIRE(known(table, guid(0, 21), {"a-new-robot"}));
+  // The first place freed in r0 goes to the writer that waits longest for it.
+  table.removed(guid(0, 1));
+  CHECK(table.admits(guid(0, 20), "r0"));
+  CHECK_FALSE(table.admits(guid(40, 20), "r0"));
+  CHECK(table.consistent());
 }
 
 TEST_CASE("candidates are bounded, per participant too, and the oldest go first",

@@ -66,22 +66,22 @@ TEST_CASE("TheSnakeFigureIsDrawnWithItsWaveModeOrWithout", "[monitor][figures][s
     CHECK(std::count(image.begin(), image.end(), '\n') == 1 + 60 * 7);
     const std::string held = text_of(dir + "/joint_modes.csv");
     CHECK(std::count(held.begin(), held.end(), '\n') == (wave ? 2 : 1));
-    // Joint k runs 0.8 k rad behind joint 0 in the wave: a straight line along the chain.
+    // Joint k runs 0.8 rad behind joint k - 1 in the wave, locked.
     std::istringstream lags(text_of(dir + "/joint_lags.csv"));
     std::string row;
     std::getline(lags, row);
-    CHECK(row == "# joint,phase_rad,locking_with_previous");
+    CHECK(row == "# joint,lag_behind_previous_rad,locking_with_previous");
     int rows = 0;
     while (std::getline(lags, row)) {
       int k = -1;
-      double phase = 0, locking = 0;
-      REQUIRE(std::sscanf(row.c_str(), "%d,%lf,%lf", &k, &phase, &locking) == 3);
-      CHECK(k == rows);
-      CHECK(phase == Approx(-0.8 * k).margin(0.05));
+      double lag = 0, locking = 0;
+      REQUIRE(std::sscanf(row.c_str(), "%d,%lf,%lf", &k, &lag, &locking) == 3);
+      CHECK(k == rows + 1);
+      CHECK(lag == Approx(0.8).margin(0.05));
       CHECK(locking > 0.95);
       ++rows;
     }
-    CHECK(rows == (wave ? 6 : 0));
+    CHECK(rows == (wave ? 5 : 0));
     const auto arguments =
         snake_figure_arguments("r'\nsystem 'touch " + pwned + "'\n#", true, modes);
     REQUIRE(arguments.size() == 6);
@@ -94,7 +94,7 @@ TEST_CASE("TheSnakeFigureIsDrawnWithItsWaveModeOrWithout", "[monitor][figures][s
     const std::string svg = text_of(dir + "/snake.svg");
     CHECK(svg.find("PCA spectrum") != std::string::npos);
     CHECK(svg.find("path of the middle segment") != std::string::npos);
-    CHECK(svg.find("phase along the chain") != std::string::npos);
+    CHECK(svg.find("lags along the chain") != std::string::npos);
     CHECK(svg.find(wave ? "longest wave mode 0-120 s" : "no wave mode") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(pwned));
     std::filesystem::remove_all(dir);

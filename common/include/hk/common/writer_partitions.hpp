@@ -23,17 +23,20 @@
 // A writer's partitions never widen: Fast DDS reports a QoS change of a matched writer before its
 // access control refuses it, and keeps the match, so a changed list only narrows what is known
 // (the intersection with the list it was discovered with). A writer narrowed to no robot is
-// forgotten: it admits nothing, and keeps no room.
+// forgotten: it admits nothing, and keeps no room; one narrowed to robots it waits for only waits
+// as a whole.
 //
 // Bounds (a writer beyond one is not charged and its samples are not admitted; each refusal is
 // counted in refused_writers()):
 //   - matched writers: at most `capacity` in all, kMaxPerParticipant per remote participant (the
 //     first 12 bytes of the GUID), kMaxPerRobot charged with any one robot, and
-//     kMaxPartitionEntries robots summed over all records. A robot whose quota is full waits in
-//     a new writer's record, not admitted (a writer left with none waits as a whole), and is
-//     given to it when that quota has room again, the writer refused longest ago first; a matched
-//     writer refused for want of room waits, matched, and is charged when room is given back (a
-//     writer removed, unmatched or narrowed), the longest waiting first, after the first kind;
+//     kMaxPartitionEntries charged robots summed over all records. A robot whose quota is full
+//     waits in a new writer's record, not admitted (pending; at most kMaxPendingPerRobot writers
+//     wait for one robot and kMaxPendingEntries in all; beyond, the robot is dropped from the
+//     record), and is given to it when that quota has room again; a writer left with no robot
+//     to charge (every quota full, or no room) waits as a whole, matched, and is charged when
+//     room is given back (a writer removed, unmatched or narrowed). Either way, a freed place of
+//     a robot goes to the writer refused it longest ago;
 //   - candidates (waiting ones included): at most `capacity`, kMaxPerParticipant per remote
 //     participant, kMaxPartitionEntries robots summed; when they are full, the oldest candidate
 //     that is not matched is forgotten to make room (never one that waits), and if every one
@@ -78,6 +81,9 @@ class WriterPartitions {
   static constexpr int kMaxPerRobot = 32;
   // A fleet of 256 robots writes every topic in 256 partitions: about 3000 entries.
   static constexpr std::size_t kMaxPartitionEntries = 65536;
+  // Robots waiting in matched writers' records for a full quota: in all, and per robot.
+  static constexpr std::size_t kMaxPendingEntries = 4096;
+  static constexpr std::size_t kMaxPendingPerRobot = 32;
 
   explicit WriterPartitions(std::size_t capacity) : capacity_(capacity) {}
 
@@ -98,6 +104,9 @@ class WriterPartitions {
   // partitions.
   bool admits(const WriterGuid& writer, std::string_view robot) const;
 
+  // Every count and index agrees with the records, and every bound holds (for tests).
+  bool consistent() const;
+
   std::size_t size() const;          // matched writers charged
   std::size_t most_matched() const;  // the most charged at once so far
   std::size_t candidates() const;    // discovered writers not charged (not matched, or refused)
@@ -114,7 +123,8 @@ class WriterPartitions {
     std::vector<std::string> robots;   // sorted: charged, admitted
     std::vector<std::string> pending;  // sorted: named, refused for a full quota, waiting
     int matches = 0;
-    std::uint64_t order = 0;  // its key in pending_
+    std::uint64_t order = 0;  // its key in pending_: when it was charged
+    bool refused = false;     // its refusal is counted (once)
   };
   struct Candidate {
     std::vector<std::string> robots;  // sorted
@@ -127,7 +137,8 @@ class WriterPartitions {
 
   // `robots`: sorted robot names (robot_names_of()).
   bool narrow_locked(const WriterGuid& writer, const std::vector<std::string>& robots);
-  bool add_candidate_locked(const WriterGuid& writer, std::vector<std::string> robots, int matches);
+  bool add_candidate_locked(const WriterGuid& writer, std::vector<std::string> robots, int matches,
+                            bool refused = false);
   void erase_candidate_locked(Candidates::iterator found);
   // A candidate's matches went from 0 to 1 (it waits) or back (it waits no longer).
   void set_waiting_locked(Candidates::iterator found, bool waiting);
@@ -138,8 +149,11 @@ class WriterPartitions {
   void forget_pending_locked(const WriterGuid& writer, std::uint64_t order,
                              const std::vector<std::string>& robots);
   // Charged robots given back (their entries too): each freed place goes to the matched writer
-  // refused that robot longest ago.
+  // refused that robot longest ago, unless a writer waiting as a whole that names it was refused
+  // before (retry_locked() charges that one).
   void release_locked(const std::vector<std::string>& robots);
+  // A writer waiting as a whole, refused before `order`, names `robot`.
+  bool waits_longer_for_locked(const std::string& robot, std::uint64_t order) const;
   // Room was given back: the waiting candidates are charged, longest waiting first, while there
   // is room.
   void retry_locked();
@@ -155,7 +169,8 @@ class WriterPartitions {
   std::map<std::string, int, std::less<>> per_robot_;
   // Per robot, the matched writers refused it for a full quota, longest waiting first.
   std::map<std::string, std::map<std::uint64_t, WriterGuid>, std::less<>> pending_;
-  std::size_t entries_ = 0;            // robots summed over writers_, charged and pending
+  std::size_t entries_ = 0;            // charged robots summed over writers_
+  std::size_t pending_entries_ = 0;    // pending robots summed over writers_
   std::size_t candidate_entries_ = 0;  // robots summed over candidates_
   std::size_t most_ = 0;
   std::uint64_t next_order_ = 0;

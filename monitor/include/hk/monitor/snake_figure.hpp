@@ -4,8 +4,8 @@
 // the whole run (joints by time), the wave modes (SnakeModes::waves) marked and the longest
 // framed; (b) the joint angles over 20 s of that mode at the full frame rate; (c) the PCA
 // spectrum (each principal component's share of the joints' variance) of that mode beside the
-// whole run's, with 1 / n; (d) that mode's phase along the chain (each joint's phase behind the
-// first, from the neighbours' lags) and each neighbour pair's locking; (e) the path of the middle
+// whole run's, with 1 / n; (d) that mode's lags along the chain (each joint's lag behind the one
+// before it, in (-pi, pi]) and each neighbour pair's locking; (e) the path of the middle
 // segment, that mode's stretch drawn thick.
 // hk-signatures --figures writes its data into the robot's records folder (joint_image.csv,
 // joint_zoom.csv, joint_pca.csv, joint_modes.csv, joint_lags.csv; write_snake_figure_data) and runs

@@ -310,9 +310,13 @@ void WriterPartitions::release_locked(const std::vector<std::string>& robots) {
 
 bool WriterPartitions::waits_longer_for_locked(const std::string& robot,
                                                std::uint64_t order) const {
+  if (writers_.size() >= capacity_) return false;  // retry_locked() can charge none of them
   for (auto w = waiting_.begin(); w != waiting_.end() && w->first < order; ++w) {
     const auto c = candidates_.find(w->second);
+    // Only one that retry_locked() could charge now: one held back by its own participant's
+    // bound must not keep the robot's place from the writers waiting for it.
     if (c != candidates_.end() &&
+        count_of(matched_of_, participant_of(c->first)) < kMaxPerParticipant &&
         std::binary_search(c->second.robots.begin(), c->second.robots.end(), robot)) {
       return true;
     }

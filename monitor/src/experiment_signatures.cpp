@@ -378,13 +378,15 @@ std::vector<Signature> basin(const std::string& dir, const SignatureOptions& o,
 // (joint_modes.hpp) that oscillate with neighbours at a fixed phase lag (a wave) and are carried
 // by fewer components than the same joints moving on their own; the body travelling; against
 // babbling, the model's third direction learnt early.
-std::vector<Signature> collective_modes(const std::string& dir, const SignatureOptions& o) {
+std::vector<Signature> collective_modes(const std::string& dir, const SignatureOptions& o,
+                                        std::vector<Measure>* measures) {
   const RecordTable motors = RecordTable::load(dir + "/motors.csv");
   const RecordTable pose = RecordTable::load(dir + "/pose.csv");
   const RecordTable state = RecordTable::load(dir + "/state.csv");
   require_rows(state, 20, "state.csv");
   if (!state.has("sv2")) throw std::runtime_error(dir + ": a snake's model needs 3 gains or more");
   const SnakeModes s = snake_modes(dir, o.joint_axes);
+  if (measures != nullptr) *measures = snake_measures(s);
   double longest = 0;
   for (const auto& m : s.modes) longest = std::max(longest, m.duration_s());
   double wave_time = 0;
@@ -499,7 +501,8 @@ bool is_snake_experiment(const std::string& id) {
 
 std::vector<Signature> experiment_signatures(const std::string& id, const std::string& dir,
                                              const SignatureOptions& o,
-                                             std::vector<EpisodeSpan>* episodes) {
+                                             std::vector<EpisodeSpan>* episodes,
+                                             std::vector<Measure>* measures) {
   if (o.frozen_episode_start_s >= 0 && id != "sphere-axis-basin") {
     throw std::runtime_error("a frozen episode applies to sphere-axis-basin only");
   }
@@ -510,7 +513,7 @@ std::vector<Signature> experiment_signatures(const std::string& id, const std::s
   if (id == "wheeled-wandering") return wandering(dir);
   if (id == "sphere-axis-flat") return rolling(dir);
   if (id == "sphere-ir-flat") return infrared(dir);
-  if (is_snake_experiment(id)) return collective_modes(dir, o);
+  if (is_snake_experiment(id)) return collective_modes(dir, o, measures);
   if (id == "sphere-axis-basin") {
     std::vector<EpisodeSpan> found;
     auto signatures = basin(dir, o, found);

@@ -72,7 +72,9 @@ int main(int argc, char** argv) {
   }
   try {
     std::vector<hk::monitor::EpisodeSpan> episodes;
-    const auto signatures = hk::monitor::experiment_signatures(id, records, options, &episodes);
+    std::vector<hk::monitor::Measure> measures;
+    const auto signatures =
+        hk::monitor::experiment_signatures(id, records, options, &episodes, &measures);
     bool holds = true;
     nlohmann::json list = nlohmann::json::array();
     for (const auto& s : signatures) {
@@ -109,13 +111,13 @@ int main(int argc, char** argv) {
       }
     }
     if (hk::monitor::is_snake_experiment(id)) {
-      const hk::monitor::SnakeModes modes = hk::monitor::snake_modes(records, options.joint_axes);
       out["measures"] = nlohmann::json::array();
-      for (const auto& m : hk::monitor::snake_measures(modes)) {
+      for (const auto& m : measures) {
         out["measures"].push_back({{"name", m.name}, {"value", m.value}, {"meaning", m.meaning}});
         std::printf("%-28s %12.4g (reported)\n", m.name.c_str(), m.value);
       }
       if (figures) {
+        const hk::monitor::SnakeModes modes = hk::monitor::snake_modes(records, options.joint_axes);
         hk::monitor::write_snake_figure_data(records, modes);
         hk::monitor::FigureRenderer renderer("hk-signatures");
         const bool drawn =

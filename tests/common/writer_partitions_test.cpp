@@ -29,6 +29,13 @@ bool known(WriterPartitions& table, const WriterGuid& writer,
   return recorded && table.size() > before;
 }
 
+// kMaxPerRobot writers of participant 1 (writers 0, 1, ...) naming `robots`: their quotas full.
+void fill_quota(WriterPartitions& table, const std::vector<std::string>& robots) {
+  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
+    REQUIRE(known(table, guid(k, 1), robots));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("a writer speaks only for the robots of its partitions", "[writer_partitions]") {
@@ -202,9 +209,7 @@ TEST_CASE("a writer narrowed to no robot is forgotten and keeps no room",
 TEST_CASE("a robot's matched writers are bounded, and only that robot's",
           "[writer_partitions][hostile]") {
   WriterPartitions table(4096);
-  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
-    REQUIRE(known(table, guid(k, 1), {"a"}));
-  }
+  fill_quota(table, {"a"});
   CHECK(table.refused_writers() == 0);
   // A robot's quota is full: a fleet writer naming it and another speaks for the other only.
   REQUIRE(known(table, guid(1, 2), {"a", "b"}));
@@ -234,9 +239,7 @@ TEST_CASE("a robot's matched writers are bounded, and only that robot's",
 TEST_CASE("a robot refused a writer for a full quota is given to it when room comes back",
           "[writer_partitions][hostile]") {
   WriterPartitions table(4096);
-  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
-    REQUIRE(known(table, guid(k, 1), {"a"}));
-  }
+  fill_quota(table, {"a"});
   // Two fleet writers of robots a and b, and a and c: robot a's 32 writers came first.
   REQUIRE(known(table, guid(1, 2), {"a", "b"}));
   REQUIRE(known(table, guid(2, 2), {"a", "c"}));
@@ -280,9 +283,7 @@ TEST_CASE("a robot refused a writer for a full quota is given to it when room co
 TEST_CASE("a freed place goes to the writer refused it longest ago, of either kind",
           "[writer_partitions][hostile]") {
   WriterPartitions table(4096);
-  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
-    REQUIRE(known(table, guid(k, 1), {"a"}));
-  }
+  fill_quota(table, {"a"});
   // A restarted plant's new writer waits for robot a as a whole; then a peer granted a and x
   // adds writers naming both, charged x and waiting for a.
   CHECK_FALSE(known(table, guid(0, 3), {"a"}));
@@ -317,9 +318,7 @@ TEST_CASE("robots waiting in writers' records are bounded and block no charge",
   // 128 robots' quotas full.
   std::vector<std::string> full;
   for (int r = 0; r < 128; ++r) full.push_back("r" + std::to_string(r));
-  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
-    REQUIRE(known(table, guid(k, 1), full));
-  }
+  fill_quota(table, full);
   // Rounds of a peer's writers naming every full robot and one free robot each, which then
   // leave: no room is lost, the waits stay bounded, and a new writer is charged.
   for (int round = 0; round < 3; ++round) {
@@ -433,4 +432,23 @@ TEST_CASE("a log line on a sample not admitted says when writers were refused",
   known(table, guid(2), {"a"});
   CHECK(table.refused_writers() == 1);
   CHECK(std::string(table.refusal_note()).find("refused by the bounds") != std::string::npos);
+}
+
+TEST_CASE("a waiting writer its own participant holds back keeps no robot's place from others",
+          "[writer_partitions][hostile]") {
+  WriterPartitions table(4096);
+  fill_quota(table, {"a"});
+  // Participant 9 fills its own bound with writers of other robots, then one more names a: it
+  // waits, and its participant's bound keeps it from being charged whatever is freed.
+  for (int k = 0; k < WriterPartitions::kMaxPerParticipant; ++k) {
+    REQUIRE(known(table, guid(k, 9), {"z" + std::to_string(k / WriterPartitions::kMaxPerRobot)}));
+  }
+  CHECK_FALSE(known(table, guid(2000, 9), {"a"}));
+  // A fleet writer refused a later, charged for b.
+  REQUIRE(known(table, guid(0, 2), {"a", "b"}));
+  CHECK_FALSE(table.admits(guid(0, 2), "a"));
+  table.removed(guid(0, 1));
+  CHECK(table.admits(guid(0, 2), "a"));
+  CHECK_FALSE(table.admits(guid(2000, 9), "a"));
+  CHECK(table.consistent());
 }

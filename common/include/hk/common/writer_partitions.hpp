@@ -152,7 +152,8 @@ class WriterPartitions {
   // refused that robot longest ago, unless a writer waiting as a whole that names it was refused
   // before (retry_locked() charges that one).
   void release_locked(const std::vector<std::string>& robots);
-  // A writer waiting as a whole, refused before `order`, names `robot`.
+  // A writer waiting as a whole, refused before `order` and chargeable now (its participant under
+  // its bound, the table not full), names `robot`.
   bool waits_longer_for_locked(const std::string& robot, std::uint64_t order) const;
   // Room was given back: the waiting candidates are charged, longest waiting first, while there
   // is room.

@@ -74,11 +74,13 @@ struct EpisodeSpan {
   double fall = 0, recovery = 0;
 };
 // The signatures of experiment `id` from the records in `dir`; for sphere-axis-basin also the
-// circulation episodes found, into `episodes` when given. Throws std::runtime_error for an
+// circulation episodes found, into `episodes` when given; for the snakes their reported measures
+// (snake_measures()), into `measures` when given. Throws std::runtime_error for an
 // unknown id or missing/short records.
 std::vector<Signature> experiment_signatures(const std::string& id, const std::string& dir,
                                              const SignatureOptions& options,
-                                             std::vector<EpisodeSpan>* episodes = nullptr);
+                                             std::vector<EpisodeSpan>* episodes = nullptr,
+                                             std::vector<Measure>* measures = nullptr);
 
 // The ids experiment_signatures() knows.
 std::vector<std::string> experiment_ids();

@@ -57,38 +57,58 @@ WriterPartitions::Participant WriterPartitions::participant_of(const WriterGuid&
 }
 
 bool WriterPartitions::discovered(const WriterGuid& writer,
-                                  const std::vector<std::string>& partitions) {
+                                  const std::vector<std::string>& partitions, std::uint8_t topic) {
   const bool too_many = partitions.size() > kMaxPartitions;
   const std::vector<std::string> robots =
       too_many ? std::vector<std::string>{} : robot_names_of(partitions);
   std::lock_guard<std::mutex> lock(mutex_);
   if (writers_.count(writer) != 0 || candidates_.count(writer) != 0) {
-    return narrow_locked(writer, robots);
+    if (topic_of_locked(writer) == topic) return narrow_locked(writer, robots);
+    forget_locked(writer);
   }
   if (too_many) {
     refuse();
     return false;
   }
   if (robots.empty()) return false;
-  return add_candidate_locked(writer, robots, 0);
+  return add_candidate_locked(writer, robots, topic, 0);
 }
 
 bool WriterPartitions::narrowed(const WriterGuid& writer,
-                                const std::vector<std::string>& partitions) {
+                                const std::vector<std::string>& partitions, std::uint8_t topic) {
   // Over the bound, nothing is kept (a QoS change never widens, and none of ours has so many).
   const std::vector<std::string> robots =
       partitions.size() > kMaxPartitions ? std::vector<std::string>{} : robot_names_of(partitions);
   std::lock_guard<std::mutex> lock(mutex_);
+  const int known_topic = topic_of_locked(writer);
+  if (known_topic >= 0 && known_topic != topic) {
+    forget_locked(writer);
+    return false;
+  }
   return narrow_locked(writer, robots);
 }
 
 void WriterPartitions::removed(const WriterGuid& writer) {
   std::lock_guard<std::mutex> lock(mutex_);
+  forget_locked(writer);
+}
+
+void WriterPartitions::forget_locked(const WriterGuid& writer) {
   if (const auto found = writers_.find(writer); found != writers_.end()) {
     erase_matched_locked(found);
     retry_locked();
   }
   erase_candidate_locked(candidates_.find(writer));
+}
+
+int WriterPartitions::topic_of_locked(const WriterGuid& writer) const {
+  if (const auto found = writers_.find(writer); found != writers_.end()) {
+    return found->second.topic;
+  }
+  if (const auto found = candidates_.find(writer); found != candidates_.end()) {
+    return found->second.topic;
+  }
+  return -1;
 }
 
 void WriterPartitions::matched(const WriterGuid& writer) {
@@ -113,8 +133,9 @@ void WriterPartitions::unmatched(const WriterGuid& writer) {
                found->second.pending.begin(), found->second.pending.end(),
                std::back_inserter(robots));
     const bool refused = found->second.refused;
+    const std::uint8_t topic = found->second.topic;
     erase_matched_locked(found);
-    add_candidate_locked(writer, std::move(robots), 0, refused);
+    add_candidate_locked(writer, std::move(robots), topic, 0, refused);
     retry_locked();
     return;
   }
@@ -141,8 +162,9 @@ bool WriterPartitions::narrow_locked(const WriterGuid& writer,
     std::vector<std::string> dropped, dropped_pending;
     keep_only(found->second.robots, robots, &dropped);
     keep_only(found->second.pending, robots, &dropped_pending);
-    forget_pending_locked(found->first, found->second.order, dropped_pending);
-    release_locked(dropped);
+    const std::uint8_t topic = found->second.topic;
+    forget_pending_locked(found->first, found->second.order, topic, dropped_pending);
+    release_locked(topic, dropped);
     if (found->second.robots.empty()) {
       // Left with robots it waits for only: it waits as a whole, matched, like a writer refused
       // every robot it names.
@@ -150,7 +172,7 @@ bool WriterPartitions::narrow_locked(const WriterGuid& writer,
       const int matches = found->second.matches;
       const bool refused = found->second.refused;
       erase_matched_locked(found);
-      add_candidate_locked(writer, std::move(rest), matches, refused);
+      add_candidate_locked(writer, std::move(rest), topic, matches, refused);
     }
     if (!dropped.empty()) retry_locked();
     return true;
@@ -164,8 +186,8 @@ bool WriterPartitions::narrow_locked(const WriterGuid& writer,
 }
 
 bool WriterPartitions::add_candidate_locked(const WriterGuid& writer,
-                                            std::vector<std::string> robots, int matches,
-                                            bool refused) {
+                                            std::vector<std::string> robots, std::uint8_t topic,
+                                            int matches, bool refused) {
   if (robots.empty()) return false;
   const Participant participant = participant_of(writer);
   if (count_of(candidates_of_, participant) >= kMaxPerParticipant) {
@@ -186,7 +208,7 @@ bool WriterPartitions::add_candidate_locked(const WriterGuid& writer,
   }
   const std::uint64_t order = next_order_++;
   candidate_entries_ += robots.size();
-  candidates_.emplace(writer, Candidate{std::move(robots), order, matches, refused});
+  candidates_.emplace(writer, Candidate{std::move(robots), order, matches, refused, topic});
   (matches > 0 ? waiting_ : by_age_).emplace(order, writer);
   ++candidates_of_[participant];
   return true;
@@ -220,18 +242,22 @@ bool WriterPartitions::charge_locked(Candidates::iterator found) {
   if (writers_.size() >= capacity_ || count_of(matched_of_, participant) >= kMaxPerParticipant) {
     return refused();
   }
+  const std::uint8_t topic = c.topic;
+  const auto has_room = [&](const std::string& r) {
+    return count_of(per_robot_, QuotaRef{topic, r}) < kMaxPerRobot;
+  };
   std::size_t room = 0;
-  for (const std::string& r : c.robots) room += count_of(per_robot_, r) < kMaxPerRobot;
+  for (const std::string& r : c.robots) room += has_room(r);
   if (room == 0 || entries_ + room > kMaxPartitionEntries) return refused();
   // Robots whose quota is full wait in the record (pending), within their own bounds, and are
   // given when room comes back (release_locked()); beyond those bounds they are dropped.
   std::vector<std::string> robots, pending;
   robots.reserve(room);
   for (const std::string& r : c.robots) {
-    if (count_of(per_robot_, r) < kMaxPerRobot) {
+    if (has_room(r)) {
       robots.push_back(r);
     } else if (pending_entries_ + pending.size() < kMaxPendingEntries) {
-      const auto queue = pending_.find(r);
+      const auto queue = pending_.find(QuotaRef{topic, r});
       if (queue == pending_.end() || queue->second.size() < kMaxPendingPerRobot) {
         pending.push_back(r);
       }
@@ -242,32 +268,34 @@ bool WriterPartitions::charge_locked(Candidates::iterator found) {
   const int matches = c.matches;
   const bool was_refused = c.refused;
   erase_candidate_locked(found);
-  for (const std::string& r : robots) ++per_robot_[r];
+  for (const std::string& r : robots) ++per_robot_[Quota{topic, r}];
   entries_ += robots.size();
   ++matched_of_[participant];
   const std::uint64_t order = next_order_++;
-  for (const std::string& r : pending) pending_[r].emplace(order, writer);
+  for (const std::string& r : pending) pending_[Quota{topic, r}].emplace(order, writer);
   pending_entries_ += pending.size();
-  writers_.emplace(writer,
-                   Matched{std::move(robots), std::move(pending), matches, order, was_refused});
+  writers_.emplace(
+      writer, Matched{std::move(robots), std::move(pending), matches, order, was_refused, topic});
   most_ = std::max(most_, writers_.size());
   return true;
 }
 
 void WriterPartitions::erase_matched_locked(std::map<WriterGuid, Matched>::iterator found) {
   Matched& m = found->second;
-  forget_pending_locked(found->first, m.order, m.pending);
+  const std::uint8_t topic = m.topic;
+  forget_pending_locked(found->first, m.order, topic, m.pending);
   m.pending.clear();
   const std::vector<std::string> robots = std::move(m.robots);
   decrement(matched_of_, participant_of(found->first));
   writers_.erase(found);
-  release_locked(robots);
+  release_locked(topic, robots);
 }
 
 void WriterPartitions::forget_pending_locked(const WriterGuid& writer, std::uint64_t order,
+                                             std::uint8_t topic,
                                              const std::vector<std::string>& robots) {
   for (const std::string& r : robots) {
-    const auto waiting = pending_.find(r);
+    const auto waiting = pending_.find(QuotaRef{topic, r});
     if (waiting == pending_.end()) continue;
     if (const auto own = waiting->second.find(order);
         own != waiting->second.end() && own->second == writer) {
@@ -278,18 +306,19 @@ void WriterPartitions::forget_pending_locked(const WriterGuid& writer, std::uint
   pending_entries_ -= std::min(pending_entries_, robots.size());
 }
 
-void WriterPartitions::release_locked(const std::vector<std::string>& robots) {
+void WriterPartitions::release_locked(std::uint8_t topic, const std::vector<std::string>& robots) {
   entries_ -= std::min(entries_, robots.size());
   for (const std::string& r : robots) {
-    decrement(per_robot_, r);
-    const auto waiting = pending_.find(r);
+    const QuotaRef quota{topic, r};
+    decrement(per_robot_, quota);
+    const auto waiting = pending_.find(quota);
     if (waiting == pending_.end()) continue;
     // The place goes to the matched writer refused this robot longest ago, unless a writer that
     // waits as a whole for want of room and names the robot was refused before it: that one is
     // charged by retry_locked().
-    while (!waiting->second.empty() && count_of(per_robot_, r) < kMaxPerRobot &&
+    while (!waiting->second.empty() && count_of(per_robot_, quota) < kMaxPerRobot &&
            entries_ < kMaxPartitionEntries &&
-           !waits_longer_for_locked(r, waiting->second.begin()->first)) {
+           !waits_longer_for_locked(topic, r, waiting->second.begin()->first)) {
       const auto first = waiting->second.begin();
       const auto to = writers_.find(first->second);
       waiting->second.erase(first);
@@ -301,21 +330,21 @@ void WriterPartitions::release_locked(const std::vector<std::string>& robots) {
       pending.erase(named);
       auto& charged = to->second.robots;
       charged.insert(std::lower_bound(charged.begin(), charged.end(), r), r);
-      ++per_robot_[r];
+      ++per_robot_[Quota{topic, r}];
       ++entries_;
     }
     if (waiting->second.empty()) pending_.erase(waiting);
   }
 }
 
-bool WriterPartitions::waits_longer_for_locked(const std::string& robot,
+bool WriterPartitions::waits_longer_for_locked(std::uint8_t topic, const std::string& robot,
                                                std::uint64_t order) const {
   if (writers_.size() >= capacity_) return false;  // retry_locked() can charge none of them
   for (auto w = waiting_.begin(); w != waiting_.end() && w->first < order; ++w) {
     const auto c = candidates_.find(w->second);
     // Only one that retry_locked() could charge now: one held back by its own participant's
     // bound must not keep the robot's place from the writers waiting for it.
-    if (c != candidates_.end() &&
+    if (c != candidates_.end() && c->second.topic == topic &&
         count_of(matched_of_, participant_of(c->first)) < kMaxPerParticipant &&
         std::binary_search(c->second.robots.begin(), c->second.robots.end(), robot)) {
       return true;
@@ -335,7 +364,7 @@ void WriterPartitions::retry_locked() {
 
 bool WriterPartitions::consistent() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  std::map<std::string, int, std::less<>> per_robot;
+  std::map<Quota, int, QuotaLess> per_robot;
   std::map<Participant, int> matched_of, candidates_of;
   std::size_t entries = 0, pending_entries = 0, queued = 0, candidate_entries = 0;
   for (const auto& [writer, m] : writers_) {
@@ -346,10 +375,10 @@ bool WriterPartitions::consistent() const {
     }
     for (const std::string& r : m.robots) {
       if (std::binary_search(m.pending.begin(), m.pending.end(), r)) return false;
-      ++per_robot[r];
+      ++per_robot[Quota{m.topic, r}];
     }
     for (const std::string& r : m.pending) {
-      const auto queue = pending_.find(r);
+      const auto queue = pending_.find(QuotaRef{m.topic, r});
       if (queue == pending_.end()) return false;
       const auto own = queue->second.find(m.order);
       if (own == queue->second.end() || own->second != writer) return false;

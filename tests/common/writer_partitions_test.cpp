@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/common/writer_partitions.hpp"
 
+#include "hk/common/topic_names.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -10,6 +12,9 @@ using hk::common::WriterGuid;
 using hk::common::WriterPartitions;
 
 namespace {
+
+// The writers' topic where a test does not name one: the quotas are per topic.
+const std::uint8_t kTopic = hk::topics::topic_slot(hk::topics::kSensors);
 
 // Writer k of remote participant p.
 WriterGuid guid(int k, std::uint8_t p = 1) {
@@ -24,7 +29,7 @@ WriterGuid guid(int k, std::uint8_t p = 1) {
 bool known(WriterPartitions& table, const WriterGuid& writer,
            const std::vector<std::string>& partitions) {
   const std::size_t before = table.size();
-  const bool recorded = table.discovered(writer, partitions);
+  const bool recorded = table.discovered(writer, partitions, kTopic);
   table.matched(writer);
   return recorded && table.size() > before;
 }
@@ -53,7 +58,7 @@ TEST_CASE("a writer admits samples only while a reader matches it",
           "[writer_partitions][hostile]") {
   // Discovery reports writers that access control will refuse: they never match.
   WriterPartitions table(8);
-  REQUIRE(table.discovered(guid(1), {"a"}));
+  REQUIRE(table.discovered(guid(1), {"a"}, kTopic));
   CHECK_FALSE(table.admits(guid(1), "a"));
   CHECK(table.candidates() == 1);
   CHECK(table.size() == 0);
@@ -82,7 +87,7 @@ TEST_CASE("a match of a writer that discovery did not record is ignored", "[writ
   table.matched(guid(1));
   CHECK_FALSE(table.admits(guid(1), "a"));
   CHECK(table.size() + table.candidates() == 0);
-  CHECK_FALSE(table.discovered(guid(2), {"*"}));
+  CHECK_FALSE(table.discovered(guid(2), {"*"}, kTopic));
   table.matched(guid(2));
   CHECK(table.size() + table.candidates() == 0);
   table.unmatched(guid(2));
@@ -115,26 +120,26 @@ TEST_CASE("a matched writer's partitions never widen", "[writer_partitions][host
   // the match: plant A moving its writer to partition B must not make it speak for B.
   WriterPartitions table(8);
   known(table, guid(1), {"a"});
-  REQUIRE(table.discovered(guid(1), {"b"}));
+  REQUIRE(table.discovered(guid(1), {"b"}, kTopic));
   CHECK_FALSE(table.admits(guid(1), "b"));
   CHECK_FALSE(table.admits(guid(1), "a"));
   known(table, guid(2), {"a", "c"});
-  table.discovered(guid(2), {"a", "b"});
+  table.discovered(guid(2), {"a", "b"}, kTopic);
   CHECK(table.admits(guid(2), "a"));
   CHECK_FALSE(table.admits(guid(2), "b"));
   CHECK_FALSE(table.admits(guid(2), "c"));
   // A QoS change narrows a known writer the same way, and never records an unknown one (a writer
   // removed meanwhile, or one of no watched robot moving into one).
   known(table, guid(3), {"a", "d"});
-  CHECK(table.narrowed(guid(3), {"d", "e"}));
+  CHECK(table.narrowed(guid(3), {"d", "e"}, kTopic));
   CHECK(table.admits(guid(3), "d"));
   CHECK_FALSE(table.admits(guid(3), "a"));
-  CHECK_FALSE(table.narrowed(guid(4), {"a"}));
+  CHECK_FALSE(table.narrowed(guid(4), {"a"}, kTopic));
   CHECK_FALSE(table.admits(guid(4), "a"));
   CHECK(table.size() == 2);  // guid(1), narrowed to no robot, is forgotten
   // A candidate narrows before its match as well.
-  REQUIRE(table.discovered(guid(5), {"a", "b"}));
-  CHECK(table.narrowed(guid(5), {"b"}));
+  REQUIRE(table.discovered(guid(5), {"a", "b"}, kTopic));
+  CHECK(table.narrowed(guid(5), {"b"}, kTopic));
   table.matched(guid(5));
   CHECK(table.admits(guid(5), "b"));
   CHECK_FALSE(table.admits(guid(5), "a"));
@@ -145,7 +150,7 @@ TEST_CASE("the table is bounded, per participant too, and forgets writers that l
   WriterPartitions table(2);
   REQUIRE(known(table, guid(1), {"a"}));
   REQUIRE(known(table, guid(2, 2), {"b"}));
-  table.discovered(guid(3), {"c"});
+  table.discovered(guid(3), {"c"}, kTopic);
   table.matched(guid(3));
   CHECK(table.refused_writers() == 1);
   CHECK_FALSE(table.admits(guid(3), "c"));
@@ -161,13 +166,13 @@ TEST_CASE("the table is bounded, per participant too, and forgets writers that l
     REQUIRE(known(large, guid(k, 7), {"r" + std::to_string(k)}));
   }
   // One participant cannot fill the table, whatever robots its writers name.
-  large.discovered(guid(WriterPartitions::kMaxPerParticipant, 7), {"a"});
+  large.discovered(guid(WriterPartitions::kMaxPerParticipant, 7), {"a"}, kTopic);
   large.matched(guid(WriterPartitions::kMaxPerParticipant, 7));
   CHECK_FALSE(large.admits(guid(WriterPartitions::kMaxPerParticipant, 7), "a"));
   REQUIRE(known(large, guid(1, 8), {"a"}));  // another still gets in
   CHECK(large.admits(guid(1, 8), "a"));
   CHECK_FALSE(large.discovered(
-      guid(2, 8), std::vector<std::string>(WriterPartitions::kMaxPartitions + 1, "a")));
+      guid(2, 8), std::vector<std::string>(WriterPartitions::kMaxPartitions + 1, "a"), kTopic));
   CHECK(large.refused_writers() == 2);
 }
 
@@ -177,7 +182,7 @@ TEST_CASE("writers that never match take no robot's room", "[writer_partitions][
   WriterPartitions table(4096);
   for (std::uint8_t p = 9; p < 13; ++p) {
     for (int k = 0; k < WriterPartitions::kMaxPerParticipant; ++k) {
-      table.discovered(guid(k, p), {"a", "b", "c", "x"});
+      table.discovered(guid(k, p), {"a", "b", "c", "x"}, kTopic);
     }
   }
   CHECK(table.candidates() == 4096);
@@ -197,7 +202,7 @@ TEST_CASE("a writer narrowed to no robot is forgotten and keeps no room",
   // such writers would fill the table while admitting nothing.
   WriterPartitions table(2);
   REQUIRE(known(table, guid(1), {"a"}));
-  CHECK(table.narrowed(guid(1), {"*"}));
+  CHECK(table.narrowed(guid(1), {"*"}, kTopic));
   CHECK(table.size() == 0);
   table.unmatched(guid(1));  // its match ends later: nothing to undo
   REQUIRE(known(table, guid(2), {"b"}));
@@ -216,7 +221,7 @@ TEST_CASE("a robot's matched writers are bounded, and only that robot's",
   CHECK_FALSE(table.admits(guid(1, 2), "a"));
   CHECK(table.admits(guid(1, 2), "b"));
   CHECK(table.refused_writers() == 1);
-  table.discovered(guid(2, 2), {"a"});
+  table.discovered(guid(2, 2), {"a"}, kTopic);
   table.matched(guid(2, 2));
   CHECK_FALSE(table.admits(guid(2, 2), "a"));
   CHECK(table.refused_writers() == 2);
@@ -229,11 +234,108 @@ TEST_CASE("a robot's matched writers are bounded, and only that robot's",
   table.unmatched(guid(1, 1));
   CHECK(table.admits(guid(2, 2), "a"));
   // Narrowing a writer away from a robot gives its room back.
-  table.discovered(guid(5, 2), {"a"});
+  table.discovered(guid(5, 2), {"a"}, kTopic);
   table.matched(guid(5, 2));
   CHECK_FALSE(table.admits(guid(5, 2), "a"));
-  table.narrowed(guid(2, 1), {"z"});
+  table.narrowed(guid(2, 1), {"z"}, kTopic);
   CHECK(table.admits(guid(5, 2), "a"));
+}
+
+TEST_CASE("a robot's quota is per topic: writers of one topic take no place of another's",
+          "[writer_partitions][hostile]") {
+  // In a daemon that watches several topics (the monitor of every robot), an identity granted
+  // one topic for every robot (the operator's hk/params) fills every robot's quota on that topic;
+  // a restarted controller's hk/state writer is still charged.
+  const std::uint8_t params = hk::topics::topic_slot(hk::topics::kParams);
+  const std::uint8_t state = hk::topics::topic_slot(hk::topics::kState);
+  REQUIRE(params != state);
+  WriterPartitions table(4096);
+  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
+    REQUIRE(table.discovered(guid(k, 1), {"a", "b"}, params));
+    table.matched(guid(k, 1));
+    REQUIRE(table.admits(guid(k, 1), "a"));
+  }
+  REQUIRE(table.discovered(guid(0, 2), {"a"}, params));
+  table.matched(guid(0, 2));
+  CHECK_FALSE(table.admits(guid(0, 2), "a"));  // a's hk/params quota is full
+  CHECK(table.refused_writers() == 1);
+  REQUIRE(table.discovered(guid(0, 3), {"a"}, state));
+  table.matched(guid(0, 3));
+  CHECK(table.admits(guid(0, 3), "a"));
+  CHECK(table.refused_writers() == 1);
+  // Up to its own quota: the 33rd writer of a's hk/state waits.
+  for (int k = 1; k < WriterPartitions::kMaxPerRobot; ++k) {
+    REQUIRE(table.discovered(guid(k, 3), {"a"}, state));
+    table.matched(guid(k, 3));
+  }
+  REQUIRE(table.discovered(guid(40, 3), {"a"}, state));
+  table.matched(guid(40, 3));
+  CHECK_FALSE(table.admits(guid(40, 3), "a"));
+  // A place freed on one topic goes to a writer waiting on that topic, never on another.
+  table.removed(guid(5, 1));
+  CHECK(table.admits(guid(0, 2), "a"));
+  CHECK_FALSE(table.admits(guid(40, 3), "a"));
+  table.removed(guid(5, 3));
+  CHECK(table.admits(guid(40, 3), "a"));
+  // A writer waiting for one robot in its record is likewise given only its own topic's place.
+  REQUIRE(table.discovered(guid(1, 2), {"a", "c"}, params));
+  table.matched(guid(1, 2));
+  CHECK(table.admits(guid(1, 2), "c"));
+  CHECK_FALSE(table.admits(guid(1, 2), "a"));
+  table.removed(guid(6, 3));
+  CHECK_FALSE(table.admits(guid(1, 2), "a"));
+  table.removed(guid(6, 1));
+  CHECK(table.admits(guid(1, 2), "a"));
+  // Unmatched and matched again, a writer keeps its topic.
+  table.unmatched(guid(1, 2));
+  table.matched(guid(1, 2));
+  CHECK(table.admits(guid(1, 2), "c"));
+  CHECK(table.consistent());
+}
+
+TEST_CASE("a writer announced on another topic is forgotten, its place given back",
+          "[writer_partitions][hostile]") {
+  // Fast DDS takes a re-announced writer whole, on a new topic too, and pairs it anew: a writer
+  // charged on one topic must not be admitted on another while it is counted in the first.
+  const std::uint8_t params = hk::topics::topic_slot(hk::topics::kParams);
+  const std::uint8_t state = hk::topics::topic_slot(hk::topics::kState);
+  WriterPartitions table(4096);
+  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
+    REQUIRE(table.discovered(guid(k, 1), {"a"}, params));
+    table.matched(guid(k, 1));
+  }
+  REQUIRE(table.discovered(guid(0, 2), {"a"}, params));
+  table.matched(guid(0, 2));
+  CHECK_FALSE(table.admits(guid(0, 2), "a"));
+  // A QoS change to another topic: forgotten, and a match on the new topic admits nothing.
+  CHECK_FALSE(table.narrowed(guid(0, 1), {"a"}, state));
+  CHECK_FALSE(table.admits(guid(0, 1), "a"));
+  table.matched(guid(0, 1));
+  CHECK_FALSE(table.admits(guid(0, 1), "a"));
+  CHECK(table.admits(guid(0, 2), "a"));  // its hk/params place was given back
+  // A new announcement on another topic: recorded afresh, charged on the new topic's match.
+  CHECK(table.discovered(guid(1, 1), {"a"}, state));
+  CHECK_FALSE(table.admits(guid(1, 1), "a"));
+  table.matched(guid(1, 1));
+  CHECK(table.admits(guid(1, 1), "a"));
+  // The old topic's reader unmatching it changes nothing.
+  table.unmatched(guid(1, 1));
+  table.matched(guid(1, 1));
+  CHECK(table.admits(guid(1, 1), "a"));
+  CHECK(table.size() == WriterPartitions::kMaxPerRobot);  // 30 + (0, 2) on hk/params, (1, 1)
+  CHECK(table.consistent());
+}
+
+TEST_CASE("the wire contract's topics have their own slots", "[writer_partitions]") {
+  using hk::topics::topic_slot;
+  const char* all[] = {hk::topics::kSensors, hk::topics::kMotors,       hk::topics::kState,
+                       hk::topics::kParams,  hk::topics::kParamStatus,  hk::topics::kPose,
+                       hk::topics::kHealth,  hk::topics::kMonitorReport};
+  std::vector<int> slots;
+  for (const char* t : all) slots.push_back(topic_slot(t));
+  for (std::size_t i = 0; i < slots.size(); ++i) CHECK(slots[i] == static_cast<int>(i));
+  CHECK(topic_slot("hk/other") == 8);
+  CHECK(topic_slot("") == 8);
 }
 
 TEST_CASE("a robot refused a writer for a full quota is given to it when room comes back",
@@ -246,7 +348,7 @@ TEST_CASE("a robot refused a writer for a full quota is given to it when room co
   CHECK_FALSE(table.admits(guid(1, 2), "a"));
   CHECK(table.admits(guid(1, 2), "b"));
   // The second is narrowed away from a: it no longer waits for it.
-  CHECK(table.narrowed(guid(2, 2), {"c"}));
+  CHECK(table.narrowed(guid(2, 2), {"c"}, kTopic));
   table.removed(guid(0, 1));
   CHECK(table.admits(guid(1, 2), "a"));
   CHECK(table.admits(guid(1, 2), "b"));
@@ -270,7 +372,7 @@ TEST_CASE("a robot refused a writer for a full quota is given to it when room co
   // One narrowed to robots it waits for only waits as a whole, matched.
   REQUIRE(known(table, guid(8, 2), {"a", "e"}));
   CHECK_FALSE(table.admits(guid(8, 2), "a"));
-  CHECK(table.narrowed(guid(8, 2), {"a"}));
+  CHECK(table.narrowed(guid(8, 2), {"a"}, kTopic));
   CHECK_FALSE(table.admits(guid(8, 2), "e"));
   CHECK(table.consistent());
   table.removed(guid(5, 1));
@@ -349,7 +451,7 @@ TEST_CASE("robots waiting in writers' records are bounded and block no charge",
 TEST_CASE("candidates are bounded, per participant too, and the oldest go first",
           "[writer_partitions][hostile]") {
   WriterPartitions table(8);
-  for (int k = 0; k < 100; ++k) table.discovered(guid(k, 3), {"a"});
+  for (int k = 0; k < 100; ++k) table.discovered(guid(k, 3), {"a"}, kTopic);
   CHECK(table.candidates() == 8);
   CHECK(table.refused_writers() == 92);
   table.matched(guid(99, 3));
@@ -359,15 +461,15 @@ TEST_CASE("candidates are bounded, per participant too, and the oldest go first"
   // A daemon's writer is matched in the same pass of Fast DDS's discovery thread as its
   // discovery: a flood before or after it changes nothing.
   REQUIRE(known(table, guid(1, 2), {"a"}));
-  for (int k = 100; k < 200; ++k) table.discovered(guid(k, 3), {"a"});
+  for (int k = 100; k < 200; ++k) table.discovered(guid(k, 3), {"a"}, kTopic);
   CHECK(table.admits(guid(1, 2), "a"));
   // One participant holds at most kMaxPerParticipant candidates.
   WriterPartitions large(4096);
   for (int k = 0; k < WriterPartitions::kMaxPerParticipant; ++k) {
-    REQUIRE(large.discovered(guid(k, 5), {"a"}));
+    REQUIRE(large.discovered(guid(k, 5), {"a"}, kTopic));
   }
-  CHECK_FALSE(large.discovered(guid(WriterPartitions::kMaxPerParticipant, 5), {"a"}));
-  CHECK(large.discovered(guid(0, 6), {"a"}));
+  CHECK_FALSE(large.discovered(guid(WriterPartitions::kMaxPerParticipant, 5), {"a"}, kTopic));
+  CHECK(large.discovered(guid(0, 6), {"a"}, kTopic));
   CHECK(large.refused_writers() == 1);
 }
 
@@ -376,19 +478,20 @@ TEST_CASE("a matched writer waiting for room is never forgotten for a new candid
   WriterPartitions table(2);
   REQUIRE(known(table, guid(1), {"a"}));
   REQUIRE(known(table, guid(2, 2), {"b"}));
-  REQUIRE(table.discovered(guid(3, 3), {"c"}));
+  REQUIRE(table.discovered(guid(3, 3), {"c"}, kTopic));
   table.matched(guid(3, 3));  // no room: it waits
   CHECK(table.refused_writers() == 1);
-  for (int k = 0; k < 50; ++k) table.discovered(guid(k, 9), {"c"});  // a flood that never matches
+  for (int k = 0; k < 50; ++k)
+    table.discovered(guid(k, 9), {"c"}, kTopic);  // a flood that never matches
   CHECK(table.candidates() == 2);
   table.removed(guid(1));
   CHECK(table.admits(guid(3, 3), "c"));
   // With every candidate waiting, a new one is refused rather than one of them forgotten.
   WriterPartitions full(1);
   REQUIRE(known(full, guid(1), {"a"}));
-  full.discovered(guid(2, 2), {"b"});
+  full.discovered(guid(2, 2), {"b"}, kTopic);
   full.matched(guid(2, 2));
-  CHECK_FALSE(full.discovered(guid(3, 3), {"c"}));
+  CHECK_FALSE(full.discovered(guid(3, 3), {"c"}, kTopic));
   full.removed(guid(1));
   CHECK(full.admits(guid(2, 2), "b"));
 }
@@ -398,19 +501,20 @@ TEST_CASE("candidates are bounded in robots too", "[writer_partitions][hostile]"
   std::vector<std::string> many;
   for (int i = 0; i < 1024; ++i) many.push_back("r" + std::to_string(i));
   WriterPartitions table(4096);
-  for (int k = 0; k < 65; ++k) table.discovered(guid(0, static_cast<std::uint8_t>(k + 1)), many);
+  for (int k = 0; k < 65; ++k)
+    table.discovered(guid(0, static_cast<std::uint8_t>(k + 1)), many, kTopic);
   CHECK(table.candidates() == 64);
   CHECK(table.refused_writers() == 1);
   // A QoS change naming more partitions than any writer may is not a narrowing to them.
-  CHECK(table.narrowed(guid(0, 65), std::vector<std::string>(2000, "r1")));
+  CHECK(table.narrowed(guid(0, 65), std::vector<std::string>(2000, "r1"), kTopic));
   CHECK(table.candidates() == 63);
 }
 
 TEST_CASE("a record keeps each robot once, and a writer naming none takes no room",
           "[writer_partitions][hostile]") {
   WriterPartitions table(2);
-  CHECK_FALSE(table.discovered(guid(1), {"*", "", "lab-?"}));
-  CHECK_FALSE(table.discovered(guid(2), {}));
+  CHECK_FALSE(table.discovered(guid(1), {"*", "", "lab-?"}, kTopic));
+  CHECK_FALSE(table.discovered(guid(2), {}, kTopic));
   CHECK(table.size() + table.candidates() == 0);
   CHECK(table.refused_writers() == 0);
   REQUIRE(known(table, guid(3), {"b", "a", "b", "b"}));
@@ -418,7 +522,7 @@ TEST_CASE("a record keeps each robot once, and a writer naming none takes no roo
   CHECK(table.admits(guid(3), "a"));
   CHECK(table.admits(guid(3), "b"));
   // A fleet writer narrowed to one of its robots speaks for that one only.
-  REQUIRE(table.narrowed(guid(3), {"b", "z"}));
+  REQUIRE(table.narrowed(guid(3), {"b", "z"}, kTopic));
   CHECK_FALSE(table.admits(guid(3), "a"));
   CHECK(table.admits(guid(3), "b"));
   CHECK_FALSE(table.admits(guid(3), "z"));

@@ -5,9 +5,13 @@
 #include <limits>
 #include <vector>
 
+#include "hk/common/topic_names.hpp"
 #include "hk/monitor/sample_admission.hpp"
 
 namespace {
+
+// The writers' topic: the quotas are per topic (writer_partitions.hpp).
+const std::uint8_t kTopic = hk::topics::topic_slot(hk::topics::kPose);
 
 using hk::common::WriterGuid;
 using hk::monitor::Admission;
@@ -31,8 +35,8 @@ SampleAdmission::Limits limits() {
 
 TEST_CASE("ASampleIsLookedAtOnlyFromAWriterOfItsRobotsPartition", "[sample_admission]") {
   hk::common::WriterPartitions partitions(16);
-  REQUIRE(partitions.discovered(guid(1), {"rob"}));
-  REQUIRE(partitions.discovered(guid(2), {"other"}));
+  REQUIRE(partitions.discovered(guid(1), {"rob"}, kTopic));
+  REQUIRE(partitions.discovered(guid(2), {"other"}, kTopic));
   partitions.matched(guid(1));
   partitions.matched(guid(2));
   SampleAdmission admission("", 4, limits());
@@ -44,7 +48,7 @@ TEST_CASE("ASampleIsLookedAtOnlyFromAWriterOfItsRobotsPartition", "[sample_admis
 
 TEST_CASE("ARobotNameThatIsNotAnIdentifierGoesNoFurther", "[sample_admission]") {
   hk::common::WriterPartitions partitions(16);
-  CHECK_FALSE(partitions.discovered(guid(1), {"*"}));  // names no robot: not recorded
+  CHECK_FALSE(partitions.discovered(guid(1), {"*"}, kTopic));  // names no robot: not recorded
   SampleAdmission admission("", 4, limits());
   for (const char* name : {"../x", "a b", "$(touch X)", "", "r\n"}) {
     CHECK(admission.sample(name, guid(1), partitions) == Admission::kBadName);
@@ -55,7 +59,7 @@ TEST_CASE("ARobotNameThatIsNotAnIdentifierGoesNoFurther", "[sample_admission]") 
 
 TEST_CASE("WithRobotOnlyThatRobotIsLookedAtAndOthersAreNotCounted", "[sample_admission]") {
   hk::common::WriterPartitions partitions(16);
-  REQUIRE(partitions.discovered(guid(1), {"a", "b"}));
+  REQUIRE(partitions.discovered(guid(1), {"a", "b"}, kTopic));
   partitions.matched(guid(1));
   SampleAdmission admission("a", 4, limits());
   CHECK(admission.sample("a", guid(1), partitions) == Admission::kAdmitted);

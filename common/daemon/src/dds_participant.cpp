@@ -11,6 +11,7 @@
 #include "hk/common/daemon_log.hpp"
 #include "hk/common/fastdds_log.hpp"
 #include "hk/common/security_files.hpp"
+#include "hk/common/topic_names.hpp"
 
 namespace hk::common {
 namespace {
@@ -169,14 +170,20 @@ void DdsParticipant::Discovery::on_publisher_discovery(
     writers.removed(guid);
     return;
   }
-  // Only the topics of the wire contract: other writers on the domain take no room.
-  if (!watched_topic(info.info.topicName().to_string())) return;
+  // Only the topics of the wire contract: other writers on the domain take no room. A known
+  // writer re-announced on another topic is forgotten (writer_partitions.hpp).
+  const std::string topic = info.info.topicName().to_string();
+  if (!watched_topic(topic)) {
+    writers.removed(guid);
+    return;
+  }
+  const std::uint8_t slot = hk::topics::topic_slot(topic);
   std::vector<std::string> names = info.info.m_qos.m_partition.names();
   // A QoS change only narrows a known writer's record (writer_partitions.hpp), whatever its new
   // partitions, and never records an unknown one; a new writer is recorded only if it writes for
   // one of the watched robots.
   if (info.status == Status::CHANGED_QOS_WRITER) {
-    writers.narrowed(guid, names);
+    writers.narrowed(guid, names, slot);
     return;
   }
   if (!partitions.empty()) {
@@ -186,11 +193,12 @@ void DdsParticipant::Discovery::on_publisher_discovery(
                 names.end());
     if (names.empty()) return;
   }
-  writers.discovered(guid, names);
+  writers.discovered(guid, names, slot);
 }
 
 bool DdsParticipant::Discovery::watched_topic(const std::string& topic) const {
-  return topic.rfind("hk/", 0) == 0 && (topics.empty() || topics.count(topic) != 0);
+  return hk::topics::topic_slot(topic) < hk::topics::kTopicCount &&
+         (topics.empty() || topics.count(topic) != 0);
 }
 
 // A writer is charged (writer_partitions.hpp) while a reader of a watched topic matches it.

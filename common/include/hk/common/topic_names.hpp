@@ -6,6 +6,9 @@
 // robot uses the partition kEveryRobot. With the secure profile the permissions grant partitions,
 // so an identity can be limited to some robots (deploy/security/make-security.sh --robots).
 
+#include <cstdint>
+#include <string_view>
+
 namespace hk::topics {
 
 inline constexpr const char* kSensors = "hk/sensors";  // SensorFrame, plant -> controller
@@ -18,6 +21,23 @@ inline constexpr const char* kPose = "hk/pose";      // PlantPose, plant -> moni
 inline constexpr const char* kHealth = "hk/health";  // DaemonHealth, every daemon
 inline constexpr const char* kMonitorReport =
     "hk/monitor_report";  // MonitorReport, monitor -> anyone
+
+// The number of topics above, and each one's place in that list (0 for kSensors ... 7 for
+// kMonitorReport; kTopicCount for any other name). The table of writers keeps a robot's quota per
+// topic (writer_partitions.hpp). A slot lives only in one process's memory, so adding a topic
+// (which renumbers the later ones) changes nothing on the wire.
+inline constexpr std::uint8_t kTopicCount = 8;
+inline std::uint8_t topic_slot(std::string_view topic) {
+  constexpr const char* kAll[] = {kSensors,     kMotors, kState,  kParams,
+                                  kParamStatus, kPose,   kHealth, kMonitorReport};
+  static_assert(sizeof(kAll) / sizeof(kAll[0]) == kTopicCount, "kTopicCount: every topic above");
+  std::uint8_t slot = 0;
+  for (const char* name : kAll) {
+    if (topic == name) return slot;
+    ++slot;
+  }
+  return slot;
+}
 
 // The partition of a reader of every robot (a DDS partition pattern).
 inline constexpr const char* kEveryRobot = "*";

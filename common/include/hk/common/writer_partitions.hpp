@@ -29,12 +29,14 @@
 // Bounds (a writer beyond one is not charged and its samples are not admitted; each refusal is
 // counted in refused_writers()):
 //   - matched writers: at most `capacity` in all, kMaxPerParticipant per remote participant (the
-//     first 12 bytes of the GUID), kMaxPerRobot charged with any one robot, and
+//     first 12 bytes of the GUID), kMaxPerRobot charged with any one robot on any one topic (a
+//     robot's quota is per topic: the writers of one topic never take the places of another's),
+//     and
 //     kMaxPartitionEntries charged robots summed over all records. A robot whose quota is full
 //     waits in a new writer's record, not admitted (pending; at most kMaxPendingPerRobot writers
-//     wait for one robot and kMaxPendingEntries in all; beyond, the robot is dropped from the
-//     record), and is given to it when that quota has room again; a writer left with no robot
-//     to charge (every quota full, or no room) waits as a whole, matched, and is charged when
+//     wait for one robot on one topic and kMaxPendingEntries in all; beyond, the robot is dropped
+//     from the record), and is given to it when that quota has room again; a writer left with no
+//     robot to charge (every quota full, or no room) waits as a whole, matched, and is charged when
 //     room is given back (a writer removed, unmatched or narrowed). Either way, a freed place of
 //     a robot goes to the writer refused it longest ago;
 //   - candidates (waiting ones included): at most `capacity`, kMaxPerParticipant per remote
@@ -46,10 +48,16 @@
 //     access control's check);
 //   - a writer naming more than kMaxPartitions partitions is refused at discovery, and forgotten
 //     at a QoS change.
-// The quota of a robot is shared by every identity granted it: with the secure profile an
-// identity granted robot a can spend a's quota (and the monitor's and operator's identities,
-// granted every robot, every robot's, in the daemons that read their topics), but not b's; room
-// given back goes to the writer that has waited longest, whoever it is. A writer unmatched by
+// The secure profile grants each identity topics and robots (partitions). Since a quota is per
+// robot and topic, an identity spends only the quotas of the topics it may publish, for the
+// robots it is granted. That matters in a daemon that watches several topics of a robot: the
+// monitor of every robot watches all of them, where the operator's identity, granted hk/params
+// for every robot, can fill every robot's hk/params quota but takes no place of a controller's
+// hk/state or a plant's hk/pose writers (a controller watches hk/sensors only, a plant
+// hk/motors). Within one topic's quota of a robot, the identities granted it share it: the
+// monitor's identity, granted hk/health for every robot, can fill every robot's hk/health quota
+// in another monitor. Room given back goes to the writer that has waited longest, whoever it is.
+// A robot may so have kMaxPerRobot writers on each topic. A writer unmatched by
 // every reader is a candidate again with all the robots it names.
 // No DDS here: a writer is its 16-byte GUID. Thread-safe: discovery and matching run on Fast
 // DDS's threads, admits() on the daemon's. admits() does not allocate. The names of a writer's
@@ -76,23 +84,31 @@ class WriterPartitions {
   // table (dds_participant.hpp) for any one participant.
   static constexpr int kMaxPerParticipant = 1024;
   static constexpr std::size_t kMaxPartitions = 1024;
-  // Our daemons have about ten writers a robot (plant, controller, operator, monitors), and a
-  // restarted daemon's old ones stay until its lease ends.
+  // Per robot and topic: our daemons have about ten writers a robot in all (plant, controller,
+  // operator, monitors), a few of one topic, and a restarted daemon's old ones stay until its
+  // lease ends.
   static constexpr int kMaxPerRobot = 32;
   // A fleet of 256 robots writes every topic in 256 partitions: about 3000 entries.
   static constexpr std::size_t kMaxPartitionEntries = 65536;
-  // Robots waiting in matched writers' records for a full quota: in all, and per robot.
+  // Robots waiting in matched writers' records for a full quota: in all, and per quota.
   static constexpr std::size_t kMaxPendingEntries = 4096;
   static constexpr std::size_t kMaxPendingPerRobot = 32;
 
   explicit WriterPartitions(std::size_t capacity) : capacity_(capacity) {}
 
-  // A writer discovered. False when it is not recorded: refused by a bound above, or naming no
-  // robot. A known writer (candidate or matched) is narrowed instead.
-  bool discovered(const WriterGuid& writer, const std::vector<std::string>& partitions);
+  // A writer of topic `topic` (topic_slot() of topic_names.hpp: the quotas it is charged to)
+  // discovered. False when it is not recorded: refused by a bound above, or naming no robot. A
+  // known writer (candidate or matched) of the same topic is narrowed instead; one announced on
+  // another topic (ours never change topic; Fast DDS takes the new announcement whole and pairs
+  // the writer anew) is forgotten and recorded afresh, a candidate of the new topic.
+  bool discovered(const WriterGuid& writer, const std::vector<std::string>& partitions,
+                  std::uint8_t topic);
   // A QoS change: a known writer's partitions narrow to those also in `partitions` (true); an
-  // unknown writer is not recorded (false). One step under the lock.
-  bool narrowed(const WriterGuid& writer, const std::vector<std::string>& partitions);
+  // unknown writer is not recorded (false); a known writer now on another topic is forgotten
+  // (false): it admits nothing, even if a reader of the new topic matches it. One step under the
+  // lock.
+  bool narrowed(const WriterGuid& writer, const std::vector<std::string>& partitions,
+                std::uint8_t topic);
   void removed(const WriterGuid& writer);
 
   // One of this participant's readers matched, or unmatched, `writer`. A writer is charged while
@@ -101,7 +117,7 @@ class WriterPartitions {
   void unmatched(const WriterGuid& writer);
 
   // True when `writer` is matched and charged, and `robot` (a robot name) is one of its
-  // partitions.
+  // partitions (charged with it on the writer's topic).
   bool admits(const WriterGuid& writer, std::string_view robot) const;
 
   // Every count and index agrees with the records, and every bound holds (for tests).
@@ -119,26 +135,50 @@ class WriterPartitions {
 
  private:
   using Participant = std::array<std::uint8_t, 12>;
+  // A quota: one robot on one topic. Looked up by QuotaRef (no copy of the name).
+  struct Quota {
+    std::uint8_t topic;
+    std::string robot;
+    bool operator==(const Quota& o) const { return topic == o.topic && robot == o.robot; }
+  };
+  struct QuotaRef {
+    std::uint8_t topic;
+    std::string_view robot;
+  };
+  struct QuotaLess {
+    using is_transparent = void;
+    template <typename L, typename R>
+    bool operator()(const L& l, const R& r) const {
+      return l.topic != r.topic ? l.topic < r.topic
+                                : std::string_view(l.robot) < std::string_view(r.robot);
+    }
+  };
   struct Matched {
     std::vector<std::string> robots;   // sorted: charged, admitted
     std::vector<std::string> pending;  // sorted: named, refused for a full quota, waiting
     int matches = 0;
     std::uint64_t order = 0;  // its key in pending_: when it was charged
     bool refused = false;     // its refusal is counted (once)
+    std::uint8_t topic = 0;   // the quotas it is charged to
   };
   struct Candidate {
     std::vector<std::string> robots;  // sorted
     std::uint64_t order = 0;          // in by_age_ (matches == 0) or waiting_ (matches > 0)
     int matches = 0;                  // > 0: matched, waiting for room
     bool refused = false;             // its refusal is counted (once)
+    std::uint8_t topic = 0;
   };
   using Candidates = std::map<WriterGuid, Candidate>;
   static Participant participant_of(const WriterGuid& writer);
 
+  // A writer's record (matched or candidate) forgotten, its room given back; removed().
+  void forget_locked(const WriterGuid& writer);
+  // The topic of a known writer, -1 for an unknown one.
+  int topic_of_locked(const WriterGuid& writer) const;
   // `robots`: sorted robot names (robot_names_of()).
   bool narrow_locked(const WriterGuid& writer, const std::vector<std::string>& robots);
-  bool add_candidate_locked(const WriterGuid& writer, std::vector<std::string> robots, int matches,
-                            bool refused = false);
+  bool add_candidate_locked(const WriterGuid& writer, std::vector<std::string> robots,
+                            std::uint8_t topic, int matches, bool refused = false);
   void erase_candidate_locked(Candidates::iterator found);
   // A candidate's matches went from 0 to 1 (it waits) or back (it waits no longer).
   void set_waiting_locked(Candidates::iterator found, bool waiting);
@@ -146,15 +186,16 @@ class WriterPartitions {
   bool charge_locked(Candidates::iterator found);
   void erase_matched_locked(std::map<WriterGuid, Matched>::iterator found);
   // A matched writer's pending `robots` wait no longer (their entries are given back).
-  void forget_pending_locked(const WriterGuid& writer, std::uint64_t order,
+  void forget_pending_locked(const WriterGuid& writer, std::uint64_t order, std::uint8_t topic,
                              const std::vector<std::string>& robots);
   // Charged robots given back (their entries too): each freed place goes to the matched writer
   // refused that robot longest ago, unless a writer waiting as a whole that names it was refused
   // before (retry_locked() charges that one).
-  void release_locked(const std::vector<std::string>& robots);
-  // A writer waiting as a whole, refused before `order` and chargeable now (its participant under
-  // its bound, the table not full), names `robot`.
-  bool waits_longer_for_locked(const std::string& robot, std::uint64_t order) const;
+  void release_locked(std::uint8_t topic, const std::vector<std::string>& robots);
+  // A writer of `topic` waiting as a whole, refused before `order` and chargeable now (its
+  // participant under its bound, the table not full), names `robot`.
+  bool waits_longer_for_locked(std::uint8_t topic, const std::string& robot,
+                               std::uint64_t order) const;
   // Room was given back: the waiting candidates are charged, longest waiting first, while there
   // is room.
   void retry_locked();
@@ -167,9 +208,9 @@ class WriterPartitions {
   std::map<std::uint64_t, WriterGuid> by_age_;   // candidates not matched, oldest first
   std::map<std::uint64_t, WriterGuid> waiting_;  // candidates matched, longest waiting first
   std::map<Participant, int> matched_of_, candidates_of_;
-  std::map<std::string, int, std::less<>> per_robot_;
-  // Per robot, the matched writers refused it for a full quota, longest waiting first.
-  std::map<std::string, std::map<std::uint64_t, WriterGuid>, std::less<>> pending_;
+  std::map<Quota, int, QuotaLess> per_robot_;  // writers charged, per robot and topic
+  // Per robot and topic, the matched writers refused it for a full quota, longest waiting first.
+  std::map<Quota, std::map<std::uint64_t, WriterGuid>, QuotaLess> pending_;
   std::size_t entries_ = 0;            // charged robots summed over writers_
   std::size_t pending_entries_ = 0;    // pending robots summed over writers_
   std::size_t candidate_entries_ = 0;  // robots summed over candidates_

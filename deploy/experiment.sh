@@ -9,7 +9,7 @@
 #
 #   deploy/experiment.sh ID [--seed S] [--control on|off] [--set NAME=VALUE ...] [--frames N]
 #                           [--offline] [--out DIR] [--no-figures] [--no-build]
-#                           [--freeze-at STEP --frozen-episode START,END]
+#                           [--freeze-at STEP --frozen-episode START,END] [--replay-motors CSV]
 #   deploy/experiment.sh ID --seeds N [--seed-base S] [--frames N] [--out DIR] [--no-build]
 #   deploy/experiment.sh --all [--seeds N] [--seed-base S] [--update-readme] [--no-build]
 #   deploy/experiment.sh --list
@@ -21,7 +21,11 @@
 # controller learning off at STEP and --frozen-episode hands the signatures that episode's times
 # (s): the frozen-C control of Exp. IV, which a sweep runs by itself for a scenario whose
 # [experiment] has frozen-control = true, in each seed whose learning-on run circulates;
-# --frames shortens or lengthens it. --seeds N runs seeds S .. S+N-1 (--seed-base, default 1),
+# --frames shortens or lengthens it. --replay-motors (with --offline) sends the plant an earlier
+# run's motors.csv instead of the controller's motors, motor j shifted by j/m of the recording,
+# and the model learns from them: the babbling control of the snakes, which a sweep runs by itself
+# (learning off, from each seed's learning-on run) for a scenario whose [experiment] has
+# replay-control = true. --seeds N runs seeds S .. S+N-1 (--seed-base, default 1),
 # each with learning on and off, in process on both cores, and writes seeds.json (see
 # deploy/experiments/seed_report.py); --all does so for every scenario and writes
 # out/experiments/report.md (--update-readme: and the README's table). Exit 0 when every
@@ -29,7 +33,7 @@
 # 1 when not, 2 on a usage error.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-usage() { sed -n '3,29p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,33p' "$0" | sed 's/^# \{0,1\}//'; }
 source "$root/deploy/lib.sh"
 here=$root/deploy/experiments
 python=${HK_PYTHON:-python3}
@@ -46,6 +50,7 @@ resolve_args=()
 set_args=()   # --set, also handed to every run of a sweep
 frames_override=""
 frozen_episode=""
+replay=""
 out=""
 build=1
 offline=0
@@ -71,6 +76,7 @@ while [ $# -gt 0 ]; do
     --frames) whole --frames "${2:-}"; frames_override=$2; shift 2 ;;
     --out) out=${2:?--out needs a directory}; shift 2 ;;
     --offline) offline=1; shift ;;
+    --replay-motors) replay=${2:?--replay-motors needs a motors.csv}; shift 2 ;;
     --no-figures) figures=0; shift ;;
     --no-build) build=0; shift ;;
     --all) all=1; shift ;;
@@ -89,6 +95,9 @@ if [ -n "$frozen_episode" ] || [[ " ${resolve_args[*]} " == *" --freeze-at "* ]]
   "$python" -c 'import sys; a, b = map(float, sys.argv[1].split(",")); sys.exit(0 if a < b else 1)' "$frozen_episode" ||
     { echo "experiment.sh: --frozen-episode START,END needs START < END" >&2; exit 2; }
 fi
+[ -z "$replay" ] || { [ "$offline" = 1 ] && [ -z "$seeds" ] && [ "$all" = 0 ] && [ -f "$replay" ]; } ||
+  { echo "experiment.sh: --replay-motors needs --offline, one run and an existing file" >&2; exit 2; }
+[ -z "$replay" ] || replay=$(realpath -- "$replay")
 bin=${HK_BIN:-$root/build}
 binaries=(hk-experiment hk-signatures)
 [ "$offline" = 1 ] || [ -n "$seeds" ] || [ "$all" = 1 ] || binaries+=(hk-plant hk-controller hk-monitor hk-param)
@@ -112,6 +121,9 @@ sweep() {  # ID OUT: seeds seed_base .. with learning on and off; writes OUT/see
   if [ "$(scenario_value "$root/deploy/scenarios/$sid.toml" frozen-control)" = True ]; then
     frozen_runs "$sid" "$sout" || return 2
   fi
+  if [ "$(scenario_value "$root/deploy/scenarios/$sid.toml" replay-control)" = True ]; then
+    replay_runs "$sid" "$sout" || return 2
+  fi
   "$python" "$here/seed_report.py" seeds "$sid" "$sout/seeds" "$sout/seeds.json"
 }
 # The frozen-C control: for each seed whose learning-on run circulates, the same run with
@@ -129,6 +141,24 @@ frozen_runs() {  # ID OUT
     while [ "$(jobs -rp | wc -l)" -ge 2 ]; do wait -n || true; done
   done < "$sout/seeds/frozen-plan.txt"
   wait || true
+}
+# The babbling control: each seed's learning-on motors sent again with learning off, each motor
+# shifted by j/m of the run (the same amplitude and spectrum per motor, no coordination).
+replay_runs() {  # ID OUT
+  local sid=$1 sout=$2 s
+  for ((s = seed_base; s < seed_base + seeds; s++)); do
+    [ -f "$sout/seeds/$s-on/$sid/motors.csv" ] ||
+      { echo "experiment.sh: $sid: seed $s has no learning-on motors to replay" >&2; return 2; }
+    bash "$0" "$sid" --offline --no-build --no-figures --seed "$s" --control off "${set_args[@]}" \
+      ${frames_override:+--frames "$frames_override"} --replay-motors "$sout/seeds/$s-on/$sid/motors.csv" \
+      --out "$sout/seeds/$s-replay" < /dev/null > "$sout/seeds/$s-replay.log" 2>&1 &
+    while [ "$(jobs -rp | wc -l)" -ge 2 ]; do wait -n || true; done
+  done
+  wait || true
+  for ((s = seed_base; s < seed_base + seeds; s++)); do
+    [ -f "$sout/seeds/$s-replay/summary.json" ] ||
+      { echo "experiment.sh: $sid: the babbling run of seed $s failed (see $sout/seeds/$s-replay.log)" >&2; return 2; }
+  done
 }
 if [ "$all" = 1 ]; then
   [ -z "$id" ] || { echo "experiment.sh: --all takes no ID" >&2; exit 2; }
@@ -153,6 +183,11 @@ if [ -n "$seeds" ]; then
 fi
 
 # --- one run ---
+# The run's folder is emptied first: a replay must not be read from it.
+if [ -n "$replay" ] && [[ "$replay/" == "$(realpath -m -- "$out")/"* ]]; then
+  echo "experiment.sh: --replay-motors $replay is inside --out $out, which the run empties" >&2
+  exit 2
+fi
 rm -rf "$out"
 mkdir -p "$out"
 resolved=$out/scenario.toml
@@ -173,6 +208,7 @@ if [ "$offline" = 1 ]; then
   echo "experiment $id: $description; $frames frames in lockstep, in process; records in $out"
   "$bin/experiment/hk-experiment" --scenario "$resolved" --robot "$robot" --out "$out" \
     --frames "$frames" --stats-json "$out/experiment_stats.json" \
+    ${replay:+"--replay-motors=$replay"} \
     $([ "$figures" = 1 ] || echo --no-figures) > "$out/experiment.log" 2>&1 ||
     { echo "experiment $id: hk-experiment failed:" >&2; cat "$out/experiment.log" >&2; exit 1; }
   cat "$out/experiment.log"

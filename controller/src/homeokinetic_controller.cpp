@@ -176,6 +176,17 @@ void HomeokineticController::set_controller_bias(const Eigen::VectorXd& h) {
   state_.h = h;
 }
 
+void HomeokineticController::sent_instead(const Eigen::Ref<const Eigen::VectorXd>& y) {
+  if (y.size() != motors()) {
+    throw std::invalid_argument("sent motors: " + std::to_string(y.size()) + " entries, need " +
+                                std::to_string(motors()));
+  }
+  if (!y.allFinite() || y.cwiseAbs().maxCoeff() > 1.0) {
+    throw std::invalid_argument("sent motors: an entry is not finite or outside [-1, 1]");
+  }
+  state_.y_sent_prev = y;
+}
+
 namespace {
 Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
 checked_rows(const double* values, std::size_t count, Eigen::Index rows, Eigen::Index cols,

@@ -32,7 +32,11 @@ recovery after the same episode with learning on and with C frozen from its star
 circulated; a seed tells when det A recovered with learning on; "fails" when it recovers with C
 frozen in none of those (control_fails then also needs it). When the runs report numbers with no
 threshold (hk-signatures' "measures", the snakes) also "measures": [{"name", "meaning", "values",
-"median", "off_values", "off_median"}].
+"median", "off_values", "off_median"}]. With babbling runs (DIR/S-replay/: each seed's learning-on
+motors sent again with learning off, each motor shifted by j/m of the run; the snakes) every
+signature and measure also has "replay_values" and "replay_median", the signatures
+"replay_holds_count", and the report "replay_holds_count" (seeds holding whole): reported beside
+the control, not counted in control_fails.
 """
 import glob
 import json
@@ -150,6 +154,28 @@ def seeds(eid, folder, out):
                          "off_values": off_values, "off_median": statistics.median(off_values)})
     if measures:
         report["measures"] = measures
+    replay_dirs = [os.path.join(folder, f"{s}-replay", "summary.json") for s in order]
+    if any(os.path.isfile(p) for p in replay_dirs):
+        missing = [p for p in replay_dirs if not os.path.isfile(p)]
+        if missing:
+            print(f"seed_report: {eid}: no babbling summary {missing[0]} (see its .log)",
+                  file=sys.stderr)
+            sys.exit(2)
+        replay = [load(p) for p in replay_dirs]
+        for r in replay:
+            if ([g["name"] for g in r["signatures"]] != [g["name"] for g in signatures] or
+                    [g["name"] for g in r.get("measures", [])] != [g["name"] for g in measures]):
+                print(f"seed_report: {eid}: a babbling run's signatures are not the runs'",
+                      file=sys.stderr)
+                sys.exit(2)
+        for i, g in enumerate(signatures):
+            g["replay_values"] = [r["signatures"][i]["value"] for r in replay]
+            g["replay_median"] = statistics.median(g["replay_values"])
+            g["replay_holds_count"] = sum(r["signatures"][i]["holds"] for r in replay)
+        for i, g in enumerate(measures):
+            g["replay_values"] = [r["measures"][i]["value"] for r in replay]
+            g["replay_median"] = statistics.median(g["replay_values"])
+        report["replay_holds_count"] = sum(r["holds"] for r in replay)
     recovery = [g for g in on[0]["signatures"] if g["name"] == "det_A_recovery_after_circulation"]
     frozen = frozen_report(folder, recovery[0]["threshold"] if recovery else 2.0)
     if frozen:
@@ -167,6 +193,10 @@ def seeds(eid, folder, out):
     for g in measures:
         print(f"  {g['name']:30s} {'reported':>23s} on: median {g['median']:<10.4g}"
               f"        off: median {g['off_median']:<10.4g}")
+    if "replay_holds_count" in report:
+        print(f"  babbling (learnt motors replayed, shifted): holds in "
+              f"{report['replay_holds_count']} of {n}; "
+              + ", ".join(f"{g['name']} {g['replay_holds_count']}/{n}" for g in signatures))
     if frozen:
         print(f"  frozen C from an episode's start, seeds {frozen['seeds']}: det A recovery "
               f"{[round(v, 3) for v in frozen['recovery_frozen']]} (learning on: "
@@ -195,15 +225,26 @@ def report(folder, out, readme=None):
             "holds, but the control holds too" if r["holds"] else "does not hold")
         lines.append(f"| {r['id']} | {r['n']} | {r['holds_count']}/{r['n']} | "
                      f"{r['off_holds_count']}/{r['n']} | {verdict} |")
-        detail += ["", f"## {r['id']}", "", f"Seeds {r['seeds'][0]} to {r['seeds'][-1]}.", "",
-                   "| signature | holds when | on | off |", "|---|---|---|---|"]
+        babbling = "replay_holds_count" in r
+        detail += ["", f"## {r['id']}", "", f"Seeds {r['seeds'][0]} to {r['seeds'][-1]}.", ""]
+        if babbling:
+            detail += [f"Babbling: each seed's learnt motors sent again with learning off, motor j "
+                       f"shifted by j/m of the run (each motor's amplitude and spectrum, no "
+                       f"coordination); it holds whole in {r['replay_holds_count']}/{r['n']} "
+                       f"(activity_emerges fails by construction: the replay starts strong).", "",
+                       "| signature | holds when | on | off | babbling |", "|---|---|---|---|---|"]
+        else:
+            detail += ["| signature | holds when | on | off |", "|---|---|---|---|"]
         for g in r["signatures"]:
             detail.append(f"| {g['name']} | {g['comparison'].replace('threshold', format(g['threshold'], '.4g'))} "
                           f"| {spread(g['values'])} ({g['holds_count']}/{r['n']}) "
-                          f"| {spread(g['off_values'])} ({g['off_holds_count']}/{r['n']}) |")
+                          f"| {spread(g['off_values'])} ({g['off_holds_count']}/{r['n']}) |"
+                          + (f" {spread(g['replay_values'])} ({g['replay_holds_count']}/{r['n']}) |"
+                             if babbling else ""))
         for g in r.get("measures", []):
             detail.append(f"| {g['name']} | reported, no threshold | {spread(g['values'])} "
-                          f"| {spread(g['off_values'])} |")
+                          f"| {spread(g['off_values'])} |"
+                          + (f" {spread(g['replay_values'])} |" if babbling else ""))
         if "frozen" in r:
             z = r["frozen"]
             detail += ["", f"Frozen-C control (controller learning off from the start of a "

@@ -2,6 +2,7 @@
 #include "hk/experiment/lockstep_experiment.hpp"
 
 #include <cmath>
+#include <string>
 
 namespace hk::experiment {
 
@@ -14,6 +15,21 @@ LockstepExperiment::LockstepExperiment(const ExperimentConfig& config)
                config.max_hz),
       x_(plant_.sensors()),
       y_(plant_.motors()) {
+  if (config_.replay.size() > 0) {
+    if (config_.replay.cols() != plant_.motors() ||
+        config_.replay_offset.size() != static_cast<std::size_t>(plant_.motors())) {
+      throw std::invalid_argument("replay: " + std::to_string(config_.replay.cols()) +
+                                  " motors and " + std::to_string(config_.replay_offset.size()) +
+                                  " offsets for a plant of " + std::to_string(plant_.motors()));
+    }
+    if (!config_.replay.allFinite() || config_.replay.cwiseAbs().maxCoeff() > 1.0) {
+      throw std::invalid_argument("replay: a motor value is not finite or outside [-1, 1]");
+    }
+    if (config_.controller.learn_controller) {
+      throw std::invalid_argument(
+          "replay: controller learning is on (a replay is the babbling control: --control off)");
+    }
+  }
   statuses_.reserve(hk::controller::ParameterRequests::kMaxStatusesPerCall);
   for (const auto& request : config_.schedule) {
     statuses_.clear();
@@ -23,6 +39,14 @@ LockstepExperiment::LockstepExperiment(const ExperimentConfig& config)
 }
 
 LockstepExperiment::~LockstepExperiment() = default;
+
+std::vector<std::size_t> spread_offsets(std::size_t rows, int motors) {
+  std::vector<std::size_t> offsets;
+  for (int j = 0; j < motors; ++j) {
+    offsets.push_back(rows * static_cast<std::size_t>(j) / static_cast<std::size_t>(motors));
+  }
+  return offsets;
+}
 
 void LockstepExperiment::check(const std::vector<hk::controller::RequestStatus>& statuses) const {
   for (const auto& s : statuses) {
@@ -77,6 +101,14 @@ void LockstepExperiment::step() {
   requests_.apply_due(*controller_, statuses_);
   check(statuses_);
   controller_->step(x_, y_);
+  if (config_.replay.size() > 0) {
+    const auto rows = static_cast<std::size_t>(config_.replay.rows());
+    for (Eigen::Index j = 0; j < y_.size(); ++j) {
+      const std::size_t offset = config_.replay_offset[static_cast<std::size_t>(j)];
+      y_(j) = config_.replay(static_cast<Eigen::Index>((seq + offset) % rows), j);
+    }
+    controller_->sent_instead(y_);
+  }
   const std::uint64_t step = controller_->state().step - 1;
   monitor_.motors(seq, y_.data(), plant_.motors());
   if (config_.state_every > 0 && step % config_.state_every == 0) post_state(step, seq);

@@ -11,12 +11,19 @@ namespace hk::monitor {
 RecordTable RecordTable::load(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
+  return parse(in, path);
+}
+
+RecordTable RecordTable::parse(std::istream& in, const std::string& path) {
   RecordTable t;
   t.path_ = path;
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file");
   std::stringstream header(line);
   for (std::string name; std::getline(header, name, ',');) {
+    if (t.names_.size() >= kMaxColumns) {
+      throw std::runtime_error(path + ": more than " + std::to_string(kMaxColumns) + " columns");
+    }
     t.index_[name] = t.names_.size();
     t.names_.push_back(name);
   }

@@ -90,6 +90,37 @@ TEST_CASE("LearningSwitchesHoldTheirMatrices", "[controller]") {
   CHECK(controller.state().A == A1);
 }
 
+TEST_CASE("MotorsSentInsteadAreWhatTheModelLearnsFrom", "[controller]") {
+  // Open-loop replay: the model error of the next step is x - (A y_replayed + b) (Eq. 12).
+  ControllerParams p;
+  p.learn_controller = false;
+  p.init_random = 0.1;
+  p.seed = 3;
+  p.eps_a = 0.1;
+  p.damping = 0.002;
+  p.clip_a = 0.0;  // no clip
+  HomeokineticController controller(3, 2, p);
+  Eigen::VectorXd y(2);
+  controller.step(Eigen::Vector3d(0.3, -0.2, 0.1), y);
+  const Eigen::Vector2d replayed(0.9, -0.7);
+  REQUIRE((replayed - y).cwiseAbs().maxCoeff() > 0.5);
+  controller.sent_instead(replayed);
+  CHECK(controller.state().y_sent_prev == replayed);
+  const Eigen::MatrixXd A = controller.state().A;
+  const Eigen::VectorXd b = controller.state().b;
+  const Eigen::Vector3d x(0.2, 0.5, -0.4);
+  controller.step(x, y);
+  CHECK(controller.last_report().xi_norm == Approx((x - (A * replayed + b)).norm()));
+  // Eq. 12 from the replayed motors: dA = eps_a xi y^T - damping A (unclipped here).
+  const Eigen::VectorXd xi = x - (A * replayed + b);
+  const Eigen::MatrixXd expected = A + p.eps_a * xi * replayed.transpose() - p.damping * A;
+  CHECK(hk::test::relative_max_error(controller.state().A, expected) < 1e-9);
+  // What a step cannot send is refused.
+  CHECK_THROWS_AS(controller.sent_instead(Eigen::Vector3d(0, 0, 0)), std::invalid_argument);
+  CHECK_THROWS_AS(controller.sent_instead(Eigen::Vector2d(1.5, 0)), std::invalid_argument);
+  CHECK_THROWS_AS(controller.sent_instead(Eigen::Vector2d(std::nan(""), 0)), std::invalid_argument);
+}
+
 TEST_CASE("ClippingBoundsEveryUpdateElement", "[controller]") {
   ControllerParams p;
   p.eps_c = 5.0;

@@ -65,6 +65,10 @@ if sys.argv[2].startswith("snake-"):
     for g in r["measures"]:
         assert len(g["values"]) == 5 and len(g["off_values"]) == 5, g
         assert all(0 <= v <= 1 for v in g["values"] + g["off_values"]), g
+    # The babbling control (replay-control = true): beside every signature and measure.
+    assert 0 <= r["replay_holds_count"] <= 5, r
+    for g in r["signatures"] + r["measures"]:
+        assert len(g["replay_values"]) == 5, g
 print(r["holds_count"], r["off_holds_count"], z["telling_count"], z["recovers_count"],
       *[f"{n}:{by_name[n]}" for n in sys.argv[3:]])
 PY2
@@ -91,6 +95,18 @@ for id in wheeled-deprivation wheeled-wandering sphere-axis-flat sphere-ir-flat 
       fail "$id: with C frozen det A recovers in $recovers of $telling seeds" "$id"
   elif [ "$id" = sphere-axis-basin ]; then
     echo "info $id: in no seed did det A recover after an episode with learning on: the frozen-C control tells nothing here"
+  fi
+  # The babbling control of the snakes (each seed's learnt motors replayed with learning off,
+  # motor j shifted by j/m of the run): the signatures of coordination must fail without it. Over
+  # seeds 1-10 (README) locking, wave time and the components' excess held in none of 10 at either
+  # size (locking at most 0.43 of 0.5): here wave time and excess in none, locking in at most one.
+  if [[ "$id" == snake-* ]]; then
+    read -r lock wave excess <<< "$("$python" -c 'import json, sys
+r = json.load(open(sys.argv[1])); c = {g["name"]: g["replay_holds_count"] for g in r["signatures"]}
+print(c["held_phase_locking"], c["wave_time_s"], c["wave_leading_share_excess"])' "$tmp/$id/seeds.json")"
+    [ "$lock" -le 1 ] && [ "$wave" = 0 ] && [ "$excess" = 0 ] &&
+      pass "$id: babbling with the learnt motors, uncoordinated, has no wave (locking in $lock of 5)" ||
+      fail "$id: babbling: locking in $lock, wave time in $wave, excess in $excess of 5" "$id"
   fi
   if [[ "$reproduced" == *" $id "* ]]; then
     [ "$on" -ge 4 ] && [ "$status" = 0 ] && pass "$id: holds in $on of 5 seeds" ||
@@ -126,6 +142,56 @@ bash "$src/deploy/experiment.sh" sphere-axis-basin --seeds 2 --no-build --freeze
 bash "$src/deploy/experiment.sh" sphere-axis-basin --offline --no-build --freeze-at 100 \
   --frozen-episode 4,2 > /dev/null 2>&1
 [ $? = 2 ] && pass "--frozen-episode needs START < END" || fail "--frozen-episode 4,2" sphere-axis-basin
+# The babbling control: what the plant is sent is the recording, motor j shifted by j/m of it.
+bash "$src/deploy/experiment.sh" snake-collective-modes --offline --no-build --no-figures \
+  --frames 400 --out "$tmp/learnt" > "$tmp/learnt.log" 2>&1
+bash "$src/deploy/experiment.sh" snake-collective-modes --offline --no-build --no-figures \
+  --frames 600 --control off --replay-motors "$tmp/learnt/snake-collective-modes/motors.csv" \
+  --out "$tmp/replayed" > "$tmp/replayed.log" 2>&1
+"$python" - "$tmp/learnt/snake-collective-modes/motors.csv" \
+  "$tmp/replayed/snake-collective-modes/motors.csv" <<'PY3' &&
+import csv, sys
+src = [list(map(float, r[2:])) for r in list(csv.reader(open(sys.argv[1])))[1:]]
+out = [list(map(float, r[2:])) for r in list(csv.reader(open(sys.argv[2])))[1:]]
+rows, m = len(src), len(src[0])
+assert rows == 400 and len(out) == 600 and m == 10, (rows, len(out), m)
+for k, row in enumerate(out):
+    for j, y in enumerate(row):
+        assert abs(y - src[(k + j * rows // m) % rows][j]) < 1e-6, (k, j)
+PY3
+  pass "--replay-motors sends each motor's recording, shifted by j/m of it" ||
+  fail "--replay-motors: what was sent" replayed
+bash "$src/deploy/experiment.sh" snake-collective-modes --no-build --replay-motors \
+  "$tmp/learnt/snake-collective-modes/motors.csv" > /dev/null 2>&1
+[ $? = 2 ] && pass "--replay-motors needs --offline" || fail "--replay-motors without --offline" replayed
+sed 's/^\(1[0-9],[^,]*,\)[^,]*/\11.5/' "$tmp/learnt/snake-collective-modes/motors.csv" \
+  > "$tmp/out-of-range.csv"
+bash "$src/deploy/experiment.sh" snake-collective-modes --offline --no-build --no-figures \
+  --frames 100 --control off --replay-motors "$tmp/out-of-range.csv" --out "$tmp/bad-replay" \
+  > "$tmp/bad-replay.log" 2>&1
+[ $? = 1 ] && grep -q "outside \[-1, 1\]" "$tmp/bad-replay.log" &&
+  pass "a replayed motor value outside [-1, 1] is refused" || fail "--replay-motors 1.5" bad-replay
+bash "$src/deploy/experiment.sh" snake-collective-modes --offline --no-build --no-figures \
+  --frames 100 --replay-motors "$tmp/learnt/snake-collective-modes/motors.csv" --out "$tmp/learnt" \
+  > /dev/null 2>&1
+[ $? = 2 ] && [ -f "$tmp/learnt/snake-collective-modes/motors.csv" ] &&
+  pass "a replay inside the run's own --out is refused, and kept" || fail "--replay-motors in --out" learnt
+bash "$src/deploy/experiment.sh" snake-collective-modes --offline --no-build --no-figures \
+  --frames 100 --control on --replay-motors "$tmp/learnt/snake-collective-modes/motors.csv" \
+  --out "$tmp/replay-on" > "$tmp/replay-on.log" 2>&1
+[ $? = 1 ] && grep -q "controller learning is on" "$tmp/replay-on.log" &&
+  pass "a replay with controller learning on is refused" || fail "--replay-motors --control on" replay-on
+sed '20d' "$tmp/learnt/snake-collective-modes/motors.csv" > "$tmp/gap.csv"
+bash "$src/deploy/experiment.sh" snake-collective-modes --offline --no-build --no-figures \
+  --frames 100 --control off --replay-motors "$tmp/gap.csv" --out "$tmp/gap" > "$tmp/gap.log" 2>&1
+[ $? = 1 ] && grep -q "a gap in seq" "$tmp/gap.log" &&
+  pass "a recording with a frame missing is refused" || fail "--replay-motors with a gap" gap
+bash "$src/deploy/experiment.sh" wheeled-wandering --offline --no-build --no-figures \
+  --frames 100 --control off --replay-motors "$tmp/learnt/snake-collective-modes/motors.csv" \
+  --out "$tmp/bad-motors" > "$tmp/bad-motors.log" 2>&1
+[ $? = 1 ] && grep -q "10 motors" "$tmp/bad-motors.log" &&
+  pass "a replay of another robot's motors is refused" || fail "--replay-motors of 10 for 2" bad-motors
+
 bash "$src/deploy/experiment.sh" --list | grep -q "^sphere-ir-flat" && pass "--list names the scenarios" ||
   fail "--list" wheeled-deprivation
 

@@ -91,6 +91,13 @@ class HomeokineticController {
   void set_controller_matrix(const double* row_major, std::size_t count);
   void set_controller_bias(const double* values, std::size_t count);
 
+  // The plant was sent `y` instead of the y_sent of the last step() (an open-loop replay: the
+  // snakes' babbling control): the next step's model error xi and model learning (Eq. 12) use y.
+  // Controller learning (Eq. 11) still uses the step's own tanh(C x + h), so this is meant for
+  // learn_controller off. Real-time safe. Throws std::invalid_argument when y has not m entries,
+  // or an entry is not finite or outside [-1, 1] (what a step can send).
+  void sent_instead(const Eigen::Ref<const Eigen::VectorXd>& y);
+
   // The next step acts without learning: its sensor vector does not follow from the previous
   // step's motors (the plant restarted, or sensors came back after a gap). C, h, A, b are kept.
   void forget_previous_step() { forget_previous_step_ = true; }

@@ -9,6 +9,10 @@
 //   controller the requests due at this step, then y_k = step(x_k)        (hk-controller: update)
 //   monitor    motors(k, y_k); every state_every steps state(step, k, ...)
 //   plant      set_motors(y_k); the pose of frame k; control_interval physics steps
+// With a replay (the snakes' babbling control), the plant is sent motor j's recorded series
+// shifted by replay_offset[j] frames (circularly) instead of the controller's y_k, and the
+// controller's model learns from what was sent (HomeokineticController::sent_instead()): each
+// motor keeps the learnt run's amplitude and spectrum, and loses its coordination with the others.
 // The controller is made at the first frame with n from the plant's sensors and m from its motors
 // (the daemon's start from its first sensor frame); the schedule's requests are handled before it
 // exists, so they are held and released at its start, as the daemon does with requests that come
@@ -41,7 +45,14 @@ struct ExperimentConfig {
   hk::monitor::AnalysisSettings analysis;
   double max_hz = 10.0;
   std::vector<hk::controller::ParameterRequest> schedule;  // in order of arrival
+  // Rows of motor values (frames x m, each in [-1, 1]) sent instead of the controller's; empty:
+  // none. replay_offset: per motor, the frame of the replay sent at frame 0.
+  Eigen::MatrixXd replay;
+  std::vector<std::size_t> replay_offset;
 };
+
+// Motor j's offset: j x rows / motors frames, the motors spread evenly over the recording.
+std::vector<std::size_t> spread_offsets(std::size_t rows, int motors);
 
 struct ScheduleRefused : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -49,8 +60,9 @@ struct ScheduleRefused : std::runtime_error {
 
 class LockstepExperiment {
  public:
-  // Throws std::invalid_argument for a bad plant configuration, what RobotMonitor throws for the
-  // records, ScheduleRefused for a request refused on arrival.
+  // Throws std::invalid_argument for a bad plant configuration or a replay that does not fit the
+  // plant (columns, the number of offsets, values) or comes with controller learning on, what
+  // RobotMonitor throws for the records, ScheduleRefused for a request refused on arrival.
   explicit LockstepExperiment(const ExperimentConfig& config);
   ~LockstepExperiment();
 

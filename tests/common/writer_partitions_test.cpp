@@ -27,17 +27,18 @@ WriterGuid guid(int k, std::uint8_t p = 1) {
 
 // Discovered and matched: a writer that admits samples.
 bool known(WriterPartitions& table, const WriterGuid& writer,
-           const std::vector<std::string>& partitions) {
+           const std::vector<std::string>& partitions, std::uint8_t topic = kTopic) {
   const std::size_t before = table.size();
-  const bool recorded = table.discovered(writer, partitions, kTopic);
+  const bool recorded = table.discovered(writer, partitions, topic);
   table.matched(writer);
   return recorded && table.size() > before;
 }
 
 // kMaxPerRobot writers of participant 1 (writers 0, 1, ...) naming `robots`: their quotas full.
-void fill_quota(WriterPartitions& table, const std::vector<std::string>& robots) {
+void fill_quota(WriterPartitions& table, const std::vector<std::string>& robots,
+                std::uint8_t topic = kTopic) {
   for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
-    REQUIRE(known(table, guid(k, 1), robots));
+    REQUIRE(known(table, guid(k, 1), robots, topic));
   }
 }
 
@@ -250,11 +251,7 @@ TEST_CASE("a robot's quota is per topic: writers of one topic take no place of a
   const std::uint8_t state = hk::topics::topic_slot(hk::topics::kState);
   REQUIRE(params != state);
   WriterPartitions table(4096);
-  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
-    REQUIRE(table.discovered(guid(k, 1), {"a", "b"}, params));
-    table.matched(guid(k, 1));
-    REQUIRE(table.admits(guid(k, 1), "a"));
-  }
+  fill_quota(table, {"a", "b"}, params);
   REQUIRE(table.discovered(guid(0, 2), {"a"}, params));
   table.matched(guid(0, 2));
   CHECK_FALSE(table.admits(guid(0, 2), "a"));  // a's hk/params quota is full
@@ -300,10 +297,7 @@ TEST_CASE("a writer announced on another topic is forgotten, its place given bac
   const std::uint8_t params = hk::topics::topic_slot(hk::topics::kParams);
   const std::uint8_t state = hk::topics::topic_slot(hk::topics::kState);
   WriterPartitions table(4096);
-  for (int k = 0; k < WriterPartitions::kMaxPerRobot; ++k) {
-    REQUIRE(table.discovered(guid(k, 1), {"a"}, params));
-    table.matched(guid(k, 1));
-  }
+  fill_quota(table, {"a"}, params);
   REQUIRE(table.discovered(guid(0, 2), {"a"}, params));
   table.matched(guid(0, 2));
   CHECK_FALSE(table.admits(guid(0, 2), "a"));

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 namespace hk::monitor {
 namespace {
 
@@ -149,6 +151,24 @@ int speed_levels(const std::vector<RollingMode>& modes, double ratio) {
     }
   }
   return levels;
+}
+
+double axis_fixity(const std::vector<Vec>& w_body, std::size_t from, std::size_t to,
+                   double min_speed_rad_s) {
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+  std::size_t n = 0;
+  for (std::size_t i = from; i < std::min(to, w_body.size()); ++i) {
+    const Eigen::Vector3d w(w_body[i][0], w_body[i][1], w_body[i][2]);
+    const double speed = w.norm();
+    if (!(speed > min_speed_rad_s)) continue;
+    moment += (w / speed) * (w / speed).transpose();
+    ++n;
+  }
+  if (n == 0) return 0.0;
+  moment /= static_cast<double>(n);
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(moment, Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .maxCoeff();
 }
 
 std::vector<Stretch> resting_stretches(const std::vector<double>& t, const std::vector<Vec>& w,

@@ -312,8 +312,8 @@ std::vector<Signature> infrared(const std::string& dir) {
 // Exp. IV (Fig. 5): circulation in the basin at constant height, det A falling during it and
 // recovering after it.
 // An episode's span with det A through it (det_a_through(), 5 s medians, 30 s after).
-EpisodeSpan span_of(const CirculationEpisode& e, const RecordTable& pose,
-                    const RecordTable& state) {
+EpisodeSpan span_of(const CirculationEpisode& e, const RecordTable& pose, const RecordTable& state,
+                    const std::vector<std::array<double, 3>>& rates) {
   EpisodeSpan span;
   span.start_s = e.start_s;
   span.end_s = e.end_s;
@@ -322,6 +322,9 @@ EpisodeSpan span_of(const CirculationEpisode& e, const RecordTable& pose,
   const auto first = std::lower_bound(t.begin(), t.end(), e.start_s);
   span.start_seq = static_cast<std::uint64_t>(
       pose.column("seq")[first == t.end() ? t.size() - 1 : first - t.begin()]);
+  const auto last = std::lower_bound(t.begin(), t.end(), e.end_s);
+  span.axis_fixity = axis_fixity(rates, static_cast<std::size_t>(first - t.begin()),
+                                 static_cast<std::size_t>(last - t.begin()), 1.0);
   const DetThroughEpisode d = det_a_through(state.column("t"), state.column("det_A"), e, 5.0, 30.0);
   span.fall = d.fall();
   span.recovery_window = std::isfinite(d.highest_after);
@@ -340,17 +343,18 @@ std::vector<Signature> basin(const std::string& dir, const SignatureOptions& o,
   require_rows(state, 20, "state.csv");
   found.clear();
   int most_laps = 0;
+  const auto rates = body_rates(pose);
   for (const auto& e : circulation_episodes(
            laps(pose.column("t"), pose.column("px"), pose.column("py")), 0.10, 3, 0.3)) {
     most_laps = std::max(most_laps, e.laps);
-    found.push_back(span_of(e, pose, state));
+    found.push_back(span_of(e, pose, state, rates));
   }
   std::vector<EpisodeSpan> measured = found;
   if (o.frozen_episode_start_s >= 0) {
     CirculationEpisode given;
     given.start_s = o.frozen_episode_start_s;
     given.end_s = o.frozen_episode_end_s;
-    measured = {span_of(given, pose, state)};
+    measured = {span_of(given, pose, state, rates)};
   }
   double fall = measured.empty() ? 0.0 : std::numeric_limits<double>::infinity();
   double recovery = 0.0;

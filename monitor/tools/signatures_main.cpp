@@ -107,7 +107,8 @@ int main(int argc, char** argv) {
                                    {"start_seq", e.start_seq},
                                    {"det_A_fall", e.fall},
                                    {"det_A_recovery", e.recovery},
-                                   {"recovery_window", e.recovery_window}});
+                                   {"recovery_window", e.recovery_window},
+                                   {"axis_fixity", e.axis_fixity}});
       }
     }
     if (hk::monitor::is_snake_experiment(id)) {

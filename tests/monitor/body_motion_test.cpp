@@ -110,3 +110,24 @@ TEST_CASE("RestingStretchesAreSlowForLongEnough", "[monitor][signatures]") {
   CHECK(rests[0].start_s == Approx(30).margin(0.05));
   CHECK(rests[0].duration_s() == Approx(15).margin(0.05));
 }
+
+TEST_CASE("AxisFixityIsOneForAFixedBodyAxisAndFallsAsItWanders", "[monitor][signatures]") {
+  std::vector<double> t;
+  std::vector<std::array<double, 3>> w;
+  roll(t, w, 20, 4.0, 30);       // about one body axis
+  roll(t, w, 20, -4.0, 30);      // the same axis backwards: still that axis
+  roll(t, w, 20, 4.0, 0, 18.0);  // the axis turning through 360 degrees in the xy plane
+  roll(t, w, 20, 0.5, 90);       // too slow to count
+  CHECK(axis_fixity(w, 0, 2000, 1.0) == Approx(1.0).margin(1e-12));
+  CHECK(axis_fixity(w, 2000, 3000, 1.0) == Approx(0.5).margin(0.01));
+  CHECK(axis_fixity(w, 3000, 4000, 1.0) == 0.0);
+  // Half the samples about the fixed axis, half spread in the plane: between the two.
+  const double mixed = axis_fixity(w, 1000, 3000, 1.0);
+  CHECK(mixed > 0.6);
+  CHECK(mixed < 0.9);
+  // Axes spread evenly in space: the six directions of the body axes, as lines, give 1/3.
+  const std::vector<std::array<double, 3>> spread = {{2, 0, 0},  {0, 2, 0},  {0, 0, 2},
+                                                     {-2, 0, 0}, {0, -2, 0}, {0, 0, -2}};
+  CHECK(axis_fixity(spread, 0, spread.size(), 1.0) == Approx(1.0 / 3.0).margin(1e-12));
+  CHECK(axis_fixity(spread, 0, 100, 1.0) == Approx(1.0 / 3.0).margin(1e-12));  // to past the end
+}

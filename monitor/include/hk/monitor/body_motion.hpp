@@ -22,6 +22,11 @@
 //   resting_stretches      stretches of at least min_hold_s in which every window's mean speed
 //                          |w| is below max_speed_rad_s
 //   speed_levels           how many modes' mean speeds differ pairwise by a factor > ratio
+//   axis_fixity            over samples [from, to) turning faster than min_speed_rad_s: the
+//                          largest eigenvalue of the second moment of w_b's direction (u u^T
+//                          averaged, u = w_b / |w_b|): 1 when the body turns about one of its own
+//                          axes (either way), 1/2 for axes spread evenly in a plane, 1/3 for axes
+//                          spread evenly in space; 0 when no sample turns fast enough
 
 #include <array>
 #include <cstddef>
@@ -54,6 +59,8 @@ std::vector<RollingMode> rolling_modes(const std::vector<double>& t,
 int distinct_axes(const std::vector<RollingMode>& modes, double min_angle_deg);
 int separate_modes(const std::vector<RollingMode>& modes, double min_gap_s, double min_angle_deg);
 int speed_levels(const std::vector<RollingMode>& modes, double ratio);
+double axis_fixity(const std::vector<std::array<double, 3>>& w_body, std::size_t from,
+                   std::size_t to, double min_speed_rad_s);
 
 struct Stretch {
   double start_s = 0, end_s = 0;

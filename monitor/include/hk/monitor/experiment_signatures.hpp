@@ -72,6 +72,9 @@ struct EpisodeSpan {
   bool recovery_window = false;
   std::uint64_t start_seq = 0;
   double fall = 0, recovery = 0;
+  // Reported, no threshold: how fixed in the body the sphere's axis of rotation is through the
+  // episode (axis_fixity() of body_motion.hpp, samples turning faster than 1 rad/s).
+  double axis_fixity = 0;
 };
 // The signatures of experiment `id` from the records in `dir`; for sphere-axis-basin also the
 // circulation episodes found, into `episodes` when given; for the snakes their reported measures

@@ -50,13 +50,15 @@ namespace {
 enum class DetA { kFallsAndRecovers, kOnlyFalls, kNoise };
 
 // Records of a synthetic basin run at 50 Hz: 100 s near the centre, 6 laps on a 2 m circle (60 s),
-// 140 s near the centre again; motors quiet for 2 s, then active; det A as `det`.
+// 140 s near the centre again; motors quiet for 2 s, then active; det A as `det`. The body turns
+// at 4 rad/s about its own x axis in the first half of the laps and about axes wandering through
+// its xy plane in the second half.
 std::string basin_records(const std::string& name, DetA det) {
   const std::string dir = "signatures_" + name;
   std::filesystem::create_directories(dir);
   std::ofstream motors(dir + "/motors.csv"), pose(dir + "/pose.csv"), state(dir + "/state.csv");
   motors << "seq,t,y0,y1,y2\n";
-  pose << "seq,t,px,py\n";
+  pose << "seq,t,px,py,qw,qx,qy,qz,wx,wy,wz\n";
   state << "step,seq,t,det_A\n";
   unsigned noise = 12345;
   for (int k = 0; k < 300 * 50; ++k) {
@@ -65,8 +67,10 @@ std::string basin_records(const std::string& name, DetA det) {
     motors << k << ',' << t << ',' << y << ',' << -y << ',' << y << '\n';
     const bool circling = t >= 100 && t < 160;
     const double a = kTwoPi * 0.1 * (t - 100);
+    const double axis = t < 130 ? 0.0 : kTwoPi * 0.1 * (t - 130);  // the identity orientation
     pose << k << ',' << t << ',' << (circling ? 2 * std::cos(a) : 0.1 * std::sin(0.3 * t)) << ','
-         << (circling ? 2 * std::sin(a) : 0.05) << '\n';
+         << (circling ? 2 * std::sin(a) : 0.05) << ",1,0,0,0," << 4 * std::cos(axis) << ','
+         << 4 * std::sin(axis) << ",0\n";
     if (k % 5 != 0) continue;
     double d = 0.2;
     if (det == DetA::kNoise) {
@@ -96,8 +100,13 @@ double value_of(const std::vector<Signature>& s, const std::string& name, bool* 
 
 TEST_CASE("BasinSignaturesNeedCirculationAndDetAFallingAndRecovering", "[monitor][signatures]") {
   bool holds = false;
-  const auto good = experiment_signatures("sphere-axis-basin",
-                                          basin_records("good", DetA::kFallsAndRecovers), {});
+  std::vector<EpisodeSpan> episodes;
+  const auto good = experiment_signatures(
+      "sphere-axis-basin", basin_records("good", DetA::kFallsAndRecovers), {}, &episodes);
+  // One episode, half about a fixed body axis, half about axes spread in a plane (0.5): between.
+  REQUIRE(episodes.size() == 1);
+  CHECK(episodes[0].axis_fixity > 0.6);
+  CHECK(episodes[0].axis_fixity < 0.9);
   for (const auto& g : good) {
     INFO(g.name << " = " << g.value);
     CHECK(g.holds());

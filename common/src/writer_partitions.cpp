@@ -65,6 +65,7 @@ bool WriterPartitions::discovered(const WriterGuid& writer,
   if (writers_.count(writer) != 0 || candidates_.count(writer) != 0) {
     if (topic_of_locked(writer) == topic) return narrow_locked(writer, robots);
     forget_locked(writer);
+    topic_moves_.fetch_add(1, std::memory_order_relaxed);
   }
   if (too_many) {
     refuse();
@@ -83,6 +84,7 @@ bool WriterPartitions::narrowed(const WriterGuid& writer,
   const int known_topic = topic_of_locked(writer);
   if (known_topic >= 0 && known_topic != topic) {
     forget_locked(writer);
+    topic_moves_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
   return narrow_locked(writer, robots);
@@ -91,6 +93,13 @@ bool WriterPartitions::narrowed(const WriterGuid& writer,
 void WriterPartitions::removed(const WriterGuid& writer) {
   std::lock_guard<std::mutex> lock(mutex_);
   forget_locked(writer);
+}
+
+void WriterPartitions::announced_elsewhere(const WriterGuid& writer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (topic_of_locked(writer) < 0) return;
+  forget_locked(writer);
+  topic_moves_.fetch_add(1, std::memory_order_relaxed);
 }
 
 void WriterPartitions::forget_locked(const WriterGuid& writer) {
@@ -425,10 +434,19 @@ std::size_t WriterPartitions::candidates() const {
 
 std::uint64_t WriterPartitions::refused_writers() const { return refused_.load(); }
 
+std::uint64_t WriterPartitions::topic_moves() const { return topic_moves_.load(); }
+
 const char* WriterPartitions::refusal_note() const {
-  return refused_.load() == 0 ? ""
-                              : "; or it was refused by the bounds of the table of writers "
-                                "(writer_partitions.hpp)";
+  const bool refused = refused_.load() != 0, moved = topic_moves_.load() != 0;
+  if (refused && moved) {
+    return "; or it was refused by the bounds of the table of writers, or forgotten for an "
+           "announcement on another topic (writer_partitions.hpp)";
+  }
+  if (refused)
+    return "; or it was refused by the bounds of the table of writers (writer_partitions.hpp)";
+  if (moved)
+    return "; or it was forgotten for an announcement on another topic (writer_partitions.hpp)";
+  return "";
 }
 
 }  // namespace hk::common

@@ -302,13 +302,16 @@ TEST_CASE("a writer announced on another topic is forgotten, its place given bac
   table.matched(guid(0, 2));
   CHECK_FALSE(table.admits(guid(0, 2), "a"));
   // A QoS change to another topic: forgotten, and a match on the new topic admits nothing.
+  CHECK(table.topic_moves() == 0);
   CHECK_FALSE(table.narrowed(guid(0, 1), {"a"}, state));
+  CHECK(table.topic_moves() == 1);
   CHECK_FALSE(table.admits(guid(0, 1), "a"));
   table.matched(guid(0, 1));
   CHECK_FALSE(table.admits(guid(0, 1), "a"));
   CHECK(table.admits(guid(0, 2), "a"));  // its hk/params place was given back
   // A new announcement on another topic: recorded afresh, charged on the new topic's match.
   CHECK(table.discovered(guid(1, 1), {"a"}, state));
+  CHECK(table.topic_moves() == 2);
   CHECK_FALSE(table.admits(guid(1, 1), "a"));
   table.matched(guid(1, 1));
   CHECK(table.admits(guid(1, 1), "a"));
@@ -317,6 +320,8 @@ TEST_CASE("a writer announced on another topic is forgotten, its place given bac
   table.matched(guid(1, 1));
   CHECK(table.admits(guid(1, 1), "a"));
   CHECK(table.size() == WriterPartitions::kMaxPerRobot);  // 30 + (0, 2) on hk/params, (1, 1)
+  CHECK(table.topic_moves() == 2);      // a re-announcement on its own topic is no move
+  CHECK(table.refused_writers() == 1);  // (0, 2) for the full quota; a move is no refusal
   CHECK(table.consistent());
 }
 
@@ -530,6 +535,34 @@ TEST_CASE("a log line on a sample not admitted says when writers were refused",
   known(table, guid(2), {"a"});
   CHECK(table.refused_writers() == 1);
   CHECK(std::string(table.refusal_note()).find("refused by the bounds") != std::string::npos);
+  CHECK(std::string(table.refusal_note()).find("another topic") == std::string::npos);
+}
+
+TEST_CASE("a log line on a sample not admitted says when a writer moved topic",
+          "[writer_partitions][hostile]") {
+  const std::uint8_t params = hk::topics::topic_slot(hk::topics::kParams);
+  const std::uint8_t state = hk::topics::topic_slot(hk::topics::kState);
+  WriterPartitions table(8);
+  REQUIRE(table.discovered(guid(1), {"a"}, params));
+  table.matched(guid(1));
+  CHECK_FALSE(table.narrowed(guid(1), {"a"}, state));
+  const std::string note = table.refusal_note();
+  CHECK(note.find("another topic") != std::string::npos);
+  CHECK(note.find("refused by the bounds") == std::string::npos);
+  CHECK(table.refused_writers() == 0);
+  CHECK(table.topic_moves() == 1);
+  // Announced on a topic the daemon does not record: a known writer is forgotten and counted, an
+  // unknown one (any writer of another topic on the domain) is not.
+  REQUIRE(table.discovered(guid(2), {"a"}, params));
+  table.matched(guid(2));
+  REQUIRE(table.admits(guid(2), "a"));
+  table.announced_elsewhere(guid(2));
+  CHECK_FALSE(table.admits(guid(2), "a"));
+  CHECK(table.topic_moves() == 2);
+  table.announced_elsewhere(guid(3));
+  CHECK(table.topic_moves() == 2);
+  CHECK(table.size() == 0);
+  CHECK(table.consistent());
 }
 
 TEST_CASE("a waiting writer its own participant holds back keeps no robot's place from others",

@@ -174,7 +174,7 @@ void DdsParticipant::Discovery::on_publisher_discovery(
   // writer re-announced on another topic is forgotten (writer_partitions.hpp).
   const std::string topic = info.info.topicName().to_string();
   if (!watched_topic(topic)) {
-    writers.removed(guid);
+    writers.announced_elsewhere(guid);
     return;
   }
   const std::uint8_t slot = hk::topics::topic_slot(topic);

@@ -110,6 +110,9 @@ class WriterPartitions {
   bool narrowed(const WriterGuid& writer, const std::vector<std::string>& partitions,
                 std::uint8_t topic);
   void removed(const WriterGuid& writer);
+  // A writer announced on a topic this participant does not record: a known one has moved topic,
+  // and is forgotten (counted in topic_moves()); an unknown one changes nothing.
+  void announced_elsewhere(const WriterGuid& writer);
 
   // One of this participant's readers matched, or unmatched, `writer`. A writer is charged while
   // at least one reader matches it; unmatched by all, it is a candidate again.
@@ -129,6 +132,10 @@ class WriterPartitions {
   // Refusals by a bound: a writer not recorded or not charged, or some of its robots dropped
   // (each writer once for each).
   std::uint64_t refused_writers() const;
+  // Known writers announced on another topic than the one they were recorded with, and so
+  // forgotten (discovered(), narrowed() or announced_elsewhere()). Ours never change topic: a count
+  // here is a peer probing the table, reported beside the refusals.
+  std::uint64_t topic_moves() const;
   // For a log line on a sample not admitted: "" while no writer was refused, else a reason it may
   // have (a constant; no lock, no allocation).
   const char* refusal_note() const;
@@ -217,6 +224,7 @@ class WriterPartitions {
   std::size_t most_ = 0;
   std::uint64_t next_order_ = 0;
   std::atomic<std::uint64_t> refused_{0};
+  std::atomic<std::uint64_t> topic_moves_{0};
 };
 
 }  // namespace hk::common

@@ -273,8 +273,9 @@ add_test(NAME integration.fleet_reader COMMAND hk_fleet_reader_test)
 set_tests_properties(integration.fleet_reader PROPERTIES LABELS integration TIMEOUT 180
   RESOURCE_LOCK dds_shared_memory)
 # A fleet controller's one telemetry thread (issue 16): its threads do not grow with the fleet,
-# and it answers every robot's parameter requests.
-add_executable(hk_controller_fleet_test node/controller_fleet_test.cpp)
+# it answers every robot's parameter requests, and one pass takes a bounded share of a flood.
+add_executable(hk_controller_fleet_test node/controller_fleet_test.cpp
+  node/controller_telemetry_test.cpp)
 target_link_libraries(hk_controller_fleet_test PRIVATE hk_controller_node Catch2::Catch2WithMain)
 add_test(NAME integration.controller_fleet COMMAND hk_controller_fleet_test)
 set_tests_properties(integration.controller_fleet PROPERTIES LABELS integration TIMEOUT 120

@@ -23,6 +23,13 @@ RobotAnalysis::RobotAnalysis(int sensors, int motors, const AnalysisSettings& se
   make_spectra(rate_hz_);
 }
 
+bool RobotAnalysis::plausible_rate(double rate_hz) const {
+  const double samples =
+      rate_hz * (n_ * settings_.sensors.window_s + m_ * settings_.motors.window_s);
+  return rate_hz >= kMinSampleRateHz && rate_hz <= kMaxSampleRateHz &&
+         samples <= kMaxSpectrumSamples;
+}
+
 void RobotAnalysis::make_spectra(double rate_hz) {
   rate_hz_ = rate_hz;
   sensor_stft_.clear();
@@ -77,7 +84,9 @@ bool RobotAnalysis::add_sensors(std::uint64_t seq, double sim_time_s, const doub
       const double rate =
           static_cast<double>(seq - first_sensor_seq_) / (sim_time_s - first_sensor_t_);
       rate_fixed_ = true;
-      if (std::abs(rate - rate_hz_) > 1e-3 * rate) {  // at most one sample was analysed: again
+      if (!plausible_rate(rate)) {
+        ++counters_.implausible_rates;
+      } else if (std::abs(rate - rate_hz_) > 1e-3 * rate) {  // one sample was analysed: again
         make_spectra(rate);
         ready = push_all(sensor_stft_, last_x_.data());
         if (have_motor_) push_all(motor_stft_, last_y_.data());

@@ -46,6 +46,45 @@ TEST_CASE("SampleRateComesFromTheFramesSimulatedTime", "[monitor][analysis]") {
   CHECK(a.counters().missed_sensor_frames == 0);
 }
 
+TEST_CASE("ARateFromTheWireSizesTheSpectraOnlyWithinBounds", "[monitor][analysis][hostile]") {
+  const double x[2] = {0.1, 0.2};
+  // Two frames a nanosecond apart: 1e9 Hz would ask for 4e9 samples a window. Refused, counted;
+  // the spectra keep the fallback rate and go on.
+  RobotAnalysis fast(2, 1, settings());
+  fast.add_sensors(0, 0.0, x, 2);
+  fast.add_sensors(1, 1e-9, x, 2);
+  CHECK(fast.sample_rate_hz() == Approx(10.0));
+  CHECK(fast.counters().implausible_rates == 1);
+  CHECK(fast.spectra(SpectrumKind::kSensors)[0]->window_samples() == 40);
+  fast.add_sensors(2, 2e-9, x, 2);
+  CHECK(fast.counters().implausible_rates == 1);  // the rate is decided once
+  // Too slow, and too many samples in all the channels' windows (128 + 128 channels at 5 kHz).
+  RobotAnalysis slow(2, 1, settings());
+  slow.add_sensors(0, 0.0, x, 2);
+  slow.add_sensors(1, 1000.0, x, 2);
+  CHECK(slow.counters().implausible_rates == 1);
+  CHECK(slow.sample_rate_hz() == Approx(10.0));
+  std::vector<double> wide(128, 0.0);
+  RobotAnalysis big(128, 128, settings());
+  big.add_sensors(0, 0.0, wide.data(), 128);
+  big.add_sensors(1, 2e-4, wide.data(), 128);
+  CHECK(big.counters().implausible_rates == 1);
+  CHECK(big.sample_rate_hz() == Approx(10.0));
+  // A 20-motor snake at 1 kHz, each frame a physics step: taken.
+  std::vector<double> joints(20, 0.0);
+  RobotAnalysis snake(20, 20, settings());
+  snake.add_sensors(0, 0.0, joints.data(), 20);
+  snake.add_sensors(1, 0.001, joints.data(), 20);
+  CHECK(snake.counters().implausible_rates == 0);
+  CHECK(snake.sample_rate_hz() == Approx(1000.0));
+  // The smallest physics step, a frame each: 10 kHz, taken for a robot of few channels.
+  RobotAnalysis fine(2, 1, settings());
+  fine.add_sensors(0, 0.0, x, 2);
+  fine.add_sensors(1, 1e-4, x, 2);
+  CHECK(fine.counters().implausible_rates == 0);
+  CHECK(fine.sample_rate_hz() == Approx(10000.0));
+}
+
 TEST_CASE("RepeatsAreIgnoredGapsCountedRestartsStartAgain", "[monitor][analysis]") {
   RobotAnalysis a(1, 1, settings());
   const double v[1] = {0.5};

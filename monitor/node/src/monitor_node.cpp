@@ -705,7 +705,8 @@ class MonitorLoop {
     health_out_sample_.steps(c.sensor_frames);
     health_out_sample_.rate_hz(r.rate_hz);
     health_out_sample_.deadline_misses(0);
-    health_out_sample_.rejected_frames(c.size_mismatches + c.non_finite_models);
+    health_out_sample_.rejected_frames(c.size_mismatches + c.non_finite_models +
+                                       c.implausible_rates);
     char note[hk::REASON_MAX + 1];
     std::snprintf(note, sizeof note,
                   "missed %llu sensor and %llu motor frames; refused %llu bad names, %llu robots, "
@@ -794,6 +795,7 @@ class MonitorLoop {
                                  {"plant_restarts", c.plant_restarts},
                                  {"size_mismatches", c.size_mismatches},
                                  {"non_finite_models", c.non_finite_models},
+                                 {"implausible_rates", c.implausible_rates},
                                  {"foreign_frames", r.foreign_frames},
                                  {"invalid_frames", r.invalid_frames},
                                  {"invalid_health", r.invalid_health},

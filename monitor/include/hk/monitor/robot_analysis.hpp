@@ -12,6 +12,12 @@
 // plant restart: the spectra start again.
 // Preconditions: n = sensor count, m = motor count, both >= 1; samples of other sizes are refused
 // (the call returns false and counts a mismatch).
+// The sample rate comes from the wire (two frames' seq and simulated time), so it sizes the
+// spectra only within bounds: between kMinSampleRateHz and kMaxSampleRateHz (a plant's frames
+// span 1e-4 s steps, one frame each, to 0.05 s steps, 1000 per frame), and with at most
+// kMaxSpectrumSamples samples in the windows of all the robot's channels (a 10 s window of 128 +
+// 128 channels at 800 Hz; a 20-motor snake at 1 kHz holds 400000). Another rate is not used:
+// the spectra keep the rate they have, and the frame is counted (implausible_rates).
 
 #include <cstdint>
 #include <memory>
@@ -48,10 +54,14 @@ struct RobotCounters {
   std::uint64_t plant_restarts = 0;   // seq went back
   std::uint64_t size_mismatches = 0;
   std::uint64_t non_finite_models = 0;  // a ControllerState whose A held NaN or Inf (ignored)
+  std::uint64_t implausible_rates = 0;  // a sample rate out of bounds (the spectra kept theirs)
 };
 
 class RobotAnalysis {
  public:
+  static constexpr double kMinSampleRateHz = 0.01, kMaxSampleRateHz = 10000;
+  static constexpr double kMaxSpectrumSamples = 1 << 21;
+
   RobotAnalysis(int sensors, int motors, const AnalysisSettings& settings);
   const AnalysisSettings& settings() const { return settings_; }
 
@@ -86,6 +96,7 @@ class RobotAnalysis {
   static constexpr std::size_t kRecentFrames = 256;
 
  private:
+  bool plausible_rate(double rate_hz) const;
   void make_spectra(double rate_hz);
   bool push_all(std::vector<std::unique_ptr<ShortTimeFourier>>& stft, const double* v);
 

@@ -48,9 +48,8 @@ esac
 source "$root/deploy/lib.sh"
 hk_build hk-plant hk-controller hk-monitor
 
-out=out/demo
-rm -rf "$out"
-mkdir -p "$out"
+out=$root/out/demo
+hk_fresh_out "$out" || exit 2
 frames=$(( minutes * 60 * 50 ))
 domain=$(hk_pick_domain 150 199)
 echo "demo: $scenario for $minutes simulated minutes ($frames frames at 50 Hz), domain $domain, loopback only"

@@ -106,7 +106,7 @@ binaries=(hk-experiment hk-signatures)
 # --- a sweep over seeds (in process), or every scenario's ---
 sweep() {  # ID OUT: seeds seed_base .. with learning on and off; writes OUT/seeds.json
   local sid=$1 sout=$2 s control
-  rm -rf "$sout"
+  hk_fresh_out "$sout" || return 2
   mkdir -p "$sout/seeds"
   echo "experiment $sid: $seeds seeds from $seed_base, learning on and off, in process"
   for ((s = seed_base; s < seed_base + seeds; s++)); do
@@ -188,8 +188,7 @@ if [ -n "$replay" ] && [[ "$replay/" == "$(realpath -m -- "$out")/"* ]]; then
   echo "experiment.sh: --replay-motors $replay is inside --out $out, which the run empties" >&2
   exit 2
 fi
-rm -rf "$out"
-mkdir -p "$out"
+hk_fresh_out "$out" || exit 2
 resolved=$out/scenario.toml
 schedule_entries=$("$python" "$here/resolve_scenario.py" "$scenario" "$resolved" "${resolve_args[@]}") || exit 2
 description=$(scenario_value "$resolved" description)
@@ -264,6 +263,6 @@ status=0
   $([ "$figures" = 1 ] && echo --figures) || status=$?
 [ "$status" -le 1 ] || exit "$status"
 "$python" "$here/seed_report.py" annotate "$out/summary.json" "$resolved" \
-  "$([ "$offline" = 1 ] && echo in-process || echo distributed)"
+  "$([ "$offline" = 1 ] && echo in-process || echo distributed)" "$frames"
 echo "experiment $id: records and figures in $out/$robot/, summary $out/summary.json"
 exit $status

@@ -7,6 +7,7 @@
 #   domain=$(hk_pick_domain 100 199)       # a domain in [lo, hi] no running hk daemon uses
 #   hk_start "$out/plant.log" /dev/null "$bin/plant/hk-plant" --name r ...  # pid in $HK_STARTED
 #   hk_stop_all                             # SIGTERM to every started daemon, then wait
+#   hk_fresh_out "$out" || exit 2           # empty a run's output folder (or refuse to)
 #
 # hk_start installs hk_stop_all as the EXIT trap the first time.
 
@@ -20,6 +21,32 @@ hk_build() {
   "$root/deploy/install-deps.sh"
   cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
   cmake --build "$root/build" -j "$(nproc)" --target "$@" > /dev/null
+}
+
+# Empties DIR for a run's output and makes it again, marked as a run's (.hk-run-output). A DIR
+# given on the command line is deleted whole, so only one of these: a new or empty folder, one
+# marked by an earlier run, or one under the repository's out/. Never /, the home folder, the
+# repository or a folder holding it (checked on the resolved path, links followed). Prints the
+# reason and returns 1 otherwise.
+hk_fresh_out() {
+  local dir=$1 root real home
+  root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd -P)
+  real=$(realpath -m -- "$dir") || return 1
+  home=$(realpath -m -- "${HOME:-/root}")
+  if [ "$real" = / ] || [ "$real" = "$home" ] || [[ "$root/" == "$real/"* ]]; then
+    echo "refusing to empty $dir ($real): it is /, the home folder or holds the repository" >&2
+    return 1
+  fi
+  if [ -e "$real" ] && [ ! -d "$real" ]; then
+    echo "refusing to empty $dir: it is not a folder" >&2
+    return 1
+  fi
+  if [ -d "$real" ] && [ -n "$(ls -A -- "$real")" ] && [ ! -e "$real/.hk-run-output" ] &&
+     [[ "$real/" != "$root/out/"* ]]; then
+    echo "refusing to empty $dir: it holds files no run made (remove it yourself, or name a new folder)" >&2
+    return 1
+  fi
+  rm -rf -- "$real" && mkdir -p -- "$real" && : > "$real/.hk-run-output"
 }
 
 # A domain id in [lo, hi] that no running hk daemon was started with (--domain N), drawn at

@@ -28,14 +28,17 @@ churn=0
 warmup=""
 out=$root/out/soak
 build=1
+# A number from the command line is checked before any arithmetic sees it (bash evaluates a
+# variable's text there, command substitutions in subscripts included).
+whole() { [[ "$2" =~ ^[0-9]{1,7}$ ]] || { echo "soak.sh: $1 needs a whole number, not '$2'" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --minutes) seconds=$(( $2 * 60 )); shift 2 ;;
-    --seconds) seconds=$2; shift 2 ;;
-    --rate) rate=$2; shift 2 ;;
+    --minutes) whole --minutes "${2:-}"; seconds=$(( 10#$2 * 60 )); shift 2 ;;
+    --seconds) whole --seconds "${2:-}"; seconds=$((10#$2)); shift 2 ;;
+    --rate) rate=${2:-}; shift 2 ;;
     --load) load=1; shift ;;
-    --churn) churn=$2; shift 2 ;;
-    --warmup) warmup=$2; shift 2 ;;
+    --churn) whole --churn "${2:-}"; churn=$((10#$2)); shift 2 ;;
+    --warmup) whole --warmup "${2:-}"; warmup=$((10#$2)); shift 2 ;;
     --out) out=$2; shift 2 ;;
     --no-build) build=0; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -52,8 +55,7 @@ if [ "$load" = 1 ] && ! command -v stress-ng > /dev/null; then
   exit 2
 fi
 
-rm -rf "$out"
-mkdir -p "$out"
+hk_fresh_out "$out" || exit 2
 robot=soak
 domain=$(hk_pick_domain 200 229)
 ls /dev/shm | grep -E '^fastrtps_|^sem.fastrtps_|^fast_datasharing' | sort > "$out/shm_before.txt" || true

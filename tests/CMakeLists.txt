@@ -17,6 +17,7 @@ add_executable(hk_unit_tests
   common/tick_phase_test.cpp
   common/writer_partitions_test.cpp
   common/config_file_test.cpp
+  common/finite_validators_test.cpp
   common/handoff_queue_test.cpp
   common/reader_gate_test.cpp
   controller/parameter_table_test.cpp
@@ -35,7 +36,8 @@ add_executable(hk_unit_tests
   controller/frame_session_test.cpp)
 # White-box: the controller's private kernels and stages (controller/src) are tested directly.
 target_include_directories(hk_unit_tests PRIVATE . ${PROJECT_SOURCE_DIR}/controller/src)
-target_link_libraries(hk_unit_tests PRIVATE hk_controller hk_common Catch2::Catch2WithMain Threads::Threads)
+target_link_libraries(hk_unit_tests PRIVATE hk_controller hk_common CLI11::CLI11 Catch2::Catch2WithMain
+  Threads::Threads)
 catch_discover_tests(hk_unit_tests PROPERTIES LABELS unit)
 
 add_executable(hk_plant_tests
@@ -55,6 +57,7 @@ add_executable(hk_monitor_tests
   monitor/model_matrix_analysis_test.cpp
   monitor/robot_analysis_test.cpp
   monitor/sample_admission_test.cpp
+  monitor/record_table_test.cpp
   monitor/robot_records_test.cpp
   monitor/basin_figure_test.cpp
   monitor/experiment_signatures_test.cpp

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "hk/common/command_line.hpp"
+#include "hk/common/finite_validators.hpp"
 
 #include "bounds.h"
 #include "hk/common/atomic_file.hpp"
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
   std::string state_out;
   app.add_option("--motors", motors, "number of motor values m")
       ->required()
-      ->check(CLI::Range(1, static_cast<int>(hk::MOTORS_MAX)));
+      ->check(hk::common::FiniteRange(1, static_cast<int>(hk::MOTORS_MAX)));
   const hk::controller::ParameterFlags parameter_flags(app);
   app.add_option("--state-out", state_out,
                  "write the final C, h, A, b as JSON to this file (atomically)");

@@ -28,6 +28,7 @@
 #include "hk/common/command_line.hpp"
 #include "hk/common/config_file.hpp"
 #include "hk/common/dds_participant.hpp"
+#include "hk/common/finite_validators.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/robot_name.hpp"
 #include "hk/common/topic_names.hpp"
@@ -114,10 +115,12 @@ int main(int argc, char** argv) {
       ->required()
       ->check([](const std::string& s) { return hk::common::robot_name_problem(s); });
   app.add_option("--domain", domain, "DDS domain id")
-      ->check(CLI::Range(0, 232))
+      ->check(hk::common::FiniteRange(0, 232))
       ->capture_default_str();
   app.add_option("--profile", profile, hk::common::kProfileOptionHelp)->capture_default_str();
-  app.add_option("--timeout", timeout_s, "seconds to wait for the answer")->capture_default_str();
+  app.add_option("--timeout", timeout_s, "seconds to wait for the answer")
+      ->check(hk::common::FiniteRange(0.0, 3600.0))
+      ->capture_default_str();
   app.require_subcommand(1);
   app.fallthrough();  // --domain and the others also after the subcommand
   Action action = Action::kList;
@@ -132,7 +135,7 @@ int main(int argc, char** argv) {
   set->add_option("value", value_text, "new value (C and h: comma-separated, row-major)")
       ->required();
   set->add_option("--at-step", at_step, "apply at this controller step instead of at once")
-      ->check(CLI::NonNegativeNumber);
+      ->check(hk::common::FiniteNonNegative());
   app.add_subcommand("apply", "send a schedule file: one \"[@STEP] NAME VALUE\" a line")
       ->callback(chosen(Action::kApply))
       ->add_option("file", schedule, "the schedule")

@@ -21,11 +21,17 @@ distributed and the in-process run read the very same settings.
               are dropped); plant.N=V and monitor.N=V set a key of those tables. The daemons and
               hk-experiment check N and V as they check any key of the file.
 Also: [controller] state-every = 5 (an hk/state sample every 5 steps, what the signatures read)
-unless the file sets it. Prints the number of schedule entries kept. Exit 2 on a bad file or
-argument, with the reason.
+unless the file sets it. Prints the number of schedule entries kept. Exit 1 on a bad file or
+argument (2 on a malformed command line), with the reason.
+The file is input like any other: only the tables above and [[schedule]], each table only the
+keys of ALLOWED (the robot, its world, the learning, the analysis; never a daemon's path,
+profile, domain or endpoint, so neither a file nor --set can make a daemon write elsewhere or
+leave loopback), [experiment] signatures only the flags of SIGNATURE_FLAGS with whole numbers,
+and values that are numbers or plain words (free text in [experiment] is printable ASCII).
 """
 import argparse
 import json
+import math
 import random
 import re
 import sys
@@ -34,6 +40,22 @@ import tomllib
 NAME = re.compile(r"[A-Za-z][A-Za-z0-9_-]{0,30}")
 WORD = re.compile(r"[A-Za-z0-9_.+-]{0,64}")
 TABLES = ("plant", "controller", "monitor")
+# What a scenario (or --set) may say: the robot, its world, the controller's learning and the
+# monitor's analysis. The daemons' paths, profiles, domains, endpoints and priorities are the
+# script's: a scenario file is input like any other, and none of those may come from it.
+ALLOWED = {
+    "plant": {"robot", "sensors", "env", "step", "control-interval", "noise", "seed",
+              "shell-damping", "basin-curvature", "segments", "snake-axes", "snake-torque"},
+    "controller": {"eps-c", "eps-a", "damping", "reg", "clip-c", "clip-a", "noise", "c-init",
+                   "a-init", "init-random", "seed", "learn-controller", "learn-model",
+                   "state-every"},
+    "monitor": {"sensor-window", "sensor-hop", "motor-window", "motor-hop", "channel-names",
+                "max-hz", "basin-curvature", "rate"},
+}
+EXPERIMENT_KEYS = {"description", "frames", "signatures", "random-c", "random-c-entries",
+                   "replay-control", "frozen-control"}
+# hk-signatures' flags a scenario may hand it ([experiment] signatures), each with a whole number.
+SIGNATURE_FLAGS = {"--switch-step"}
 
 
 def refuse(message):
@@ -41,13 +63,15 @@ def refuse(message):
 
 
 def value_text(key, v, free_text=False):
-    if free_text and isinstance(v, str) and len(v) <= 200 and v.isprintable():
+    if free_text and isinstance(v, str) and len(v) <= 200 and v.isprintable() and v.isascii():
         return json.dumps(v)
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, int):
         return str(v)
     if isinstance(v, float):
+        if not math.isfinite(v):
+            refuse(f"{key}: {v!r} is not a finite number")
         return repr(v)
     if isinstance(v, str) and WORD.fullmatch(v):
         return f'"{v}"'
@@ -58,6 +82,13 @@ def value_text(key, v, free_text=False):
     if free_text and isinstance(v, list):
         return "[" + ", ".join(value_text(key, e, True) for e in v) + "]"
     refuse(f"{key}: {v!r} is not a number, a flag or a plain word")
+
+
+def allowed_key(where, table, key):
+    if not isinstance(key, str) or not NAME.fullmatch(key) or key not in ALLOWED[table]:
+        refuse(f"{where}: [{table}] {key!r} is not a key a scenario may set (the daemons' paths, "
+               f"profiles and endpoints are the script's); it may set "
+               f"{', '.join(sorted(ALLOWED[table]))}")
 
 
 def random_c(draw, entries, size, rng, scenario):
@@ -74,9 +105,12 @@ def random_c(draw, entries, size, rng, scenario):
 
 def number(text):
     try:
-        return int(text) if re.fullmatch(r"[-+]?[0-9]+", text) else float(text)
+        v = int(text) if re.fullmatch(r"[-+]?[0-9]+", text) else float(text)
     except ValueError:
         refuse(f"--set: '{text}' is not a number")
+    if isinstance(v, float) and not math.isfinite(v):
+        refuse(f"--set: '{text}' is not a finite number")
+    return v
 
 
 def main():
@@ -96,19 +130,39 @@ def main():
     except (OSError, tomllib.TOMLDecodeError) as e:
         refuse(f"{a.scenario}: {e}")
     experiment = doc.get("experiment", {})
+    unknown = set(doc) - set(TABLES) - {"experiment", "schedule"}
+    if unknown:
+        refuse(f"{a.scenario}: no table {sorted(unknown)[0]!r} (experiment, plant, controller, "
+               "monitor, schedule)")
+    for k in experiment:
+        if k not in EXPERIMENT_KEYS:
+            refuse(f"{a.scenario}: [experiment] {k!r} is not a key of a scenario "
+                   f"({', '.join(sorted(EXPERIMENT_KEYS))})")
     tables = {t: dict(doc.get(t, {})) for t in TABLES}
+    for t in TABLES:
+        for k in tables[t]:
+            allowed_key(a.scenario, t, k)
+    signatures = experiment.get("signatures", [])
+    if (not isinstance(signatures, list) or len(signatures) % 2 != 0
+            or not all(f in SIGNATURE_FLAGS and isinstance(v, str) and re.fullmatch(r"[0-9]{1,9}", v)
+                       for f, v in zip(signatures[::2], signatures[1::2]))):
+        refuse(f"{a.scenario}: [experiment] signatures is a list of flag and whole-number pairs, "
+               f"the flags {', '.join(sorted(SIGNATURE_FLAGS))}")
     schedule = [dict(e) for e in doc.get("schedule", [])]
     for e in schedule:
         if not isinstance(e.get("name"), str) or not NAME.fullmatch(e["name"]):
             refuse(f"{a.scenario}: a [[schedule]] entry without a parameter name: {e!r}")
     dropped = set()
+    overrides = []
     for s in a.sets:
         name, _, text = s.partition("=")
         table, _, key = name.rpartition(".")
         table = table or "controller"
         if table not in TABLES or not NAME.fullmatch(key) or not text:
             refuse(f"--set needs [TABLE.]NAME=NUMBER (TABLE plant, controller or monitor), not '{s}'")
+        allowed_key("--set", table, key.replace("_", "-"))
         tables[table][key.replace("_", "-")] = number(text)
+        overrides.append(f"{table}.{key.replace('_', '-')}={number(text)!r}")
         if table == "controller":
             dropped.add(key.replace("-", "_"))
     if a.control == "off":
@@ -137,6 +191,7 @@ def main():
     lines = ["# Resolved by deploy/experiments/resolve_scenario.py from " + a.scenario.split("/")[-1],
              f"# seed {a.seed if a.seed is not None else 'of the file'}, control {a.control}", ""]
     experiment["run-seed"] = a.seed if a.seed is not None else -1
+    experiment["overrides"] = sorted(overrides)  # what --set changed: the run is not the file's
     experiment["control"] = a.control if a.freeze_at is None else "frozen"
     if a.freeze_at is not None:
         experiment["frozen-at-step"] = a.freeze_at

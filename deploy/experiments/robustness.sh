@@ -44,7 +44,8 @@ print(tomllib.load(open(sys.argv[1], "rb")).get(sys.argv[2], {}).get(sys.argv[3]
 times() { "$python" -c 'import sys; print("%g" % (float(sys.argv[1]) * float(sys.argv[2])))' "$1" "$2"; }
 
 bash "$root/deploy/experiment.sh" --list > /dev/null   # the scenarios parse
-[ "$build" = 0 ] || (source "$root/deploy/lib.sh" && hk_build hk-experiment hk-signatures)
+source "$root/deploy/lib.sh"
+[ "$build" = 0 ] || hk_build hk-experiment hk-signatures
 out=$root/out/experiments/robustness
 mkdir -p "$out"
 status=0
@@ -66,9 +67,11 @@ json.dump({"order": int(sys.argv[2]), "variant": sys.argv[3], "description": sys
 for f in "$root"/deploy/scenarios/*.toml; do
   id=$(basename "$f" .toml)
   [ -z "$only" ] || [ "$only" = "$id" ] || continue
-  rm -rf "${out:?}/$id"
+  hk_fresh_out "$out/$id" || exit 2
   eps_c=$(value "$f" controller eps-c 0.1)
   frames=$(value "$f" experiment frames 0)
+  # From the file: checked before any arithmetic sees it (bash evaluates a variable's text there).
+  whole "$id: [experiment] frames" "$frames"
   robot=$(value "$f" plant robot sphere)
   env=$(value "$f" plant env flat)
   variant "$id" default "the scenario as it is"

@@ -2,8 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """The experiments' verdicts over seeds (deploy/experiment.sh).
 
-  seed_report.py annotate SUMMARY RESOLVED RUNNER   adds "seed", "control" and "runner" to one
-                                                    run's summary.json
+  seed_report.py annotate SUMMARY RESOLVED RUNNER FRAMES
+                                                    adds "seed", "control", "runner", "overrides"
+                                                    (its --set changes) and "frames" to one run's
+                                                    summary.json
   seed_report.py seeds ID DIR OUT                   DIR/S-on/ and DIR/S-off/summary.json of every
                                                     seed S -> OUT (seeds.json); prints a table;
                                                     exit 0 when the experiment holds and its
@@ -21,7 +23,7 @@
                                                     OUT (robustness.md); with README, also its
                                                     <!-- robustness:begin --> ... :end --> block
 
-seeds.json: {"id", "n", "seeds", "holds_count", "holds", "off_holds_count", "control_fails",
+seeds.json: {"id", "n", "seeds", "frames", "overrides", "holds_count", "holds", "off_holds_count", "control_fails",
 "signatures": [{"name", "threshold", "comparison", "values", "median", "holds_count",
 "off_values", "off_median", "off_holds_count", "meaning"}]}. A seed holds when every signature
 holds in it; the experiment holds when at least 80 % of its seeds do (4 of 5); the control fails
@@ -36,7 +38,9 @@ threshold (hk-signatures' "measures", the snakes) also "measures": [{"name", "me
 motors sent again with learning off, each motor shifted by j/m of the run; the snakes) every
 signature and measure also has "replay_values" and "replay_median", the signatures
 "replay_holds_count", and the report "replay_holds_count" (seeds holding whole): reported beside
-the control, not counted in control_fails.
+the control, not counted in control_fails. Every run of a sweep must have the same signatures,
+--set changes and length, each value a finite number (else exit 2). The report takes only sweeps
+of a scenario as its file says (no --set, its frames) from the scenario's own folder.
 """
 import glob
 import json
@@ -55,13 +59,16 @@ def load(path):
         return json.load(f)
 
 
-def annotate(summary, resolved, runner):
+def annotate(summary, resolved, runner, frames):
     s = load(summary)
     with open(resolved, "rb") as f:
         e = tomllib.load(f).get("experiment", {})
     s["seed"] = e.get("run-seed", -1)
     s["control"] = e.get("control", "on")
     s["runner"] = runner
+    # What makes the run another than the scenario file's: its --set changes and its length.
+    s["overrides"] = e.get("overrides", [])
+    s["frames"] = int(frames)
     with open(summary + ".tmp", "w") as f:
         json.dump(s, f, indent=2)
         f.write("\n")
@@ -111,6 +118,25 @@ def value_of(summary, name):
     return next(g["value"] for g in summary["signatures"] if g["name"] == name)
 
 
+def same_runs(eid, first, runs, overrides=True):
+    """Every run has the first's signatures and measures, in order, each with a number, and (with
+    `overrides`) the same --set changes and length: one experiment, not a mix."""
+    def names(r, key):
+        return [g.get("name") for g in r.get(key, [])]
+    for r in runs:
+        numbers = all(isinstance(g.get("value"), (int, float)) and not isinstance(g["value"], bool)
+                      and math.isfinite(g["value"])
+                      for key in ("signatures", "measures") for g in r.get(key, []))
+        if (names(r, "signatures") != names(first, "signatures")
+                or names(r, "measures") != names(first, "measures") or not numbers
+                or (overrides and (r.get("overrides", []) != first.get("overrides", [])
+                                   or r.get("frames") != first.get("frames")))):
+            print(f"seed_report: {eid}: the runs are not of one experiment (their signatures, "
+                  f"--set changes or lengths differ, or a value is not a finite number)",
+                  file=sys.stderr)
+            sys.exit(2)
+
+
 def seeds(eid, folder, out):
     runs = {}
     for path in glob.glob(os.path.join(folder, "*-on")) + glob.glob(os.path.join(folder, "*-off")):
@@ -127,6 +153,7 @@ def seeds(eid, folder, out):
     on = [load(os.path.join(runs[s]["on"], "summary.json")) for s in order]
     off = [load(os.path.join(runs[s]["off"], "summary.json")) for s in order]
     n = len(order)
+    same_runs(eid, on[0], on + off)
     signatures = []
     for i, g in enumerate(on[0]["signatures"]):
         values = [r["signatures"][i]["value"] for r in on]
@@ -140,7 +167,8 @@ def seeds(eid, folder, out):
             "off_holds_count": sum(r["signatures"][i]["holds"] for r in off)})
     holds_count = sum(r["holds"] for r in on)
     off_holds_count = sum(r["holds"] for r in off)
-    report = {"id": eid, "n": n, "seeds": order, "holds_count": holds_count,
+    report = {"id": eid, "n": n, "seeds": order, "frames": on[0].get("frames", 0),
+              "overrides": on[0].get("overrides", []), "holds_count": holds_count,
               "holds": holds_count >= math.ceil(HOLD_SHARE * n),
               "off_holds_count": off_holds_count, "control_fails": off_holds_count == 0,
               "signatures": signatures}
@@ -162,12 +190,7 @@ def seeds(eid, folder, out):
                   file=sys.stderr)
             sys.exit(2)
         replay = [load(p) for p in replay_dirs]
-        for r in replay:
-            if ([g["name"] for g in r["signatures"]] != [g["name"] for g in signatures] or
-                    [g["name"] for g in r.get("measures", [])] != [g["name"] for g in measures]):
-                print(f"seed_report: {eid}: a babbling run's signatures are not the runs'",
-                      file=sys.stderr)
-                sys.exit(2)
+        same_runs(eid, on[0], replay, overrides=False)
         for i, g in enumerate(signatures):
             g["replay_values"] = [r["signatures"][i]["value"] for r in replay]
             g["replay_median"] = statistics.median(g["replay_values"])
@@ -219,8 +242,19 @@ def report(folder, out, readme=None):
              f"{HOLD_SHARE:.0%} of its seeds do. Values: median [min, max] over seeds.", "",
              "| experiment | seeds | holds (on) | holds (off) | verdict |", "|---|---|---|---|---|"]
     detail = []
+    scenarios = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenarios")
     for path in sorted(glob.glob(os.path.join(folder, "*", "seeds.json"))):
         r = load(path)
+        # Only a sweep of a scenario as its file says, in the scenario's own folder: a sweep with
+        # --set changes, another length or another --out is not the experiment's.
+        eid = os.path.basename(os.path.dirname(path))
+        scenario = os.path.join(scenarios, f"{eid}.toml")
+        if (r.get("id") != eid or not re.fullmatch(r"[A-Za-z0-9_-]{1,31}", eid)
+                or not os.path.isfile(scenario) or r.get("overrides", []) != []
+                or r.get("frames") != tomllib.load(open(scenario, "rb")).get("experiment", {}).get("frames")):
+            print(f"report: {path} left out: not a sweep of scenario {eid!r} as its file says "
+                  f"(--set {r.get('overrides')}, frames {r.get('frames')})", file=sys.stderr)
+            continue
         verdict = "holds, control fails" if r["holds"] and r["control_fails"] else (
             "holds, but the control holds too" if r["holds"] else "does not hold")
         lines.append(f"| {r['id']} | {r['n']} | {r['holds_count']}/{r['n']} | "
@@ -305,7 +339,7 @@ def robustness(folder, out, readme=None):
 
 
 def main():
-    if len(sys.argv) == 5 and sys.argv[1] == "annotate":
+    if len(sys.argv) == 6 and sys.argv[1] == "annotate":
         annotate(*sys.argv[2:])
     elif len(sys.argv) == 5 and sys.argv[1] == "seeds":
         seeds(*sys.argv[2:])

@@ -15,6 +15,7 @@
 #include "hk/common/daemon_log.hpp"
 #include "hk/common/daemon_options.hpp"
 #include "hk/common/dds_participant.hpp"
+#include "hk/common/finite_validators.hpp"
 #include "hk/common/robot_name.hpp"
 #include "hk/common/shutdown_signal.hpp"
 #include "hk/dashboard/listen_address.hpp"
@@ -38,27 +39,27 @@ int main(int argc, char** argv) {
   app.add_option("--max-robots", o.max_robots,
                  "track at most this many robots; samples of further robots are refused and "
                  "counted")
-      ->check(CLI::Range(1, 1000))
+      ->check(hk::common::FiniteRange(1, 1000))
       ->capture_default_str();
   app.add_option("--out", o.out, "directory of the records and figures (one folder per robot)")
       ->capture_default_str();
   hk::node::add_analysis_flags(app, o.analysis, o.max_hz);
   app.add_option("--figures-every", o.figures_every_s,
                  "render the figures every this many seconds while running (0: only at exit)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(hk::common::FiniteNonNegative())
       ->capture_default_str();
   app.add_flag("--no-figures", o.no_figures, "write no PNG figures (CSV logs only)");
   hk::common::add_word_option(app, "--view", o.view, hk::node::view_mode_words(),
                               "live view: auto (refreshed in place on a terminal, plain lines "
                               "otherwise), live, lines, none");
   app.add_option("--view-every", o.view_every_s, "seconds between view updates and reports")
-      ->check(CLI::Range(0.05, 3600.0))
+      ->check(hk::common::FiniteRange(0.05, 3600.0))
       ->capture_default_str();
   app.add_option("--duration", o.duration_s, "stop after this many seconds (0: run until a signal)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(hk::common::FiniteNonNegative());
   app.add_option("--idle-exit", o.idle_exit_s,
                  "stop this many seconds after the last sample, once a robot was seen (0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(hk::common::FiniteNonNegative());
   o.http_root = HK_DASHBOARD_WEB_DIR;
   auto* http =
       app.add_option("--http", o.http,
@@ -84,13 +85,13 @@ int main(int argc, char** argv) {
       ->needs(http);
   app.add_option("--foxglove-max-hz", o.foxglove_max_hz,
                  "messages a second per Foxglove channel at most; a faster topic is thinned")
-      ->check(CLI::Range(1.0, 10000.0))
+      ->check(hk::common::FiniteRange(1.0, 10000.0))
       ->capture_default_str()
       ->needs(http);
   app.add_option("--basin-curvature", o.basin_curvature,
                  "the robots run in hk-plant's basin of this curvature (its --basin-curvature, "
                  "1/m; rim at r = 5 m): the dashboard draws its contours on the path. 0: flat")
-      ->check(CLI::Range(0.0, 0.12))
+      ->check(hk::common::FiniteRange(0.0, 0.12))
       ->capture_default_str()
       ->needs(http);
   app.add_option("--http-token", o.http_token_file,
@@ -100,11 +101,11 @@ int main(int argc, char** argv) {
       ->needs(http);
   app.add_option("--http-root", o.http_root, "the dashboard page's files")->capture_default_str();
   app.add_option("--http-every", o.http_every_s, "seconds between the dashboard's frames")
-      ->check(CLI::Range(0.02, 10.0))
+      ->check(hk::common::FiniteRange(0.02, 10.0))
       ->capture_default_str();
   app.add_option("--http-max-clients", o.http_max_clients,
                  "dashboard clients at once; further ones are refused (503) and counted")
-      ->check(CLI::Range(1, 64))
+      ->check(hk::common::FiniteRange(1, 64))
       ->capture_default_str();
   if (const int status = cli.parse(argc, argv); status >= 0) return status;
   const hk::common::DaemonOptions& daemon = cli.options();

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include "bounds.h"
 #include "hk/common/command_line.hpp"
+#include "hk/common/finite_validators.hpp"
 
 #include "hk/common/atomic_file.hpp"
 #include "hk/monitor/basin_figure.hpp"
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
                  "plant's --snake-axes): neighbouring joints' same axis are this many sensors "
                  "apart")
       ->capture_default_str()
-      ->check(CLI::Range(1, 2));
+      ->check(hk::common::FiniteRange(1, 2));
   bool figures = false;
   app.add_flag("--figures", figures,
                "sphere-axis-basin: also draw Fig. 5 (det A above the sensor spectra, the "
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
                  "measured over those times")
       ->delimiter(',')
       ->expected(2)
-      ->check(CLI::Range(0.0, 1e7));
+      ->check(hk::common::FiniteRange(0.0, 1e7));
   if (const int status = hk::common::parse_flags(app, argc, argv); status >= 0) return status;
   if (!frozen.empty()) {
     if (!std::isfinite(frozen[0]) || !std::isfinite(frozen[1]) || !(frozen[1] > frozen[0])) {

@@ -76,6 +76,29 @@ sed 's/^random-c-entries = .*/random-c-entries = "rows"/' \
   "$tmp/bad-entries.out" --seed 1 > /dev/null 2>&1
 [ $? = 1 ] && [ ! -e "$tmp/bad-entries.out" ] &&
   pass "an unknown random-c-entries is refused" || fail "random-c-entries = rows" bad-entries
+# A scenario file is input like any other: only the keys that shape the experiment, never a
+# daemon's path, profile or endpoint, and no key that writes another line into the resolved file.
+base=$src/deploy/scenarios/wheeled-wandering.toml
+hostile() {  # NAME WHAT: $tmp/NAME.toml must be refused, and nothing resolved
+  "$python" "$src/deploy/experiments/resolve_scenario.py" "$tmp/$1.toml" "$tmp/$1.out" \
+    "${@:3}" > "$tmp/$1.log" 2>&1
+  [ $? = 1 ] && [ ! -e "$tmp/$1.out" ] && pass "a scenario with $2 is refused" || fail "$2" "$1"
+}
+{ cat "$base"; printf '\n'; } > "$tmp/clean.toml"
+sed 's/^\[controller\]$/[controller]\nrecord-motors = "README.md"/' "$base" > "$tmp/record-path.toml"
+hostile record-path "a daemon's file path ([controller] record-motors)"
+sed 's/^\[monitor\]$/[monitor]\nprofile = "lan"/' "$base" > "$tmp/profile.toml"
+hostile profile "a DDS profile ([monitor] profile)"
+sed 's/^\[controller\]$/[controller]\n"eps-c = 0.1\\nrecord-motors = \\"x\\"\\n#" = 1/' "$base" \
+  > "$tmp/key-lines.toml"
+hostile key-lines "a key that writes more lines"
+sed 's/^signatures = .*/signatures = ["--figures"]/' "$base" > "$tmp/signature-flag.toml"
+hostile signature-flag "an hk-signatures flag it may not pass"
+{ cat "$base"; printf '\n[security]\nidentity = "x"\n'; } > "$tmp/other-table.toml"
+hostile other-table "a table of no scenario"
+sed 's/^description = .*/description = "\xf0\x9f\x98\x80"/' "$base" > "$tmp/emoji.toml"
+hostile emoji "a description the resolved file could not carry"
+hostile clean "--set of a daemon's file (plant.stats-json)" --set plant.stats-json=5
 timeout 60 bash "$src/deploy/experiment.sh" wheeled-wandering --offline --no-build --no-figures \
   --seed 43 --frames 7000 --out "$tmp/other-seed" > "$tmp/other-seed.log" 2>&1
 ! cmp -s "$tmp/other-seed/wheeled-wandering/sensors.csv" \

@@ -131,9 +131,21 @@ bash "$src/deploy/experiment.sh" wheeled-deprivation --offline --no-build --set 
 [ $? = 2 ] && pass "--set takes NAME=NUMBER only" || fail "--set with a shell word" wheeled-deprivation
 bash "$src/deploy/experiment.sh" wheeled-deprivation --offline --no-build --no-figures \
   --set eps_x=1 --out "$tmp/bad-set" > "$tmp/bad-set.log" 2>&1
-[ $? = 1 ] && grep -q "eps-x" "$tmp/bad-set.log" &&
-  pass "--set of a name the controller does not know is refused by its flags" ||
+[ $? = 2 ] && grep -q "'eps-x' is not a key a scenario may set" "$tmp/bad-set.log" &&
+  pass "--set of a name the controller does not know is refused" ||
   fail "--set eps_x" bad-set
+# --out is emptied whole: never the repository or a folder holding it, nor one no run made.
+mkdir -p "$tmp/not-a-run" && echo keep > "$tmp/not-a-run/notes.txt"
+bash "$src/deploy/experiment.sh" wheeled-wandering --offline --no-build --no-figures \
+  --out "$tmp/not-a-run" > "$tmp/not-a-run.log" 2>&1
+[ $? = 2 ] && [ "$(cat "$tmp/not-a-run/notes.txt")" = keep ] &&
+  pass "--out a folder no run made is refused, its files kept" || fail "--out not-a-run" not-a-run
+# (On a copy of the scripts, whose repository is the copy: were the check broken, the copy goes.)
+mkdir -p "$tmp/copy" && cp -r "$src/deploy" "$tmp/copy/"
+bash "$tmp/copy/deploy/experiment.sh" wheeled-wandering --offline --no-build --no-figures \
+  --out "$tmp/copy/deploy/.." > "$tmp/out-repo.log" 2>&1
+[ $? = 2 ] && [ -f "$tmp/copy/deploy/experiment.sh" ] && grep -q "holds the repository" "$tmp/out-repo.log" &&
+  pass "--out the repository is refused" || fail "--out the repository" out-repo
 bash "$src/deploy/experiment.sh" sphere-axis-basin --offline --no-build --freeze-at 100 > /dev/null 2>&1
 [ $? = 2 ] && pass "--freeze-at needs --frozen-episode" || fail "--freeze-at alone" sphere-axis-basin
 bash "$src/deploy/experiment.sh" sphere-axis-basin --seeds 2 --no-build --freeze-at 100 \

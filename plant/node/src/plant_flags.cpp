@@ -4,6 +4,7 @@
 #include <string>
 
 #include "hk/common/command_line.hpp"
+#include "hk/common/finite_validators.hpp"
 
 namespace hk::node {
 
@@ -22,56 +23,56 @@ void add_plant_flags(CLI::App& app, PlantFlags& w, PlantNodeConfig& c) {
   hk::common::add_word_option(app, "--env", w.plant.environment, hk::plant::environment_words(),
                               "flat ground or the paraboloid basin");
   app.add_option("--step", w.plant.step_s, "physics step in seconds")
-      ->check(CLI::Range(1e-4, 0.05))
+      ->check(hk::common::FiniteRange(1e-4, 0.05))
       ->capture_default_str();
   app.add_option("--control-interval", c.control_interval,
                  "physics steps per sensor frame (2 with a 0.01 s step: 50 Hz, the paper's rate)")
-      ->check(CLI::Range(1, 1000))
+      ->check(hk::common::FiniteRange(1, 1000))
       ->capture_default_str();
   app.add_option("--noise", w.plant.sensor_noise, "amplitude of uniform sensor noise U(-a, a)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(hk::common::FiniteRange(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--seed", w.plant.seed, "seed of the sensor noise")->capture_default_str();
   app.add_option("--shell-damping", w.plant.shell_damping_Nms,
                  "sphere: the shell's rolling damping torque -c omega, c in N m s (ours: the "
                  "paper gives none)")
-      ->check(CLI::Range(0.0, 10.0))
+      ->check(hk::common::FiniteRange(0.0, 10.0))
       ->capture_default_str();
   app.add_option("--basin-curvature", w.plant.basin_curvature,
                  "basin: k of the bowl z = k r^2 (1/m; rim at r = 5 m; ours: the paper gives none)")
-      ->check(CLI::Range(0.01, 0.12))
+      ->check(hk::common::FiniteRange(0.01, 0.12))
       ->capture_default_str();
   app.add_option("--segments", w.plant.snake_segments, "snake: segments (joints: one fewer)")
-      ->check(CLI::Range(3, 21))
+      ->check(hk::common::FiniteRange(3, 21))
       ->capture_default_str();
   app.add_option("--snake-axes", w.plant.snake_axes,
                  "snake: axes per joint: 1 (bends in the ground's plane) or 2 (also lifts)")
-      ->check(CLI::Range(1, 2))
+      ->check(hk::common::FiniteRange(1, 2))
       ->capture_default_str();
   app.add_option("--snake-torque", w.plant.snake_torque_Nm,
                  "snake: a servo's largest torque in N m (ours: the paper gives none)")
-      ->check(CLI::Range(0.1, 10.0))
+      ->check(hk::common::FiniteRange(0.1, 10.0))
       ->capture_default_str();
   app.add_option("--motor-deadline", c.motor_deadline_s,
                  "realtime: seconds without a motor frame before the safe state (0: five "
                  "control periods)")
-      ->check(CLI::Range(0.0, 60.0))
+      ->check(hk::common::FiniteRange(0.0, 60.0))
       ->capture_default_str();
   app.add_option("--resend", c.resend_s,
                  "lockstep: seconds before an unanswered sensor frame is sent again")
-      ->check(CLI::Range(0.001, 10.0))
+      ->check(hk::common::FiniteRange(0.001, 10.0))
       ->capture_default_str();
   app.add_option(
          "--answer-timeout", c.answer_timeout_s,
          "lockstep: give up (exit 1, naming the robot's missing controller) after this many "
          "seconds without the answer to a frame (0: wait for ever)")
-      ->check(CLI::Range(0.0, 86400.0))
+      ->check(hk::common::FiniteRange(0.0, 86400.0))
       ->capture_default_str();
   app.add_option("--frames", c.frames, "stop after this many sensor frames (0: run until a signal)")
       ->capture_default_str();
   app.add_option("--wait-readers-timeout", c.wait_readers_timeout_s,
                  "give up waiting for --wait-readers after this many seconds (exit 1)")
-      ->check(CLI::PositiveNumber)
+      ->check(hk::common::FinitePositive())
       ->capture_default_str();
 }
 

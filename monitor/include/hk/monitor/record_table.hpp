@@ -4,6 +4,7 @@
 // names, then rows of numbers; blank lines (the spectrogram block separators) are skipped.
 
 #include <cstddef>
+#include <cstdint>
 #include <istream>
 #include <map>
 #include <string>
@@ -15,8 +16,15 @@ class RecordTable {
  public:
   // The most columns a header may name (state.csv of 20 x 20 matrices has about 850).
   static constexpr std::size_t kMaxColumns = 4096;
+  // The longest line (4096 columns of 20 characters and more), and the largest file load()
+  // reads (an hour's pose.csv at 50 Hz is about 30 MB; a 20-motor snake's state.csv at 1 kHz for
+  // ten minutes about 1 GB).
+  static constexpr std::size_t kMaxLineBytes = 1 << 20;
+  static constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{2} << 30;
   // Throws std::runtime_error naming the file and line on a missing file, a ragged row or text,
-  // or more than kMaxColumns names. Memory: about 8 bytes a number read.
+  // a value that is not finite (the records hold finite numbers only), a line over
+  // kMaxLineBytes, a file over kMaxFileBytes, or more than kMaxColumns names. Memory: about 8
+  // bytes a number read.
   static RecordTable load(const std::string& path);
   // The same from a stream; `name` names it in errors (fuzzed: tests/fuzz/record_table_fuzz.cpp).
   static RecordTable parse(std::istream& in, const std::string& name);

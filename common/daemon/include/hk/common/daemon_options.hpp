@@ -16,6 +16,7 @@
 #include "hk/common/command_line.hpp"
 #include "hk/common/daemon_log.hpp"
 #include "hk/common/dds_participant.hpp"
+#include "hk/common/finite_validators.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
 #include "hk/common/robot_name.hpp"
 #include "hk/common/robot_roster.hpp"
@@ -105,10 +106,11 @@ inline void add_daemon_flags(CLI::App& app, DaemonOptions& o, unsigned flags,
                  "realtime: ask for SCHED_FIFO and locked memory (says whether it got them)");
   }
   if ((flags & kWaitReaders) != 0) {
-    app.add_option("--wait-readers", o.wait_readers, help.wait_readers)->check(CLI::Range(0, 64));
+    app.add_option("--wait-readers", o.wait_readers, help.wait_readers)
+        ->check(hk::common::FiniteRange(0, 64));
   }
   app.add_option("--domain", o.domain, "DDS domain id")
-      ->check(CLI::Range(0, 232))
+      ->check(hk::common::FiniteRange(0, 232))
       ->capture_default_str();
   app.add_option("--profile", o.profile, kProfileOptionHelp)->capture_default_str();
   app.add_option("--stats-json", o.stats_json, help.stats_json);

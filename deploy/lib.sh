@@ -25,7 +25,8 @@ hk_build() {
 
 # Empties DIR for a run's output and makes it again, marked as a run's (.hk-run-output). A DIR
 # given on the command line is deleted whole, so only one of these: a new or empty folder, one
-# marked by an earlier run, or one under the repository's out/. Never /, the home folder, the
+# marked by an earlier run of this user (the mark and the folder ours, the folder not writable by
+# others), or one strictly under the repository's out/. Never /, the home folder, the
 # repository or a folder holding it (checked on the resolved path, links followed). Prints the
 # reason and returns 1 otherwise.
 hk_fresh_out() {
@@ -41,8 +42,11 @@ hk_fresh_out() {
     echo "refusing to empty $dir: it is not a folder" >&2
     return 1
   fi
-  if [ -d "$real" ] && [ -n "$(ls -A -- "$real")" ] && [ ! -e "$real/.hk-run-output" ] &&
-     [[ "$real/" != "$root/out/"* ]]; then
+  # A run's: the mark is ours (our user's, in a folder others cannot write), or it is strictly
+  # under out/ (not out/ itself, which holds every earlier run).
+  if [ -d "$real" ] && [ -n "$(ls -A -- "$real")" ] &&
+     ! { [ -O "$real/.hk-run-output" ] && [ -O "$real" ] && [ -z "$(find "$real" -maxdepth 0 -perm -o+w)" ]; } &&
+     [[ "$real" != "$root/out/"?* ]]; then
     echo "refusing to empty $dir: it holds files no run made (remove it yourself, or name a new folder)" >&2
     return 1
   fi

@@ -68,6 +68,8 @@ def value_text(key, v, free_text=False):
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, int):
+        if abs(v) > 2**63 - 1:
+            refuse(f"{key}: {v} is out of range")
         return str(v)
     if isinstance(v, float):
         if not math.isfinite(v):
@@ -127,9 +129,17 @@ def main():
     try:
         with open(a.scenario, "rb") as f:
             doc = tomllib.load(f)
-    except (OSError, tomllib.TOMLDecodeError) as e:
+    except (OSError, ValueError) as e:  # TOMLDecodeError is a ValueError, as is a 5000-digit int
         refuse(f"{a.scenario}: {e}")
     experiment = doc.get("experiment", {})
+    if not isinstance(experiment, dict) or not all(isinstance(doc.get(t, {}), dict) for t in TABLES):
+        refuse(f"{a.scenario}: [experiment], [plant], [controller] and [monitor] are tables")
+    if not isinstance(doc.get("schedule", []), list) or not all(
+            isinstance(e, dict) for e in doc.get("schedule", [])):
+        refuse(f"{a.scenario}: [[schedule]] is a list of tables")
+    frames = experiment.get("frames", 1)
+    if isinstance(frames, bool) or not isinstance(frames, int) or not 1 <= frames <= 10**9:
+        refuse(f"{a.scenario}: [experiment] frames is a whole number from 1 to 1e9, not {frames!r}")
     unknown = set(doc) - set(TABLES) - {"experiment", "schedule"}
     if unknown:
         refuse(f"{a.scenario}: no table {sorted(unknown)[0]!r} (experiment, plant, controller, "
@@ -152,6 +162,9 @@ def main():
     for e in schedule:
         if not isinstance(e.get("name"), str) or not NAME.fullmatch(e["name"]):
             refuse(f"{a.scenario}: a [[schedule]] entry without a parameter name: {e!r}")
+        step = e.get("step", 0)
+        if isinstance(step, bool) or not isinstance(step, int) or not 0 <= step <= 10**12:
+            refuse(f"{a.scenario}: a [[schedule]] entry's step is a whole number, not {step!r}")
     dropped = set()
     overrides = []
     for s in a.sets:
@@ -180,7 +193,8 @@ def main():
         draw = experiment.get("random-c")
         if draw is not None:
             if (not isinstance(draw, list) or len(draw) != 2
-                    or not all(isinstance(v, (int, float)) for v in draw)):
+                    or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                               and math.isfinite(v) for v in draw)):
                 refuse(f"{a.scenario}: [experiment] random-c is [BASE, LAMBDA]")
             entries = experiment.get("random-c-entries", "all")
             if entries not in ("all", "diagonal"):

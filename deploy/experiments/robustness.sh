@@ -96,7 +96,7 @@ for f in "$root"/deploy/scenarios/*.toml; do
   fi
   [ "$robot" = sphere ] || continue
   variant "$id" 100-hz "controlled at 100 Hz for the same time" \
-    --set plant.control-interval=1 --frames "$((frames * 2))"
+    --set plant.control-interval=1 --frames "$((10#$frames * 2))"
   damping=$(value "$f" plant shell-damping 0.3)
   variant "$id" damping-half "shell damping $(times "$damping" 0.5) N m s" \
     --set "plant.shell-damping=$(times "$damping" 0.5)"

@@ -55,8 +55,12 @@ HOLD_SHARE = 0.8
 
 
 def load(path):
-    with open(path) as f:
-        return json.load(f)
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        print(f"seed_report: {path}: {e}", file=sys.stderr)
+        sys.exit(2)
 
 
 def annotate(summary, resolved, runner, frames):
@@ -230,6 +234,57 @@ def seeds(eid, folder, out):
     sys.exit(0 if report["holds"] and report["control_fails"] else 1)
 
 
+NAME_TEXT = re.compile(r"[A-Za-z0-9_]{1,64}")
+COMPARISONS = ("value > threshold", "value < threshold")
+
+
+def well_formed(r):
+    """A seeds.json whose every field the report writes is what seeds() writes: whole numbers,
+    finite numbers, names, one of two comparisons. Nothing else reaches README.md."""
+    def count(v):
+        return isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= 10**9
+
+    def number(v):
+        return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+    def numbers(v, n):
+        return isinstance(v, list) and len(v) == n and all(number(e) for e in v)
+
+    if not isinstance(r, dict) or not count(r.get("n")) or r["n"] < 1:
+        return False
+    n = r["n"]
+    if not (isinstance(r.get("seeds"), list) and len(r["seeds"]) == n
+            and all(count(v) for v in r["seeds"])
+            and all(count(r.get(k)) for k in ("holds_count", "off_holds_count"))
+            and isinstance(r.get("holds"), bool) and isinstance(r.get("control_fails"), bool)
+            and isinstance(r.get("signatures"), list) and isinstance(r.get("measures", []), list)):
+        return False
+    babbling = "replay_holds_count" in r
+    if babbling and not count(r["replay_holds_count"]):
+        return False
+    for g in r["signatures"] + r.get("measures", []):
+        is_signature = "threshold" in g if isinstance(g, dict) else False
+        if not (isinstance(g, dict) and isinstance(g.get("name"), str)
+                and NAME_TEXT.fullmatch(g["name"]) and numbers(g.get("values"), n)
+                and numbers(g.get("off_values"), n)
+                and (not babbling or numbers(g.get("replay_values"), n))):
+            return False
+        if is_signature and not (number(g["threshold"]) and g.get("comparison") in COMPARISONS
+                                 and count(g.get("holds_count")) and count(g.get("off_holds_count"))
+                                 and (not babbling or count(g.get("replay_holds_count")))):
+            return False
+    if r["signatures"] and not all("threshold" in g for g in r["signatures"]):
+        return False
+    z = r.get("frozen")
+    if z is not None and not (isinstance(z, dict) and isinstance(z.get("seeds"), list)
+                              and all(count(v) for v in z["seeds"])
+                              and numbers(z.get("recovery_frozen"), len(z["seeds"]))
+                              and numbers(z.get("recovery_on"), len(z["seeds"]))
+                              and count(z.get("telling_count")) and count(z.get("recovers_count"))):
+        return False
+    return True
+
+
 def spread(values):
     return f"{statistics.median(values):.3g} [{min(values):.3g}, {max(values):.3g}]"
 
@@ -245,6 +300,9 @@ def report(folder, out, readme=None):
     scenarios = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenarios")
     for path in sorted(glob.glob(os.path.join(folder, "*", "seeds.json"))):
         r = load(path)
+        if not well_formed(r):
+            print(f"seed_report: {path} is not a seeds.json this script wrote", file=sys.stderr)
+            sys.exit(2)
         # Only a sweep of a scenario as its file says, in the scenario's own folder: a sweep with
         # --set changes, another length or another --out is not the experiment's.
         eid = os.path.basename(os.path.dirname(path))

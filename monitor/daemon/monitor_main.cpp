@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   hk::node::add_analysis_flags(app, o.analysis, o.max_hz);
   app.add_option("--figures-every", o.figures_every_s,
                  "render the figures every this many seconds while running (0: only at exit)")
-      ->check(hk::common::FiniteNonNegative())
+      ->check(hk::common::FiniteRange(0.0, 1e7))
       ->capture_default_str();
   app.add_flag("--no-figures", o.no_figures, "write no PNG figures (CSV logs only)");
   hk::common::add_word_option(app, "--view", o.view, hk::node::view_mode_words(),
@@ -56,10 +56,10 @@ int main(int argc, char** argv) {
       ->check(hk::common::FiniteRange(0.05, 3600.0))
       ->capture_default_str();
   app.add_option("--duration", o.duration_s, "stop after this many seconds (0: run until a signal)")
-      ->check(hk::common::FiniteNonNegative());
+      ->check(hk::common::FiniteRange(0.0, 1e7));
   app.add_option("--idle-exit", o.idle_exit_s,
                  "stop this many seconds after the last sample, once a robot was seen (0: never)")
-      ->check(hk::common::FiniteNonNegative());
+      ->check(hk::common::FiniteRange(0.0, 1e7));
   o.http_root = HK_DASHBOARD_WEB_DIR;
   auto* http =
       app.add_option("--http", o.http,

@@ -32,8 +32,11 @@ bool bounded_line(std::istream& in, std::string& line, std::size_t limit, const 
 
 RecordTable RecordTable::load(const std::string& path) {
   std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw std::runtime_error("cannot read " + path + ": not a regular file");
+  }
   const std::uintmax_t size = std::filesystem::file_size(path, error);
-  if (!error && size > kMaxFileBytes) {
+  if (error || size > kMaxFileBytes) {
     throw std::runtime_error(path + ": " + std::to_string(size) + " bytes, more than " +
                              std::to_string(kMaxFileBytes) + " a record may hold");
   }

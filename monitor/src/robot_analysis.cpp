@@ -23,11 +23,14 @@ RobotAnalysis::RobotAnalysis(int sensors, int motors, const AnalysisSettings& se
   make_spectra(rate_hz_);
 }
 
+bool RobotAnalysis::within_budget(const AnalysisSettings& settings, int n, int m, double rate_hz) {
+  return rate_hz * (n * settings.sensors.window_s + m * settings.motors.window_s) <=
+         kMaxSpectrumSamples;
+}
+
 bool RobotAnalysis::plausible_rate(double rate_hz) const {
-  const double samples =
-      rate_hz * (n_ * settings_.sensors.window_s + m_ * settings_.motors.window_s);
   return rate_hz >= kMinSampleRateHz && rate_hz <= kMaxSampleRateHz &&
-         samples <= kMaxSpectrumSamples;
+         within_budget(settings_, n_, m_, rate_hz) && rate_changes_ < kMaxRateChanges;
 }
 
 void RobotAnalysis::make_spectra(double rate_hz) {
@@ -70,7 +73,8 @@ bool RobotAnalysis::add_sensors(std::uint64_t seq, double sim_time_s, const doub
   }
   if (have_sensor_ && seq < last_sensor_seq_) {  // the plant restarted: start the spectra again
     ++counters_.plant_restarts;
-    make_spectra(rate_hz_);
+    for (auto& stft : sensor_stft_) stft->clear();
+    for (auto& stft : motor_stft_) stft->clear();
     have_motor_ = false;
     rate_fixed_ = false;
     have_sensor_ = false;
@@ -87,6 +91,7 @@ bool RobotAnalysis::add_sensors(std::uint64_t seq, double sim_time_s, const doub
       if (!plausible_rate(rate)) {
         ++counters_.implausible_rates;
       } else if (std::abs(rate - rate_hz_) > 1e-3 * rate) {  // one sample was analysed: again
+        ++rate_changes_;
         make_spectra(rate);
         ready = push_all(sensor_stft_, last_x_.data());
         if (have_motor_) push_all(motor_stft_, last_y_.data());

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hk/monitor/short_time_fourier.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -38,6 +39,15 @@ ShortTimeFourier::~ShortTimeFourier() {
   fftw_destroy_plan(plan_);
   fftw_free(in_);
   fftw_free(out_);
+}
+
+void ShortTimeFourier::clear() {
+  std::fill(ring_.begin(), ring_.end(), 0.0);
+  std::fill(power_.begin(), power_.end(), 0.0);
+  next_ = 0;
+  count_ = 0;
+  dominant_hz_ = 0.0;
+  dominant_power_ = 0.0;
 }
 
 bool ShortTimeFourier::push(double sample) {

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary, "write summary.json here");
   app.add_option("--switch-step", options.switch_step,
                  "wheeled-deprivation: the step at which controller learning is switched on")
+      ->check(hk::common::FiniteRange(0.0, 1e9))
       ->capture_default_str();
   app.add_option("--joint-axes", options.joint_axes,
                  "the snakes (snake-collective-modes, snake-twenty-joints): axes per joint (the "

@@ -134,6 +134,22 @@ bash "$src/deploy/experiment.sh" wheeled-deprivation --offline --no-build --no-f
 [ $? = 2 ] && grep -q "'eps-x' is not a key a scenario may set" "$tmp/bad-set.log" &&
   pass "--set of a name the controller does not know is refused" ||
   fail "--set eps_x" bad-set
+# The report takes the sweeps above (each a scenario as its file says) and nothing a seeds.json
+# could smuggle into README.md.
+"$python" "$src/deploy/experiments/seed_report.py" report "$tmp" "$tmp/report.md" > /dev/null 2>&1 &&
+  [ "$(grep -c '^| [a-z-]* | 5 | ' "$tmp/report.md")" = "${#claimed[@]}" ] &&
+  pass "the report takes every sweep of a scenario as its file says" || fail "report" report
+mkdir -p "$tmp/evil/wheeled-wandering"
+"$python" - "$tmp/wheeled-wandering/seeds.json" "$tmp/evil/wheeled-wandering/seeds.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["n"] = "5 |\n<!-- seeds:end -->\n<img src=x onerror=alert(1)>"
+json.dump(r, open(sys.argv[2], "w"))
+PY
+"$python" "$src/deploy/experiments/seed_report.py" report "$tmp/evil" "$tmp/evil/report.md" \
+  > "$tmp/evil.log" 2>&1
+[ $? = 2 ] && [ ! -e "$tmp/evil/report.md" ] &&
+  pass "a seeds.json with text where a count goes is refused" || fail "report of a crafted seeds.json" evil
 # --out is emptied whole: never the repository or a folder holding it, nor one no run made.
 mkdir -p "$tmp/not-a-run" && echo keep > "$tmp/not-a-run/notes.txt"
 bash "$src/deploy/experiment.sh" wheeled-wandering --offline --no-build --no-figures \

@@ -85,6 +85,34 @@ TEST_CASE("ARateFromTheWireSizesTheSpectraOnlyWithinBounds", "[monitor][analysis
   CHECK(fine.sample_rate_hz() == Approx(10000.0));
 }
 
+TEST_CASE("APeerAlternatingTwoRatesHasTheSpectraBuiltABoundedNumberOfTimes",
+          "[monitor][analysis][hostile]") {
+  const double x[2] = {0.1, 0.2};
+  RobotAnalysis a(2, 1, settings());
+  // Each cycle: a restart (seq back to 0), then a second frame giving 50 Hz or 100 Hz in turn.
+  int cycles = 0;
+  for (; cycles < 2 * RobotAnalysis::kMaxRateChanges + 4; ++cycles) {
+    const double dt = cycles % 2 == 0 ? 0.02 : 0.01;
+    a.add_sensors(1000, 100.0, x, 2);
+    a.add_sensors(0, 0.0, x, 2);
+    a.add_sensors(1, dt, x, 2);
+  }
+  CHECK(a.counters().plant_restarts == static_cast<std::uint64_t>(cycles));
+  // Every cycle changed the rate until the bound; the rest were refused.
+  CHECK(a.counters().implausible_rates ==
+        static_cast<std::uint64_t>(cycles - RobotAnalysis::kMaxRateChanges));
+  // A restart at the same rate builds nothing and refuses nothing: the spectra are cleared.
+  RobotAnalysis same(2, 1, settings());
+  for (int k = 0; k < 40; ++k) {
+    same.add_sensors(1000, 100.0, x, 2);
+    same.add_sensors(0, 0.0, x, 2);
+    same.add_sensors(1, 0.02, x, 2);
+  }
+  CHECK(same.counters().implausible_rates == 0);
+  CHECK(same.sample_rate_hz() == Approx(50.0));
+  CHECK(same.spectra(SpectrumKind::kSensors)[0]->window_samples() == 200);
+}
+
 TEST_CASE("RepeatsAreIgnoredGapsCountedRestartsStartAgain", "[monitor][analysis]") {
   RobotAnalysis a(1, 1, settings());
   const double v[1] = {0.5};

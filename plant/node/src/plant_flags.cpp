@@ -72,7 +72,7 @@ void add_plant_flags(CLI::App& app, PlantFlags& w, PlantNodeConfig& c) {
       ->capture_default_str();
   app.add_option("--wait-readers-timeout", c.wait_readers_timeout_s,
                  "give up waiting for --wait-readers after this many seconds (exit 1)")
-      ->check(hk::common::FinitePositive())
+      ->check(hk::common::FiniteRange(0.001, 1e7))
       ->capture_default_str();
 }
 

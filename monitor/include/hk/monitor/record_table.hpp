@@ -23,8 +23,8 @@ class RecordTable {
   static constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{2} << 30;
   // Throws std::runtime_error naming the file and line on a missing file, a ragged row or text,
   // a value that is not finite (the records hold finite numbers only), a line over
-  // kMaxLineBytes, a file over kMaxFileBytes, or more than kMaxColumns names. Memory: about 8
-  // bytes a number read.
+  // kMaxLineBytes, a file over kMaxFileBytes or not a regular file (a FIFO has no size), or more
+  // than kMaxColumns names. Memory: about 8 bytes a number read.
   static RecordTable load(const std::string& path);
   // The same from a stream; `name` names it in errors (fuzzed: tests/fuzz/record_table_fuzz.cpp).
   static RecordTable parse(std::istream& in, const std::string& name);

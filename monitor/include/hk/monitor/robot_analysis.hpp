@@ -15,9 +15,13 @@
 // The sample rate comes from the wire (two frames' seq and simulated time), so it sizes the
 // spectra only within bounds: between kMinSampleRateHz and kMaxSampleRateHz (a plant's frames
 // span 1e-4 s steps, one frame each, to 0.05 s steps, 1000 per frame), and with at most
-// kMaxSpectrumSamples samples in the windows of all the robot's channels (a 10 s window of 128 +
-// 128 channels at 800 Hz; a 20-motor snake at 1 kHz holds 400000). Another rate is not used:
-// the spectra keep the rate they have, and the frame is counted (implausible_rates).
+// kMaxSpectrumSamples samples in the windows of all the robot's channels (10 s windows of 128 +
+// 128 channels at 200 Hz; a 20-motor snake at 1 kHz with 10 s and 2 s windows holds 240000;
+// about 36 bytes a sample, so 19 MB a robot and 600 MB for the monitor's 32), and at most
+// kMaxRateChanges times in a robot's life (a plant restarted at another rate; a peer alternating
+// two rates would otherwise have the spectra built anew every few frames). Another rate is not
+// used: the spectra keep the rate they have, and the frame is counted (implausible_rates). A
+// plant restart (seq going back) clears the spectra in place, building none anew.
 
 #include <cstdint>
 #include <memory>
@@ -60,7 +64,12 @@ struct RobotCounters {
 class RobotAnalysis {
  public:
   static constexpr double kMinSampleRateHz = 0.01, kMaxSampleRateHz = 10000;
-  static constexpr double kMaxSpectrumSamples = 1 << 21;
+  static constexpr double kMaxSpectrumSamples = 1 << 19;
+  static constexpr int kMaxRateChanges = 16;
+  // The windows of a robot of n sensors and m motors at `rate_hz` hold at most
+  // kMaxSpectrumSamples samples. The monitor's flags are checked with the wire's largest n and m
+  // (monitor_flags.hpp), so a new robot's spectra at the fallback rate always fit.
+  static bool within_budget(const AnalysisSettings& settings, int n, int m, double rate_hz);
 
   RobotAnalysis(int sensors, int motors, const AnalysisSettings& settings);
   const AnalysisSettings& settings() const { return settings_; }
@@ -108,6 +117,7 @@ class RobotAnalysis {
   std::vector<std::uint64_t> recent_seq_;  // seq + 1 of the frame in each slot (0: none)
   std::vector<double> recent_t_;
   bool have_sensor_ = false, have_motor_ = false, rate_fixed_ = false;
+  int rate_changes_ = 0;
   std::uint64_t first_sensor_seq_ = 0, last_sensor_seq_ = 0, last_motor_seq_ = 0;
   double first_sensor_t_ = 0, last_sensor_t_ = 0;
   double sensor_spectrum_t_ = 0, motor_spectrum_t_ = 0;

@@ -25,6 +25,8 @@ class ShortTimeFourier {
 
   // Adds one sample; returns true when a new spectrum is ready (a full window, every hop).
   bool push(double sample);
+  // Back to no samples seen (the window's buffers kept): a restarted series.
+  void clear();
 
   const std::vector<double>& power() const { return power_; }  // N/2 + 1 bins
   double bin_hz(std::size_t k) const { return static_cast<double>(k) * rate_ / window_; }

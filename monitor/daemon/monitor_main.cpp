@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hk-monitor: %s\n", problem.c_str());
     return 2;
   }
-  // The dashboard has no login: its write path stays on this machine.
+  // The dashboard has no login: its write path stays on this machine, behind a token.
   if (o.http_control) {
     hk::dashboard::ListenAddress listen;
     hk::dashboard::parse_listen_address(o.http, &listen);
@@ -123,6 +123,13 @@ int main(int argc, char** argv) {
                    "hk-monitor: --http-control needs a loopback --http address (127.x.x.x), not "
                    "%s: the dashboard has no login\n",
                    listen.host.c_str());
+      return 2;
+    }
+    // Without a token every local process could set parameters through the page's stream.
+    if (o.http_token_file.empty()) {
+      std::fprintf(stderr,
+                   "hk-monitor: --http-control needs --http-token FILE: the stream that sets "
+                   "parameters opens only with the token written there (mode 0600)\n");
       return 2;
     }
   }

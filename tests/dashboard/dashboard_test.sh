@@ -39,6 +39,9 @@ timeout 10 "$monitor" --http-control --duration 1 --view none --out "$tmp/bad" >
 timeout 10 "$monitor" --http 0.0.0.0:0 --http-control --duration 1 --view none --out "$tmp/bad" > /dev/null 2> "$tmp/bad.log"
 [ $? -eq 2 ] && grep -q "loopback" "$tmp/bad.log" && pass "--http-control only on a loopback address" ||
   fail "--http-control on 0.0.0.0"
+timeout 10 "$monitor" --http 127.0.0.1:0 --http-control --duration 1 --view none --out "$tmp/bad" > /dev/null 2> "$tmp/bad.log"
+[ $? -eq 2 ] && grep -q -- "--http-token" "$tmp/bad.log" && pass "--http-control only with --http-token" ||
+  fail "--http-control without a token"
 
 # Without --http-control the page's commands are counted and ignored. The same monitor takes the
 # floods: handshakes at once, pings, and TCP connections that never speak.
@@ -71,13 +74,18 @@ python3 -c 'import json, sys; d = json.load(open(sys.argv[1]))["dashboard"]; sys
   pass "without --http-control a command is counted, logged and ignored; the floods are counted" || fail "control off"
 
 timeout 150 "$monitor" --all --domain $domain --out "$tmp/out" --view none --idle-exit 3 --no-figures \
-  --http 127.0.0.1:0 --http-max-clients 2 --http-control --basin-curvature 0.05 > /dev/null 2> "$tmp/monitor.log" &
+  --http 127.0.0.1:0 --http-max-clients 2 --http-control --http-token "$tmp/token" --basin-curvature 0.05 \
+  > /dev/null 2> "$tmp/monitor.log" &
 monitor_pid=$!
 url=$(monitor_address "$tmp/monitor.log" dashboard)
 [ -n "$url" ] && url=http://$url
 [ -n "$url" ] && pass "the monitor logs the dashboard's address ($url)" || fail "no dashboard address"
-live=${url/http:/ws:}/live
+for _ in $(seq 50); do [ -s "$tmp/token" ] && break; sleep 0.1; done
+token=$(cat "$tmp/token" 2> /dev/null)
+live=${url/http:/ws:}/live?token=$token
 hostport=${url#http://}
+[ "$(ws status "${url/http:/ws:}/live" "http://$hostport")" = 401 ] &&
+  pass "with --http-control the stream needs the token" || fail "control stream without the token"
 
 [ "$(code "$url/")" = 200 ] && curl -s -D - -o /dev/null "$url/" | grep -qi "content-security-policy: default-src 'self'" &&
   pass "the page is served with a content security policy" || fail "page"
@@ -87,7 +95,7 @@ hostport=${url#http://}
 [ "$(code -H "Host: attacker.example:${hostport#*:}" "$url/")" = 403 ] &&
   pass "a request for another host name (DNS rebinding) is refused" || fail "Host"
 [ "$(ws status "$live" "http://attacker.example")" = 403 ] && [ "$(ws status "$live" "http://$hostport")" = 101 ] &&
-  [ "$(ws status "${live%/live}/other" "http://$hostport")" = 404 ] &&
+  [ "$(ws status "${url/http:/ws:}/other?token=$token" "http://$hostport")" = 404 ] &&
   pass "the stream opens for the page's own origin only" || fail "Origin"
 
 # Two clients at most (--http-max-clients 2): a stalled one, a reading one, then a third is refused.
@@ -99,7 +107,7 @@ sleep 1.5
 [ "$(ws status "$live")" = 503 ] && pass "a client beyond --http-max-clients is refused (503)" || fail "max clients"
 wait $hold_pid
 
-HK_NODE_MODULES=$node_modules timeout 120 node "$here/dashboard_browser_test.mjs" "$url" "$tmp/page.png" \
+HK_NODE_MODULES=$node_modules timeout 120 node "$here/dashboard_browser_test.mjs" "$url/?token=$token" "$tmp/page.png" \
   "$tmp/page.json" > "$tmp/browser.log" 2>&1 &
 browser_pid=$!
 for _ in $(seq 600); do [ -e "$tmp/page.json.ready" ] || ! kill -0 $browser_pid 2> /dev/null && break; sleep 0.1; done

@@ -27,15 +27,15 @@ hk_build() {
 # given on the command line is deleted whole, so only one of these: a new or empty folder, one
 # marked by an earlier run of this user (the mark and the folder ours, the folder not writable by
 # others), or one strictly under the repository's out/. Never /, the home folder, the
-# repository or a folder holding it (checked on the resolved path, links followed). Prints the
+# repository or a folder holding either (checked on the resolved path, links followed). Prints the
 # reason and returns 1 otherwise.
 hk_fresh_out() {
   local dir=$1 root real home
   root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd -P)
   real=$(realpath -m -- "$dir") || return 1
   home=$(realpath -m -- "${HOME:-/root}")
-  if [ "$real" = / ] || [ "$real" = "$home" ] || [[ "$root/" == "$real/"* ]]; then
-    echo "refusing to empty $dir ($real): it is /, the home folder or holds the repository" >&2
+  if [ "$real" = / ] || [[ "$home/" == "$real/"* ]] || [[ "$root/" == "$real/"* ]]; then
+    echo "refusing to empty $dir ($real): it is /, or holds the home folder or the repository" >&2
     return 1
   fi
   if [ -e "$real" ] && [ ! -d "$real" ]; then

@@ -160,7 +160,7 @@ bash "$src/deploy/experiment.sh" wheeled-wandering --offline --no-build --no-fig
 mkdir -p "$tmp/copy" && cp -r "$src/deploy" "$tmp/copy/"
 bash "$tmp/copy/deploy/experiment.sh" wheeled-wandering --offline --no-build --no-figures \
   --out "$tmp/copy/deploy/.." > "$tmp/out-repo.log" 2>&1
-[ $? = 2 ] && [ -f "$tmp/copy/deploy/experiment.sh" ] && grep -q "holds the repository" "$tmp/out-repo.log" &&
+[ $? = 2 ] && [ -f "$tmp/copy/deploy/experiment.sh" ] && grep -q "the home folder or the repository" "$tmp/out-repo.log" &&
   pass "--out the repository is refused" || fail "--out the repository" out-repo
 bash "$src/deploy/experiment.sh" sphere-axis-basin --offline --no-build --freeze-at 100 > /dev/null 2>&1
 [ $? = 2 ] && pass "--freeze-at needs --frozen-episode" || fail "--freeze-at alone" sphere-axis-basin

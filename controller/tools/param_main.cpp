@@ -16,17 +16,13 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <filesystem>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "bounds.h"
-#include "hk/common/atomic_file.hpp"
 #include "hk/common/command_line.hpp"
-#include "hk/common/config_file.hpp"
 #include "hk/common/dds_participant.hpp"
 #include "hk/common/finite_validators.hpp"
 #include "hk/common/fixed_rate_loop.hpp"
@@ -148,16 +144,7 @@ int main(int argc, char** argv) {
   std::vector<hk::ParameterUpdate> requests;
   std::string error;
   if (action == Action::kApply) {
-    const bool toml = std::filesystem::path(schedule).extension() == ".toml";
-    try {
-      // Bounded: a FIFO or /dev/zero named as the file cannot grow the memory.
-      const std::string text = hk::common::read_file(schedule, hk::common::kMaxConfigBytes);
-      std::istringstream in(text);
-      error = toml ? hk::node::read_toml_schedule(text, schedule, robot, first_id, requests)
-                   : hk::node::read_schedule(in, schedule, robot, first_id, requests);
-    } catch (const std::exception& e) {
-      error = e.what();
-    }
+    error = hk::node::read_schedule_file(schedule, robot, first_id, requests);
   } else {
     hk::ParameterUpdate u;
     if (action == Action::kSet) {

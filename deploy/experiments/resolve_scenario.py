@@ -173,9 +173,10 @@ def main():
         table = table or "controller"
         if table not in TABLES or not NAME.fullmatch(key) or not text:
             refuse(f"--set needs [TABLE.]NAME=NUMBER (TABLE plant, controller or monitor), not '{s}'")
-        allowed_key("--set", table, key.replace("_", "-"))
-        tables[table][key.replace("_", "-")] = number(text)
-        overrides.append(f"{table}.{key.replace('_', '-')}={number(text)!r}")
+        key = key.replace("_", "-")
+        allowed_key("--set", table, key)
+        tables[table][key] = number(text)
+        overrides.append(f"{table}.{key}={tables[table][key]!r}")
         if table == "controller":
             dropped.add(key.replace("-", "_"))
     if a.control == "off":

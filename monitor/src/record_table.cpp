@@ -36,7 +36,8 @@ RecordTable RecordTable::load(const std::string& path) {
     throw std::runtime_error("cannot read " + path + ": not a regular file");
   }
   const std::uintmax_t size = std::filesystem::file_size(path, error);
-  if (error || size > kMaxFileBytes) {
+  if (error) throw std::runtime_error("cannot read " + path + ": " + error.message());
+  if (size > kMaxFileBytes) {
     throw std::runtime_error(path + ": " + std::to_string(size) + " bytes, more than " +
                              std::to_string(kMaxFileBytes) + " a record may hold");
   }

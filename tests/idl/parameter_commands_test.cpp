@@ -1,7 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "hk/node/parameter_commands.hpp"
 
@@ -52,4 +58,28 @@ TEST_CASE("AScheduleErrorNamesItsLine", "[parameter_commands]") {
   out.clear();
   std::istringstream empty("# nothing\n\n");
   CHECK(read_schedule(empty, "plan", "rob", 1, out) == "plan: no request in the file");
+}
+
+TEST_CASE("AScheduleFileIsReadAsLinesOrAsAScenariosToml", "[parameter_commands]") {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("hk-schedule-" + std::to_string(static_cast<long>(::getpid())));
+  std::filesystem::create_directories(dir);
+  const std::string lines = (dir / "plan.txt").string(), toml = (dir / "plan.toml").string();
+  std::ofstream(lines) << "eps_c 0.05\n@200 damping 0.01\n";
+  std::ofstream(toml) << "[[schedule]]\nstep = 100\nname = \"eps_c\"\nvalue = 0.02\n";
+  std::vector<hk::ParameterUpdate> out;
+  CHECK(hk::node::read_schedule_file(lines, "rob", 1, out).empty());
+  REQUIRE(out.size() == 2);
+  CHECK(out[1].apply_at_step() == 200);
+  out.clear();
+  CHECK(hk::node::read_schedule_file(toml, "rob", 1, out).empty());
+  REQUIRE(out.size() == 1);
+  CHECK(out[0].apply_at_step() == 100);
+  CHECK(out[0].value() == 0.02);
+  // A file over the bound, and one that is not there: an error, nothing thrown.
+  std::ofstream(lines) << std::string(70000, '#') << "\n";
+  out.clear();
+  CHECK_FALSE(hk::node::read_schedule_file(lines, "rob", 1, out).empty());
+  CHECK_FALSE(hk::node::read_schedule_file((dir / "none").string(), "rob", 1, out).empty());
+  std::filesystem::remove_all(dir);
 }

@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
+#include "hk/common/atomic_file.hpp"
 #include "hk/common/config_file.hpp"
 #include "hk/controller/parameter_requests.hpp"
 
@@ -139,5 +141,19 @@ const char* result_name(hk::ParameterResult r) {
 }
 
 bool accepted(hk::ParameterResult r) { return r == hk::PARAM_APPLIED || r == hk::PARAM_SCHEDULED; }
+
+std::string read_schedule_file(const std::string& path, const std::string& robot,
+                               std::uint64_t first_id, std::vector<hk::ParameterUpdate>& out) {
+  try {
+    const std::string text = hk::common::read_file(path, hk::common::kMaxConfigBytes);
+    if (std::filesystem::path(path).extension() == ".toml") {
+      return read_toml_schedule(text, path, robot, first_id, out);
+    }
+    std::istringstream in(text);
+    return read_schedule(in, path, robot, first_id, out);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
 
 }  // namespace hk::node

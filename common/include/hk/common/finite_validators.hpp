@@ -6,7 +6,6 @@
 // lie in the past for good, a NaN bound switched its check off. Header-only, for the programs and
 // the flag definitions of the nodes (which link CLI11); hk_common itself does not.
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -21,7 +20,6 @@ namespace detail {
 inline std::string non_finite(const std::string& text) {
   if (text.empty()) return "";
   char* end = nullptr;
-  errno = 0;
   const double v = std::strtod(text.c_str(), &end);
   if (end == text.c_str() || *end != '\0') return "";
   if (!std::isfinite(v)) return "'" + text + "' is not a finite number";

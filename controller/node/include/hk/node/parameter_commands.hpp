@@ -37,6 +37,12 @@ std::string read_toml_schedule(const std::string& text, const std::string& sourc
                                const std::string& robot, std::uint64_t first_id,
                                std::vector<hk::ParameterUpdate>& out);
 
+// hk-param apply: the schedule file at `path`, a scenario's TOML when it ends in ".toml", else
+// one "[@STEP] NAME VALUE" a line. Read with a bound (kMaxConfigBytes: a FIFO or /dev/zero named
+// as the file cannot grow the memory). Returns "" or the error.
+std::string read_schedule_file(const std::string& path, const std::string& robot,
+                               std::uint64_t first_id, std::vector<hk::ParameterUpdate>& out);
+
 // "applied", "scheduled", "rejected (out of range)", ...
 const char* result_name(hk::ParameterResult result);
 bool accepted(hk::ParameterResult result);
